@@ -1,0 +1,47 @@
+"""Benchmark of the scheme enumeration and the validity check along a path.
+
+Prints the median time of one enumeration (all 3003 passive sets) at the
+paper's initial configuration and at random configurations, and of the check
+of the 26 candidates along the 91 configurations of a trajectory.
+Targets (2-core machine): <= 10 ms and <= 1 s.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from dualarm_opt.model import DualArmRobot
+from dualarm_opt.screws import check_schemes_along, enumerate_schemes
+
+
+def median_ms(func: Callable[[], object], repeats: int = 50) -> float:
+    func()  # warm up
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return float(np.median(times) * 1e3)
+
+
+def main() -> None:
+    robot = DualArmRobot()
+    initial = robot.initial_configuration()
+    candidates = enumerate_schemes(robot, initial).candidates
+    rng = np.random.default_rng(0)
+    lower, upper = np.tile(robot.lower_limits_rad, 2), np.tile(robot.upper_limits_rad, 2)
+    path = rng.uniform(lower, upper, size=(91, 14))
+    paper = median_ms(lambda: enumerate_schemes(robot, initial))
+    general = median_ms(lambda: enumerate_schemes(robot, path[0]))
+    along = median_ms(lambda: check_schemes_along(robot, candidates, path))
+    print(f"enumeration, paper initial configuration: {paper:.2f} ms (target <= 10 ms)")
+    print(f"enumeration, random configuration:        {general:.2f} ms")
+    print(f"check of {len(candidates)} candidates along {len(path)} configurations: "
+          f"{along:.2f} ms (target <= 1000 ms)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,89 @@
+"""Exceptions raised by :mod:`dualarm_opt`.
+
+Every error the library raises on bad input or failed computation derives from
+:class:`DualArmOptError`, so callers can catch one class; the subclasses carry
+the data that describes the problem.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+
+class DualArmOptError(Exception):
+    """Root of every exception raised by :mod:`dualarm_opt`."""
+
+
+class InvalidParameterError(DualArmOptError, ValueError):
+    """A model or solver parameter is out of its admissible range."""
+
+
+class InvalidInputError(DualArmOptError, ValueError):
+    """An array has the wrong shape, holds NaN or infinity, or is otherwise malformed."""
+
+
+class UnknownNameError(DualArmOptError, KeyError):
+    """A name (solver, trajectory, configuration) is not registered.
+
+    Parameters
+    ----------
+    kind
+        What was looked up, for example ``"solver"``.
+    name
+        The name that was asked for.
+    available
+        The names that exist.
+    """
+
+    def __init__(self, kind: str, name: str, available: Iterable[str]) -> None:
+        self.kind = kind
+        self.name = name
+        self.available = tuple(sorted(available))
+        super().__init__(
+            f"unknown {kind} {name!r}; available: {', '.join(self.available)}"
+        )
+
+    def __str__(self) -> str:
+        """Return the message without the quotes :class:`KeyError` adds."""
+        return str(self.args[0])
+
+
+class InputFileError(DualArmOptError, ValueError):
+    """A configuration or trajectory file is missing or malformed."""
+
+
+class IKFailedError(DualArmOptError):
+    """Inverse kinematics failed at a point of a trajectory.
+
+    Parameters
+    ----------
+    point_index
+        0-based index of the first failing point, as in the trajectory file.
+    arm
+        1-based arm number (1 or 2).
+    position_error_mm
+        Residual position error of the returned solution [mm].
+    orientation_error_rad
+        Residual orientation error (geodesic angle) [rad].
+    status
+        The solver's status text.
+    """
+
+    def __init__(
+        self,
+        point_index: int,
+        arm: int,
+        position_error_mm: float,
+        orientation_error_rad: float,
+        status: str,
+    ) -> None:
+        self.point_index = point_index
+        self.arm = arm
+        self.position_error_mm = position_error_mm
+        self.orientation_error_rad = orientation_error_rad
+        self.status = status
+        super().__init__(
+            f"inverse kinematics failed at point {point_index} (arm {arm}): "
+            f"position error {position_error_mm:.3g} mm, orientation error "
+            f"{orientation_error_rad:.3g} rad ({status})"
+        )

@@ -1,0 +1,418 @@
+"""Symbolic kinematic model of the dual-arm robot (``model.md``).
+
+The model is written once in CasADi symbols and compiled into functions:
+the forward kinematics (FK) of one arm in its base frame, both tool poses in
+the world frame, and the joint twists, which are *derived* from the symbolic
+FK by differentiation. Units: mm, rad.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
+
+FloatArray = NDArray[np.float64]
+
+JOINTS_PER_ARM = 7
+N_ARMS = 2
+N_JOINTS = JOINTS_PER_ARM * N_ARMS
+
+#: Joint limits of one arm, paper eq. (12) [rad].
+PAPER_LOWER_LIMITS_RAD: tuple[float, ...] = (
+    -np.pi / 2, 0.0, -2 * np.pi / 3, 0.0, -np.pi / 3, -np.pi, -np.pi / 2,
+)
+PAPER_UPPER_LIMITS_RAD: tuple[float, ...] = (
+    np.pi / 2, 2 * np.pi / 3, 0.0, 2 * np.pi / 3, np.pi / 3, np.pi, np.pi / 3,
+)
+
+
+def rot_x(angle_rad: float) -> FloatArray:
+    """Rotation matrix about X by ``angle_rad`` [rad]."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(angle_rad: float) -> FloatArray:
+    """Rotation matrix about Y by ``angle_rad`` [rad]."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rot_z(angle_rad: float) -> FloatArray:
+    """Rotation matrix about Z by ``angle_rad`` [rad]."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _sym_rot_y(a: ca.SX) -> ca.SX:
+    c, s = ca.cos(a), ca.sin(a)
+    return ca.vertcat(ca.horzcat(c, 0, s), ca.horzcat(0, 1, 0), ca.horzcat(-s, 0, c))
+
+
+def _sym_rot_z(a: ca.SX) -> ca.SX:
+    c, s = ca.cos(a), ca.sin(a)
+    return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+
+
+def _rows(matrix: ca.SX) -> ca.SX:
+    """Flatten a 3 x 3 symbolic matrix row by row into a 9 x 1 column."""
+    return ca.reshape(matrix.T, 9, 1)
+
+
+def default_grasp_rotation() -> FloatArray:
+    """Default grasp rotation R_G = Rz(20 deg) Ry(-90 deg) of ``model.md``."""
+    return rot_z(np.deg2rad(20.0)) @ rot_y(np.deg2rad(-90.0))
+
+
+def as_array(values: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
+    """Convert ``values`` to a finite float array of exactly ``shape``.
+
+    ``-1`` in ``shape`` matches any length. Raises :class:`InvalidInputError`
+    naming ``name`` on a wrong shape, NaN or infinity.
+    """
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"{name} is not numeric: {exc}") from exc
+    if array.ndim != len(shape) or any(
+        want not in (-1, got) for want, got in zip(shape, array.shape, strict=True)
+    ):
+        want_text = "x".join("N" if s == -1 else str(s) for s in shape)
+        raise InvalidInputError(
+            f"{name} must have shape ({want_text}), got {array.shape}"
+        )
+    if not np.all(np.isfinite(array)):
+        raise InvalidInputError(f"{name} contains NaN or infinite values")
+    return array
+
+
+@dataclass(frozen=True)
+class RobotParameters:
+    """Geometric parameters and joint limits of the dual-arm robot.
+
+    Attributes
+    ----------
+    l1_mm
+        Long side of each parallelogram [mm].
+    m_mm
+        Radial offset of the grasp point [mm].
+    l2_mm
+        Distance from a grasp point to the platform centre [mm].
+    l3_mm
+        Half the distance between the two arm bases [mm].
+    lower_limits_rad, upper_limits_rad
+        Joint limits of one arm (7 values each) [rad].
+    grasp_rotation
+        Rotation R_G of the tool relative to the platform, as three rows.
+    """
+
+    l1_mm: float = 1200.0
+    m_mm: float = 200.0
+    l2_mm: float = 200.0
+    l3_mm: float = 250.0
+    lower_limits_rad: tuple[float, ...] = PAPER_LOWER_LIMITS_RAD
+    upper_limits_rad: tuple[float, ...] = PAPER_UPPER_LIMITS_RAD
+    grasp_rotation: tuple[tuple[float, ...], ...] = field(
+        default_factory=lambda: tuple(map(tuple, default_grasp_rotation()))
+    )
+
+    def __post_init__(self) -> None:
+        """Validate lengths, limits and the grasp rotation."""
+        for name in ("l1_mm", "m_mm", "l2_mm", "l3_mm"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+                raise InvalidParameterError(
+                    f"{name} must be a finite positive length [mm], got {value!r}"
+                )
+        lower = np.asarray(self.lower_limits_rad, dtype=float)
+        upper = np.asarray(self.upper_limits_rad, dtype=float)
+        if lower.shape != (JOINTS_PER_ARM,) or upper.shape != (JOINTS_PER_ARM,):
+            raise InvalidParameterError(
+                f"joint limits need {JOINTS_PER_ARM} values each, got "
+                f"{lower.shape[0] if lower.ndim else 0} and "
+                f"{upper.shape[0] if upper.ndim else 0}"
+            )
+        if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
+            raise InvalidParameterError("joint limits must be finite")
+        bad = np.flatnonzero(lower >= upper)
+        if bad.size:
+            j = int(bad[0])
+            raise InvalidParameterError(
+                f"joint {j + 1}: lower limit {lower[j]:.6g} rad must be below "
+                f"upper limit {upper[j]:.6g} rad"
+            )
+        rotation = np.asarray(self.grasp_rotation, dtype=float)
+        if rotation.shape != (3, 3) or not np.all(np.isfinite(rotation)):
+            raise InvalidParameterError("grasp_rotation must be a finite 3x3 matrix")
+        if not (
+            np.allclose(rotation @ rotation.T, np.eye(3), atol=1e-9)
+            and np.linalg.det(rotation) > 0
+        ):
+            raise InvalidParameterError("grasp_rotation must be a rotation matrix")
+
+
+class DualArmRobot:
+    """The closed-chain dual-arm robot of ``model.md``, compiled once into CasADi.
+
+    Parameters
+    ----------
+    parameters
+        Geometry and limits; the defaults are those of ``model.md``.
+
+    Examples
+    --------
+    >>> robot = DualArmRobot()
+    >>> q = robot.initial_configuration()
+    >>> robot.twists(q).shape
+    (6, 14)
+    """
+
+    def __init__(self, parameters: RobotParameters | None = None) -> None:
+        self.parameters = parameters if parameters is not None else RobotParameters()
+        self.lower_limits_rad = np.asarray(self.parameters.lower_limits_rad, dtype=float)
+        self.upper_limits_rad = np.asarray(self.parameters.upper_limits_rad, dtype=float)
+        self.grasp_rotation = np.asarray(self.parameters.grasp_rotation, dtype=float)
+        p = self.parameters
+        #: Base points A_1, A_2 in the world frame [mm], shape (2, 3).
+        self.base_positions_mm = np.array([[0.0, p.l3_mm, 0.0], [0.0, -p.l3_mm, 0.0]])
+        #: Grasp offsets of B_1, B_2 from the platform centre, platform frame [mm].
+        self.grasp_offsets_mm = np.array([[0.0, p.l2_mm, 0.0], [0.0, -p.l2_mm, 0.0]])
+        self._build()
+        self._maps: dict[tuple[str, int], ca.Function] = {}
+
+    @property
+    def characteristic_length_mm(self) -> float:
+        """Length 3 l1 + m that scales linear twist parts for rank tests [mm]."""
+        return 3.0 * self.parameters.l1_mm + self.parameters.m_mm
+
+    # ------------------------------------------------------------------ build
+    def _build(self) -> None:
+        p = self.parameters
+        q = ca.SX.sym("q", JOINTS_PER_ARM)
+        radial = p.l1_mm * (ca.cos(q[1]) + ca.cos(q[2]) + ca.cos(q[3])) + p.m_mm
+        height = p.l1_mm * (ca.sin(q[1]) + ca.sin(q[2]) + ca.sin(q[3]))
+        position = ca.vertcat(radial * ca.cos(q[0]), radial * ca.sin(q[0]), height)
+        rotation = _sym_rot_z(q[0] + q[4]) @ _sym_rot_y(-q[5]) @ _sym_rot_z(q[6])
+        #: FK of one arm: q (7) -> grasp point (3) [mm] in its base frame and
+        #: the tool rotation as 9 entries, row by row.
+        self.fk_function = ca.Function(
+            "arm_fk", [q], [position, _rows(rotation)], ["q"], ["p", "R"]
+        )
+        d_position = ca.jacobian(position, q)
+        d_rotation = ca.jacobian(ca.vec(rotation), q)
+        omegas = []
+        for j in range(JOINTS_PER_ARM):
+            w = ca.reshape(d_rotation[:, j], 3, 3) @ rotation.T
+            omegas.append(ca.vertcat(w[2, 1], w[0, 2], w[1, 0]))
+        angular = ca.horzcat(*omegas)
+        #: Differential kinematics of one arm: q (7) -> linear velocity
+        #: Jacobian dp/dq (3 x 7) [mm/rad] and angular Jacobian (3 x 7).
+        self.jacobian_function = ca.Function(
+            "arm_jacobian", [q], [d_position, angular], ["q"], ["Jp", "Jw"]
+        )
+        q14 = ca.SX.sym("q", N_JOINTS)
+        positions, rotations, twists = [], [], []
+        for arm in range(N_ARMS):
+            qa = q14[arm * JOINTS_PER_ARM : (arm + 1) * JOINTS_PER_ARM]
+            pa, ra = self.fk_function(qa)
+            jp, jw = self.jacobian_function(qa)
+            world_p = pa + ca.DM(self.base_positions_mm[arm])
+            positions.append(world_p)
+            rotations.append(ra)
+            for j in range(JOINTS_PER_ARM):
+                w = jw[:, j]
+                twists.append(ca.vertcat(w, jp[:, j] - ca.cross(w, world_p)))
+        #: Both tool poses in the world frame: q (14) -> p1, R1, p2, R2.
+        self.poses_function = ca.Function(
+            "tool_poses", [q14], [positions[0], rotations[0], positions[1], rotations[1]],
+            ["q"], ["p1", "R1", "p2", "R2"],
+        )
+        #: Joint twists (omega; v) about the world origin: q (14) -> 6 x 14.
+        self.twists_function = ca.Function(
+            "twists", [q14], [ca.horzcat(*twists)], ["q"], ["S"]
+        )
+
+    def mapped(self, function: ca.Function, n: int) -> ca.Function:
+        """Return ``function`` mapped over ``n`` columns, built once and cached."""
+        key = (function.name(), n)
+        if key not in self._maps:
+            self._maps[key] = function.map(n)
+        return self._maps[key]
+
+    # --------------------------------------------------------------- numeric
+    def check_arm_configuration(self, q: ArrayLike, name: str = "q") -> FloatArray:
+        """Validate one arm's 7 joint angles [rad] and return them as an array."""
+        return as_array(q, (JOINTS_PER_ARM,), name)
+
+    def arm_fk(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """FK of one arm in its base frame.
+
+        Parameters
+        ----------
+        q
+            7 joint angles [rad].
+
+        Returns
+        -------
+        position, rotation
+            Grasp point (3,) [mm] and tool rotation (3, 3).
+        """
+        p, r = self.fk_function(self.check_arm_configuration(q))
+        return np.asarray(p).ravel(), np.asarray(r).reshape(3, 3)
+
+    def arm_fk_many(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Vectorised FK of one arm for ``n`` configurations.
+
+        Parameters
+        ----------
+        q
+            Joint angles, shape (n, 7) [rad].
+
+        Returns
+        -------
+        positions, rotations
+            Shapes (n, 3) [mm] and (n, 3, 3).
+        """
+        qs = as_array(q, (-1, JOINTS_PER_ARM), "q")
+        p, r = self.mapped(self.fk_function, qs.shape[0])(qs.T)
+        return np.asarray(p).T, np.asarray(r).T.reshape(-1, 3, 3)
+
+    def tool_poses(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Both tool poses in the world frame.
+
+        Parameters
+        ----------
+        q
+            14 joint angles [rad].
+
+        Returns
+        -------
+        positions, rotations
+            Grasp points B_1, B_2, shape (2, 3) [mm], and rotations (2, 3, 3).
+        """
+        out = self.poses_function(as_array(q, (N_JOINTS,), "q"))
+        positions = np.stack([np.asarray(out[0]).ravel(), np.asarray(out[2]).ravel()])
+        rotations = np.stack([np.asarray(out[k]).reshape(3, 3) for k in (1, 3)])
+        return positions, rotations
+
+    def twists(self, q: ArrayLike) -> FloatArray:
+        """Joint twists (omega; v) in the world frame, shape (6, 14).
+
+        Column j is the unit twist of joint j + 1 about the world origin, with
+        ``v = r x omega`` [mm] for a revolute axis through ``r`` and
+        ``(0; direction)`` [mm/rad] for the parallelogram joints.
+        """
+        return np.asarray(self.twists_function(as_array(q, (N_JOINTS,), "q")))
+
+    def twists_many(self, q: ArrayLike) -> FloatArray:
+        """Vectorised :meth:`twists`: shape (n, 14) [rad] in, (n, 6, 14) out."""
+        qs = as_array(q, (-1, N_JOINTS), "q")
+        out = np.asarray(self.mapped(self.twists_function, qs.shape[0])(qs.T))
+        return np.ascontiguousarray(out.reshape(6, qs.shape[0], N_JOINTS).transpose(1, 0, 2))
+
+    # ------------------------------------------------------------- closure
+    def tool_targets(
+        self, centres_mm: ArrayLike, rotations: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """Per-arm tool targets from platform poses (closure of ``model.md``).
+
+        Parameters
+        ----------
+        centres_mm
+            Platform centres C, shape (n, 3) [mm], world frame.
+        rotations
+            Platform rotations R_C, shape (n, 3, 3).
+
+        Returns
+        -------
+        positions, rotations
+            Tool positions B_i - A_i in each arm's base frame, shape (n, 2, 3)
+            [mm], and tool rotations R_C R_G, shape (n, 2, 3, 3).
+        """
+        c = as_array(centres_mm, (-1, 3), "centres_mm")
+        r = as_array(rotations, (c.shape[0], 3, 3), "rotations")
+        grasp = c[:, None, :] + np.einsum("nij,aj->nai", r, self.grasp_offsets_mm)
+        positions = grasp - self.base_positions_mm[None, :, :]
+        tool = np.broadcast_to((r @ self.grasp_rotation)[:, None], (c.shape[0], 2, 3, 3))
+        return positions, tool.copy()
+
+    def platform_poses(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Platform centres reached by each arm from solved joints.
+
+        Parameters
+        ----------
+        q
+            Joint angles, shape (n, 14) [rad].
+
+        Returns
+        -------
+        centres, rotations
+            Platform centre implied by each arm, shape (n, 2, 3) [mm], and
+            platform rotation R_C = R_tool R_G^T, shape (n, 2, 3, 3).
+        """
+        qs = as_array(q, (-1, N_JOINTS), "q")
+        centres, rotations = [], []
+        for arm in range(N_ARMS):
+            p, r = self.arm_fk_many(qs[:, arm * JOINTS_PER_ARM : (arm + 1) * JOINTS_PER_ARM])
+            rc = r @ self.grasp_rotation.T
+            centres.append(
+                p + self.base_positions_mm[arm] - rc @ self.grasp_offsets_mm[arm]
+            )
+            rotations.append(rc)
+        return np.stack(centres, axis=1), np.stack(rotations, axis=1)
+
+    # ------------------------------------------------------ configurations
+    def initial_configuration(self, parallelogram_rad: float = np.pi / 6) -> FloatArray:
+        """The paper's initial configuration (eq. 1-2) for both arms [rad].
+
+        All parallelogram sides parallel (t2 = t3 = t4 = ``parallelogram_rad``)
+        and the wrist axes along Z, X, Y (t5 = -pi/2, t6 = pi/2, t7 = 0). It is
+        a configuration for the screw analysis; t3 > 0 lies outside the joint
+        limits.
+        """
+        a = float(parallelogram_rad)
+        arm = [0.0, a, a, a, -np.pi / 2, np.pi / 2, 0.0]
+        return np.array(arm * N_ARMS)
+
+    @cached_property
+    def home_configuration(self) -> FloatArray:
+        """Documented start configuration of one arm for trajectory IK [rad].
+
+        t1 = 0, parallelogram (pi/4, -pi/6, pi/4), wrist at the default grasp
+        rotation (t5 = 20 deg, t6 = 90 deg, t7 = 0): inside every joint limit.
+        The default robot's grasp point is then at about (2936, 0, 1097) mm.
+        """
+        q = np.array([0.0, np.pi / 4, -np.pi / 6, np.pi / 4, np.deg2rad(20.0), np.pi / 2, 0.0])
+        return np.asarray(
+            np.clip(q, self.lower_limits_rad + 1e-6, self.upper_limits_rad - 1e-6), dtype=float
+        )
+
+
+def load_configuration(path: str | Path) -> FloatArray:
+    """Read 14 joint angles [rad] from a JSON file ``{"q": [...]}``.
+
+    Raises :class:`InputFileError` on a missing or malformed file and
+    :class:`InvalidInputError` on a wrong length or NaN.
+    """
+    file = Path(path)
+    try:
+        data = json.loads(file.read_text())
+    except FileNotFoundError as exc:
+        raise InputFileError(f"configuration file not found: {file}") from exc
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InputFileError(f"cannot read configuration file {file}: {exc}") from exc
+    if not isinstance(data, dict) or "q" not in data:
+        raise InputFileError(f"configuration file {file} needs a key 'q' with 14 angles [rad]")
+    if not isinstance(data["q"], list) or not all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in data["q"]
+    ):
+        raise InputFileError(f"'q' in {file} must be a list of numbers")
+    return as_array(data["q"], (N_JOINTS,), f"'q' in {file}")

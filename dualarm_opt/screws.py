@@ -1,0 +1,424 @@
+"""Screw theory of the closed chain and enumeration of actuator input schemes.
+
+A closed chain is given as limbs of joint twists that all move one platform
+with 6 DoF. Locking the actuated joints must leave the platform no motion:
+the loop-closure matrix restricted to the passive joints must be square and
+invertible. For two limbs that is the paper's test, rank 6 of the six passive
+twists (section 2.1.3). Linear twist parts [mm] are divided by a
+characteristic length so that the singular values compare angular and
+linear parts on one scale.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+from itertools import combinations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
+from dualarm_opt.model import JOINTS_PER_ARM, N_JOINTS, DualArmRobot, FloatArray, as_array
+
+#: Base-proximity score of each joint of one arm (paper 2.1.3).
+PAPER_JOINT_SCORES: tuple[int, ...] = (10, 8, 6, 4, 2, 2, 2)
+#: Default minimum score of a candidate scheme (paper: 26 schemes >= 44).
+DEFAULT_MIN_SCORE = 44
+#: Default number of actuators per arm (paper principle 1).
+DEFAULT_PER_ARM = 4
+#: Default relative tolerance of the rank test (smallest / largest singular value).
+DEFAULT_RTOL = 1e-8
+
+
+def reciprocal_product(a: ArrayLike, b: ArrayLike) -> FloatArray:
+    """Reciprocal product of screws ``(omega; v)``: ``a_w . b_v + a_v . b_w``.
+
+    Works along the last axis, so stacks of screws broadcast.
+
+    Examples
+    --------
+    >>> float(reciprocal_product([0, 0, 1, 0, 0, 0], [0, 0, 0, 0, 0, 1]))
+    1.0
+    """
+    a_arr = np.asarray(a, dtype=float)
+    b_arr = np.asarray(b, dtype=float)
+    return np.asarray(
+        np.sum(a_arr[..., :3] * b_arr[..., 3:] + a_arr[..., 3:] * b_arr[..., :3], axis=-1)
+    )
+
+
+def reciprocal_screws(twists: ArrayLike, rtol: float = DEFAULT_RTOL) -> FloatArray:
+    """Basis of the screws reciprocal to every column of ``twists`` (6 x n).
+
+    Returns an array of shape (6, k); k = 0 means the twist system spans all
+    six dimensions and imposes no constraint on the platform (paper eq. 4).
+    """
+    t = as_array(twists, (6, -1), "twists")
+    swapped = np.vstack([t[3:], t[:3]]).T  # rows a with a . r == a o r
+    _, s, vt = np.linalg.svd(swapped, full_matrices=True)
+    rank = int(np.sum(s > rtol * max(s.max(initial=0.0), 1.0)))
+    return np.asarray(vt[rank:].T)
+
+
+def scale_twists(twists: ArrayLike, length_mm: float) -> FloatArray:
+    """Divide the linear parts (rows 3-5 of each 6-block) by ``length_mm`` [mm]."""
+    t = np.array(twists, dtype=float)
+    t[..., 3:6, :] /= length_mm
+    return t
+
+
+@dataclass(frozen=True)
+class InputScheme:
+    """A set of actuated joints, as the paper's 1-based joint numbers.
+
+    Frozen and hashable, so it can key a dict. Order by :meth:`table_key`.
+
+    Attributes
+    ----------
+    joints
+        Actuated joints, 1-based, ascending (1-7 arm 1, 8-14 arm 2).
+    score
+        Base-proximity score (sum of the joint scores).
+    limb_sizes
+        Joints per limb, for labels.
+    """
+
+    joints: tuple[int, ...]
+    score: int
+    limb_sizes: tuple[int, ...] = field(default=(JOINTS_PER_ARM, JOINTS_PER_ARM), compare=False)
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        """Paper labels of the joints, for example ``("S12", "S13", ...)``."""
+        bounds = np.cumsum((0, *self.limb_sizes))
+        out = []
+        for j in self.joints:
+            limb = int(np.searchsorted(bounds, j, side="left"))
+            out.append(f"S{limb}{j - bounds[limb - 1]}")
+        return tuple(out)
+
+    @property
+    def label(self) -> str:
+        """Space-separated paper labels."""
+        return " ".join(self.labels)
+
+    @property
+    def index(self) -> tuple[int, ...]:
+        """0-based actuated joint indices."""
+        return tuple(j - 1 for j in self.joints)
+
+    def table_key(self) -> tuple[int, tuple[int, ...]]:
+        """Sort key of the paper's Table 2: by score, then joints descending."""
+        return (self.score, tuple(-j for j in self.joints))
+
+    def __str__(self) -> str:
+        """Joints and score, as in Table 2."""
+        return f"{' '.join(map(str, self.joints))} ({self.score})"
+
+
+@dataclass(frozen=True)
+class ClosedChain:
+    """Limbs of joint twists that all move one 6-DoF platform.
+
+    Parameters
+    ----------
+    limbs
+        One array per limb of shape (6, n_i): the joint twists ``(omega; v)``
+        with v in mm.
+    length_mm
+        Characteristic length that scales the linear parts [mm].
+    """
+
+    limbs: tuple[FloatArray, ...]
+    length_mm: float
+
+    def __post_init__(self) -> None:
+        """Validate the limbs."""
+        if len(self.limbs) < 2:
+            raise InvalidInputError("a closed chain needs at least two limbs")
+        for i, limb in enumerate(self.limbs):
+            as_array(limb, (6, -1), f"limb {i + 1} twists")
+        if not (np.isfinite(self.length_mm) and self.length_mm > 0):
+            raise InvalidParameterError("length_mm must be finite and positive")
+
+    @property
+    def limb_sizes(self) -> tuple[int, ...]:
+        """Number of joints of each limb."""
+        return tuple(int(np.shape(limb)[1]) for limb in self.limbs)
+
+    @property
+    def n_joints(self) -> int:
+        """Total number of joints."""
+        return sum(self.limb_sizes)
+
+    @cached_property
+    def loop_closure_matrix(self) -> FloatArray:
+        """Loop-closure matrix K with K qdot = 0: ``[J1, -J2]`` for two limbs.
+
+        For k limbs, block row i states J_1 qdot_1 = J_{i+1} qdot_{i+1};
+        shape (6 (k - 1), n_joints).
+        """
+        k = len(self.limbs)
+        matrix = np.zeros((6 * (k - 1), self.n_joints))
+        starts = np.cumsum((0, *self.limb_sizes))
+        for i in range(1, k):
+            rows = slice(6 * (i - 1), 6 * i)
+            matrix[rows, : starts[1]] = self.limbs[0]
+            matrix[rows, starts[i] : starts[i + 1]] = -np.asarray(self.limbs[i])
+        return matrix
+
+    @property
+    def n_passive(self) -> int:
+        """Number of passive joints of a scheme: the rows of K."""
+        return 6 * (len(self.limbs) - 1)
+
+    @property
+    def mobility(self) -> int:
+        """Degrees of freedom of the chain: joints minus the rank of K."""
+        scaled = scale_twists(self.loop_closure_matrix, self.length_mm)
+        return self.n_joints - int(np.linalg.matrix_rank(scaled))
+
+    def passive_conditioning(self, passive_sets: ArrayLike) -> FloatArray:
+        """Smallest scaled singular value of K restricted to each passive set.
+
+        Parameters
+        ----------
+        passive_sets
+            0-based joint indices, shape (m, n_passive).
+
+        Returns
+        -------
+        Singular values divided by the largest singular value of the whole
+        scaled K, shape (m,). Zero means the scheme leaves the platform free.
+        """
+        sets = np.asarray(passive_sets, dtype=int)
+        scaled = scale_twists(self.loop_closure_matrix, self.length_mm)
+        return np.asarray(conditioning(scaled[None], sets)[0], dtype=float)
+
+
+def conditioning(scaled_k: FloatArray, passive_sets: FloatArray) -> FloatArray:
+    """Relative smallest singular value of passive blocks, batched.
+
+    Parameters
+    ----------
+    scaled_k
+        Scaled loop-closure matrices, shape (n, rows, n_joints).
+    passive_sets
+        0-based passive joint indices, shape (m, rows).
+
+    Returns
+    -------
+    Array (n, m): smallest singular value of each passive block divided by the
+    largest singular value of its configuration's K.
+    """
+    blocks = scaled_k[:, :, passive_sets]  # (n, rows, m, rows)
+    blocks = np.moveaxis(blocks, 2, 1)  # (n, m, rows, rows)
+    smallest = np.linalg.svd(blocks, compute_uv=False)[..., -1]
+    largest = np.linalg.norm(scaled_k, ord=2, axis=(1, 2))
+    return np.asarray(smallest / largest[:, None])
+
+
+@dataclass(frozen=True)
+class SchemeEnumeration:
+    """Result of :func:`enumerate_schemes` at one configuration.
+
+    Attributes
+    ----------
+    configuration_rad
+        The joint configuration analysed [rad].
+    n_subsets
+        Number of passive sets tried (3003 for the paper's robot).
+    rank6_count
+        Number of passive sets of full rank: the valid schemes.
+    valid
+        Every valid scheme, in Table 2 order.
+    balanced
+        The valid schemes with the requested actuators per limb.
+    candidates
+        The balanced schemes with score >= ``min_score``.
+    conditioning
+        Relative smallest scaled singular value of each valid scheme.
+    min_score, per_arm
+        The thresholds used.
+    """
+
+    configuration_rad: FloatArray
+    n_subsets: int
+    rank6_count: int
+    valid: tuple[InputScheme, ...]
+    balanced: tuple[InputScheme, ...]
+    candidates: tuple[InputScheme, ...]
+    conditioning: dict[InputScheme, float]
+    min_score: int
+    per_arm: int
+
+
+@lru_cache(maxsize=8)
+def _passive_sets(n_joints: int, n_passive: int) -> FloatArray:
+    """All passive sets as 0-based indices, shape (C(n, k), k); read-only."""
+    sets = np.array(list(combinations(range(n_joints), n_passive)), dtype=int)
+    sets.setflags(write=False)
+    return sets
+
+
+def enumerate_chain_schemes(
+    chain: ClosedChain,
+    joint_scores: Sequence[int],
+    *,
+    per_limb: int,
+    rtol: float = DEFAULT_RTOL,
+) -> tuple[int, list[tuple[InputScheme, float, bool]]]:
+    """Enumerate the valid schemes of any closed chain, batched over subsets.
+
+    Parameters
+    ----------
+    chain
+        The closed chain.
+    joint_scores
+        Base-proximity score of every joint.
+    per_limb
+        Actuators per limb of a balanced scheme.
+    rtol
+        Validity threshold on the relative smallest scaled singular value.
+
+    Returns
+    -------
+    The number of passive sets tried, and for each valid scheme, in Table 2
+    order: the scheme, its conditioning and whether it is balanced.
+    """
+    if len(joint_scores) != chain.n_joints:
+        raise InvalidInputError(
+            f"joint_scores needs {chain.n_joints} values, got {len(joint_scores)}"
+        )
+    passive = _passive_sets(chain.n_joints, chain.n_passive)
+    cond = chain.passive_conditioning(passive)
+    keep = np.flatnonzero(cond > rtol)
+    actuated = np.ones((keep.size, chain.n_joints), dtype=bool)
+    actuated[np.arange(keep.size)[:, None], passive[keep]] = False
+    scores = actuated.astype(int) @ np.asarray(joint_scores, dtype=int)
+    starts = np.cumsum((0, *chain.limb_sizes))[:-1]
+    balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == per_limb, axis=1)
+    rows = [
+        (
+            InputScheme(tuple(int(j) + 1 for j in np.flatnonzero(a)), int(s), chain.limb_sizes),
+            float(c),
+            bool(b),
+        )
+        for a, s, c, b in zip(actuated, scores, cond[keep], balanced, strict=True)
+    ]
+    rows.sort(key=lambda row: row[0].table_key())
+    return passive.shape[0], rows
+
+
+def robot_chain(robot: DualArmRobot, configuration: ArrayLike) -> ClosedChain:
+    """The closed chain of ``robot`` at ``configuration`` (14 angles [rad])."""
+    twists = robot.twists(configuration)
+    return ClosedChain(
+        (twists[:, :JOINTS_PER_ARM], twists[:, JOINTS_PER_ARM:]),
+        robot.characteristic_length_mm,
+    )
+
+
+def enumerate_schemes(
+    robot: DualArmRobot,
+    configuration: ArrayLike,
+    *,
+    min_score: int = DEFAULT_MIN_SCORE,
+    per_arm: int = DEFAULT_PER_ARM,
+    rtol: float = DEFAULT_RTOL,
+) -> SchemeEnumeration:
+    """Every valid 8-actuator scheme of ``robot`` at ``configuration``.
+
+    Parameters
+    ----------
+    robot
+        The robot model.
+    configuration
+        14 joint angles [rad], for example ``robot.initial_configuration()``.
+    min_score
+        Candidate threshold on the base-proximity score.
+    per_arm
+        Actuators per arm of a balanced scheme.
+    rtol
+        A passive set is valid when its relative smallest scaled singular
+        value exceeds ``rtol``.
+
+    Examples
+    --------
+    >>> robot = DualArmRobot()
+    >>> result = enumerate_schemes(robot, robot.initial_configuration())
+    >>> len(result.balanced), len(result.candidates)
+    (58, 26)
+    """
+    if not 0 < rtol < 1:
+        raise InvalidParameterError(f"rtol must lie in (0, 1), got {rtol}")
+    q = as_array(configuration, (N_JOINTS,), "configuration")
+    chain = robot_chain(robot, q)
+    n_subsets, rows = enumerate_chain_schemes(
+        chain, PAPER_JOINT_SCORES * 2, per_limb=per_arm, rtol=rtol
+    )
+    balanced = tuple(s for s, _, b in rows if b)
+    return SchemeEnumeration(
+        configuration_rad=q,
+        n_subsets=n_subsets,
+        rank6_count=len(rows),
+        valid=tuple(s for s, _, _ in rows),
+        balanced=balanced,
+        candidates=tuple(s for s in balanced if s.score >= min_score),
+        conditioning={s: c for s, c, _ in rows},
+        min_score=min_score,
+        per_arm=per_arm,
+    )
+
+
+@dataclass(frozen=True)
+class SchemePathCheck:
+    """Validity of one scheme along a list of configurations.
+
+    Attributes
+    ----------
+    scheme
+        The scheme checked.
+    worst_conditioning
+        Smallest relative scaled singular value over all configurations.
+    worst_index
+        0-based index of the configuration where it occurs.
+    valid_everywhere
+        Whether the scheme stays valid (above ``rtol``) at every configuration.
+    """
+
+    scheme: InputScheme
+    worst_conditioning: float
+    worst_index: int
+    valid_everywhere: bool
+
+
+def check_schemes_along(
+    robot: DualArmRobot,
+    schemes: Iterable[InputScheme],
+    configurations: ArrayLike,
+    *,
+    rtol: float = DEFAULT_RTOL,
+) -> list[SchemePathCheck]:
+    """Check schemes along configurations, shape (n, 14) [rad], all at once."""
+    qs = as_array(configurations, (-1, N_JOINTS), "configurations")
+    scheme_list = list(schemes)
+    if not scheme_list:
+        return []
+    twists = robot.twists_many(qs)
+    scaled = scale_twists(
+        np.concatenate([twists[:, :, :JOINTS_PER_ARM], -twists[:, :, JOINTS_PER_ARM:]], axis=2),
+        robot.characteristic_length_mm,
+    )
+    everything = np.arange(N_JOINTS)
+    passive = np.array([np.setdiff1d(everything, s.index) for s in scheme_list])
+    if passive.shape[1] != 6:
+        raise InvalidInputError("every scheme must actuate exactly 8 of the 14 joints")
+    cond = conditioning(scaled, passive)  # (n, m)
+    worst = np.argmin(cond, axis=0)
+    return [
+        SchemePathCheck(s, float(cond[w, k]), int(w), bool(cond[w, k] > rtol))
+        for k, (s, w) in enumerate(zip(scheme_list, worst, strict=True))
+    ]

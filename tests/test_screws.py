@@ -1,0 +1,146 @@
+"""Screw tools and the enumeration of input schemes."""
+
+from __future__ import annotations
+
+import csv
+from itertools import combinations
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.screws import (
+    ClosedChain,
+    InputScheme,
+    check_schemes_along,
+    enumerate_chain_schemes,
+    enumerate_schemes,
+    reciprocal_product,
+    reciprocal_screws,
+    scale_twists,
+)
+
+TABLE2 = Path(__file__).with_name("table2_paper.csv")
+
+
+def paper_table2() -> list[tuple[tuple[int, ...], int]]:
+    """Table 2 of the paper, copied row by row (order as printed)."""
+    with TABLE2.open() as f:
+        return [
+            (tuple(int(row[f"j{k}"]) for k in range(1, 9)), int(row["score"]))
+            for row in csv.DictReader(f)
+        ]
+
+
+def brute_force_valid_sets(twists: np.ndarray, length: float, rtol: float) -> set[tuple[int, ...]]:
+    """Independent check: one matrix_rank call per passive set, in a plain loop."""
+    scaled = twists.copy()
+    scaled[3:] /= length
+    k = np.concatenate([scaled[:, :7], -scaled[:, 7:]], axis=1)
+    tol = rtol * np.linalg.norm(k, 2)
+    valid = set()
+    for passive in combinations(range(14), 6):
+        if np.linalg.matrix_rank(k[:, passive], tol=tol) == 6:
+            valid.add(tuple(sorted(set(range(1, 15)) - {p + 1 for p in passive})))
+    return valid
+
+
+def test_balanced_schemes_are_table_2(robot) -> None:
+    result = enumerate_schemes(robot, robot.initial_configuration())
+    table = paper_table2()
+    assert len(table) == 58
+    assert [(s.joints, s.score) for s in result.balanced] == table
+    assert [(s.joints, s.score) for s in result.candidates] == [r for r in table if r[1] >= 44]
+    assert len(result.candidates) == 26
+    assert result.n_subsets == 3003
+    assert result.rank6_count == len(result.valid) >= len(result.balanced)
+
+
+def test_rank_count_does_not_depend_on_parallelogram_angle(robot) -> None:
+    counts = {
+        enumerate_schemes(robot, robot.initial_configuration(a)).rank6_count
+        for a in (np.pi / 6, np.pi / 4, 1.0)
+    }
+    assert len(counts) == 1
+
+
+def test_batched_enumeration_matches_plain_rank(robot, random_configurations) -> None:
+    for q in random_configurations[:3]:
+        result = enumerate_schemes(robot, q)
+        expected = brute_force_valid_sets(robot.twists(q), robot.characteristic_length_mm, 1e-8)
+        assert {s.joints for s in result.valid} == expected
+        for s in result.balanced:
+            assert sum(j <= 7 for j in s.joints) == 4
+
+
+def test_candidates_respect_thresholds(robot, random_configurations) -> None:
+    result = enumerate_schemes(robot, random_configurations[0], min_score=40, per_arm=4)
+    assert all(s.score >= 40 for s in result.candidates)
+    assert set(result.candidates) <= set(result.balanced)
+    scores = [s.table_key() for s in result.balanced]
+    assert scores == sorted(scores)
+
+
+def test_generic_chain_with_three_limbs() -> None:
+    rng = np.random.default_rng(3)
+    limbs = tuple(rng.normal(size=(6, 5)) for _ in range(3))
+    chain = ClosedChain(limbs, length_mm=1.0)
+    assert chain.loop_closure_matrix.shape == (12, 15)
+    assert chain.mobility == 3
+    n_subsets, rows = enumerate_chain_schemes(chain, [1] * 15, per_limb=1)
+    assert n_subsets == 455
+    k = chain.loop_closure_matrix
+    expected = {
+        tuple(sorted(set(range(1, 16)) - {p + 1 for p in passive}))
+        for passive in combinations(range(15), 12)
+        if np.linalg.matrix_rank(k[:, passive]) == 12
+    }
+    assert {s.joints for s, _, _ in rows} == expected
+    assert all(b == all(sum(lo < j <= lo + 5 for j in s.joints) == 1 for lo in (0, 5, 10))
+               for s, _, b in rows)
+
+
+def test_reciprocal_product_and_screws(robot, random_configurations) -> None:
+    s = robot.twists(robot.initial_configuration())
+    # A revolute twist is reciprocal to itself (zero pitch).
+    assert reciprocal_product(s[:, 0], s[:, 0]) == pytest.approx(0.0)
+    # At a general configuration a limb spans 6 dimensions: no constraint screw (eq. 4).
+    general = robot.twists(random_configurations[0])
+    assert reciprocal_screws(scale_twists(general[:, :7], 3800.0)).shape == (6, 0)
+    # At the initial configuration the three parallel parallelogram twists coincide, so one
+    # limb alone spans 5 dimensions and has one constraint screw (a deviation from eq. 4).
+    limb = s[:, :7]
+    basis = reciprocal_screws(limb)
+    assert basis.shape == (6, 1)
+    np.testing.assert_allclose(reciprocal_product(limb.T, basis[:, 0]), 0, atol=1e-9)
+    # Four parallel vertical axes leave reciprocal screws, and they are reciprocal indeed.
+    axes = np.array([[0, 0, 1, y, -x, 0] for x, y in [(0, 0), (1, 0), (0, 1), (2, 3)]]).T
+    basis = reciprocal_screws(axes)
+    assert basis.shape[1] == 3
+    np.testing.assert_allclose(reciprocal_product(axes.T[:, None, :], basis.T[None]), 0, atol=1e-12)
+
+
+def test_scheme_labels_and_validation(robot) -> None:
+    scheme = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46)
+    assert scheme.label == "S12 S13 S14 S17 S21 S22 S23 S26"
+    assert {scheme: 1}[InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46)] == 1
+    with pytest.raises(InvalidInputError, match="8 of the 14"):
+        check_schemes_along(robot, [InputScheme((1, 2), 18)], robot.initial_configuration()[None])
+
+
+def test_check_along_path(robot, random_configurations) -> None:
+    initial = robot.initial_configuration()
+    path = np.vstack([random_configurations[:2], initial[None]])
+    candidates = enumerate_schemes(robot, initial).candidates
+    # Passive wrists: both Y axes run along the line B1 B2 at the initial configuration.
+    invalid_at_initial = InputScheme((1, 2, 3, 4, 8, 9, 10, 11), 56)
+    checks = check_schemes_along(robot, [*candidates, invalid_at_initial], path)
+    for check in checks[:-1]:
+        per_point = [enumerate_schemes(robot, q).conditioning.get(check.scheme, 0.0) for q in path]
+        assert check.worst_conditioning == pytest.approx(min(per_point), rel=1e-9, abs=1e-15)
+        assert check.worst_index == int(np.argmin(per_point))
+    last = checks[-1]
+    assert not last.valid_everywhere
+    assert last.worst_index == 2
+    assert last.worst_conditioning < 1e-12
