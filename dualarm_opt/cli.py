@@ -1,6 +1,7 @@
 """Command-line interface ``dualarm-opt``.
 
-Bad input ends with one line on stderr and exit code 2, never a traceback.
+Bad input ends with one line on stderr and exit code 2, a failed computation
+(for example an unreachable trajectory point) with exit code 1; never a traceback.
 """
 
 from __future__ import annotations
@@ -8,11 +9,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable, Sequence
-from typing import Any
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any, NoReturn
 
-from dualarm_opt.exceptions import DualArmOptError, UnknownNameError
-from dualarm_opt.model import DualArmRobot, FloatArray, load_configuration
+import numpy as np
+from tqdm import tqdm
+
+from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
+from dualarm_opt.model import N_JOINTS, DualArmRobot, FloatArray, load_configuration
 from dualarm_opt.screws import (
     DEFAULT_MIN_SCORE,
     DEFAULT_PER_ARM,
@@ -20,6 +25,8 @@ from dualarm_opt.screws import (
     SchemeEnumeration,
     enumerate_schemes,
 )
+from dualarm_opt.solvers import SOLVERS, TrajectoryIKResult, make_solver, solve_trajectory
+from dualarm_opt.trajectory import get_trajectory
 
 PROG = "dualarm-opt"
 NAMED_CONFIGURATIONS: dict[str, Callable[[DualArmRobot], FloatArray]] = {
@@ -97,6 +104,65 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
     return 0
 
 
+@contextmanager
+def progress_bar(total: int, description: str) -> Iterator[Callable[[int], None]]:
+    """A tqdm progress bar on stderr (hidden when stderr is not a terminal)."""
+    with tqdm(total=total, desc=description, unit="pt", file=sys.stderr, disable=None,
+              leave=False) as bar:
+        yield lambda _index: bar.update(1)
+
+
+def ik_summary(result: TrajectoryIKResult) -> dict[str, Any]:
+    """Accuracy and timing figures of a trajectory solve."""
+    times = result.solve_time_s.sum(axis=1)
+    return {
+        "solver": result.solver,
+        "trajectory": result.trajectory.name,
+        "points": result.trajectory.n_points,
+        "all_success": result.all_success,
+        "position_error_mm": {"max": float(result.position_error_mm.max()),
+                              "median": float(np.median(result.position_error_mm))},
+        "orientation_error_rad": {"max": float(result.orientation_error_rad.max()),
+                                  "median": float(np.median(result.orientation_error_rad))},
+        "time_s": {"total": float(times.sum()), "per_point_median": float(np.median(times))},
+    }
+
+
+def write_joint_csv(path: str, q_rad: FloatArray) -> None:
+    """Write joint angles (n, 14) [rad] as CSV with a header ``point,q1_rad,...``."""
+    header = "point," + ",".join(f"q{j + 1}_rad" for j in range(N_JOINTS))
+    rows = np.column_stack([np.arange(q_rad.shape[0]), q_rad])
+    try:
+        np.savetxt(path, rows, delimiter=",", header=header, comments="",
+                   fmt=["%d"] + ["%.17g"] * N_JOINTS)
+    except OSError as exc:
+        raise CliError(f"cannot write {path}: {exc}") from exc
+
+
+def _cmd_ik(args: argparse.Namespace) -> int:
+    robot = DualArmRobot()
+    trajectory = get_trajectory(args.trajectory)
+    solver = make_solver(args.solver, robot)
+    with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
+        result = solve_trajectory(solver, trajectory, seed=args.seed, progress=step)
+    summary = ik_summary(result)
+    if args.out:
+        write_joint_csv(args.out, result.q_rad)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        pos, rot = summary["position_error_mm"], summary["orientation_error_rad"]
+        t = summary["time_s"]
+        print(f"{args.solver} on {trajectory.name}: {trajectory.n_points} points, both arms solved")
+        print(f"position error    max {pos['max']:.3e} mm   median {pos['median']:.3e} mm")
+        print(f"orientation error max {rot['max']:.3e} rad  median {rot['median']:.3e} rad")
+        print(f"solve time        total {t['total']:.3f} s    per point median "
+              f"{t['per_point_median'] * 1e3:.3f} ms")
+        if args.out:
+            print(f"joint angles written to {args.out}")
+    return 0
+
+
 def _cmd_paper(args: argparse.Namespace) -> int:
     robot = DualArmRobot()
     print(enumeration_summary(enumerate_schemes(robot, robot.initial_configuration())))
@@ -110,12 +176,27 @@ def _non_negative_int(text: str) -> int:
     return value
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr, exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``prog: error: message`` and exit with code 2."""
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _trajectory_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--trajectory", default="z0",
+        help="z0, z1000, or a file: CSV x,y,z[,rx,ry,rz] or JSON {\"points\": ...} (default z0)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``dualarm-opt``."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog=PROG, description="Actuator input scheme selection for a dual-arm robot."
     )
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     schemes = sub.add_parser("schemes", help="enumerate valid input schemes (screw theory)")
     schemes.add_argument(
@@ -129,6 +210,15 @@ def build_parser() -> argparse.ArgumentParser:
     schemes.add_argument("--json", action="store_true", help="print one JSON object")
     schemes.set_defaults(func=_cmd_schemes)
 
+    ik = sub.add_parser("ik", help="inverse kinematics along a trajectory")
+    _trajectory_argument(ik)
+    ik.add_argument("--solver", default="ipopt", choices=sorted(SOLVERS),
+                    help="IK solver (default ipopt)")
+    ik.add_argument("--seed", type=_non_negative_int, default=0, help="random seed (pso)")
+    ik.add_argument("--json", action="store_true", help="print the summary as JSON")
+    ik.add_argument("--out", metavar="FILE.csv", help="write the n x 14 joint angles [rad]")
+    ik.set_defaults(func=_cmd_ik)
+
     paper = sub.add_parser("paper", help="reproduce the paper's study")
     paper.set_defaults(func=_cmd_paper)
     return parser
@@ -140,6 +230,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args))
+    except IKFailedError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 1
     except DualArmOptError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2

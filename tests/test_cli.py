@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from dualarm_opt.cli import main
@@ -66,3 +67,33 @@ def test_unknown_configuration_name(capsys) -> None:
     assert code == 2
     assert "unknown configuration 'home'" in err
     assert "paper-initial" in err
+
+
+def test_ik_json_and_csv(capsys, tmp_path) -> None:
+    out_file = tmp_path / "q.csv"
+    code, out, _ = run(capsys, "ik", "--trajectory", "z1000", "--solver", "ipopt", "--json",
+                       "--out", str(out_file))
+    assert code == 0
+    summary = json.loads(out)
+    assert summary["all_success"] and summary["points"] == 91
+    assert summary["position_error_mm"]["max"] <= 1e-9
+    q = np.loadtxt(out_file, delimiter=",", skiprows=1)
+    assert q.shape == (91, 15)
+    np.testing.assert_array_equal(q[:, 0], np.arange(91))
+
+
+def test_ik_unreachable_file_exits_1(capsys, tmp_path) -> None:
+    path = tmp_path / "far.csv"
+    path.write_text("x,y,z\n3000,400,0\n5000,400,0\n7000,400,0\n")
+    code, _, err = run(capsys, "ik", "--trajectory", str(path))
+    assert code == 1
+    assert "point 1 (arm 1)" in err
+    assert err.count("\n") == 1
+
+
+def test_unknown_solver_is_one_line(capsys) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(["ik", "--solver", "newton"])
+    _, err = capsys.readouterr()
+    assert info.value.code == 2
+    assert err.count("\n") == 1 and "newton" in err and "ipopt" in err

@@ -1,0 +1,195 @@
+"""Particle swarm IK of the paper (section 2.2.3, eq. 12) with pyswarms.
+
+The objective of eq. (12), per arm and point, is
+
+    |p - p_t| + alpha |(R22, R32, R33) - (r22, r32, r33)| + alpha |q - q_ref|
+
+with alpha = 1e3 and the joint limits as bounds. It is compiled once as a
+CasADi function and mapped over the swarm, so one call evaluates every
+particle. ``objective="full-pose"`` replaces the three entries of R by all
+nine. pyswarms draws from numpy's global random state; the solver seeds it
+for the solve and restores the caller's state afterwards.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
+
+import casadi as ca
+import numpy as np
+from pyswarms.single import GlobalBestPSO
+
+from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
+from dualarm_opt.model import JOINTS_PER_ARM, BatchEvaluator, DualArmRobot, FloatArray
+from dualarm_opt.solvers.base import IKSolver, RawSolution
+
+#: Entries of R in the paper's objective: R22, R32, R33 (1-based) as row-major indices.
+PAPER_ROTATION_ENTRIES = (4, 7, 8)
+OBJECTIVES = {"paper": PAPER_ROTATION_ENTRIES, "full-pose": tuple(range(9))}
+
+
+@contextmanager
+def isolated_global_seed(seed: int) -> Iterator[None]:
+    """Seed numpy's global random state for a block, then restore the caller's state."""
+    saved = np.random.get_state()  # noqa: NPY002 - pyswarms uses the global state
+    np.random.seed(seed % 2**32)  # noqa: NPY002
+    try:
+        yield
+    finally:
+        np.random.set_state(saved)  # noqa: NPY002
+
+
+class PsoSolver(IKSolver):
+    """Global-best PSO on the paper's objective, the whole swarm per CasADi call.
+
+    Parameters
+    ----------
+    robot
+        The robot model.
+    objective
+        ``"paper"`` (eq. 12: R22, R32, R33) or ``"full-pose"`` (all of R).
+    alpha
+        Penalty factor of the orientation and continuity terms.
+    n_particles
+        Swarm size (paper: 500).
+    iterations
+        Iteration cap.
+    ftol, ftol_iter
+        Stop when the best cost changes by less than ``ftol`` (relative) for
+        ``ftol_iter`` consecutive iterations.
+    w, c1, c2
+        Inertia and acceleration coefficients (paper: 0.7298, 1.49618).
+    velocity_clamp_rad
+        Largest particle step per iteration [rad].
+    init_spread_rad
+        Standard deviation of the initial swarm around ``q_ref`` [rad]; None
+        spreads it uniformly over the joint limits. ``q_ref`` itself is always
+        one particle.
+    **tolerances
+        ``position_tol_mm`` (default 1 mm) and ``orientation_tol_rad`` of
+        :class:`IKSolver`. The latter bounds :meth:`orientation_residual`:
+        default 0.3 for ``"paper"`` (eq. 12 weighs orientation no more than
+        continuity and drifts, see the docs) and 0.01 rad for ``"full-pose"``.
+    """
+
+    name = "pso"
+    default_position_tol_mm = 1.0
+    default_orientation_tol_rad = 0.3
+    full_pose_orientation_tol_rad = 0.01
+
+    def __init__(
+        self,
+        robot: DualArmRobot,
+        *,
+        objective: str = "paper",
+        alpha: float = 1e3,
+        n_particles: int = 500,
+        iterations: int = 100,
+        ftol: float = 1e-12,
+        ftol_iter: int = 50,
+        w: float = 0.7298,
+        c1: float = 1.49618,
+        c2: float = 1.49618,
+        velocity_clamp_rad: float = 0.5,
+        init_spread_rad: float | None = 0.05,
+        **tolerances: float,
+    ) -> None:
+        if objective not in OBJECTIVES:
+            raise UnknownNameError("PSO objective", objective, OBJECTIVES)
+        if objective == "full-pose":
+            tolerances.setdefault("orientation_tol_rad", self.full_pose_orientation_tol_rad)
+        super().__init__(robot, **tolerances)
+        if n_particles < 2 or iterations < 1 or ftol_iter < 1:
+            raise InvalidParameterError("n_particles >= 2, iterations >= 1, ftol_iter >= 1")
+        if not (alpha > 0 and velocity_clamp_rad > 0):
+            raise InvalidParameterError("alpha and velocity_clamp_rad must be positive")
+        self.objective = objective
+        self.alpha = alpha
+        self.n_particles = n_particles
+        self.iterations = iterations
+        self.ftol = ftol
+        self.ftol_iter = ftol_iter
+        self.coefficients = {"w": w, "c1": c1, "c2": c2}
+        self.velocity_clamp_rad = velocity_clamp_rad
+        self.init_spread_rad = init_spread_rad
+        self._cost = BatchEvaluator(self._build_cost(OBJECTIVES[objective]), n_particles)
+
+    def _build_cost(self, entries: tuple[int, ...]) -> ca.Function:
+        q = ca.SX.sym("q", JOINTS_PER_ARM)
+        p_t = ca.SX.sym("p_t", 3)
+        r_t = ca.SX.sym("r_t", len(entries))
+        q_ref = ca.SX.sym("q_ref", JOINTS_PER_ARM)
+        p, r_rows = self.robot.fk_function(q)
+        selected = ca.vertcat(*[r_rows[k] for k in entries])
+        cost = (
+            ca.norm_2(p - p_t)
+            + self.alpha * ca.norm_2(selected - r_t)
+            + self.alpha * ca.norm_2(q - q_ref)
+        )
+        return ca.Function("pso_cost", [q, p_t, r_t, q_ref], [cost])
+
+    def orientation_residual(self, rotation: FloatArray, target: FloatArray, angle: float) -> float:
+        """The orientation term of the chosen objective, divided by alpha.
+
+        For ``"paper"``, the norm of the error on R22, R32, R33, which is what
+        eq. (12) controls (the geodesic error is still reported); for
+        ``"full-pose"``, the geodesic angle [rad].
+        """
+        if self.objective != "paper":
+            return angle
+        entries = list(PAPER_ROTATION_ENTRIES)
+        return float(np.linalg.norm(rotation.ravel()[entries] - target.ravel()[entries]))
+
+    def options(self) -> dict[str, Any]:
+        """Settings for reports."""
+        return {
+            **super().options(), "objective": self.objective, "alpha": self.alpha,
+            "n_particles": self.n_particles, "iterations": self.iterations,
+            "ftol": self.ftol, "ftol_iter": self.ftol_iter, **self.coefficients,
+            "velocity_clamp_rad": self.velocity_clamp_rad,
+        }
+
+    def _solve(
+        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
+    ) -> RawSolution:
+        r_t = rotation.ravel()[list(OBJECTIVES[self.objective])]
+        lower, upper = self.robot.lower_limits_rad, self.robot.upper_limits_rad
+
+        def swarm_cost(x: FloatArray) -> FloatArray:
+            return self._cost(x, position_mm, r_t, q_ref)
+
+        rng = np.random.default_rng(seed)
+        if self.init_spread_rad is None:
+            init = rng.uniform(lower, upper, size=(self.n_particles, JOINTS_PER_ARM))
+        else:
+            init = q_ref + rng.normal(0.0, self.init_spread_rad, (self.n_particles, JOINTS_PER_ARM))
+            init = np.clip(init, lower, upper)
+        init[0] = q_ref  # the previous point's solution is one of the particles
+        # pyswarms draws from the global state when it builds the swarm and at
+        # every step: both happen inside the isolated block.
+        with isolated_global_seed(seed):
+            optimizer = GlobalBestPSO(
+                n_particles=self.n_particles,
+                dimensions=JOINTS_PER_ARM,
+                options=dict(self.coefficients),
+                bounds=(lower, upper),
+                bh_strategy="nearest",
+                velocity_clamp=(-self.velocity_clamp_rad, self.velocity_clamp_rad),
+                ftol=self.ftol,
+                ftol_iter=self.ftol_iter,
+                init_pos=init,
+            )
+            optimizer.rep.logger.setLevel(logging.WARNING)
+            best_cost, best_pos = optimizer.optimize(
+                swarm_cost, iters=self.iterations, verbose=False
+            )
+        iterations = len(optimizer.cost_history)
+        stopped = iterations < self.iterations
+        status = (
+            f"{'converged (ftol)' if stopped else 'iteration cap'} after {iterations} "
+            f"iterations, best cost {best_cost:.6g}"
+        )
+        return RawSolution(np.asarray(best_pos, dtype=float), True, iterations, status)

@@ -1,0 +1,120 @@
+"""Differential-IK tracker: a QP on joint increments per step, with cvxpy.
+
+Each step solves
+
+    minimise   |J du - e|^2 + damping |du|^2
+    subject to (q_lower - q) / s <= du <= (q_upper - q) / s,  |du| <= step_cap
+
+for the normalised increment du = dq / s, where e is the pose error (position
+scaled by the characteristic length, rotation vector of R_target R^T) and
+s = |e|. Normalising keeps the QP data of order one however small the error
+gets, so the tracker converges to the same tolerance as IPOPT. The problem is
+a parametrised cvxpy problem (DPP), built once per robot and re-solved with
+new parameter values.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import cvxpy as cp
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.model import JOINTS_PER_ARM, DualArmRobot, FloatArray
+from dualarm_opt.solvers.base import IKSolver, RawSolution
+
+
+class QpSolver(IKSolver):
+    """Levenberg-Marquardt style QP tracker under the joint limits.
+
+    Parameters
+    ----------
+    robot
+        The robot model.
+    damping
+        Weight of |du|^2; smaller converges faster near the target.
+    max_step_rad
+        Largest joint increment per step [rad].
+    max_iterations
+        Step cap.
+    solver
+        cvxpy solver name (default ``"CLARABEL"``).
+    **tolerances
+        ``position_tol_mm``, ``orientation_tol_rad`` of :class:`IKSolver`;
+        the iteration stops as soon as both are met.
+    """
+
+    name = "qp"
+    _normalised_cap = 1e4
+
+    def __init__(
+        self,
+        robot: DualArmRobot,
+        *,
+        damping: float = 1e-4,
+        max_step_rad: float = 0.2,
+        max_iterations: int = 60,
+        solver: str = "CLARABEL",
+        **tolerances: float,
+    ) -> None:
+        super().__init__(robot, **tolerances)
+        if not (damping > 0 and max_step_rad > 0 and max_iterations >= 1):
+            raise InvalidParameterError("damping, max_step_rad and max_iterations must be positive")
+        self.damping = damping
+        self.max_step_rad = max_step_rad
+        self.max_iterations = max_iterations
+        self.solver = solver
+        self._du = cp.Variable(JOINTS_PER_ARM)
+        self._jacobian = cp.Parameter((6, JOINTS_PER_ARM))
+        self._error = cp.Parameter(6)
+        self._lower = cp.Parameter(JOINTS_PER_ARM)
+        self._upper = cp.Parameter(JOINTS_PER_ARM)
+        objective = cp.sum_squares(self._jacobian @ self._du - self._error)
+        objective += damping * cp.sum_squares(self._du)
+        self._problem = cp.Problem(
+            cp.Minimize(objective), [self._du >= self._lower, self._du <= self._upper]
+        )
+        self._length = robot.characteristic_length_mm
+
+    def options(self) -> dict[str, Any]:
+        """Settings for reports."""
+        return {**super().options(), "damping": self.damping, "max_step_rad": self.max_step_rad,
+                "max_iterations": self.max_iterations, "solver": self.solver}
+
+    def _pose_error(self, q: FloatArray, position_mm: FloatArray,
+                    rotation: FloatArray) -> tuple[FloatArray, float, float]:
+        p, r = self.robot.arm_fk(q)
+        rotvec = Rotation.from_matrix(rotation @ r.T).as_rotvec()
+        error = np.concatenate([(position_mm - p) / self._length, rotvec])
+        return error, float(np.linalg.norm(position_mm - p)), float(np.linalg.norm(rotvec))
+
+    def _solve(
+        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
+    ) -> RawSolution:
+        lower, upper = self.robot.lower_limits_rad, self.robot.upper_limits_rad
+        q = q_ref.copy()
+        for step in range(self.max_iterations + 1):
+            error, pos_err, rot_err = self._pose_error(q, position_mm, rotation)
+            if pos_err <= self.position_tol_mm and rot_err <= self.orientation_tol_rad:
+                return RawSolution(q, True, step, f"converged in {step} steps")
+            if step == self.max_iterations:
+                break
+            jp, jw = self.robot.jacobian_function(q)
+            scale = float(np.linalg.norm(error))
+            cap = min(self.max_step_rad / scale, self._normalised_cap)
+            self._jacobian.value = np.vstack([np.asarray(jp) / self._length, np.asarray(jw)])
+            self._error.value = error / scale
+            self._lower.value = np.maximum((lower - q) / scale, -cap)
+            self._upper.value = np.minimum((upper - q) / scale, cap)
+            self._problem.solve(solver=self.solver)
+            solved = self._problem.status in ("optimal", "optimal_inaccurate")
+            if self._du.value is None or not solved:
+                return RawSolution(q, False, step, f"QP {self._problem.status} at step {step}")
+            q = np.clip(q + scale * np.asarray(self._du.value), lower, upper)
+        return RawSolution(
+            q, False, self.max_iterations,
+            f"no convergence in {self.max_iterations} steps "
+            f"(position error {pos_err:.3g} mm, orientation error {rot_err:.3g} rad)",
+        )

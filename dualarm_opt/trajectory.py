@@ -1,0 +1,259 @@
+"""Platform trajectories and their timing (paper 3.1.1, eq. 14).
+
+A trajectory is a list of platform poses: centre C [mm] in the world frame and
+rotation R_C. Timing follows eq. (14): the platform moves at constant path
+speed v [mm/s], so segment i lasts t_i = |P_{i+1} - P_i| / v [s].
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.spatial.transform import Rotation
+
+from dualarm_opt.exceptions import (
+    InputFileError,
+    InvalidInputError,
+    InvalidParameterError,
+    UnknownNameError,
+)
+from dualarm_opt.model import FloatArray, as_array
+
+#: Default path speed of the paper, v = 0.1 m/s [mm/s].
+DEFAULT_SPEED_MM_S = 100.0
+#: Number of points of each paper trajectory.
+PAPER_POINTS = 91
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Platform poses along a path, with their timing.
+
+    Attributes
+    ----------
+    name
+        Short name used in reports and file names.
+    centres_mm
+        Platform centres, shape (n, 3) [mm].
+    rotations
+        Platform rotations R_C, shape (n, 3, 3).
+    speed_mm_s
+        Constant path speed v [mm/s].
+    """
+
+    name: str
+    centres_mm: FloatArray
+    rotations: FloatArray
+    speed_mm_s: float = DEFAULT_SPEED_MM_S
+
+    def __post_init__(self) -> None:
+        """Validate shapes, rotations, speed and distinct consecutive points."""
+        c = as_array(self.centres_mm, (-1, 3), "trajectory points")
+        if c.shape[0] < 3:
+            raise InvalidInputError(
+                f"a trajectory needs at least 3 points for accelerations, got {c.shape[0]}"
+            )
+        r = as_array(self.rotations, (c.shape[0], 3, 3), "trajectory rotations")
+        error = np.abs(r @ np.swapaxes(r, 1, 2) - np.eye(3)).max(axis=(1, 2))
+        bad = np.flatnonzero((error > 1e-9) | (np.linalg.det(r) <= 0))
+        if bad.size:
+            raise InvalidInputError(f"trajectory rotation {bad[0]} is not a rotation matrix")
+        if not (np.isfinite(self.speed_mm_s) and self.speed_mm_s > 0):
+            raise InvalidParameterError(
+                f"path speed must be finite and positive [mm/s], got {self.speed_mm_s}"
+            )
+        same = np.flatnonzero(np.linalg.norm(np.diff(c, axis=0), axis=1) == 0)
+        if same.size:
+            raise InvalidInputError(
+                f"trajectory points {same[0]} and {same[0] + 1} coincide: "
+                "eq. (14) needs distinct consecutive points"
+            )
+        object.__setattr__(self, "centres_mm", c)
+        object.__setattr__(self, "rotations", r)
+
+    @property
+    def n_points(self) -> int:
+        """Number of poses."""
+        return int(self.centres_mm.shape[0])
+
+    @property
+    def segment_lengths_mm(self) -> FloatArray:
+        """Distances |P_{i+1} - P_i| between consecutive centres, shape (n - 1,) [mm]."""
+        return np.asarray(np.linalg.norm(np.diff(self.centres_mm, axis=0), axis=1))
+
+    @property
+    def durations_s(self) -> FloatArray:
+        """Segment times t_i of eq. (14), shape (n - 1,) [s]."""
+        return self.segment_lengths_mm / self.speed_mm_s
+
+    @property
+    def times_s(self) -> FloatArray:
+        """Arrival time at each point, starting at 0, shape (n,) [s]."""
+        return np.concatenate([[0.0], np.cumsum(self.durations_s)])
+
+    def with_speed(self, speed_mm_s: float) -> Trajectory:
+        """The same poses at another path speed [mm/s]."""
+        return Trajectory(self.name, self.centres_mm, self.rotations, speed_mm_s)
+
+
+def _constant_rotations(n: int, rotation: ArrayLike | None) -> FloatArray:
+    r = np.eye(3) if rotation is None else as_array(rotation, (3, 3), "rotation")
+    return np.repeat(r[None], n, axis=0)
+
+
+def arc(
+    *,
+    centre_mm: tuple[float, float] = (0.0, 400.0),
+    start_mm: tuple[float, float] = (3000.0, 400.0),
+    angle_rad: float = np.pi / 6,
+    z_mm: float = 0.0,
+    n_points: int = PAPER_POINTS,
+    rotation: ArrayLike | None = None,
+    speed_mm_s: float = DEFAULT_SPEED_MM_S,
+    name: str = "arc",
+) -> Trajectory:
+    """Arc of the platform centre in the horizontal plane Z = ``z_mm``.
+
+    Parameters
+    ----------
+    centre_mm, start_mm
+        Arc centre and start point (x, y) [mm].
+    angle_rad
+        Swept angle, counter-clockwise when positive [rad].
+    z_mm
+        Height of the plane [mm].
+    n_points
+        Evenly spaced points, both ends included.
+    rotation
+        Constant platform rotation (default identity).
+    speed_mm_s
+        Path speed v [mm/s].
+    name
+        Trajectory name.
+    """
+    if n_points < 3:
+        raise InvalidParameterError(f"n_points must be >= 3, got {n_points}")
+    cx, cy = centre_mm
+    radius = float(np.hypot(start_mm[0] - cx, start_mm[1] - cy))
+    phase = float(np.arctan2(start_mm[1] - cy, start_mm[0] - cx))
+    s = phase + np.linspace(0.0, angle_rad, n_points)
+    centres = np.column_stack(
+        [cx + radius * np.cos(s), cy + radius * np.sin(s), np.full(n_points, z_mm)]
+    )
+    return Trajectory(name, centres, _constant_rotations(n_points, rotation), speed_mm_s)
+
+
+def line(
+    start_mm: ArrayLike,
+    end_mm: ArrayLike,
+    *,
+    n_points: int = PAPER_POINTS,
+    rotation: ArrayLike | None = None,
+    speed_mm_s: float = DEFAULT_SPEED_MM_S,
+    name: str = "line",
+) -> Trajectory:
+    """Straight segment of the platform centre from ``start_mm`` to ``end_mm`` [mm]."""
+    if n_points < 3:
+        raise InvalidParameterError(f"n_points must be >= 3, got {n_points}")
+    a = as_array(start_mm, (3,), "start_mm")
+    b = as_array(end_mm, (3,), "end_mm")
+    centres = a + np.linspace(0.0, 1.0, n_points)[:, None] * (b - a)
+    return Trajectory(name, centres, _constant_rotations(n_points, rotation), speed_mm_s)
+
+
+def from_poses(
+    points_mm: ArrayLike,
+    rotvecs_rad: ArrayLike | None = None,
+    *,
+    speed_mm_s: float = DEFAULT_SPEED_MM_S,
+    name: str = "poses",
+) -> Trajectory:
+    """Trajectory from platform centres (n, 3) [mm] and optional rotation vectors (n, 3) [rad]."""
+    points = as_array(points_mm, (-1, 3), "points")
+    if rotvecs_rad is None:
+        rotations = _constant_rotations(points.shape[0], None)
+    else:
+        rotvecs = as_array(rotvecs_rad, (points.shape[0], 3), "rotation vectors")
+        rotations = Rotation.from_rotvec(rotvecs).as_matrix()
+    return Trajectory(name, points, rotations, speed_mm_s)
+
+
+def paper_trajectory(name: str, speed_mm_s: float = DEFAULT_SPEED_MM_S) -> Trajectory:
+    """One of the paper's arcs: ``"z0"`` (Z = 0) or ``"z1000"`` (Z = 1000 mm)."""
+    heights = {"z0": 0.0, "z1000": 1000.0}
+    if name not in heights:
+        raise UnknownNameError("trajectory", name, heights)
+    return arc(z_mm=heights[name], speed_mm_s=speed_mm_s, name=name)
+
+
+PAPER_TRAJECTORIES = ("z0", "z1000")
+
+
+def _read_csv(file: Path) -> tuple[FloatArray, FloatArray | None]:
+    with file.open(newline="") as f:
+        reader = csv.DictReader(f)
+        fields = [name.strip() for name in reader.fieldnames or []]
+        if fields[:3] != ["x", "y", "z"] or fields[3:] not in ([], ["rx", "ry", "rz"]):
+            raise InputFileError(
+                f"{file}: the CSV header must be x,y,z [mm] with optional rx,ry,rz [rad], "
+                f"got {','.join(fields)}"
+            )
+        rows = []
+        for line_no, row in enumerate(reader, start=2):
+            try:
+                rows.append([float(row[k]) for k in reader.fieldnames or []])
+            except (TypeError, ValueError) as exc:
+                raise InputFileError(f"{file}, line {line_no}: not a number ({exc})") from exc
+    data = np.array(rows, dtype=float).reshape(-1, len(fields))
+    return data[:, :3], (data[:, 3:] if len(fields) == 6 else None)
+
+
+def _read_json(file: Path) -> tuple[FloatArray, FloatArray | None]:
+    try:
+        data = json.loads(file.read_text())
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InputFileError(f"cannot read trajectory file {file}: {exc}") from exc
+    if not isinstance(data, dict) or "points" not in data:
+        raise InputFileError(f"{file}: needs a key 'points' with [[x, y, z], ...] [mm]")
+    try:
+        points = np.asarray(data["points"], dtype=float)
+        rotvecs = None if data.get("rotvecs") is None else np.asarray(data["rotvecs"], dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InputFileError(f"{file}: points and rotvecs must be lists of 3 numbers") from exc
+    return points, rotvecs
+
+
+def load_trajectory(path: str | Path, speed_mm_s: float = DEFAULT_SPEED_MM_S) -> Trajectory:
+    """Read platform poses from a CSV (``x,y,z[,rx,ry,rz]``) or JSON file.
+
+    Raises :class:`InputFileError` on a missing or malformed file and
+    :class:`InvalidInputError` on bad values (NaN, wrong shape, repeated points).
+    """
+    file = Path(path)
+    if not file.is_file():
+        raise InputFileError(f"trajectory file not found: {file}")
+    suffix = file.suffix.lower()
+    try:
+        if suffix == ".csv":
+            points, rotvecs = _read_csv(file)
+        elif suffix == ".json":
+            points, rotvecs = _read_json(file)
+        else:
+            raise InputFileError(f"{file}: trajectory files must end in .csv or .json")
+    except OSError as exc:
+        raise InputFileError(f"cannot read trajectory file {file}: {exc}") from exc
+    return from_poses(points, rotvecs, speed_mm_s=speed_mm_s, name=file.stem)
+
+
+def get_trajectory(spec: str, speed_mm_s: float = DEFAULT_SPEED_MM_S) -> Trajectory:
+    """A paper trajectory by name (``z0``, ``z1000``) or a trajectory file."""
+    if spec in PAPER_TRAJECTORIES:
+        return paper_trajectory(spec, speed_mm_s)
+    if Path(spec).suffix.lower() in (".csv", ".json"):
+        return load_trajectory(spec, speed_mm_s)
+    raise UnknownNameError("trajectory", spec, [*PAPER_TRAJECTORIES, "FILE.csv", "FILE.json"])

@@ -1,0 +1,189 @@
+"""IK solvers: one contract for every registered solver, and per-solver properties."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dualarm_opt.exceptions import IKFailedError, InvalidInputError, UnknownNameError
+from dualarm_opt.model import DualArmRobot
+from dualarm_opt.solvers import SOLVERS, IKResult, make_solver, solve_trajectory
+from dualarm_opt.trajectory import line, paper_trajectory
+
+#: Reduced settings that keep the PSO tests short.
+FAST_OPTIONS = {"pso": {"n_particles": 100, "iterations": 60}}
+
+
+@pytest.fixture(scope="module")
+def solvers(robot):
+    return {name: make_solver(name, robot, **FAST_OPTIONS.get(name, {})) for name in SOLVERS}
+
+
+@pytest.fixture(scope="module")
+def exact_paper_results(robot, solvers):
+    return {
+        (name, traj): solve_trajectory(solvers[name], paper_trajectory(traj))
+        for name in ("ipopt", "qp")
+        for traj in ("z0", "z1000")
+    }
+
+
+def first_target(robot: DualArmRobot):
+    t = paper_trajectory("z0")
+    p, r = robot.tool_targets(t.centres_mm[:1], t.rotations[:1])
+    return p[0, 0], r[0, 0]
+
+
+@pytest.mark.parametrize("name", sorted(SOLVERS))
+def test_contract_reachable_target(robot, solvers, name) -> None:
+    p, r = first_target(robot)
+    exact = solvers["ipopt"].solve(p, r, robot.home_configuration)
+    q_ref = exact.q_rad + 0.002  # a nearby reference, so even a short PSO run converges
+    result = solvers[name].solve(p, r, q_ref, seed=1)
+    assert isinstance(result, IKResult)
+    assert result.success, result.status
+    assert result.q_rad.shape == (7,)
+    assert np.all(result.q_rad >= robot.lower_limits_rad)
+    assert np.all(result.q_rad <= robot.upper_limits_rad)
+    fk_p, _ = robot.arm_fk(result.q_rad)
+    assert result.position_error_mm == pytest.approx(np.linalg.norm(fk_p - p), abs=1e-12)
+    assert result.position_error_mm <= solvers[name].position_tol_mm
+    assert result.solve_time_s > 0
+    assert result.iterations >= 0
+
+
+@pytest.mark.parametrize("name", sorted(SOLVERS))
+def test_contract_unreachable_target(robot, solvers, name) -> None:
+    _, r = first_target(robot)
+    far = np.array([9000.0, 0.0, 0.0])  # beyond 3 l1 + m = 3800 mm
+    result = solvers[name].solve(far, r, robot.home_configuration)
+    assert not result.success
+    assert result.position_error_mm > 1000.0
+    assert np.all(result.q_rad >= robot.lower_limits_rad)
+    assert np.all(result.q_rad <= robot.upper_limits_rad)
+
+
+@pytest.mark.parametrize("name", sorted(SOLVERS))
+def test_contract_bad_input(robot, solvers, name) -> None:
+    p, r = first_target(robot)
+    with pytest.raises(InvalidInputError):
+        solvers[name].solve(p, 2 * r, robot.home_configuration)
+    with pytest.raises(InvalidInputError):
+        solvers[name].solve([np.nan, 0, 0], r, robot.home_configuration)
+    with pytest.raises(InvalidInputError):
+        solvers[name].solve(p, r, np.zeros(6))
+
+
+def test_unknown_solver_lists_available(robot) -> None:
+    with pytest.raises(UnknownNameError, match="available: ipopt, pso, qp"):
+        make_solver("newton", robot)
+
+
+@pytest.mark.parametrize("name", ["ipopt", "qp"])
+@pytest.mark.parametrize("traj", ["z0", "z1000"])
+def test_exact_solvers_reach_the_pose(robot, exact_paper_results, name, traj) -> None:
+    result = exact_paper_results[(name, traj)]
+    assert result.all_success
+    t = result.trajectory
+    target_p, target_r = robot.tool_targets(t.centres_mm, t.rotations)
+    for arm in range(2):
+        p, r = robot.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
+        assert np.abs(p - target_p[:, arm]).max() <= 1e-9  # mm
+        # Independent orientation check: the angle from the trace of R_t^T R.
+        cos = (np.einsum("nij,nij->n", target_r[:, arm], r) - 1) / 2
+        assert np.sqrt(2 * (1 - np.clip(cos, -1, 1))).max() <= 1e-10  # rad (chord ~ angle)
+        assert result.orientation_error_rad.max() <= 1e-10
+        lower, upper = robot.lower_limits_rad, robot.upper_limits_rad
+        assert np.all((result.q_rad[:, 7 * arm : 7 * arm + 7] >= lower) &
+                      (result.q_rad[:, 7 * arm : 7 * arm + 7] <= upper))
+
+
+def family_member(robot: DualArmRobot, t2: np.ndarray, p: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """Exact IK solutions of one arm parametrised by t2 (the redundant DoF), by hand."""
+    l1, m = robot.parameters.l1_mm, robot.parameters.m_mm
+    t1 = np.arctan2(p[1], p[0])
+    x = np.hypot(p[0], p[1]) - m - l1 * np.cos(t2)
+    y = p[2] - l1 * np.sin(t2)
+    d = np.hypot(x, y) / l1
+    phi = np.arctan2(y, x)
+    half = np.arccos(np.clip(d / 2, -1, 1))
+    t6 = np.arctan2(np.hypot(r[2, 0], r[2, 1]), r[2, 2])
+    t7 = np.arctan2(-r[2, 1], r[2, 0])
+    t5 = np.arctan2(-r[1, 2], -r[0, 2]) - t1
+    n = t2.size
+    return np.column_stack([np.full(n, t1), t2, phi - half, phi + half,
+                            np.full(n, t5), np.full(n, t6), np.full(n, t7)])
+
+
+def test_ipopt_is_nearest_on_the_redundancy_family(robot, solvers) -> None:
+    traj = paper_trajectory("z1000")
+    p_all, r_all = robot.tool_targets(traj.centres_mm, traj.rotations)
+    rng = np.random.default_rng(7)
+    for k in (0, 45, 90):
+        p, r = p_all[k, 0], r_all[k, 0]
+        exact = solvers["ipopt"].solve(p, r, robot.home_configuration)
+        q_ref = np.clip(exact.q_rad + rng.normal(0, 0.05, 7),
+                        robot.lower_limits_rad, robot.upper_limits_rad)
+        result = solvers["ipopt"].solve(p, r, q_ref)
+        grid = np.linspace(1e-6, 2 * np.pi / 3 - 1e-6, 400001)
+        family = family_member(robot, grid, p, r)
+        inside = np.all((family >= robot.lower_limits_rad) & (family <= robot.upper_limits_rad), 1)
+        family = family[inside]
+        fk_p, _ = robot.arm_fk_many(family[::5000])
+        assert np.abs(fk_p - p).max() < 1e-6  # the scan really is on the solution family
+        cost = np.sum((family - q_ref) ** 2, axis=1)
+        best = family[np.argmin(cost)]
+        assert np.sum((result.q_rad - q_ref) ** 2) <= cost.min() + 1e-9
+        np.testing.assert_allclose(result.q_rad, best, atol=1e-4)
+
+
+def test_pso_is_reproducible_and_leaves_global_state(robot, solvers) -> None:
+    p, r = first_target(robot)
+    np.random.seed(1234)
+    expected_next = np.random.random_sample(3)
+    np.random.seed(1234)
+    a = solvers["pso"].solve(p, r, robot.home_configuration, seed=5)
+    after = np.random.random_sample(3)
+    np.testing.assert_array_equal(after, expected_next)
+    b = solvers["pso"].solve(p, r, robot.home_configuration, seed=5)
+    c = solvers["pso"].solve(p, r, robot.home_configuration, seed=6)
+    np.testing.assert_array_equal(a.q_rad, b.q_rad)
+    assert not np.array_equal(a.q_rad, c.q_rad)
+
+
+def test_pso_swarm_objective_is_eq_12(robot, solvers) -> None:
+    """The vectorised CasADi objective equals eq. (12) computed by hand for a swarm."""
+    pso = solvers["pso"]
+    p, r = first_target(robot)
+    rng = np.random.default_rng(0)
+    swarm = rng.uniform(robot.lower_limits_rad, robot.upper_limits_rad, (pso.n_particles, 7))
+    q_ref = robot.home_configuration
+    entries = [4, 7, 8]
+    got = pso._cost(swarm, p, r.ravel()[entries], q_ref)
+    fk_p, fk_r = robot.arm_fk_many(swarm)
+    want = (np.linalg.norm(fk_p - p, axis=1)
+            + 1e3 * np.linalg.norm(fk_r.reshape(-1, 9)[:, entries] - r.ravel()[entries], axis=1)
+            + 1e3 * np.linalg.norm(swarm - q_ref, axis=1))
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+
+
+def reach_exceeded(robot: DualArmRobot, points: np.ndarray) -> np.ndarray:
+    """Per point and arm: the grasp point lies beyond the arm's reach 3 l1 (+ offset m)."""
+    tool_p, _ = robot.tool_targets(points, np.broadcast_to(np.eye(3), (len(points), 3, 3)))
+    radial = np.hypot(tool_p[..., 0], tool_p[..., 1]) - robot.parameters.m_mm
+    return np.hypot(radial, tool_p[..., 2]) > 3 * robot.parameters.l1_mm
+
+
+def test_unreachable_point_is_named(robot, solvers) -> None:
+    path = line([3000.0, 400.0, 0.0], [3800.0, 400.0, 0.0], n_points=41)
+    beyond = reach_exceeded(robot, path.centres_mm)
+    index, arm = (int(v) for v in np.argwhere(beyond)[0])
+    assert 0 < index < 40
+    with pytest.raises(IKFailedError, match=f"point {index} \\(arm {arm + 1}\\)") as info:
+        solve_trajectory(solvers["ipopt"], path)
+    assert (info.value.point_index, info.value.arm) == (index, arm + 1)
+    assert info.value.position_error_mm > 1.0
+    result = solve_trajectory(solvers["ipopt"], path, raise_on_failure=False)
+    assert result.first_failure == (index, arm + 1)
+    # Per point and arm, success is exactly "within reach".
+    np.testing.assert_array_equal(result.success, ~beyond)
