@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from typing import Any, NoReturn
 
@@ -25,8 +25,16 @@ from dualarm_opt.screws import (
     SchemeEnumeration,
     enumerate_schemes,
 )
+from dualarm_opt.selection import (
+    STOCHASTIC_SOLVERS,
+    SelectionResult,
+    best_labels,
+    q_table,
+    select_scheme,
+)
 from dualarm_opt.solvers import SOLVERS, TrajectoryIKResult, make_solver, solve_trajectory
-from dualarm_opt.trajectory import get_trajectory
+from dualarm_opt.study import run_paper_study
+from dualarm_opt.trajectory import PAPER_TRAJECTORIES, get_trajectory
 
 PROG = "dualarm-opt"
 NAMED_CONFIGURATIONS: dict[str, Callable[[DualArmRobot], FloatArray]] = {
@@ -52,7 +60,7 @@ def scheme_json(scheme: InputScheme) -> dict[str, Any]:
 
 
 def scheme_table(
-    schemes: Sequence[InputScheme], extra: dict[str, Sequence[str]] | None = None
+    schemes: Sequence[InputScheme], extra: Mapping[str, Sequence[str]] | None = None
 ) -> str:
     """Plain-text table of schemes: joints, paper labels, score and extra columns."""
     extra = extra or {}
@@ -163,14 +171,137 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_paper(args: argparse.Namespace) -> int:
+def _solver_list(text: str) -> tuple[str, ...]:
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    for name in names:
+        if name not in SOLVERS:
+            raise UnknownNameError("solver", name, SOLVERS)
+    if not names:
+        raise CliError("--solvers needs at least one solver name")
+    return names
+
+
+def _runs(solvers: Sequence[str], seeds: int) -> int:
+    return sum(seeds if name in STOCHASTIC_SOLVERS else 1 for name in solvers)
+
+
+def selection_json(result: SelectionResult) -> dict[str, Any]:
+    """JSON form of a selection: Q and ranks per solver, ties, agreement, conditioning."""
+    return {
+        "trajectory": result.trajectory.name,
+        "tie_rtol": result.tie_rtol,
+        "candidates": q_table(result),
+        "best": {name: [scheme_json(s) for s in sel.best]
+                 for name, sel in result.selections.items()},
+        "best_agree": result.best_agree,
+        "kendall_tau": {f"{a}-{b}": t for (a, b), t in result.kendall_tau.items()},
+        "seeds": {name: {"verdict": st.verdict, "stable": st.stable,
+                         "best_counts": [{**scheme_json(s), "count": c}
+                                         for s, c in st.best_counts.items()]}
+                  for name, st in result.seed_studies.items()},
+        "singular_candidates": [scheme_json(s) for s in result.singular_candidates],
+    }
+
+
+def selection_text(result: SelectionResult) -> str:
+    """Table of candidates with Q and rank per solver, then the verdicts."""
+    names = list(result.selections)
+    extra: dict[str, list[str]] = {}
+    for name in names:
+        scores = [result.selections[name].score_of(s) for s in result.candidates]
+        extra[f"Q {name}"] = [f"{sc.q_index:.4e}" for sc in scores]
+        extra[f"rank {name}"] = [f"{sc.rank}{'=' if sc.tied_with else ''}" for sc in scores]
+    checks = {c.scheme: c for c in result.path_checks}
+    extra["conditioning"] = [f"{checks[s].worst_conditioning:.2e}" for s in result.candidates]
+    lines = [f"Trajectory {result.trajectory.name}: Q [rad^2/s^4] per candidate "
+             f"(= marks a tie within rtol {result.tie_rtol:g})", "",
+             scheme_table(result.candidates, extra), ""]
+    for name in names:
+        lines.append(f"best under {name}: {best_labels(result.selections[name])}")
+    lines.append(f"solvers agree on a best scheme: {'yes' if result.best_agree else 'no'}")
+    for (a, b), tau in result.kendall_tau.items():
+        lines.append(f"Kendall tau {a} vs {b}: {tau:.3f}")
+    lines += [st.verdict for st in result.seed_studies.values()]
+    lines.append(f"candidates singular on the path: {len(result.singular_candidates)}")
+    return "\n".join(lines)
+
+
+def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
+    pso: dict[str, Any] = {}
+    if args.pso_particles is not None:
+        pso["n_particles"] = args.pso_particles
+    if args.pso_iterations is not None:
+        pso["iterations"] = args.pso_iterations
+    if args.pso_tolerance_mm is not None:
+        pso["position_tol_mm"] = args.pso_tolerance_mm
+    return {"pso": pso} if pso else {}
+
+
+def _cmd_select(args: argparse.Namespace) -> int:
     robot = DualArmRobot()
-    print(enumeration_summary(enumerate_schemes(robot, robot.initial_configuration())))
+    trajectory = get_trajectory(args.trajectory)
+    solvers = _solver_list(args.solvers)
+    seeds = tuple(range(args.seed, args.seed + args.seeds))
+    total = _runs(solvers, args.seeds) * trajectory.n_points
+    with progress_bar(total, f"select {trajectory.name}") as step:
+        result = select_scheme(robot, trajectory, solvers, seeds=seeds,
+                               solver_options=_pso_options(args), progress=step)
+    print(json.dumps(selection_json(result), indent=2) if args.json else selection_text(result))
     return 0
 
 
+def _cmd_paper(args: argparse.Namespace) -> int:
+    solvers = ("pso", "ipopt")
+    seeds = tuple(range(args.seed, args.seed + args.seeds))
+    total = len(PAPER_TRAJECTORIES) * _runs(solvers, args.seeds) * 91
+    with progress_bar(total, "paper study") as step:
+        study = run_paper_study(args.out, solvers=solvers, seeds=seeds,
+                                solver_options=_pso_options(args), progress=step)
+    print(f"rank-6 passive sets {study.enumeration.rank6_count} (paper 158), balanced "
+          f"{len(study.enumeration.balanced)} (paper 58), candidates "
+          f"{len(study.enumeration.candidates)} (paper 26)")
+    for traj, result in study.selections.items():
+        for name, selection in result.selections.items():
+            print(f"{traj} {name:>5}: best {best_labels(selection)}")
+    print(f"{len(study.files)} files written to {study.out_dir} in {study.run_time_s:.1f} s; "
+          f"see {study.out_dir / 'report.md'}")
+    return 0
+
+
+def _pso_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--seeds", type=_positive_int, default=3,
+                        help="number of PSO seeds (default 3)")
+    parser.add_argument("--seed", type=_non_negative_int, default=0, help="first seed (default 0)")
+    parser.add_argument("--pso-particles", type=_positive_int,
+                        help="PSO swarm size (default 500, the paper's)")
+    parser.add_argument("--pso-iterations", type=_positive_int,
+                        help="PSO iteration cap (default 100)")
+    parser.add_argument("--pso-tolerance-mm", type=_positive_float,
+                        help="PSO acceptance tolerance on the position error [mm] (default 1)")
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (np.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be finite and > 0, got {text}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    value = _non_negative_int(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError("must be >= 1")
+    return value
+
+
 def _non_negative_int(text: str) -> int:
-    value = int(text)
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
     return value
@@ -219,7 +350,18 @@ def build_parser() -> argparse.ArgumentParser:
     ik.add_argument("--out", metavar="FILE.csv", help="write the n x 14 joint angles [rad]")
     ik.set_defaults(func=_cmd_ik)
 
-    paper = sub.add_parser("paper", help="reproduce the paper's study")
+    select = sub.add_parser("select", help="rank the candidate schemes along a trajectory")
+    _trajectory_argument(select)
+    select.add_argument("--solvers", default="pso,ipopt",
+                        help="comma-separated solvers (default pso,ipopt)")
+    _pso_arguments(select)
+    select.add_argument("--json", action="store_true", help="print one JSON object")
+    select.set_defaults(func=_cmd_select)
+
+    paper = sub.add_parser("paper", help="reproduce the paper's whole study")
+    paper.add_argument("--out", default="paper-results", metavar="DIR",
+                       help="output folder (default paper-results)")
+    _pso_arguments(paper)
     paper.set_defaults(func=_cmd_paper)
     return parser
 

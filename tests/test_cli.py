@@ -97,3 +97,54 @@ def test_unknown_solver_is_one_line(capsys) -> None:
     _, err = capsys.readouterr()
     assert info.value.code == 2
     assert err.count("\n") == 1 and "newton" in err and "ipopt" in err
+
+
+REDUCED_PSO = ["--pso-particles", "30", "--pso-iterations", "10", "--pso-tolerance-mm", "1000"]
+
+
+def test_select_json(capsys) -> None:
+    code, out, _ = run(capsys, "select", "--trajectory", "z1000", "--solvers", "ipopt,qp",
+                       "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert len(data["candidates"]) == 26
+    assert data["best"]["ipopt"] == data["best"]["qp"]
+    assert data["best_agree"] is True
+    assert data["kendall_tau"]["ipopt-qp"] > 0.9
+
+
+def test_select_table_and_bad_solver(capsys) -> None:
+    code, out, _ = run(capsys, "select", "--solvers", "ipopt")
+    assert code == 0
+    assert "best under ipopt:" in out and "rank ipopt" in out
+    code, _, err = run(capsys, "select", "--solvers", "ipopt,simplex")
+    assert code == 2 and "unknown solver 'simplex'" in err
+
+
+PAPER_FILES = [
+    "table1.csv", "table2.csv", "candidates.csv", "report.md",
+    *[f"{t}_{kind}" for t in ("z0", "z1000") for kind in (
+        "fig4_planned_vs_solved.png", "selection.csv", "q_per_scheme.png", "seeds_pso.csv",
+        *[f"{what}_{s}.csv" for what in ("joints", "errors") for s in ("pso", "ipopt")],
+        *[f"motion_{s}_arm{a}.png" for s in ("pso", "ipopt") for a in (1, 2)],
+    )],
+]
+
+
+def test_paper_writes_every_file_deterministically(capsys, tmp_path) -> None:
+    outputs = []
+    for name in ("a", "b"):
+        out_dir = tmp_path / name
+        code, out, _ = run(capsys, "paper", "--out", str(out_dir), "--seeds", "2", *REDUCED_PSO)
+        assert code == 0, out
+        outputs.append(out_dir)
+    for name in PAPER_FILES:
+        assert (outputs[0] / name).is_file(), name
+        assert (outputs[0] / name).stat().st_size > 0, name
+    report = (outputs[0] / "report.md").read_text()
+    for word in ("z0", "z1000", "pso", "ipopt", "158", "Deviations", "Run time", "casadi"):
+        assert word in report
+    table2 = (outputs[0] / "table2.csv").read_text().splitlines()
+    assert len(table2) == 59
+    for csv_file in sorted(outputs[0].glob("*.csv")):
+        assert csv_file.read_bytes() == (outputs[1] / csv_file.name).read_bytes(), csv_file.name

@@ -187,3 +187,16 @@ def test_unreachable_point_is_named(robot, solvers) -> None:
     assert result.first_failure == (index, arm + 1)
     # Per point and arm, success is exactly "within reach".
     np.testing.assert_array_equal(result.success, ~beyond)
+
+
+def test_pso_leaves_logging_alone(robot, tmp_path, monkeypatch) -> None:
+    import logging
+
+    monkeypatch.chdir(tmp_path)
+    root = logging.getLogger()
+    handlers, level = list(root.handlers), root.level
+    pso = make_solver("pso", robot, n_particles=10, iterations=3)
+    p, r = first_target(robot)
+    pso.solve(p, r, robot.home_configuration)
+    assert list(root.handlers) == handlers and root.level == level
+    assert not (tmp_path / "report.log").exists()

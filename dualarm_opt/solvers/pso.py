@@ -14,13 +14,14 @@ for the solve and restores the caller's state afterwards.
 from __future__ import annotations
 
 import logging
+import os
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any
 
 import casadi as ca
 import numpy as np
-from pyswarms.single import GlobalBestPSO
 
 from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
 from dualarm_opt.model import JOINTS_PER_ARM, BatchEvaluator, DualArmRobot, FloatArray
@@ -29,6 +30,35 @@ from dualarm_opt.solvers.base import IKSolver, RawSolution
 #: Entries of R in the paper's objective: R22, R32, R33 (1-based) as row-major indices.
 PAPER_ROTATION_ENTRIES = (4, 7, 8)
 OBJECTIVES = {"paper": PAPER_ROTATION_ENTRIES, "full-pose": tuple(range(9))}
+
+
+_LOGGING_CONFIG = Path(__file__).with_name("pyswarms_logging.yaml")
+
+
+@contextmanager
+def _pyswarms_logging_untouched() -> Iterator[None]:
+    """Keep pyswarms from reconfiguring logging.
+
+    pyswarms' reporters call ``logging.config.dictConfig`` when pyswarms is
+    imported and whenever an optimiser is built: the root logger is reset and a
+    ``report.log`` file is opened in the working folder. Pointing ``LOG_CFG``
+    at an incremental (empty) configuration makes that a no-op.
+    """
+    saved = os.environ.get("LOG_CFG")
+    os.environ["LOG_CFG"] = str(_LOGGING_CONFIG)
+    try:
+        yield
+    finally:
+        if saved is None:
+            del os.environ["LOG_CFG"]
+        else:
+            os.environ["LOG_CFG"] = saved
+
+
+with _pyswarms_logging_untouched():
+    from pyswarms.single import GlobalBestPSO
+# pyswarms logs every optimiser start at INFO; keep it to warnings.
+logging.getLogger("pyswarms").setLevel(logging.WARNING)
 
 
 @contextmanager
@@ -170,7 +200,7 @@ class PsoSolver(IKSolver):
         init[0] = q_ref  # the previous point's solution is one of the particles
         # pyswarms draws from the global state when it builds the swarm and at
         # every step: both happen inside the isolated block.
-        with isolated_global_seed(seed):
+        with isolated_global_seed(seed), _pyswarms_logging_untouched():
             optimizer = GlobalBestPSO(
                 n_particles=self.n_particles,
                 dimensions=JOINTS_PER_ARM,
@@ -182,7 +212,6 @@ class PsoSolver(IKSolver):
                 ftol_iter=self.ftol_iter,
                 init_pos=init,
             )
-            optimizer.rep.logger.setLevel(logging.WARNING)
             best_cost, best_pos = optimizer.optimize(
                 swarm_cost, iters=self.iterations, verbose=False
             )

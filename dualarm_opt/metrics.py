@@ -1,0 +1,99 @@
+"""Joint velocities, accelerations and the motion index Q (paper eq. 14-15).
+
+Forward differences follow eq. (14) exactly: with t_i = |P_{i+1} - P_i| / v,
+
+    omega_i = (theta_{i+1} - theta_i) / t_i          (n - 1 values)
+    a_i     = (omega_{i+1} - omega_i) / t_i          (n - 2 values)
+
+Central differences (``numpy.gradient`` on the arrival times, n values each)
+are an option. The index of eq. (15) is the sample variance (n - 1 in the
+denominator) of each joint's acceleration curve, summed over a scheme's
+actuated joints.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from dualarm_opt.exceptions import InvalidInputError, UnknownNameError
+from dualarm_opt.model import FloatArray, as_array
+from dualarm_opt.screws import InputScheme
+from dualarm_opt.trajectory import Trajectory
+
+DIFFERENCES = ("forward", "central")
+
+
+@dataclass(frozen=True)
+class MotionProfile:
+    """Joint velocity and acceleration curves along a trajectory.
+
+    Attributes
+    ----------
+    method
+        ``"forward"`` (eq. 14) or ``"central"``.
+    velocity_times_s, acceleration_times_s
+        Time stamp of each sample [s] (segment starts for forward differences).
+    velocity_rad_s
+        Joint velocities, shape (m, n_joints) [rad/s].
+    acceleration_rad_s2
+        Joint accelerations, shape (k, n_joints) [rad/s^2].
+    """
+
+    method: str
+    velocity_times_s: FloatArray
+    acceleration_times_s: FloatArray
+    velocity_rad_s: FloatArray
+    acceleration_rad_s2: FloatArray
+
+    @property
+    def acceleration_variance(self) -> FloatArray:
+        """Sample variance S^2 (n - 1) of each joint's acceleration [rad^2/s^4]."""
+        return acceleration_variance(self.acceleration_rad_s2)
+
+
+def joint_motion(
+    q_rad: ArrayLike, trajectory: Trajectory, method: str = "forward"
+) -> MotionProfile:
+    """Velocities and accelerations of joint curves along ``trajectory``.
+
+    Parameters
+    ----------
+    q_rad
+        Joint angles, shape (n, n_joints) [rad], one row per trajectory point.
+    trajectory
+        Gives the timing t_i of eq. (14).
+    method
+        ``"forward"`` (the paper's eq. 14) or ``"central"``.
+    """
+    if method not in DIFFERENCES:
+        raise UnknownNameError("difference method", method, DIFFERENCES)
+    q = as_array(q_rad, (trajectory.n_points, -1), "joint angles")
+    if method == "forward":
+        dt = trajectory.durations_s[:, None]
+        velocity = np.diff(q, axis=0) / dt
+        acceleration = np.diff(velocity, axis=0) / dt[:-1]
+        starts = trajectory.times_s[:-1]
+        return MotionProfile(method, starts, starts[:-1], velocity, acceleration)
+    times = trajectory.times_s
+    velocity = np.gradient(q, times, axis=0)
+    acceleration = np.gradient(velocity, times, axis=0)
+    return MotionProfile(method, times, times, velocity, acceleration)
+
+
+def acceleration_variance(acceleration_rad_s2: ArrayLike) -> FloatArray:
+    """Sample variance (n - 1) of each column of ``acceleration_rad_s2`` [rad^2/s^4]."""
+    a = as_array(acceleration_rad_s2, (-1, -1), "accelerations")
+    if a.shape[0] < 2:
+        raise InvalidInputError("the sample variance needs at least two acceleration samples")
+    return np.asarray(np.var(a, axis=0, ddof=1))
+
+
+def scheme_index(variances: ArrayLike, scheme: InputScheme) -> float:
+    """Q of eq. (15): the variances [rad^2/s^4] summed over the scheme's actuated joints."""
+    v = as_array(variances, (-1,), "variances")
+    if max(scheme.joints) > v.size:
+        raise InvalidInputError(f"scheme {scheme} names joints beyond the {v.size} variances")
+    return float(np.sum(v[list(scheme.index)]))

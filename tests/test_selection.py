@@ -1,0 +1,102 @@
+"""Scheme ranking, ties, agreement and the seed study."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from dualarm_opt.screws import InputScheme
+from dualarm_opt.selection import (
+    SchemeScore,
+    SolverSelection,
+    kendall_tau,
+    rank_schemes,
+    select_scheme,
+)
+from dualarm_opt.trajectory import paper_trajectory
+
+A = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46)
+B = InputScheme((2, 3, 4, 6, 8, 9, 10, 14), 46)
+C = InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48)
+D = InputScheme((2, 3, 4, 7, 8, 9, 10, 11), 48)
+
+
+def test_ties_when_schemes_differ_in_equal_variance_joints() -> None:
+    variances = np.linspace(1.0, 2.0, 14)
+    variances[[5, 6, 12, 13]] = 0.5  # joints 6, 7, 13, 14: equal variance
+    scores = rank_schemes(variances, [C, A, B, D])
+    by_scheme = {s.scheme: s for s in scores}
+    assert by_scheme[A].rank == by_scheme[B].rank
+    assert by_scheme[A].tied_with == (B,) and by_scheme[B].tied_with == (A,)
+    ranks = sorted(s.rank for s in scores)
+    assert ranks[:2] == [ranks[0]] * 2  # competition ranking: the next rank skips
+    assert len({by_scheme[C].rank, by_scheme[D].rank, by_scheme[A].rank}) == 3
+
+
+def test_no_tie_beyond_tolerance() -> None:
+    variances = np.ones(14)
+    variances[12] = 1.0 + 1e-3
+    scores = rank_schemes(variances, [A, B], rtol=1e-6)
+    assert [s.rank for s in scores] == [1, 2]
+    assert scores[0].scheme == B
+    assert [s.rank for s in rank_schemes(variances, [A, B], rtol=1e-2)] == [1, 1]
+
+
+def fake_selection(name: str, values: dict[InputScheme, float]) -> SolverSelection:
+    """A selection whose Q values are set by hand (distinct values, no ties)."""
+    order = sorted(values, key=values.__getitem__)
+    scores = tuple(SchemeScore(s, values[s], k + 1, ()) for k, s in enumerate(order))
+    return SolverSelection(name, 0, scores, np.zeros(14), None)  # type: ignore[arg-type]
+
+
+def test_kendall_tau_on_constructed_rankings() -> None:
+    a = fake_selection("a", {A: 1.0, B: 2.0, C: 3.0, D: 4.0})
+    same = fake_selection("b", {A: 10.0, B: 20.0, C: 30.0, D: 40.0})
+    reverse = fake_selection("c", {A: 4.0, B: 3.0, C: 2.0, D: 1.0})
+    one_swap = fake_selection("d", {A: 2.0, B: 1.0, C: 3.0, D: 4.0})
+    assert kendall_tau(a, same) == pytest.approx(1.0)
+    assert kendall_tau(a, reverse) == pytest.approx(-1.0)
+    assert kendall_tau(a, one_swap) == pytest.approx(4 / 6)  # (5 concordant - 1 discordant) / 6
+
+
+@pytest.fixture(scope="module")
+def selection(robot):
+    fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
+    return select_scheme(robot, paper_trajectory("z0"), ("pso", "ipopt", "qp"),
+                         seeds=(0, 1), solver_options=fast)
+
+
+def test_selection_fields(selection) -> None:
+    assert set(selection.selections) == {"pso", "ipopt", "qp"}
+    assert len(selection.candidates) == 26
+    # ipopt and qp solve the same exact problem family: identical best schemes, tau near 1.
+    assert set(selection.selections["ipopt"].best) == set(selection.selections["qp"].best)
+    assert selection.kendall_tau[("ipopt", "qp")] > 0.9
+    bests = [set(s.best) for s in selection.selections.values()]
+    assert selection.best_agree == bool(bests[0] & bests[1] & bests[2])
+    assert len(selection.path_checks) == 26
+    assert all(c.valid_everywhere for c in selection.path_checks) == (
+        not selection.singular_candidates)
+    study = selection.seed_studies["pso"]
+    assert len(study.runs) == 2
+    assert sum(study.best_counts.values()) == sum(len(r.best) for r in study.runs)
+    assert ("changes between seeds" in study.verdict) == (not study.stable)
+
+
+def test_exact_ik_ties_the_wrist_joints(selection) -> None:
+    """Under exact IK t6 and t7 stay constant: schemes differing only there tie."""
+    ipopt = selection.selections["ipopt"]
+    assert np.all(ipopt.variances[[5, 6, 12, 13]] < 1e-18)
+    assert ipopt.score_of(A).rank == ipopt.score_of(B).rank
+    assert B in ipopt.score_of(A).tied_with
+
+
+def test_same_seed_same_ranking(robot, selection) -> None:
+    fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
+    again = select_scheme(robot, paper_trajectory("z0"), ("pso",), seeds=(0, 1),
+                          solver_options=fast)
+    first = [(s.scheme, s.rank) for s in selection.selections["pso"].scores]
+    second = [(s.scheme, s.rank) for s in again.selections["pso"].scores]
+    assert first == second
+    np.testing.assert_array_equal(selection.selections["pso"].ik.q_rad,
+                                  again.selections["pso"].ik.q_rad)
