@@ -46,8 +46,25 @@ def bench(name: str, robot: DualArmRobot) -> None:
           f"median {np.median(r):.2e} rad")
 
 
+def bench_single_arm(robot: DualArmRobot) -> None:
+    """Median time of one single-arm ``solve`` call along z0, each warm-started."""
+    solver = make_solver("ipopt", robot)
+    traj = paper_trajectory("z0")
+    targets_p, targets_r = robot.tool_targets(traj.centres_mm, traj.rotations)
+    q = robot.home_configuration
+    times = []
+    for p, r in zip(targets_p[:, 0], targets_r[:, 0], strict=True):
+        result = solver.solve(p, r, q)
+        times.append(result.solve_time_s)
+        q = result.q_rad
+    print(f"ipopt single-arm solve(): median {np.median(times) * 1e3:.3f} ms "
+          f"(the trajectory call solves both arms in one NLP per point)")
+
+
 def main() -> None:
     robot = DualArmRobot()
+    if not sys.argv[1:]:
+        bench_single_arm(robot)
     for name in sys.argv[1:] or [*sorted(SOLVERS), *VARIANTS]:
         bench(name, robot)
 

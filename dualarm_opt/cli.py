@@ -81,8 +81,9 @@ def enumeration_summary(result: SchemeEnumeration) -> str:
         [
             f"passive sets tried:    {result.n_subsets}",
             f"rank-6 passive sets:   {result.rank6_count}   (paper: 158)",
-            f"balanced ({result.per_arm} per arm):  {len(result.balanced)}   (paper: 58)",
-            f"candidates (>= {result.min_score}):   {len(result.candidates)}   (paper: 26)",
+            f"balanced ({result.per_arm} per arm):  {len(result.balanced)}   "
+            "(paper, 4 per arm: 58)",
+            f"candidates (>= {result.min_score}):   {len(result.candidates)}   (paper, >= 44: 26)",
             "",
             "Balanced schemes (Table 2 order):",
             scheme_table(

@@ -1,6 +1,6 @@
 """Joint velocities, accelerations and the motion index Q (paper eq. 14-15).
 
-Forward differences follow eq. (14) exactly: with t_i = |P_{i+1} - P_i| / v,
+Forward differences follow eq. (14) exactly: with ``t_i = |P_{i+1} - P_i| / v``::
 
     omega_i = (theta_{i+1} - theta_i) / t_i          (n - 1 values)
     a_i     = (omega_{i+1} - omega_i) / t_i          (n - 2 values)

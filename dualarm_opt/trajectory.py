@@ -2,7 +2,7 @@
 
 A trajectory is a list of platform poses: centre C [mm] in the world frame and
 rotation R_C. Timing follows eq. (14): the platform moves at constant path
-speed v [mm/s], so segment i lasts t_i = |P_{i+1} - P_i| / v [s].
+speed v [mm/s], so segment i lasts ``t_i = |P_{i+1} - P_i| / v`` [s].
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ class Trajectory:
 
     @property
     def segment_lengths_mm(self) -> FloatArray:
-        """Distances |P_{i+1} - P_i| between consecutive centres, shape (n - 1,) [mm]."""
+        """Distances ``|P_{i+1} - P_i|`` between consecutive centres, shape (n - 1,) [mm]."""
         return np.asarray(np.linalg.norm(np.diff(self.centres_mm, axis=0), axis=1))
 
     @property

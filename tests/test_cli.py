@@ -29,7 +29,7 @@ def test_schemes_json(capsys) -> None:
 def test_schemes_table_and_thresholds(capsys) -> None:
     code, out, _ = run(capsys, "schemes", "--min-score", "48")
     assert code == 0
-    assert "candidates (>= 48):   2" in out
+    assert "candidates (>= 48):   2   (paper, >= 44: 26)" in out
     assert "S12 S13 S14 S17 S21 S22 S23 S24" in out
 
 

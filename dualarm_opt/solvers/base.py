@@ -36,7 +36,7 @@ class IKResult:
     q_rad
         Joint angles (7,) [rad], always within the joint limits.
     position_error_mm
-        |p(q) - p_target| on the true FK [mm].
+        ``|p(q) - p_target|`` on the true FK [mm].
     orientation_error_rad
         Geodesic angle between R(q) and R_target [rad].
     success

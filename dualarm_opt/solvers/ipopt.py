@@ -1,5 +1,7 @@
 """Gradient-based IK: CasADi ``nlpsol`` with IPOPT, built once per robot.
 
+The problem::
+
     minimise   |q - q_ref|^2
     subject to p(q) = p_target,  skew(R_target^T R(q)) = 0,  limits on q
 

@@ -1,6 +1,6 @@
 """Particle swarm IK of the paper (section 2.2.3, eq. 12) with pyswarms.
 
-The objective of eq. (12), per arm and point, is
+The objective of eq. (12), per arm and point, is::
 
     |p - p_t| + alpha |(R22, R32, R33) - (r22, r32, r33)| + alpha |q - q_ref|
 

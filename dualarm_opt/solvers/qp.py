@@ -1,13 +1,13 @@
 """Differential-IK tracker: a QP on joint increments per step, with cvxpy.
 
-Each step solves
+Each step solves::
 
     minimise   |J du - e|^2 + damping |du|^2
     subject to (q_lower - q) / s <= du <= (q_upper - q) / s,  |du| <= step_cap
 
 for the normalised increment du = dq / s, where e is the pose error (position
 scaled by the characteristic length, rotation vector of R_target R^T) and
-s = |e|. Normalising keeps the QP data of order one however small the error
+``s = |e|``. Normalising keeps the QP data of order one however small the error
 gets, so the tracker converges to the same tolerance as IPOPT. The problem is
 a parametrised cvxpy problem (DPP), built once per robot and re-solved with
 new parameter values.
@@ -34,7 +34,7 @@ class QpSolver(IKSolver):
     robot
         The robot model.
     damping
-        Weight of |du|^2; smaller converges faster near the target.
+        Weight of ``|du|^2``; smaller converges faster near the target.
     max_step_rad
         Largest joint increment per step [rad].
     max_iterations

@@ -1,0 +1,52 @@
+"""Sphinx configuration of the dualarm_opt documentation."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import dualarm_opt
+
+HERE = Path(__file__).parent
+
+project = "dualarm_opt"
+author = "dualarm_opt developers"
+copyright = "2026, dualarm_opt developers"
+release = dualarm_opt.__version__
+version = release
+
+extensions = [
+    "myst_nb",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+]
+html_theme = "furo"
+html_title = f"dualarm_opt {release}"
+html_static_path: list[str] = []
+exclude_patterns = ["_build", "jupyter_execute", "**.ipynb_checkpoints"]
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
+
+# Docstrings: NumPy convention (enforced by ruff), type hints shown in the descriptions.
+napoleon_google_docstring = False
+napoleon_numpy_docstring = True
+napoleon_use_rtype = False
+autodoc_typehints = "description"
+autodoc_member_order = "bysource"
+autodoc_default_options = {"members": True, "show-inheritance": True}
+autodoc_type_aliases = {"ArrayLike": "ArrayLike", "FloatArray": "FloatArray"}
+nitpicky = False
+
+# Notebooks: executed at build time (outputs are not stored); a failing cell fails the build.
+nb_execution_mode = "force"
+nb_execution_raise_on_error = True
+nb_execution_timeout = 600
+nb_merge_streams = True
+
+# The notebooks live in ../notebooks; copy them next to the sources for the build.
+_target = HERE / "notebooks"
+if _target.exists():
+    shutil.rmtree(_target)
+shutil.copytree(HERE.parent / "notebooks", _target, ignore=shutil.ignore_patterns(".*"))
