@@ -81,7 +81,7 @@ def enumeration_summary(result: SchemeEnumeration) -> str:
         [
             f"passive sets tried:    {result.n_subsets}",
             f"rank-6 passive sets:   {result.rank6_count}   (paper: 158)",
-            f"balanced ({result.per_arm} per arm):  {len(result.balanced)}   "
+            f"balanced ({result.per_limb} per arm):  {len(result.balanced)}   "
             "(paper, 4 per arm: 58)",
             f"candidates (>= {result.min_score}):   {len(result.candidates)}   (paper, >= 44: 26)",
             "",
@@ -102,7 +102,7 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
     )
     if args.json:
         print(json.dumps({
-            "configuration_rad": result.configuration_rad.tolist(),
+            "configuration_rad": np.asarray(result.configuration_rad).tolist(),
             "n_subsets": result.n_subsets,
             "rank6_count": result.rank6_count,
             "balanced": [scheme_json(s) for s in result.balanced],

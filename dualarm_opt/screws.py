@@ -118,6 +118,32 @@ class InputScheme:
         return f"{' '.join(map(str, self.joints))} ({self.score})"
 
 
+def loop_closure(limbs: Sequence[ArrayLike]) -> FloatArray:
+    """Loop-closure matrix of limbs that move one platform.
+
+    Parameters
+    ----------
+    limbs
+        Joint twists of each limb, shape (..., 6, n_i); leading axes (for
+        example one per configuration) broadcast.
+
+    Returns
+    -------
+    K of shape (..., 6 (k - 1), sum n_i): block row i states
+    ``J_1 qdot_1 = J_{i+1} qdot_{i+1}``, so for two limbs ``K = [J1, -J2]``.
+    """
+    arrays = [np.asarray(limb, dtype=float) for limb in limbs]
+    k = len(arrays)
+    batch = np.broadcast_shapes(*(a.shape[:-2] for a in arrays))
+    starts = np.cumsum((0, *(a.shape[-1] for a in arrays)))
+    matrix = np.zeros((*batch, 6 * (k - 1), int(starts[-1])))
+    for i in range(1, k):
+        rows = slice(6 * (i - 1), 6 * i)
+        matrix[..., rows, : starts[1]] = arrays[0]
+        matrix[..., rows, starts[i] : starts[i + 1]] = -arrays[i]
+    return matrix
+
+
 @dataclass(frozen=True)
 class ClosedChain:
     """Limbs of joint twists that all move one 6-DoF platform.
@@ -155,19 +181,8 @@ class ClosedChain:
 
     @cached_property
     def loop_closure_matrix(self) -> FloatArray:
-        """Loop-closure matrix K with K qdot = 0: ``[J1, -J2]`` for two limbs.
-
-        For k limbs, block row i states J_1 qdot_1 = J_{i+1} qdot_{i+1};
-        shape (6 (k - 1), n_joints).
-        """
-        k = len(self.limbs)
-        matrix = np.zeros((6 * (k - 1), self.n_joints))
-        starts = np.cumsum((0, *self.limb_sizes))
-        for i in range(1, k):
-            rows = slice(6 * (i - 1), 6 * i)
-            matrix[rows, : starts[1]] = self.limbs[0]
-            matrix[rows, starts[i] : starts[i + 1]] = -np.asarray(self.limbs[i])
-        return matrix
+        """Loop-closure matrix K with K qdot = 0 (see :func:`loop_closure`)."""
+        return loop_closure(self.limbs)
 
     @property
     def n_passive(self) -> int:
@@ -222,29 +237,29 @@ def conditioning(scaled_k: FloatArray, passive_sets: FloatArray) -> FloatArray:
 
 @dataclass(frozen=True)
 class SchemeEnumeration:
-    """Result of :func:`enumerate_schemes` at one configuration.
+    """Every valid input scheme of a closed chain at one configuration.
 
     Attributes
     ----------
-    configuration_rad
-        The joint configuration analysed [rad].
     n_subsets
         Number of passive sets tried (3003 for the paper's robot).
     rank6_count
-        Number of passive sets of full rank: the valid schemes.
+        Number of passive sets of full rank (rank 6 for two limbs): the
+        number of valid schemes.
     valid
         Every valid scheme, in Table 2 order.
     balanced
-        The valid schemes with the requested actuators per limb.
+        The valid schemes with ``per_limb`` actuators on every limb.
     candidates
         The balanced schemes with score >= ``min_score``.
     conditioning
         Relative smallest scaled singular value of each valid scheme.
-    min_score, per_arm
+    min_score, per_limb
         The thresholds used.
+    configuration_rad
+        The robot configuration analysed [rad], when there is one.
     """
 
-    configuration_rad: FloatArray
     n_subsets: int
     rank6_count: int
     valid: tuple[InputScheme, ...]
@@ -252,7 +267,8 @@ class SchemeEnumeration:
     candidates: tuple[InputScheme, ...]
     conditioning: dict[InputScheme, float]
     min_score: int
-    per_arm: int
+    per_limb: int
+    configuration_rad: FloatArray | None = None
 
 
 @lru_cache(maxsize=8)
@@ -268,9 +284,11 @@ def enumerate_chain_schemes(
     joint_scores: Sequence[int],
     *,
     per_limb: int,
+    min_score: int,
     rtol: float = DEFAULT_RTOL,
-) -> tuple[int, list[tuple[InputScheme, float, bool]]]:
-    """Enumerate the valid schemes of any closed chain, batched over subsets.
+    configuration_rad: FloatArray | None = None,
+) -> SchemeEnumeration:
+    """Enumerate the valid schemes of any closed chain, batched over all subsets.
 
     Parameters
     ----------
@@ -280,18 +298,19 @@ def enumerate_chain_schemes(
         Base-proximity score of every joint.
     per_limb
         Actuators per limb of a balanced scheme.
+    min_score
+        Candidate threshold on the score.
     rtol
         Validity threshold on the relative smallest scaled singular value.
-
-    Returns
-    -------
-    The number of passive sets tried, and for each valid scheme, in Table 2
-    order: the scheme, its conditioning and whether it is balanced.
+    configuration_rad
+        The configuration the chain's twists belong to, kept in the result.
     """
     if len(joint_scores) != chain.n_joints:
         raise InvalidInputError(
             f"joint_scores needs {chain.n_joints} values, got {len(joint_scores)}"
         )
+    if not 0 < rtol < 1:
+        raise InvalidParameterError(f"rtol must lie in (0, 1), got {rtol}")
     passive = _passive_sets(chain.n_joints, chain.n_passive)
     cond = chain.passive_conditioning(passive)
     keep = np.flatnonzero(cond > rtol)
@@ -299,17 +318,27 @@ def enumerate_chain_schemes(
     actuated[np.arange(keep.size)[:, None], passive[keep]] = False
     scores = actuated.astype(int) @ np.asarray(joint_scores, dtype=int)
     starts = np.cumsum((0, *chain.limb_sizes))[:-1]
-    balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == per_limb, axis=1)
-    rows = [
+    is_balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == per_limb, axis=1)
+    joints = np.nonzero(actuated)[1].reshape(keep.size, -1) + 1
+    rows = sorted(
         (
-            InputScheme(tuple(int(j) + 1 for j in np.flatnonzero(a)), int(s), chain.limb_sizes),
-            float(c),
-            bool(b),
-        )
-        for a, s, c, b in zip(actuated, scores, cond[keep], balanced, strict=True)
-    ]
-    rows.sort(key=lambda row: row[0].table_key())
-    return passive.shape[0], rows
+            (InputScheme(tuple(j.tolist()), int(score), chain.limb_sizes), float(c), bool(b))
+            for j, score, c, b in zip(joints, scores, cond[keep], is_balanced, strict=True)
+        ),
+        key=lambda row: row[0].table_key(),
+    )
+    balanced = tuple(scheme for scheme, _, b in rows if b)
+    return SchemeEnumeration(
+        n_subsets=passive.shape[0],
+        rank6_count=len(rows),
+        valid=tuple(scheme for scheme, _, _ in rows),
+        balanced=balanced,
+        candidates=tuple(scheme for scheme in balanced if scheme.score >= min_score),
+        conditioning={scheme: c for scheme, c, _ in rows},
+        min_score=min_score,
+        per_limb=per_limb,
+        configuration_rad=configuration_rad,
+    )
 
 
 def robot_chain(robot: DualArmRobot, configuration: ArrayLike) -> ClosedChain:
@@ -352,24 +381,10 @@ def enumerate_schemes(
     >>> len(result.balanced), len(result.candidates)
     (58, 26)
     """
-    if not 0 < rtol < 1:
-        raise InvalidParameterError(f"rtol must lie in (0, 1), got {rtol}")
     q = as_array(configuration, (N_JOINTS,), "configuration")
-    chain = robot_chain(robot, q)
-    n_subsets, rows = enumerate_chain_schemes(
-        chain, PAPER_JOINT_SCORES * 2, per_limb=per_arm, rtol=rtol
-    )
-    balanced = tuple(s for s, _, b in rows if b)
-    return SchemeEnumeration(
-        configuration_rad=q,
-        n_subsets=n_subsets,
-        rank6_count=len(rows),
-        valid=tuple(s for s, _, _ in rows),
-        balanced=balanced,
-        candidates=tuple(s for s in balanced if s.score >= min_score),
-        conditioning={s: c for s, c, _ in rows},
-        min_score=min_score,
-        per_arm=per_arm,
+    return enumerate_chain_schemes(
+        robot_chain(robot, q), PAPER_JOINT_SCORES * 2, per_limb=per_arm,
+        min_score=min_score, rtol=rtol, configuration_rad=q,
     )
 
 
@@ -408,10 +423,8 @@ def check_schemes_along(
     if not scheme_list:
         return []
     twists = robot.twists_many(qs)
-    scaled = scale_twists(
-        np.concatenate([twists[:, :, :JOINTS_PER_ARM], -twists[:, :, JOINTS_PER_ARM:]], axis=2),
-        robot.characteristic_length_mm,
-    )
+    k = loop_closure((twists[:, :, :JOINTS_PER_ARM], twists[:, :, JOINTS_PER_ARM:]))
+    scaled = scale_twists(k, robot.characteristic_length_mm)
     everything = np.arange(N_JOINTS)
     passive = np.array([np.setdiff1d(everything, s.index) for s in scheme_list])
     if passive.shape[1] != 6:

@@ -88,17 +88,20 @@ def test_generic_chain_with_three_limbs() -> None:
     chain = ClosedChain(limbs, length_mm=1.0)
     assert chain.loop_closure_matrix.shape == (12, 15)
     assert chain.mobility == 3
-    n_subsets, rows = enumerate_chain_schemes(chain, [1] * 15, per_limb=1)
-    assert n_subsets == 455
+    result = enumerate_chain_schemes(chain, list(range(15)), per_limb=1, min_score=20)
+    assert result.n_subsets == 455
     k = chain.loop_closure_matrix
     expected = {
         tuple(sorted(set(range(1, 16)) - {p + 1 for p in passive}))
         for passive in combinations(range(15), 12)
         if np.linalg.matrix_rank(k[:, passive]) == 12
     }
-    assert {s.joints for s, _, _ in rows} == expected
-    assert all(b == all(sum(lo < j <= lo + 5 for j in s.joints) == 1 for lo in (0, 5, 10))
-               for s, _, b in rows)
+    assert {s.joints for s in result.valid} == expected
+    balanced = {s for s in result.valid
+                if all(sum(lo < j <= lo + 5 for j in s.joints) == 1 for lo in (0, 5, 10))}
+    assert set(result.balanced) == balanced
+    assert all(s.score == sum(j - 1 for j in s.joints) for s in result.valid)
+    assert set(result.candidates) == {s for s in balanced if s.score >= 20}
 
 
 def test_reciprocal_product_and_screws(robot, random_configurations) -> None:
