@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
@@ -37,6 +38,8 @@ from dualarm_opt.study import run_paper_study
 from dualarm_opt.trajectory import PAPER_TRAJECTORIES, get_trajectory
 
 PROG = "dualarm-opt"
+#: Default worker processes: the machine's cores, at most 2 (2 solvers x seeds per trajectory).
+DEFAULT_WORKERS = max(1, min(2, os.cpu_count() or 1))
 NAMED_CONFIGURATIONS: dict[str, Callable[[DualArmRobot], FloatArray]] = {
     "paper-initial": lambda robot: robot.initial_configuration(),
 }
@@ -246,7 +249,8 @@ def _cmd_select(args: argparse.Namespace) -> int:
     total = _runs(solvers, args.seeds) * trajectory.n_points
     with progress_bar(total, f"select {trajectory.name}") as step:
         result = select_scheme(robot, trajectory, solvers, seeds=seeds,
-                               solver_options=_pso_options(args), progress=step)
+                               solver_options=_pso_options(args), workers=args.workers,
+                               progress=step)
     print(json.dumps(selection_json(result), indent=2) if args.json else selection_text(result))
     return 0
 
@@ -257,7 +261,8 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     total = len(PAPER_TRAJECTORIES) * _runs(solvers, args.seeds) * 91
     with progress_bar(total, "paper study") as step:
         study = run_paper_study(args.out, solvers=solvers, seeds=seeds,
-                                solver_options=_pso_options(args), progress=step)
+                                solver_options=_pso_options(args), workers=args.workers,
+                                progress=step)
     print(f"rank-6 passive sets {study.enumeration.rank6_count} (paper 158), balanced "
           f"{len(study.enumeration.balanced)} (paper 58), candidates "
           f"{len(study.enumeration.candidates)} (paper 26)")
@@ -279,6 +284,9 @@ def _pso_arguments(parser: argparse.ArgumentParser) -> None:
                         help="PSO iteration cap (default 100)")
     parser.add_argument("--pso-tolerance-mm", type=_positive_float,
                         help="PSO acceptance tolerance on the position error [mm] (default 1)")
+    parser.add_argument("--workers", type=_positive_int, default=DEFAULT_WORKERS,
+                        help="processes for the trajectory solves; results do not depend on "
+                             f"it (default {DEFAULT_WORKERS})")
 
 
 def _positive_float(text: str) -> float:

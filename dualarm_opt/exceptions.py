@@ -47,6 +47,10 @@ class UnknownNameError(DualArmOptError, KeyError):
         """Return the message without the quotes :class:`KeyError` adds."""
         return str(self.args[0])
 
+    def __reduce__(self) -> tuple[type[UnknownNameError], tuple[str, str, tuple[str, ...]]]:
+        """Pickle with the constructor's arguments (for worker processes)."""
+        return (type(self), (self.kind, self.name, self.available))
+
 
 class InputFileError(DualArmOptError, ValueError):
     """A configuration or trajectory file is missing or malformed."""
@@ -87,3 +91,8 @@ class IKFailedError(DualArmOptError):
             f"position error {position_error_mm:.3g} mm, orientation error "
             f"{orientation_error_rad:.3g} rad ({status})"
         )
+
+    def __reduce__(self) -> tuple[type[IKFailedError], tuple[int, int, float, float, str]]:
+        """Pickle with the constructor's arguments (for worker processes)."""
+        return (type(self), (self.point_index, self.arm, self.position_error_mm,
+                             self.orientation_error_rad, self.status))

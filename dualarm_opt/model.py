@@ -445,7 +445,6 @@ class BatchEvaluator:
         for i, array in enumerate(self._inputs):
             self._buffer.set_arg(i, memoryview(array))  # type: ignore[call-arg, arg-type]
         self._buffer.set_res(0, memoryview(self._output))  # type: ignore[call-arg, arg-type]
-        self.n = n
 
     def __call__(self, columns: FloatArray, *shared: FloatArray) -> FloatArray:
         """Evaluate on ``columns`` (shape (n, k), one row per column) and the shared inputs."""

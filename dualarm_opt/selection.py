@@ -10,25 +10,26 @@ best scheme that changes with the seed is solver noise, and the result says so.
 
 from __future__ import annotations
 
+import multiprocessing
 from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
 from numpy.typing import ArrayLike
 from scipy.stats import kendalltau
 
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.metrics import joint_motion, scheme_index
-from dualarm_opt.model import DualArmRobot, FloatArray
+from dualarm_opt.model import DualArmRobot, FloatArray, RobotParameters
 from dualarm_opt.screws import (
     InputScheme,
     SchemePathCheck,
     check_schemes_along,
     enumerate_schemes,
 )
-from dualarm_opt.solvers import TrajectoryIKResult, make_solver, solve_trajectory
+from dualarm_opt.solvers import IKSolver, TrajectoryIKResult, make_solver, solve_trajectory
 from dualarm_opt.trajectory import Trajectory
 
 #: Default relative tolerance under which two Q values tie.
@@ -115,6 +116,8 @@ class SolverSelection:
         Acceleration variance of each of the 14 joints [rad^2/s^4].
     ik
         The trajectory IK behind the ranking.
+    options
+        The solver's settings (:meth:`~dualarm_opt.solvers.IKSolver.options`).
     """
 
     solver: str
@@ -122,6 +125,7 @@ class SolverSelection:
     scores: tuple[SchemeScore, ...]
     variances: FloatArray
     ik: TrajectoryIKResult
+    options: Mapping[str, Any] = field(default_factory=dict)
 
     @property
     def best(self) -> tuple[InputScheme, ...]:
@@ -224,22 +228,60 @@ def kendall_tau(a: SolverSelection, b: SolverSelection) -> float:
     return float(kendalltau(rank_a, rank_b).statistic)
 
 
-def _select_once(
+@dataclass(frozen=True)
+class _Job:
+    """One trajectory solve: a solver name, its options and a seed."""
+
+    solver: str
+    options: Mapping[str, Any]
+    seed: int
+
+
+#: Solvers built in a worker process, by robot parameters and job settings.
+_WORKER_SOLVERS: dict[tuple[Any, ...], IKSolver] = {}
+
+
+def _worker_solve(
+    parameters: RobotParameters, trajectory: Trajectory, job: _Job
+) -> tuple[TrajectoryIKResult, dict[str, Any]]:
+    """Solve one job in a worker process, building its solver once per process."""
+    key = (parameters, job.solver, tuple(sorted(job.options.items())))
+    if key not in _WORKER_SOLVERS:
+        _WORKER_SOLVERS[key] = make_solver(job.solver, DualArmRobot(parameters), **job.options)
+    solver = _WORKER_SOLVERS[key]
+    return solve_trajectory(solver, trajectory, seed=job.seed), solver.options()
+
+
+def _solve_jobs(
     robot: DualArmRobot,
     trajectory: Trajectory,
-    solver_name: str,
-    solver: Any,
-    candidates: Sequence[InputScheme],
-    *,
-    seed: int,
-    difference: str,
-    tie_rtol: float,
+    jobs: Sequence[_Job],
+    workers: int,
     progress: Callable[[int], None] | None,
-) -> SolverSelection:
-    ik = solve_trajectory(solver, trajectory, seed=seed, progress=progress)
-    variances = joint_motion(ik.q_rad, trajectory, difference).acceleration_variance
-    return SolverSelection(solver_name, seed, rank_schemes(variances, candidates, tie_rtol),
-                           variances, ik)
+) -> list[tuple[TrajectoryIKResult, dict[str, Any]]]:
+    """Solve every job, in this process or spread over ``workers`` processes."""
+    if workers <= 1 or len(jobs) == 1:
+        built: dict[str, IKSolver] = {}
+        out = []
+        for job in jobs:
+            if job.solver not in built:
+                built[job.solver] = make_solver(job.solver, robot, **job.options)
+            solver = built[job.solver]
+            out.append((solve_trajectory(solver, trajectory, seed=job.seed, progress=progress),
+                        solver.options()))
+        return out
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    with ProcessPoolExecutor(min(workers, len(jobs)), mp_context=context) as pool:
+        futures = {pool.submit(_worker_solve, robot.parameters, trajectory, job): k
+                   for k, job in enumerate(jobs)}
+        results: dict[int, tuple[TrajectoryIKResult, dict[str, Any]]] = {}
+        for future in as_completed(futures):
+            results[futures[future]] = future.result()
+            if progress is not None:
+                for i in range(trajectory.n_points):
+                    progress(i)
+    return [results[k] for k in range(len(jobs))]
 
 
 def select_scheme(
@@ -252,6 +294,7 @@ def select_scheme(
     difference: str = "forward",
     tie_rtol: float = DEFAULT_TIE_RTOL,
     solver_options: Mapping[str, Mapping[str, Any]] | None = None,
+    workers: int = 1,
     progress: Callable[[int], None] | None = None,
 ) -> SelectionResult:
     """Select the best input scheme for ``trajectory`` under each solver.
@@ -275,9 +318,15 @@ def select_scheme(
         Relative tolerance under which two Q values tie.
     solver_options
         Per solver name, keyword options for its constructor.
+    workers
+        Processes to spread the trajectory solves over (one per solver and
+        seed); results do not depend on it.
     progress
-        Called once per solved trajectory point.
+        Called once per solved trajectory point (with several workers, for
+        all points of a run when the run ends).
     """
+    if workers < 1:
+        raise InvalidParameterError(f"workers must be >= 1, got {workers}")
     if not solvers:
         raise InvalidInputError("at least one solver is needed")
     if not seeds:
@@ -286,20 +335,24 @@ def select_scheme(
         candidates = enumerate_schemes(robot, robot.initial_configuration()).candidates
     candidates = tuple(candidates)
     options = solver_options or {}
-    selections: dict[str, SolverSelection] = {}
-    studies: dict[str, SeedStudy] = {}
-    for name in solvers:
-        solver = make_solver(name, robot, **options.get(name, {}))
-        run_seeds = list(seeds) if name in STOCHASTIC_SOLVERS else [seeds[0]]
-        runs = tuple(
-            _select_once(robot, trajectory, name, solver, candidates, seed=s,
-                         difference=difference, tie_rtol=tie_rtol, progress=progress)
-            for s in run_seeds
-        )
-        selections[name] = runs[0]
-        if name in STOCHASTIC_SOLVERS:
-            counts = Counter(scheme for run in runs for scheme in run.best)
-            studies[name] = SeedStudy(name, runs, dict(counts))
+    jobs = [
+        _Job(name, dict(options.get(name, {})), seed)
+        for name in solvers
+        for seed in (seeds if name in STOCHASTIC_SOLVERS else seeds[:1])
+    ]
+    solved = _solve_jobs(robot, trajectory, jobs, workers, progress)
+    runs: dict[str, list[SolverSelection]] = {}
+    for job, (ik, settings) in zip(jobs, solved, strict=True):
+        variances = joint_motion(ik.q_rad, trajectory, difference).acceleration_variance
+        scores = rank_schemes(variances, candidates, tie_rtol)
+        runs.setdefault(job.solver, []).append(
+            SolverSelection(job.solver, job.seed, scores, variances, ik, settings))
+    selections = {name: name_runs[0] for name, name_runs in runs.items()}
+    studies = {
+        name: SeedStudy(name, tuple(runs[name]),
+                        dict(Counter(scheme for run in runs[name] for scheme in run.best)))
+        for name in runs if name in STOCHASTIC_SOLVERS
+    }
     names = list(selections)
     taus = {
         (a, b): kendall_tau(selections[a], selections[b])
@@ -332,8 +385,3 @@ def q_table(result: SelectionResult) -> list[dict[str, Any]]:
 def best_labels(selection: SolverSelection) -> str:
     """The best scheme(s) as paper labels, ties joined by ' = '."""
     return " = ".join(s.label for s in selection.best)
-
-
-def variance_vector(selection: SolverSelection) -> FloatArray:
-    """The 14 acceleration variances of a run [rad^2/s^4] (copy)."""
-    return np.array(selection.variances, dtype=float)

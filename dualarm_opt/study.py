@@ -158,7 +158,7 @@ def _versions() -> str:
 
 
 def _report(study_enum: SchemeEnumeration, selections: Mapping[str, SelectionResult],
-            seeds: Sequence[int], run_time_s: float, options: Mapping[str, Any]) -> str:
+            seeds: Sequence[int], run_time_s: float) -> str:
     lines = [
         "# dualarm_opt: the paper's study reproduced", "",
         "## Input schemes (screw theory, section 2.1)", "",
@@ -209,8 +209,10 @@ def _report(study_enum: SchemeEnumeration, selections: Mapping[str, SelectionRes
               "`<trajectory>_q_per_scheme.png`; best per trajectory: `table1.csv`.", "",
               "## Deviations from the paper", ""]
     lines += [f"- {d}" for d in DEVIATIONS]
-    lines += ["", "## Run", "", f"- Solver options: `{dict(options)}`",
-              f"- Seeds (pso): {list(seeds)}", f"- Run time: {run_time_s:.1f} s",
+    first = next(iter(selections.values()))
+    lines += ["", "## Run", ""]
+    lines += [f"- {name} settings: `{dict(sel.options)}`" for name, sel in first.selections.items()]
+    lines += [f"- Seeds (pso): {list(seeds)}", f"- Run time: {run_time_s:.1f} s",
               f"- Versions: {_versions()}", ""]
     return "\n".join(lines)
 
@@ -222,6 +224,7 @@ def run_paper_study(
     seeds: Sequence[int] = (0, 1, 2),
     solver_options: Mapping[str, Mapping[str, Any]] | None = None,
     robot: DualArmRobot | None = None,
+    workers: int = 1,
     progress: Callable[[int], None] | None = None,
 ) -> PaperStudy:
     """Run the paper's study and write its tables, figures and report.
@@ -238,6 +241,8 @@ def run_paper_study(
         Per solver, constructor options (for example reduced PSO settings).
     robot
         The robot model (default :class:`DualArmRobot`).
+    workers
+        Processes for the trajectory solves (see :func:`select_scheme`).
     progress
         Called once per solved trajectory point.
     """
@@ -257,7 +262,8 @@ def run_paper_study(
     for traj in PAPER_TRAJECTORIES:
         trajectory = paper_trajectory(traj)
         result = select_scheme(robot, trajectory, solvers, enumeration.candidates, seeds=seeds,
-                               solver_options=solver_options, progress=progress)
+                               solver_options=solver_options, workers=workers,
+                               progress=progress)
         selections[traj] = result
         iks = {name: s.ik for name, s in result.selections.items()}
         files.append(_save(plot_planned_vs_solved(robot, iks),
@@ -279,8 +285,7 @@ def run_paper_study(
                 for run in study.runs]))
     files.append(_write_csv(out / "table1.csv", _table1_rows(selections)))
     run_time = time.perf_counter() - start
-    options = {name: dict((solver_options or {}).get(name, {})) for name in solvers}
     report = out / "report.md"
-    report.write_text(_report(enumeration, selections, seeds, run_time, options))
+    report.write_text(_report(enumeration, selections, seeds, run_time))
     files.append(report)
     return PaperStudy(out, enumeration, selections, tuple(files), run_time)

@@ -100,3 +100,26 @@ def test_same_seed_same_ranking(robot, selection) -> None:
     assert first == second
     np.testing.assert_array_equal(selection.selections["pso"].ik.q_rad,
                                   again.selections["pso"].ik.q_rad)
+
+
+def test_workers_do_not_change_results(robot, selection) -> None:
+    fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
+    parallel = select_scheme(robot, paper_trajectory("z0"), ("pso", "ipopt", "qp"),
+                             seeds=(0, 1), solver_options=fast, workers=2)
+    for name in ("pso", "ipopt", "qp"):
+        np.testing.assert_array_equal(parallel.selections[name].ik.q_rad,
+                                      selection.selections[name].ik.q_rad)
+        assert parallel.selections[name].scores == selection.selections[name].scores
+    assert parallel.selections["pso"].options["n_particles"] == 40
+
+
+def test_failures_cross_process_boundaries() -> None:
+    import pickle
+
+    from dualarm_opt.exceptions import IKFailedError, UnknownNameError
+
+    error = pickle.loads(pickle.dumps(IKFailedError(7, 2, 12.5, 0.1, "Infeasible")))
+    assert (error.point_index, error.arm, error.position_error_mm) == (7, 2, 12.5)
+    assert "point 7 (arm 2)" in str(error)
+    unknown = pickle.loads(pickle.dumps(UnknownNameError("solver", "x", ["a", "b"])))
+    assert str(unknown) == "unknown solver 'x'; available: a, b"

@@ -179,7 +179,7 @@ class PsoSolver(IKSolver):
             **super().options(), "objective": self.objective, "alpha": self.alpha,
             "n_particles": self.n_particles, "iterations": self.iterations,
             "ftol": self.ftol, "ftol_iter": self.ftol_iter, **self.coefficients,
-            "velocity_clamp_rad": self.velocity_clamp_rad,
+            "velocity_clamp_rad": self.velocity_clamp_rad, "init_spread_rad": self.init_spread_rad,
         }
 
     def _solve(
