@@ -53,12 +53,18 @@ def test_contract_reachable_target(robot, solvers, name) -> None:
 
 
 @pytest.mark.parametrize("name", sorted(SOLVERS))
-def test_contract_unreachable_target(robot, solvers, name) -> None:
+@pytest.mark.parametrize(
+    ("target", "least_error_mm"),
+    [
+        ([9000.0, 0.0, 0.0], 1000.0),  # beyond the reach 3 l1 + m = 3800 mm
+        ([-3000.0, 0.0, 0.0], 100.0),  # within reach, but behind: t1 = pi is outside the limits
+    ],
+)
+def test_contract_unreachable_target(robot, solvers, name, target, least_error_mm) -> None:
     _, r = first_target(robot)
-    far = np.array([9000.0, 0.0, 0.0])  # beyond 3 l1 + m = 3800 mm
-    result = solvers[name].solve(far, r, robot.home_configuration)
+    result = solvers[name].solve(np.array(target), r, robot.home_configuration)
     assert not result.success
-    assert result.position_error_mm > 1000.0
+    assert result.position_error_mm > least_error_mm
     assert np.all(result.q_rad >= robot.lower_limits_rad)
     assert np.all(result.q_rad <= robot.upper_limits_rad)
 
