@@ -94,6 +94,20 @@ def as_array(values: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray
     return array
 
 
+def as_rotations(values: ArrayLike, n: int, name: str) -> FloatArray:
+    """Convert ``values`` to ``n`` rotation matrices, shape (n, 3, 3).
+
+    Raises :class:`InvalidInputError` naming ``name`` and the first bad index
+    when a matrix is not orthonormal with determinant +1 (tolerance 1e-9).
+    """
+    r = as_array(values, (n, 3, 3), name)
+    error = np.abs(r @ np.swapaxes(r, 1, 2) - np.eye(3)).max(axis=(1, 2), initial=0.0)
+    bad = np.flatnonzero((error > 1e-9) | (np.linalg.det(r) <= 0))
+    if bad.size:
+        raise InvalidInputError(f"{name} {bad[0]} is not a rotation matrix")
+    return r
+
+
 @dataclass(frozen=True)
 class RobotParameters:
     """Geometric parameters and joint limits of the dual-arm robot.
@@ -149,14 +163,10 @@ class RobotParameters:
                 f"joint {j + 1}: lower limit {lower[j]:.6g} rad must be below "
                 f"upper limit {upper[j]:.6g} rad"
             )
-        rotation = np.asarray(self.grasp_rotation, dtype=float)
-        if rotation.shape != (3, 3) or not np.all(np.isfinite(rotation)):
-            raise InvalidParameterError("grasp_rotation must be a finite 3x3 matrix")
-        if not (
-            np.allclose(rotation @ rotation.T, np.eye(3), atol=1e-9)
-            and np.linalg.det(rotation) > 0
-        ):
-            raise InvalidParameterError("grasp_rotation must be a rotation matrix")
+        try:
+            as_rotations(np.asarray(self.grasp_rotation, dtype=float)[None], 1, "grasp_rotation")
+        except (InvalidInputError, ValueError) as exc:
+            raise InvalidParameterError(f"grasp_rotation must be a rotation matrix: {exc}") from exc
 
 
 class DualArmRobot:

@@ -75,7 +75,7 @@ def rank_schemes(
 
     >>> a = InputScheme((1, 2, 3, 4, 8, 9, 10, 12), 0)
     >>> b = InputScheme((1, 2, 3, 4, 8, 9, 10, 13), 0)
-    >>> [s.rank for s in rank_schemes(np.r_[np.ones(11), 0, 0, 1], [a, b])]
+    >>> [s.rank for s in rank_schemes([1.0] * 11 + [0.0, 0.0, 1.0], [a, b])]
     [1, 1]
     """
     if not candidates:

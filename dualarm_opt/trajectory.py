@@ -22,7 +22,7 @@ from dualarm_opt.exceptions import (
     InvalidParameterError,
     UnknownNameError,
 )
-from dualarm_opt.model import FloatArray, as_array
+from dualarm_opt.model import FloatArray, as_array, as_rotations
 
 #: Default path speed of the paper, v = 0.1 m/s [mm/s].
 DEFAULT_SPEED_MM_S = 100.0
@@ -58,11 +58,7 @@ class Trajectory:
             raise InvalidInputError(
                 f"a trajectory needs at least 3 points for accelerations, got {c.shape[0]}"
             )
-        r = as_array(self.rotations, (c.shape[0], 3, 3), "trajectory rotations")
-        error = np.abs(r @ np.swapaxes(r, 1, 2) - np.eye(3)).max(axis=(1, 2))
-        bad = np.flatnonzero((error > 1e-9) | (np.linalg.det(r) <= 0))
-        if bad.size:
-            raise InvalidInputError(f"trajectory rotation {bad[0]} is not a rotation matrix")
+        r = as_rotations(self.rotations, c.shape[0], "trajectory rotation")
         if not (np.isfinite(self.speed_mm_s) and self.speed_mm_s > 0):
             raise InvalidParameterError(
                 f"path speed must be finite and positive [mm/s], got {self.speed_mm_s}"

@@ -12,8 +12,15 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
-from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
-from dualarm_opt.model import JOINTS_PER_ARM, N_ARMS, DualArmRobot, FloatArray, as_array
+from dualarm_opt.exceptions import IKFailedError, InvalidParameterError
+from dualarm_opt.model import (
+    JOINTS_PER_ARM,
+    N_ARMS,
+    DualArmRobot,
+    FloatArray,
+    as_array,
+    as_rotations,
+)
 from dualarm_opt.trajectory import Trajectory
 
 #: Default acceptance tolerances of the exact solvers (ipopt, qp).
@@ -118,7 +125,7 @@ class IKSolver(ABC):
         return {"position_tol_mm": self.position_tol_mm,
                 "orientation_tol_rad": self.orientation_tol_rad}
 
-    def pose_errors(
+    def _pose_errors(
         self, q: FloatArray, position_mm: FloatArray, rotation: FloatArray
     ) -> tuple[float, float, float]:
         """Errors of ``q`` on the true FK.
@@ -172,10 +179,7 @@ class IKSolver(ABC):
         """
         p = as_array(positions_mm, (-1, 3), "target positions")
         k = p.shape[0]
-        r = as_array(rotations, (k, 3, 3), "target rotations")
-        orthogonality = np.abs(r @ np.swapaxes(r, 1, 2) - np.eye(3)).max(axis=(1, 2))
-        if np.any(orthogonality > 1e-9) or np.any(np.linalg.det(r) <= 0):
-            raise InvalidInputError("target rotation is not a rotation matrix")
+        r = as_rotations(rotations, k, "target rotation")
         refs = np.clip(
             as_array(q_refs, (k, JOINTS_PER_ARM), "q_ref"),
             self.robot.lower_limits_rad, self.robot.upper_limits_rad,
@@ -184,7 +188,7 @@ class IKSolver(ABC):
         results = []
         for raw, p_i, r_i in zip(raws, p, r, strict=True):
             q = np.clip(raw.q_rad, self.robot.lower_limits_rad, self.robot.upper_limits_rad)
-            pos_err, rot_err, residual = self.pose_errors(q, p_i, r_i)
+            pos_err, rot_err, residual = self._pose_errors(q, p_i, r_i)
             ok = bool(
                 raw.converged
                 and pos_err <= self.position_tol_mm
