@@ -195,23 +195,6 @@ class ClosedChain:
         scaled = scale_twists(self.loop_closure_matrix, self.length_mm)
         return self.n_joints - int(np.linalg.matrix_rank(scaled))
 
-    def passive_conditioning(self, passive_sets: ArrayLike) -> FloatArray:
-        """Smallest scaled singular value of K restricted to each passive set.
-
-        Parameters
-        ----------
-        passive_sets
-            0-based joint indices, shape (m, n_passive).
-
-        Returns
-        -------
-        Singular values divided by the largest singular value of the whole
-        scaled K, shape (m,). Zero means the scheme leaves the platform free.
-        """
-        sets = np.asarray(passive_sets, dtype=int)
-        scaled = scale_twists(self.loop_closure_matrix, self.length_mm)
-        return np.asarray(conditioning(scaled[None], sets)[0], dtype=float)
-
 
 def conditioning(scaled_k: FloatArray, passive_sets: FloatArray) -> FloatArray:
     """Relative smallest singular value of passive blocks, batched.
@@ -233,6 +216,27 @@ def conditioning(scaled_k: FloatArray, passive_sets: FloatArray) -> FloatArray:
     smallest = np.linalg.svd(blocks, compute_uv=False)[..., -1]
     largest = np.linalg.norm(scaled_k, ord=2, axis=(1, 2))
     return np.asarray(smallest / largest[:, None])
+
+
+def _screened_conditioning(
+    scaled_k: FloatArray, passive_sets: FloatArray, rtol: float
+) -> FloatArray:
+    """Conditioning of each passive block, exact wherever it exceeds ``rtol``.
+
+    A QR factorisation (no pivoting) screens the blocks first: the smallest
+    singular value of a square matrix is at most the smallest ``|R_kk|``, and a
+    rank-deficient block has a column in the span of the ones before it, so
+    ``R_kk`` vanishes there. Blocks whose bound is at most ``rtol`` are singular
+    for certain and keep that bound; only the others need an SVD.
+    """
+    blocks = np.moveaxis(scaled_k[:, passive_sets], 1, 0)  # (m, rows, rows)
+    largest = float(np.linalg.norm(scaled_k, ord=2))
+    r = np.linalg.qr(blocks, mode="r")
+    bound = np.abs(np.diagonal(r, axis1=1, axis2=2)).min(axis=1) / largest
+    maybe = bound > rtol
+    if np.any(maybe):
+        bound[maybe] = np.linalg.svd(blocks[maybe], compute_uv=False)[:, -1] / largest
+    return np.asarray(bound)
 
 
 @dataclass(frozen=True)
@@ -312,7 +316,9 @@ def enumerate_chain_schemes(
     if not 0 < rtol < 1:
         raise InvalidParameterError(f"rtol must lie in (0, 1), got {rtol}")
     passive = _passive_sets(chain.n_joints, chain.n_passive)
-    cond = chain.passive_conditioning(passive)
+    cond = _screened_conditioning(
+        scale_twists(chain.loop_closure_matrix, chain.length_mm), passive, rtol
+    )
     keep = np.flatnonzero(cond > rtol)
     actuated = np.ones((keep.size, chain.n_joints), dtype=bool)
     actuated[np.arange(keep.size)[:, None], passive[keep]] = False
