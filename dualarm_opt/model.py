@@ -308,9 +308,22 @@ class DualArmRobot:
         positions, rotations
             Grasp points B_1, B_2, shape (2, 3) [mm], and rotations (2, 3, 3).
         """
-        out = self.poses_function(as_array(q, (N_JOINTS,), "q"))
-        positions = np.stack([np.asarray(out[0]).ravel(), np.asarray(out[2]).ravel()])
-        rotations = np.stack([np.asarray(out[k]).reshape(3, 3) for k in (1, 3)])
+        positions, rotations = self.tool_poses_many(as_array(q, (N_JOINTS,), "q")[None])
+        return positions[0], rotations[0]
+
+    def tool_poses_many(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Vectorised :meth:`tool_poses`: shape (n, 14) [rad] in.
+
+        Returns
+        -------
+        positions, rotations
+            Shapes (n, 2, 3) [mm] and (n, 2, 3, 3).
+        """
+        qs = as_array(q, (-1, N_JOINTS), "q")
+        p1, r1, p2, r2 = self.mapped(self.poses_function, qs.shape[0])(qs.T)
+        positions = np.stack([np.asarray(p1).T, np.asarray(p2).T], axis=1)
+        rotations = np.stack([np.asarray(r1).T.reshape(-1, 3, 3),
+                              np.asarray(r2).T.reshape(-1, 3, 3)], axis=1)
         return positions, rotations
 
     def twists(self, q: ArrayLike) -> FloatArray:
@@ -368,16 +381,10 @@ class DualArmRobot:
             Platform centre implied by each arm, shape (n, 2, 3) [mm], and
             platform rotation R_C = R_tool R_G^T, shape (n, 2, 3, 3).
         """
-        qs = as_array(q, (-1, N_JOINTS), "q")
-        centres, rotations = [], []
-        for arm in range(N_ARMS):
-            p, r = self.arm_fk_many(qs[:, arm * JOINTS_PER_ARM : (arm + 1) * JOINTS_PER_ARM])
-            rc = r @ self.grasp_rotation.T
-            centres.append(
-                p + self.base_positions_mm[arm] - rc @ self.grasp_offsets_mm[arm]
-            )
-            rotations.append(rc)
-        return np.stack(centres, axis=1), np.stack(rotations, axis=1)
+        positions, tool_rotations = self.tool_poses_many(q)
+        rotations = tool_rotations @ self.grasp_rotation.T
+        centres = positions - np.einsum("naij,aj->nai", rotations, self.grasp_offsets_mm)
+        return centres, rotations
 
     # ------------------------------------------------------ configurations
     def initial_configuration(self, parallelogram_rad: float = np.pi / 6) -> FloatArray:

@@ -166,7 +166,12 @@ def _report(study_enum: SchemeEnumeration, selections: Mapping[str, SelectionRes
         f"| rank-6 passive sets of 3003 | {PAPER_RANK6_COUNT} | {study_enum.rank6_count} |",
         f"| balanced schemes (4 per arm) | {PAPER_BALANCED_COUNT} | {len(study_enum.balanced)} |",
         f"| candidates (score >= 44) | {PAPER_CANDIDATE_COUNT} | {len(study_enum.candidates)} |",
-        "", "Table 2 is in `table2.csv`, the candidates in `candidates.csv`.", "",
+        "", "### Table 2: balanced schemes (candidates marked *)", "",
+        "| # | actuated joints | labels | score | conditioning |", "|---|---|---|---|---|",
+        *[f"| {k + 1}{'*' if s in study_enum.candidates else ''} | "
+          f"{' '.join(map(str, s.joints))} | {s.label} | {s.score} | "
+          f"{study_enum.conditioning[s]:.3e} |" for k, s in enumerate(study_enum.balanced)],
+        "", "The same in `table2.csv`; the candidates alone in `candidates.csv`.", "",
         "## Inverse kinematics (section 2.2)", "",
         f"The paper reports errors of order {PAPER_ERROR_CLAIM_MM:g} mm for its PSO.", "",
         "| trajectory | solver | max position error [mm] | median [mm] "

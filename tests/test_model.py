@@ -53,12 +53,26 @@ def test_vectorised_fk_and_twists_match_single(robot, random_configurations) -> 
 
 
 def test_tool_poses_are_fk_plus_base(robot, random_configurations) -> None:
-    q = random_configurations[0]
-    positions, rotations = robot.tool_poses(q)
+    many_p, many_r = robot.tool_poses_many(random_configurations)
+    for k, q in enumerate(random_configurations):
+        positions, rotations = robot.tool_poses(q)
+        np.testing.assert_allclose(many_p[k], positions, atol=1e-9)
+        np.testing.assert_allclose(many_r[k], rotations, atol=1e-12)
+        for arm in range(2):
+            p, r = robot.arm_fk(q[7 * arm : 7 * arm + 7])
+            np.testing.assert_allclose(positions[arm], p + robot.base_positions_mm[arm], atol=1e-9)
+            np.testing.assert_allclose(rotations[arm], r, atol=1e-12)
+
+
+def test_platform_poses_invert_the_closure(robot, random_configurations) -> None:
+    """From solved joints back to the platform: consistent with tool_targets."""
+    centres, rotations = robot.platform_poses(random_configurations)
     for arm in range(2):
-        p, r = robot.arm_fk(q[7 * arm : 7 * arm + 7])
-        np.testing.assert_allclose(positions[arm], p + robot.base_positions_mm[arm], atol=1e-9)
-        np.testing.assert_allclose(rotations[arm], r, atol=1e-12)
+        tool_p, tool_r = robot.tool_targets(centres[:, arm], rotations[:, arm])
+        positions, tool_rotations = robot.tool_poses_many(random_configurations)
+        np.testing.assert_allclose(tool_p[:, arm] + robot.base_positions_mm[arm],
+                                   positions[:, arm], atol=1e-9)
+        np.testing.assert_allclose(tool_r[:, arm], tool_rotations[:, arm], atol=1e-12)
 
 
 def test_twists_match_finite_differences(robot, random_configurations) -> None:

@@ -49,6 +49,25 @@ def fake_selection(name: str, values: dict[InputScheme, float]) -> SolverSelecti
     return SolverSelection(name, 0, scores, np.zeros(14), None)  # type: ignore[arg-type]
 
 
+def test_agreement_on_constructed_selections() -> None:
+    from dualarm_opt.selection import SelectionResult
+
+    def result(*selections: SolverSelection) -> SelectionResult:
+        return SelectionResult(None, (A, B, C, D), {s.solver: s for s in selections},  # type: ignore[arg-type]
+                               {}, {}, ())
+
+    first = fake_selection("a", {A: 1.0, B: 2.0, C: 3.0, D: 4.0})
+    same_best = fake_selection("b", {A: 1.0, B: 9.0, C: 3.0, D: 4.0})
+    other_best = fake_selection("c", {A: 5.0, B: 2.0, C: 3.0, D: 4.0})
+    assert result(first, same_best).best_agree
+    assert not result(first, other_best).best_agree
+    # A tie at the top agrees with either of the tied schemes.
+    tied = SolverSelection("d", 0, rank_schemes(np.r_[np.ones(12), 0.0, 0.0], [A, B, D]),
+                           np.zeros(14), None)  # type: ignore[arg-type]
+    assert set(tied.best) == {A, B}
+    assert result(first, tied).best_agree and result(other_best, tied).best_agree
+
+
 def test_kendall_tau_on_constructed_rankings() -> None:
     a = fake_selection("a", {A: 1.0, B: 2.0, C: 3.0, D: 4.0})
     same = fake_selection("b", {A: 10.0, B: 20.0, C: 30.0, D: 40.0})
