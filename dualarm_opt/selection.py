@@ -171,9 +171,13 @@ class SeedStudy:
             return f"{self.solver}: one seed only; robustness to solver noise not measured"
         if self.stable:
             return f"{self.solver}: the same best scheme in all {n} seeds"
-        top, count = max(self.best_counts.items(), key=lambda kv: (kv[1], kv[0].table_key()))
+        count = max(self.best_counts.values())
+        if count == 1:
+            return (f"{self.solver}: the best scheme changes between seeds (solver noise); "
+                    f"no scheme is best in more than one of the {n} seeds")
+        top = [s.label for s, c in self.best_counts.items() if c == count]
         return (f"{self.solver}: the best scheme changes between seeds (solver noise); "
-                f"{top.label} is best in {count} of {n}")
+                f"{' and '.join(top)} best in {count} of {n}")
 
 
 @dataclass(frozen=True)

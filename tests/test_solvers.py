@@ -206,3 +206,21 @@ def test_pso_leaves_logging_alone(robot, tmp_path, monkeypatch) -> None:
     pso.solve(p, r, robot.home_configuration)
     assert list(root.handlers) == handlers and root.level == level
     assert not (tmp_path / "report.log").exists()
+
+
+def test_rotating_platform(robot, solvers) -> None:
+    """A platform that turns about Z and tilts: both exact solvers still reach every pose."""
+    from dualarm_opt.trajectory import from_poses
+
+    n = 15
+    points = np.column_stack([np.linspace(3000, 2900, n), np.linspace(400, 700, n),
+                              np.linspace(0, 300, n)])
+    rotvecs = np.column_stack([np.linspace(0, 0.1, n), np.zeros(n), np.linspace(0, 0.3, n)])
+    path = from_poses(points, rotvecs)
+    target_p, target_r = robot.tool_targets(path.centres_mm, path.rotations)
+    for name in ("ipopt", "qp"):
+        result = solve_trajectory(solvers[name], path)
+        for arm in range(2):
+            p, r = robot.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
+            assert np.abs(p - target_p[:, arm]).max() <= 1e-9
+            assert np.abs(r - target_r[:, arm]).max() <= 1e-10
