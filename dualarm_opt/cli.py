@@ -12,6 +12,7 @@ import os
 import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
+from pathlib import Path
 from typing import Any, NoReturn
 
 import numpy as np
@@ -152,6 +153,8 @@ def write_joint_csv(path: str, q_rad: FloatArray) -> None:
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
+    if args.out and not Path(args.out).resolve().parent.is_dir():
+        raise CliError(f"cannot write {args.out}: its folder does not exist")
     robot = DualArmRobot()
     trajectory = get_trajectory(args.trajectory)
     solver = make_solver(args.solver, robot)

@@ -91,6 +91,12 @@ def test_ik_unreachable_file_exits_1(capsys, tmp_path) -> None:
     assert err.count("\n") == 1
 
 
+def test_ik_output_folder_checked_first(capsys, tmp_path) -> None:
+    code, out, err = run(capsys, "ik", "--out", str(tmp_path / "missing" / "q.csv"))
+    assert code == 2 and out == ""
+    assert "folder does not exist" in err
+
+
 def test_unknown_solver_is_one_line(capsys) -> None:
     with pytest.raises(SystemExit) as info:
         main(["ik", "--solver", "newton"])
