@@ -20,8 +20,8 @@ from typing import Any
 from numpy.typing import ArrayLike
 from scipy.stats import kendalltau
 
-from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
-from dualarm_opt.metrics import joint_motion, scheme_index
+from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
+from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_index
 from dualarm_opt.model import DualArmRobot, FloatArray, RobotParameters
 from dualarm_opt.screws import (
     InputScheme,
@@ -29,7 +29,13 @@ from dualarm_opt.screws import (
     check_schemes_along,
     enumerate_schemes,
 )
-from dualarm_opt.solvers import IKSolver, TrajectoryIKResult, make_solver, solve_trajectory
+from dualarm_opt.solvers import (
+    SOLVERS,
+    IKSolver,
+    TrajectoryIKResult,
+    make_solver,
+    solve_trajectory,
+)
 from dualarm_opt.trajectory import Trajectory
 
 #: Default relative tolerance under which two Q values tie.
@@ -60,6 +66,11 @@ class SchemeScore:
     tied_with: tuple[InputScheme, ...]
 
 
+def _check_tie_rtol(rtol: float) -> None:
+    if not 0 <= rtol < 1:
+        raise InvalidParameterError(f"tie tolerance must lie in [0, 1), got {rtol}")
+
+
 def rank_schemes(
     variances: ArrayLike, candidates: Sequence[InputScheme], rtol: float = DEFAULT_TIE_RTOL
 ) -> tuple[SchemeScore, ...]:
@@ -80,8 +91,7 @@ def rank_schemes(
     """
     if not candidates:
         raise InvalidInputError("no candidate schemes to rank")
-    if not 0 <= rtol < 1:
-        raise InvalidParameterError(f"tie tolerance must lie in [0, 1), got {rtol}")
+    _check_tie_rtol(rtol)
     values = [scheme_index(variances, s) for s in candidates]
     order = sorted(range(len(candidates)), key=lambda k: (values[k], candidates[k].table_key()))
     groups: list[list[int]] = []
@@ -280,11 +290,15 @@ def _solve_jobs(
         futures = {pool.submit(_worker_solve, robot.parameters, trajectory, job): k
                    for k, job in enumerate(jobs)}
         results: dict[int, tuple[TrajectoryIKResult, dict[str, Any]]] = {}
-        for future in as_completed(futures):
-            results[futures[future]] = future.result()
-            if progress is not None:
-                for i in range(trajectory.n_points):
-                    progress(i)
+        try:
+            for future in as_completed(futures):
+                results[futures[future]] = future.result()
+                if progress is not None:
+                    for i in range(trajectory.n_points):
+                        progress(i)
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
     return [results[k] for k in range(len(jobs))]
 
 
@@ -333,6 +347,12 @@ def select_scheme(
         raise InvalidParameterError(f"workers must be >= 1, got {workers}")
     if not solvers:
         raise InvalidInputError("at least one solver is needed")
+    for name in solvers:
+        if name not in SOLVERS:
+            raise UnknownNameError("solver", name, SOLVERS)
+    if difference not in DIFFERENCES:
+        raise UnknownNameError("difference method", difference, DIFFERENCES)
+    _check_tie_rtol(tie_rtol)
     if not seeds:
         raise InvalidInputError("at least one seed is needed")
     if candidates is None:

@@ -142,3 +142,17 @@ def test_failures_cross_process_boundaries() -> None:
     assert "point 7 (arm 2)" in str(error)
     unknown = pickle.loads(pickle.dumps(UnknownNameError("solver", "x", ["a", "b"])))
     assert str(unknown) == "unknown solver 'x'; available: a, b"
+
+
+def test_bad_arguments_fail_before_solving(robot) -> None:
+    from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
+
+    traj = paper_trajectory("z0")
+    with pytest.raises(UnknownNameError, match="available: ipopt, pso, qp"):
+        select_scheme(robot, traj, ("ipopt", "lbfgs"))
+    with pytest.raises(UnknownNameError, match="difference method"):
+        select_scheme(robot, traj, ("ipopt",), difference="spline")
+    with pytest.raises(InvalidParameterError):
+        select_scheme(robot, traj, ("ipopt",), tie_rtol=2.0)
+    with pytest.raises(InvalidParameterError):
+        select_scheme(robot, traj, ("ipopt",), workers=0)
