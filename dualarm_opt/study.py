@@ -3,8 +3,8 @@
 Enumerates the schemes (Table 2), solves both paper trajectories with each
 solver, ranks the candidates (Table 1) and writes tables, figures and a
 report that sets the paper's published numbers beside the measured ones.
-Every file except the run-time and version lines of the report depends only
-on the settings and seeds.
+Every file except the timing and version lines of the report depends only on
+the settings and seeds, not on the number of worker processes.
 """
 
 from __future__ import annotations
@@ -157,21 +157,24 @@ def _versions() -> str:
     return f"Python {platform.python_version()}; " + ", ".join(found)
 
 
-def _report(study_enum: SchemeEnumeration, selections: Mapping[str, SelectionResult],
-            seeds: Sequence[int], run_time_s: float) -> str:
-    lines = [
-        "# dualarm_opt: the paper's study reproduced", "",
+def _report_schemes(enumeration: SchemeEnumeration) -> list[str]:
+    return [
         "## Input schemes (screw theory, section 2.1)", "",
         "| quantity | paper | this run |", "|---|---|---|",
-        f"| rank-6 passive sets of 3003 | {PAPER_RANK6_COUNT} | {study_enum.rank6_count} |",
-        f"| balanced schemes (4 per arm) | {PAPER_BALANCED_COUNT} | {len(study_enum.balanced)} |",
-        f"| candidates (score >= 44) | {PAPER_CANDIDATE_COUNT} | {len(study_enum.candidates)} |",
+        f"| rank-6 passive sets of 3003 | {PAPER_RANK6_COUNT} | {enumeration.rank6_count} |",
+        f"| balanced schemes (4 per arm) | {PAPER_BALANCED_COUNT} | {len(enumeration.balanced)} |",
+        f"| candidates (score >= 44) | {PAPER_CANDIDATE_COUNT} | {len(enumeration.candidates)} |",
         "", "### Table 2: balanced schemes (candidates marked *)", "",
         "| # | actuated joints | labels | score | conditioning |", "|---|---|---|---|---|",
-        *[f"| {k + 1}{'*' if s in study_enum.candidates else ''} | "
+        *[f"| {k + 1}{'*' if s in enumeration.candidates else ''} | "
           f"{' '.join(map(str, s.joints))} | {s.label} | {s.score} | "
-          f"{study_enum.conditioning[s]:.3e} |" for k, s in enumerate(study_enum.balanced)],
+          f"{enumeration.conditioning[s]:.3e} |" for k, s in enumerate(enumeration.balanced)],
         "", "The same in `table2.csv`; the candidates alone in `candidates.csv`.", "",
+    ]
+
+
+def _report_ik(selections: Mapping[str, SelectionResult]) -> list[str]:
+    lines = [
         "## Inverse kinematics (section 2.2)", "",
         f"The paper reports errors of order {PAPER_ERROR_CLAIM_MM:g} mm for its PSO.", "",
         "| trajectory | solver | max position error [mm] | median [mm] "
@@ -185,40 +188,58 @@ def _report(study_enum: SchemeEnumeration, selections: Mapping[str, SelectionRes
                 f"| {traj} | {name} | {ik.position_error_mm.max():.3e} | "
                 f"{np.median(ik.position_error_mm):.3e} | {ik.orientation_error_rad.max():.3e} | "
                 f"{ik.solve_time_s.sum():.3f} |")
-    lines += ["", "Joint angles: `<trajectory>_joints_<solver>.csv`; pose errors: "
-              "`<trajectory>_errors_<solver>.csv`; planned vs solved: "
-              "`<trajectory>_fig4_planned_vs_solved.png`; joint curves (Figs. 6-9): "
-              "`<trajectory>_motion_<solver>_arm<n>.png`.", "",
-              "## Best schemes (Table 1, section 3)", "",
-              "| trajectory | solver | best (ties joined by =) | Q [rad²/s⁴] | paper's best "
-              "| its rank here |", "|---|---|---|---|---|---|"]
+    return [*lines, "", "Joint angles: `<trajectory>_joints_<solver>.csv`; pose errors: "
+            "`<trajectory>_errors_<solver>.csv`; planned vs solved: "
+            "`<trajectory>_fig4_planned_vs_solved.png`; joint curves (Figs. 6-9): "
+            "`<trajectory>_motion_<solver>_arm<n>.png`.", ""]
+
+
+def _report_table1(selections: Mapping[str, SelectionResult], seeds: Sequence[int]) -> list[str]:
+    lines = ["## Best schemes (Table 1, section 3)", "",
+             "| trajectory | solver | best (ties joined by =) | Q [rad²/s⁴] | paper's best "
+             "| its rank here |", "|---|---|---|---|---|---|"]
     for traj, result in selections.items():
         paper = PAPER_TABLE1[traj]
         for name, selection in result.selections.items():
             lines.append(f"| {traj} | {name} | {best_labels(selection)} | "
                          f"{selection.scores[0].q_index:.4e} | {paper.label} | "
                          f"{selection.score_of(paper).rank} |")
-    lines += [""]
+    lines.append("")
+    z0, z1000 = PAPER_TABLE1["z0"], PAPER_TABLE1["z1000"]
     for traj, result in selections.items():
         agree = "agree" if result.best_agree else "disagree"
         taus = ", ".join(f"{a} vs {b}: {t:.3f}" for (a, b), t in result.kendall_tau.items())
         lines.append(f"- **{traj}**: the solvers' best schemes {agree}; Kendall tau {taus}.")
+        for name, selection in result.selections.items():
+            tied = z1000 in selection.score_of(z0).tied_with
+            lines.append(f"  Under {name}, the paper's Z = 0 and Z = 1000 schemes "
+                         f"{'tie' if tied else 'do not tie'} on this trajectory.")
         for study in result.seed_studies.values():
             lines.append(f"  {study.verdict} (seeds {', '.join(map(str, seeds))}).")
-        singular = result.singular_candidates
         worst = min(result.path_checks, key=lambda c: c.worst_conditioning)
         lines.append(
-            f"  Candidates singular on the path: {len(singular)}; worst conditioning "
-            f"{worst.worst_conditioning:.3e} ({worst.scheme.label}, point {worst.worst_index}).")
-    lines += ["", "Q per candidate and solver: `<trajectory>_selection.csv` and "
-              "`<trajectory>_q_per_scheme.png`; best per trajectory: `table1.csv`.", "",
-              "## Deviations from the paper", ""]
-    lines += [f"- {d}" for d in DEVIATIONS]
+            f"  Candidates singular on the path: {len(result.singular_candidates)}; worst "
+            f"conditioning {worst.worst_conditioning:.3e} ({worst.scheme.label}, point "
+            f"{worst.worst_index}).")
+    return [*lines, "", "Q per candidate and solver: `<trajectory>_selection.csv` and "
+            "`<trajectory>_q_per_scheme.png`; best per trajectory: `table1.csv`.", ""]
+
+
+def _report(enumeration: SchemeEnumeration, selections: Mapping[str, SelectionResult],
+            seeds: Sequence[int], run_time_s: float) -> str:
     first = next(iter(selections.values()))
-    lines += ["", "## Run", ""]
-    lines += [f"- {name} settings: `{dict(sel.options)}`" for name, sel in first.selections.items()]
-    lines += [f"- Seeds (pso): {list(seeds)}", f"- Run time: {run_time_s:.1f} s",
-              f"- Versions: {_versions()}", ""]
+    lines = [
+        "# dualarm_opt: the paper's study reproduced", "",
+        *_report_schemes(enumeration),
+        *_report_ik(selections),
+        *_report_table1(selections, seeds),
+        "## Deviations from the paper", "",
+        *[f"- {d}" for d in DEVIATIONS],
+        "", "## Run", "",
+        *[f"- {name} settings: `{dict(sel.options)}`" for name, sel in first.selections.items()],
+        f"- Seeds (pso): {list(seeds)}", f"- Run time: {run_time_s:.1f} s",
+        f"- Versions: {_versions()}", "",
+    ]
     return "\n".join(lines)
 
 
