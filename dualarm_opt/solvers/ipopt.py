@@ -84,6 +84,7 @@ class IpoptSolver(IKSolver):
                "g": ca.vertcat(*constraints)}
         options: dict[str, Any] = {
             "print_time": False,
+            "calc_lam_p": False,  # multipliers of the parameters are not needed
             "ipopt": {
                 "print_level": 5 if self.verbose else 0,
                 "sb": "yes",
