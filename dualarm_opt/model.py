@@ -34,12 +34,6 @@ PAPER_UPPER_LIMITS_RAD: tuple[float, ...] = (
 )
 
 
-def rot_x(angle_rad: float) -> FloatArray:
-    """Rotation matrix about X by ``angle_rad`` [rad]."""
-    c, s = np.cos(angle_rad), np.sin(angle_rad)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
 def rot_y(angle_rad: float) -> FloatArray:
     """Rotation matrix about Y by ``angle_rad`` [rad]."""
     c, s = np.cos(angle_rad), np.sin(angle_rad)
