@@ -36,7 +36,7 @@ from dualarm_opt.selection import (
 )
 from dualarm_opt.solvers import SOLVERS, TrajectoryIKResult, make_solver, solve_trajectory
 from dualarm_opt.study import run_paper_study
-from dualarm_opt.trajectory import PAPER_TRAJECTORIES, get_trajectory
+from dualarm_opt.trajectory import PAPER_POINTS, PAPER_TRAJECTORIES, get_trajectory
 
 PROG = "dualarm-opt"
 #: Default worker processes: the machine's cores, at most 2 (2 solvers x seeds per trajectory).
@@ -261,7 +261,7 @@ def _cmd_select(args: argparse.Namespace) -> int:
 def _cmd_paper(args: argparse.Namespace) -> int:
     solvers = ("pso", "ipopt")
     seeds = tuple(range(args.seed, args.seed + args.seeds))
-    total = len(PAPER_TRAJECTORIES) * _runs(solvers, args.seeds) * 91
+    total = len(PAPER_TRAJECTORIES) * _runs(solvers, args.seeds) * PAPER_POINTS
     with progress_bar(total, "paper study") as step:
         study = run_paper_study(args.out, solvers=solvers, seeds=seeds,
                                 solver_options=_pso_options(args), workers=args.workers,
