@@ -45,8 +45,15 @@ nb_execution_raise_on_error = True
 nb_execution_timeout = 600
 nb_merge_streams = True
 
-# The notebooks live in ../notebooks; copy them next to the sources for the build.
-_target = HERE / "notebooks"
-if _target.exists():
-    shutil.rmtree(_target)
-shutil.copytree(HERE.parent / "notebooks", _target, ignore=shutil.ignore_patterns(".*"))
+
+
+def _copy_notebooks(app: object) -> None:
+    """Copy ../notebooks next to the sources when a build starts (not when conf.py is imported)."""
+    target = HERE / "notebooks"
+    if target.exists():
+        shutil.rmtree(target)
+    shutil.copytree(HERE.parent / "notebooks", target, ignore=shutil.ignore_patterns(".*"))
+
+
+def setup(app: object) -> None:
+    app.connect("config-inited", lambda app, config: _copy_notebooks(app))  # type: ignore[attr-defined]

@@ -1,7 +1,9 @@
 """Command-line interface ``dualarm-opt``.
 
-Bad input ends with one line on stderr and exit code 2, a failed computation
-(for example an unreachable trajectory point) with exit code 1; never a traceback.
+Bad input ends with one line on stderr and exit code 2; a failed computation
+(an unreachable trajectory point) with one line and exit code 1; Ctrl-C with
+130 and SIGTERM with 143, after removing any half-written output; a closed
+pipe (``dualarm-opt ... | head -1``) quietly with 141. Never a traceback.
 """
 
 from __future__ import annotations
@@ -9,17 +11,23 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
+import threading
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
-from pathlib import Path
+from types import FrameType
 from typing import Any, NoReturn
 
 import numpy as np
 from tqdm import tqdm
 
+from dualarm_opt import __version__
+from dualarm_opt.checks import MAX_SEEDS
 from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
-from dualarm_opt.model import N_JOINTS, DualArmRobot, FloatArray, load_configuration
+from dualarm_opt.metrics import DIFFERENCES
+from dualarm_opt.model import DualArmRobot, FloatArray, load_configuration
+from dualarm_opt.outputs import check_output_file, write_atomic
 from dualarm_opt.screws import (
     DEFAULT_MIN_SCORE,
     DEFAULT_PER_ARM,
@@ -29,13 +37,13 @@ from dualarm_opt.screws import (
 )
 from dualarm_opt.selection import (
     STOCHASTIC_SOLVERS,
+    SchemeScore,
     SelectionResult,
     best_labels,
-    q_table,
     select_scheme,
 )
 from dualarm_opt.solvers import SOLVERS, TrajectoryIKResult, make_solver, solve_trajectory
-from dualarm_opt.study import run_paper_study
+from dualarm_opt.study import csv_text, error_rows, joint_rows, run_paper_study
 from dualarm_opt.trajectory import PAPER_POINTS, PAPER_TRAJECTORIES, get_trajectory
 
 PROG = "dualarm-opt"
@@ -44,10 +52,16 @@ DEFAULT_WORKERS = max(1, min(2, os.cpu_count() or 1))
 NAMED_CONFIGURATIONS: dict[str, Callable[[DualArmRobot], FloatArray]] = {
     "paper-initial": lambda robot: robot.initial_configuration(),
 }
+#: Exit codes besides 0 (success), 1 (failed computation) and 2 (bad input).
+EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_BROKEN_PIPE = 130, 143, 141
 
 
 class CliError(DualArmOptError):
     """A command-line argument is invalid."""
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived; raised like :class:`KeyboardInterrupt` so clean-up runs."""
 
 
 def _configuration(robot: DualArmRobot, spec: str) -> FloatArray:
@@ -58,9 +72,10 @@ def _configuration(robot: DualArmRobot, spec: str) -> FloatArray:
     raise UnknownNameError("configuration", spec, [*NAMED_CONFIGURATIONS, "FILE.json"])
 
 
-def scheme_json(scheme: InputScheme) -> dict[str, Any]:
-    """JSON form of a scheme: 1-based joints and score."""
-    return {"joints": list(scheme.joints), "score": scheme.score}
+def scheme_json(scheme: InputScheme, **extra: Any) -> dict[str, Any]:
+    """JSON form of a scheme: 1-based joints, paper labels, score and any extra fields."""
+    return {"joints": list(scheme.joints), "labels": list(scheme.labels),
+            "score": scheme.score, **extra}
 
 
 def scheme_table(
@@ -81,21 +96,19 @@ def scheme_table(
 
 def enumeration_summary(result: SchemeEnumeration) -> str:
     """Counts and Table-2-like listing of an enumeration."""
-    return "\n".join(
-        [
-            f"passive sets tried:    {result.n_subsets}",
-            f"rank-6 passive sets:   {result.rank6_count}   (paper: 158)",
-            f"balanced ({result.per_limb} per arm):  {len(result.balanced)}   "
-            "(paper, 4 per arm: 58)",
-            f"candidates (>= {result.min_score}):   {len(result.candidates)}   (paper, >= 44: 26)",
-            "",
-            "Balanced schemes (Table 2 order):",
-            scheme_table(
-                result.balanced,
-                {"conditioning": [f"{result.conditioning[s]:.3e}" for s in result.balanced]},
-            ),
-        ]
-    )
+    lines = [
+        f"passive sets tried:    {result.n_subsets}",
+        f"rank-6 passive sets:   {result.rank6_count}   (paper: 158)",
+        f"balanced ({result.per_limb} per arm):  {len(result.balanced)}   (paper, 4 per arm: 58)",
+        f"candidates (>= {result.min_score}):   {len(result.candidates)}   (paper, >= 44: 26)",
+    ]
+    if not result.balanced:
+        return "\n".join([*lines, "", "No balanced scheme is valid at this configuration."])
+    return "\n".join([
+        *lines, "", "Balanced schemes (Table 2 order):",
+        scheme_table(result.balanced,
+                     {"conditioning": [f"{result.conditioning[s]:.3e}" for s in result.balanced]}),
+    ])
 
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
@@ -105,12 +118,17 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
         min_score=args.min_score, per_arm=args.per_arm,
     )
     if args.json:
+        def as_json(s: InputScheme) -> dict[str, Any]:
+            return scheme_json(s, conditioning=result.conditioning[s])
+
         print(json.dumps({
             "configuration_rad": np.asarray(result.configuration_rad).tolist(),
             "n_subsets": result.n_subsets,
             "rank6_count": result.rank6_count,
-            "balanced": [scheme_json(s) for s in result.balanced],
-            "candidates": [scheme_json(s) for s in result.candidates],
+            "per_arm": result.per_limb,
+            "min_score": result.min_score,
+            "balanced": [as_json(s) for s in result.balanced],
+            "candidates": [as_json(s) for s in result.candidates],
         }, indent=2))
     else:
         print(enumeration_summary(result))
@@ -125,56 +143,79 @@ def progress_bar(total: int, description: str) -> Iterator[Callable[[int], None]
         yield lambda _index: bar.update(1)
 
 
+def _stats(values: FloatArray) -> dict[str, float]:
+    return {"max": float(values.max()), "median": float(np.median(values))}
+
+
 def ik_summary(result: TrajectoryIKResult) -> dict[str, Any]:
-    """Accuracy and timing figures of a trajectory solve."""
+    """Accuracy, closure and timing figures of a trajectory solve."""
     times = result.solve_time_s.sum(axis=1)
     return {
         "solver": result.solver,
         "trajectory": result.trajectory.name,
         "points": result.trajectory.n_points,
         "all_success": result.all_success,
-        "position_error_mm": {"max": float(result.position_error_mm.max()),
-                              "median": float(np.median(result.position_error_mm))},
-        "orientation_error_rad": {"max": float(result.orientation_error_rad.max()),
-                                  "median": float(np.median(result.orientation_error_rad))},
+        "arm_points": int(result.success.size),
+        "pose_reached": int(result.success.sum()),
+        "position_reached": int(result.position_reached.sum()),
+        "orientation_enforced": result.pins_orientation,
+        "position_error_mm": _stats(result.position_error_mm),
+        "orientation_error_rad": _stats(result.orientation_error_rad),
+        "closure_gap_mm": _stats(result.closure_gap_mm),
+        "closure_angle_rad": _stats(result.closure_angle_rad),
+        "platform_error_mm": _stats(result.platform_error_mm),
+        "platform_angle_rad": _stats(result.platform_angle_rad),
         "time_s": {"total": float(times.sum()), "per_point_median": float(np.median(times))},
     }
 
 
-def write_joint_csv(path: str, q_rad: FloatArray) -> None:
-    """Write joint angles (n, 14) [rad] as CSV with a header ``point,q1_rad,...``."""
-    header = "point," + ",".join(f"q{j + 1}_rad" for j in range(N_JOINTS))
-    rows = np.column_stack([np.arange(q_rad.shape[0]), q_rad])
-    try:
-        np.savetxt(path, rows, delimiter=",", header=header, comments="",
-                   fmt=["%d"] + ["%.17g"] * N_JOINTS)
-    except OSError as exc:
-        raise CliError(f"cannot write {path}: {exc}") from exc
+def ik_text(summary: Mapping[str, Any]) -> list[str]:
+    """The summary of :func:`ik_summary` as lines of text; "reached" only when it is."""
+    n, reached, total = summary["points"], summary["pose_reached"], summary["arm_points"]
+    head = f"{summary['solver']} on {summary['trajectory']}: {n} points, "
+    if summary["all_success"]:
+        head += "both arms reach the pose at every point"
+    else:
+        head += (f"pose reached at {reached} of {total} arm-points (position within tolerance "
+                 f"at {summary['position_reached']})")
+        if not summary["orientation_enforced"]:
+            head += "; the objective does not enforce the orientation"
+    rows = [("position error", "position_error_mm", "mm"),
+            ("orientation error", "orientation_error_rad", "rad"),
+            ("closure gap", "closure_gap_mm", "mm"),
+            ("closure angle", "closure_angle_rad", "rad"),
+            ("platform vs plan", "platform_error_mm", "mm"),
+            ("platform angle", "platform_angle_rad", "rad")]
+    lines = [head]
+    for label, key, unit in rows:
+        lines.append(f"{label:<18}max {summary[key]['max']:.3e} {unit:<4} "
+                     f"median {summary[key]['median']:.3e} {unit}")
+    t = summary["time_s"]
+    lines.append(f"{'solve time':<18}total {t['total']:.3f} s    per point median "
+                 f"{t['per_point_median'] * 1e3:.3f} ms")
+    return lines
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
-    if args.out and not Path(args.out).resolve().parent.is_dir():
-        raise CliError(f"cannot write {args.out}: its folder does not exist")
+    out = check_output_file(args.out, force=args.force) if args.out else None
     robot = DualArmRobot()
     trajectory = get_trajectory(args.trajectory)
     solver = make_solver(args.solver, robot)
     with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
         result = solve_trajectory(solver, trajectory, seed=args.seed, progress=step)
     summary = ik_summary(result)
-    if args.out:
-        write_joint_csv(args.out, result.q_rad)
+    if out is not None:
+        rows = joint_rows(result.q_rad)
+        if args.errors:
+            rows = [{**row, **{k: v for k, v in errors.items() if k != "point"}}
+                    for row, errors in zip(rows, error_rows(result), strict=True)]
+        write_atomic(out, csv_text(rows))
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
-        pos, rot = summary["position_error_mm"], summary["orientation_error_rad"]
-        t = summary["time_s"]
-        print(f"{args.solver} on {trajectory.name}: {trajectory.n_points} points, both arms solved")
-        print(f"position error    max {pos['max']:.3e} mm   median {pos['median']:.3e} mm")
-        print(f"orientation error max {rot['max']:.3e} rad  median {rot['median']:.3e} rad")
-        print(f"solve time        total {t['total']:.3f} s    per point median "
-              f"{t['per_point_median'] * 1e3:.3f} ms")
-        if args.out:
-            print(f"joint angles written to {args.out}")
+        print("\n".join(ik_text(summary)))
+        if out is not None:
+            print(f"joint angles{' and errors' if args.errors else ''} written to {out}")
     return 0
 
 
@@ -192,19 +233,39 @@ def _runs(solvers: Sequence[str], seeds: int) -> int:
     return sum(seeds if name in STOCHASTIC_SOLVERS else 1 for name in solvers)
 
 
+def _score_json(score: SchemeScore) -> dict[str, Any]:
+    return {"Q_rad2_s4": score.q_index, "rank": score.rank,
+            "tied_with": [list(s.joints) for s in score.tied_with]}
+
+
 def selection_json(result: SelectionResult) -> dict[str, Any]:
-    """JSON form of a selection: Q and ranks per solver, ties, agreement, conditioning."""
+    """JSON form of a selection: every scheme as joints and labels, ties explicit."""
+    checks = {c.scheme: c for c in result.path_checks}
+    candidates = []
+    for scheme in result.candidates:
+        per_solver: dict[str, Any] = {}
+        for name, selection in result.selections.items():
+            per_solver[name] = _score_json(selection.score_of(scheme))
+            study = result.seed_studies.get(name)
+            if study is not None:
+                per_solver[name]["seed_mean"] = {**_score_json(study.mean_score_of(scheme)),
+                                                 "Q_std_rad2_s4": study.q_std[scheme]}
+        candidates.append(scheme_json(
+            scheme, worst_conditioning=checks[scheme].worst_conditioning,
+            valid_along_path=checks[scheme].valid_everywhere, solvers=per_solver))
     return {
         "trajectory": result.trajectory.name,
         "tie_rtol": result.tie_rtol,
-        "candidates": q_table(result),
+        "candidates": candidates,
         "best": {name: [scheme_json(s) for s in sel.best]
                  for name, sel in result.selections.items()},
         "best_agree": result.best_agree,
         "kendall_tau": {f"{a}-{b}": t for (a, b), t in result.kendall_tau.items()},
         "seeds": {name: {"verdict": st.verdict, "stable": st.stable,
-                         "best_counts": [{**scheme_json(s), "count": c}
-                                         for s, c in st.best_counts.items()]}
+                         "mean_best": [scheme_json(s) for s in st.mean_best],
+                         "lead_is_significant": st.lead_is_significant,
+                         "per_seed": [{"seed": r.seed, "best": [scheme_json(s) for s in r.best]}
+                                      for r in st.runs]}
                   for name, st in result.seed_studies.items()},
         "singular_candidates": [scheme_json(s) for s in result.singular_candidates],
     }
@@ -212,20 +273,32 @@ def selection_json(result: SelectionResult) -> dict[str, Any]:
 
 def selection_text(result: SelectionResult) -> str:
     """Table of candidates with Q and rank per solver, then the verdicts."""
-    names = list(result.selections)
     extra: dict[str, list[str]] = {}
-    for name in names:
-        scores = [result.selections[name].score_of(s) for s in result.candidates]
-        extra[f"Q {name}"] = [f"{sc.q_index:.4e}" for sc in scores]
+    for name, selection in result.selections.items():
+        study = result.seed_studies.get(name)
+        if study is None:
+            scores = [selection.score_of(s) for s in result.candidates]
+            extra[f"Q {name}"] = [f"{sc.q_index:.4e}" for sc in scores]
+        else:
+            scores = [study.mean_score_of(s) for s in result.candidates]
+            extra[f"Q {name} mean"] = [f"{sc.q_index:.4e}" for sc in scores]
+            extra[f"Q {name} std"] = [f"{study.q_std[s]:.1e}" for s in result.candidates]
         extra[f"rank {name}"] = [f"{sc.rank}{'=' if sc.tied_with else ''}" for sc in scores]
     checks = {c.scheme: c for c in result.path_checks}
     extra["conditioning"] = [f"{checks[s].worst_conditioning:.2e}" for s in result.candidates]
-    lines = [f"Trajectory {result.trajectory.name}: Q [rad^2/s^4] per candidate "
+    lines = [f"Trajectory {result.trajectory.name}: Q [rad^2/s^4] per candidate, averaged over "
+             f"the seeds for {', '.join(result.seed_studies) or 'no solver'} "
              f"(= marks a tie within rtol {result.tie_rtol:g})", "",
              scheme_table(result.candidates, extra), ""]
-    for name in names:
-        lines.append(f"best under {name}: {best_labels(result.selections[name])}")
-    lines.append(f"solvers agree on a best scheme: {'yes' if result.best_agree else 'no'}")
+    for name, selection in result.selections.items():
+        study = result.seed_studies.get(name)
+        if study is None:
+            lines.append(f"best under {name}: {best_labels(selection)}")
+        else:
+            lines.append(f"best under {name} by mean Q over {len(study.runs)} seeds: "
+                         f"{' = '.join(s.label for s in study.mean_best)}")
+    lines.append(f"solvers agree on a best scheme (first run of each): "
+                 f"{'yes' if result.best_agree else 'no'}")
     for (a, b), tau in result.kendall_tau.items():
         lines.append(f"Kendall tau {a} vs {b}: {tau:.3f}")
     lines += [st.verdict for st in result.seed_studies.values()]
@@ -246,7 +319,7 @@ def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
 
 def _cmd_select(args: argparse.Namespace) -> int:
     robot = DualArmRobot()
-    trajectory = get_trajectory(args.trajectory)
+    trajectory = get_trajectory(args.trajectory, min_points=DIFFERENCES["forward"])
     solvers = _solver_list(args.solvers)
     seeds = tuple(range(args.seed, args.seed + args.seeds))
     total = _runs(solvers, args.seeds) * trajectory.n_points
@@ -271,25 +344,29 @@ def _cmd_paper(args: argparse.Namespace) -> int:
           f"{len(study.enumeration.candidates)} (paper 26)")
     for traj, result in study.selections.items():
         for name, selection in result.selections.items():
-            print(f"{traj} {name:>5}: best {best_labels(selection)}")
+            seed_study = result.seed_studies.get(name)
+            best = (" = ".join(s.label for s in seed_study.mean_best) + " (mean over seeds)"
+                    if seed_study else best_labels(selection))
+            print(f"{traj} {name:>5}: best {best}")
     print(f"{len(study.files)} files written to {study.out_dir} in {study.run_time_s:.1f} s; "
           f"see {study.out_dir / 'report.md'}")
     return 0
 
 
-def _pso_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--seeds", type=_positive_int, default=3,
-                        help="number of PSO seeds (default 3)")
-    parser.add_argument("--seed", type=_non_negative_int, default=0, help="first seed (default 0)")
-    parser.add_argument("--pso-particles", type=_positive_int,
-                        help="PSO swarm size (default 500, the paper's)")
-    parser.add_argument("--pso-iterations", type=_positive_int,
-                        help="PSO iteration cap (default 100)")
-    parser.add_argument("--pso-tolerance-mm", type=_positive_float,
-                        help="PSO acceptance tolerance on the position error [mm] (default 1)")
-    parser.add_argument("--workers", type=_positive_int, default=DEFAULT_WORKERS,
-                        help="processes for the trajectory solves; results do not depend on "
-                             f"it (default {DEFAULT_WORKERS})")
+def _int_in(minimum: int, maximum: int | None = None) -> Callable[[str], int]:
+    """An argparse type: an integer within [minimum, maximum], with a message saying so."""
+    bound = f">= {minimum}" if maximum is None else f"between {minimum} and {maximum}"
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+        if value < minimum or (maximum is not None and value > maximum):
+            raise argparse.ArgumentTypeError(f"must be {bound}, got {value}")
+        return value
+
+    return parse
 
 
 def _positive_float(text: str) -> float:
@@ -302,25 +379,33 @@ def _positive_float(text: str) -> float:
     return value
 
 
-def _positive_int(text: str) -> int:
-    value = _non_negative_int(text)
-    if value == 0:
-        raise argparse.ArgumentTypeError("must be >= 1")
-    return value
-
-
-def _non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
-    return value
+def _pso_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--seeds", type=_int_in(1, MAX_SEEDS), default=3,
+                        help=f"number of PSO seeds, 1 to {MAX_SEEDS} (default 3)")
+    parser.add_argument("--seed", type=_int_in(0), default=0, help="first seed (default 0)")
+    parser.add_argument("--pso-particles", type=_int_in(2),
+                        help="PSO swarm size (default 500, the paper's)")
+    parser.add_argument("--pso-iterations", type=_int_in(1),
+                        help="PSO iteration cap (default 100)")
+    parser.add_argument("--pso-tolerance-mm", type=_positive_float,
+                        help="PSO acceptance tolerance on the position error [mm] (default 1)")
+    parser.add_argument("--workers", type=_int_in(1), default=DEFAULT_WORKERS,
+                        help="processes for the trajectory solves; results do not depend on "
+                             f"it (default {DEFAULT_WORKERS})")
 
 
 class _Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line on stderr, exit code 2."""
+    """An argument parser whose help starts with its summary and whose errors are one line."""
+
+    def __init__(self, *args: Any, summary: str = "", **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", argparse.RawDescriptionHelpFormatter)
+        super().__init__(*args, **kwargs)
+        self.summary = summary
+
+    def format_help(self) -> str:
+        """The one-sentence summary, then argparse's usage, options and example."""
+        text = super().format_help()
+        return f"{self.summary}\n\n{text}" if self.summary else text
 
     def error(self, message: str) -> NoReturn:
         """Print ``prog: error: message`` and exit with code 2."""
@@ -334,35 +419,52 @@ def _trajectory_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _command(sub: Any, name: str, summary: str, example: str) -> _Parser:
+    parser: _Parser = sub.add_parser(name, help=summary, summary=summary,
+                                     epilog=f"example:\n  {example}")
+    return parser
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``dualarm-opt``."""
     parser = _Parser(
-        prog=PROG, description="Actuator input scheme selection for a dual-arm robot."
+        prog=PROG, summary="Choose which joints of the paper's dual-arm closed chain to actuate.",
+        epilog="example:\n  dualarm-opt paper --out paper-results",
     )
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = parser.add_subparsers(dest="command", parser_class=_Parser, title="commands",
+                                metavar="COMMAND")
 
-    schemes = sub.add_parser("schemes", help="enumerate valid input schemes (screw theory)")
+    schemes = _command(sub, "schemes", "List the valid 8-actuator schemes at a configuration "
+                       "(screw theory).", "dualarm-opt schemes --min-score 46 --json")
     schemes.add_argument(
         "--configuration", default="paper-initial",
         help="paper-initial or a JSON file {\"q\": [14 angles, rad]} (default: paper-initial)",
     )
-    schemes.add_argument("--min-score", type=_non_negative_int, default=DEFAULT_MIN_SCORE,
+    schemes.add_argument("--min-score", type=_int_in(0), default=DEFAULT_MIN_SCORE,
                          help=f"candidate score threshold (default {DEFAULT_MIN_SCORE})")
-    schemes.add_argument("--per-arm", type=_non_negative_int, default=DEFAULT_PER_ARM,
-                         help=f"actuators per arm of a balanced scheme (default {DEFAULT_PER_ARM})")
+    schemes.add_argument("--per-arm", type=_int_in(0), default=DEFAULT_PER_ARM,
+                         help="actuators per arm of a balanced scheme; 8 actuators over 2 arms "
+                              f"(default {DEFAULT_PER_ARM})")
     schemes.add_argument("--json", action="store_true", help="print one JSON object")
     schemes.set_defaults(func=_cmd_schemes)
 
-    ik = sub.add_parser("ik", help="inverse kinematics along a trajectory")
+    ik = _command(sub, "ik", "Solve the inverse kinematics of both arms along a trajectory.",
+                  "dualarm-opt ik --trajectory z1000 --solver ipopt --out q.csv --errors")
     _trajectory_argument(ik)
     ik.add_argument("--solver", default="ipopt", choices=sorted(SOLVERS),
                     help="IK solver (default ipopt)")
-    ik.add_argument("--seed", type=_non_negative_int, default=0, help="random seed (pso)")
+    ik.add_argument("--seed", type=_int_in(0), default=0, help="random seed (pso)")
     ik.add_argument("--json", action="store_true", help="print the summary as JSON")
     ik.add_argument("--out", metavar="FILE.csv", help="write the n x 14 joint angles [rad]")
+    ik.add_argument("--errors", action="store_true",
+                    help="add each point's pose errors and closure gap to --out")
+    ik.add_argument("--force", action="store_true", help="overwrite an existing --out file")
     ik.set_defaults(func=_cmd_ik)
 
-    select = sub.add_parser("select", help="rank the candidate schemes along a trajectory")
+    select = _command(sub, "select", "Rank the candidate schemes by Q along a trajectory, "
+                      "under each solver.", "dualarm-opt select --trajectory z1000 "
+                      "--solvers pso,ipopt --seeds 3")
     _trajectory_argument(select)
     select.add_argument("--solvers", default="pso,ipopt",
                         help="comma-separated solvers (default pso,ipopt)")
@@ -370,18 +472,25 @@ def build_parser() -> argparse.ArgumentParser:
     select.add_argument("--json", action="store_true", help="print one JSON object")
     select.set_defaults(func=_cmd_select)
 
-    paper = sub.add_parser("paper", help="reproduce the paper's whole study")
+    paper = _command(sub, "paper", "Reproduce the paper's whole study: tables, figures and a "
+                     "report.", "dualarm-opt paper --out paper-results --seeds 3")
     paper.add_argument("--out", default="paper-results", metavar="DIR",
-                       help="output folder (default paper-results)")
+                       help="output folder, replaced as a whole at the end (default "
+                            "paper-results)")
     _pso_arguments(paper)
     paper.set_defaults(func=_cmd_paper)
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; return the exit code (0 success, 1 failure, 2 bad input)."""
-    parser = build_parser()
+def _on_sigterm(signum: int, frame: FrameType | None) -> None:
+    raise Terminated
+
+
+def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
     args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 0
     try:
         return int(args.func(args))
     except IKFailedError as exc:
@@ -390,9 +499,34 @@ def main(argv: Sequence[str] | None = None) -> int:
     except DualArmOptError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; return the exit code (0 success, 1 failure, 2 bad input, see module)."""
+    parser = build_parser()
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _on_sigterm) if in_main_thread else None
+    try:
+        code = _run(parser, argv)
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return code
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
+    except Terminated:
+        print(f"{PROG}: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
+    except BrokenPipeError:
+        # The reader went away (``| head``): send the rest of stdout nowhere, quietly.
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError):  # stdout is not a file (for example in tests)
+            pass
+        return EXIT_BROKEN_PIPE
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

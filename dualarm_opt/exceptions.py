@@ -56,6 +56,10 @@ class InputFileError(DualArmOptError, ValueError):
     """A configuration or trajectory file is missing or malformed."""
 
 
+class OutputPathError(DualArmOptError, ValueError):
+    """An output file or folder cannot be written (checked before any work starts)."""
+
+
 class IKFailedError(DualArmOptError):
     """Inverse kinematics failed at a point of a trajectory.
 
@@ -71,6 +75,10 @@ class IKFailedError(DualArmOptError):
         Residual orientation error (geodesic angle) [rad].
     status
         The solver's status text.
+    solver
+        Registry name of the solver, when known.
+    seed
+        Seed of the trajectory solve, when known.
     """
 
     def __init__(
@@ -80,19 +88,32 @@ class IKFailedError(DualArmOptError):
         position_error_mm: float,
         orientation_error_rad: float,
         status: str,
+        solver: str | None = None,
+        seed: int | None = None,
     ) -> None:
         self.point_index = point_index
         self.arm = arm
         self.position_error_mm = position_error_mm
         self.orientation_error_rad = orientation_error_rad
         self.status = status
+        self.solver = solver
+        self.seed = seed
+        run = "" if solver is None else f" ({solver}" + ("" if seed is None else f", seed {seed}")
+        run += ")" if run else ""
         super().__init__(
-            f"inverse kinematics failed at point {point_index} (arm {arm}): "
+            f"inverse kinematics failed{run} at point {point_index} (arm {arm}): "
             f"position error {position_error_mm:.3g} mm, orientation error "
             f"{orientation_error_rad:.3g} rad ({status})"
         )
 
-    def __reduce__(self) -> tuple[type[IKFailedError], tuple[int, int, float, float, str]]:
+    def with_run(self, solver: str, seed: int) -> IKFailedError:
+        """The same failure, naming the solver and seed of the run."""
+        return IKFailedError(self.point_index, self.arm, self.position_error_mm,
+                             self.orientation_error_rad, self.status, solver, seed)
+
+    def __reduce__(
+        self,
+    ) -> tuple[type[IKFailedError], tuple[int, int, float, float, str, str | None, int | None]]:
         """Pickle with the constructor's arguments (for worker processes)."""
         return (type(self), (self.point_index, self.arm, self.position_error_mm,
-                             self.orientation_error_rad, self.status))
+                             self.orientation_error_rad, self.status, self.solver, self.seed))

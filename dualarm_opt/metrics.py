@@ -23,7 +23,9 @@ from dualarm_opt.model import FloatArray, as_array
 from dualarm_opt.screws import InputScheme
 from dualarm_opt.trajectory import Trajectory
 
-DIFFERENCES = ("forward", "central")
+#: Difference methods, each with the fewest trajectory points whose accelerations
+#: still have a sample variance (two samples): n - 2 forward, n central.
+DIFFERENCES = {"forward": 4, "central": 3}
 
 
 @dataclass(frozen=True)
@@ -34,6 +36,10 @@ class MotionProfile:
     ----------
     method
         ``"forward"`` (eq. 14) or ``"central"``.
+    position_times_s
+        Arrival time at each trajectory point [s].
+    position_rad
+        Joint angles, shape (n, n_joints) [rad].
     velocity_times_s, acceleration_times_s
         Time stamp of each sample [s] (segment starts for forward differences).
     velocity_rad_s
@@ -43,6 +49,8 @@ class MotionProfile:
     """
 
     method: str
+    position_times_s: FloatArray
+    position_rad: FloatArray
     velocity_times_s: FloatArray
     acceleration_times_s: FloatArray
     velocity_rad_s: FloatArray
@@ -76,11 +84,12 @@ def joint_motion(
         velocity = np.diff(q, axis=0) / dt
         acceleration = np.diff(velocity, axis=0) / dt[:-1]
         starts = trajectory.times_s[:-1]
-        return MotionProfile(method, starts, starts[:-1], velocity, acceleration)
+        return MotionProfile(method, trajectory.times_s, q, starts, starts[:-1], velocity,
+                             acceleration)
     times = trajectory.times_s
     velocity = np.gradient(q, times, axis=0)
     acceleration = np.gradient(velocity, times, axis=0)
-    return MotionProfile(method, times, times, velocity, acceleration)
+    return MotionProfile(method, times, q, times, times, velocity, acceleration)
 
 
 def acceleration_variance(acceleration_rad_s2: ArrayLike) -> FloatArray:

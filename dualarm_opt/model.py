@@ -8,7 +8,7 @@ FK by differentiation. Units: mm, rad.
 
 from __future__ import annotations
 
-import json
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -17,7 +17,9 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
+from dualarm_opt.files import number_array, read_json
 
 FloatArray = NDArray[np.float64]
 
@@ -74,7 +76,7 @@ def as_array(values: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray
     """
     try:
         array = np.asarray(values, dtype=float)
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise InvalidInputError(f"{name} is not numeric: {exc}") from exc
     if array.ndim != len(shape) or any(
         want not in (-1, got) for want, got in zip(shape, array.shape, strict=True)
@@ -133,23 +135,16 @@ class RobotParameters:
     )
 
     def __post_init__(self) -> None:
-        """Validate lengths, limits and the grasp rotation."""
+        """Validate lengths, limits and the grasp rotation; store them as floats and tuples."""
         for name in ("l1_mm", "m_mm", "l2_mm", "l3_mm"):
             value = getattr(self, name)
-            if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+            if not (is_real(value) and np.isfinite(value) and value > 0):
                 raise InvalidParameterError(
                     f"{name} must be a finite positive length [mm], got {value!r}"
                 )
-        lower = np.asarray(self.lower_limits_rad, dtype=float)
-        upper = np.asarray(self.upper_limits_rad, dtype=float)
-        if lower.shape != (JOINTS_PER_ARM,) or upper.shape != (JOINTS_PER_ARM,):
-            raise InvalidParameterError(
-                f"joint limits need {JOINTS_PER_ARM} values each, got "
-                f"{lower.shape[0] if lower.ndim else 0} and "
-                f"{upper.shape[0] if upper.ndim else 0}"
-            )
-        if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
-            raise InvalidParameterError("joint limits must be finite")
+            object.__setattr__(self, name, float(value))
+        lower = _limits(self.lower_limits_rad, "lower_limits_rad")
+        upper = _limits(self.upper_limits_rad, "upper_limits_rad")
         bad = np.flatnonzero(lower >= upper)
         if bad.size:
             j = int(bad[0])
@@ -157,10 +152,27 @@ class RobotParameters:
                 f"joint {j + 1}: lower limit {lower[j]:.6g} rad must be below "
                 f"upper limit {upper[j]:.6g} rad"
             )
+        object.__setattr__(self, "lower_limits_rad", tuple(lower.tolist()))
+        object.__setattr__(self, "upper_limits_rad", tuple(upper.tolist()))
         try:
-            as_rotations(np.asarray(self.grasp_rotation, dtype=float)[None], 1, "grasp_rotation")
-        except (InvalidInputError, ValueError) as exc:
+            grasp = as_rotations(np.asarray(self.grasp_rotation, dtype=float)[None], 1,
+                                 "grasp_rotation")[0]
+        except (InvalidInputError, TypeError, ValueError) as exc:
             raise InvalidParameterError(f"grasp_rotation must be a rotation matrix: {exc}") from exc
+        object.__setattr__(self, "grasp_rotation", tuple(map(tuple, grasp.tolist())))
+
+
+def _limits(values: object, name: str) -> FloatArray:
+    """One arm's joint limits as 7 finite floats [rad]."""
+    items = list(values) if isinstance(values, Sequence | np.ndarray) else None
+    if items is None or len(items) != JOINTS_PER_ARM or not all(map(is_real, items)):
+        raise InvalidParameterError(
+            f"{name} needs {JOINTS_PER_ARM} values (numbers [rad]), got {values!r}"
+        )
+    array = np.asarray(items, dtype=float)
+    if not np.all(np.isfinite(array)):
+        raise InvalidParameterError(f"{name} must be finite, got {values!r}")
+    return array
 
 
 class DualArmRobot:
@@ -180,6 +192,11 @@ class DualArmRobot:
     """
 
     def __init__(self, parameters: RobotParameters | None = None) -> None:
+        if parameters is not None and not isinstance(parameters, RobotParameters):
+            raise InvalidParameterError(
+                f"parameters must be a RobotParameters, got {type(parameters).__name__} "
+                f"{parameters!r}"
+            )
         self.parameters = parameters if parameters is not None else RobotParameters()
         self.lower_limits_rad = np.asarray(self.parameters.lower_limits_rad, dtype=float)
         self.upper_limits_rad = np.asarray(self.parameters.upper_limits_rad, dtype=float)
@@ -380,6 +397,30 @@ class DualArmRobot:
         centres = positions - np.einsum("naij,aj->nai", rotations, self.grasp_offsets_mm)
         return centres, rotations
 
+    def link_points(self, q: ArrayLike) -> FloatArray:
+        """Joint and link end points of both arms in the world frame, for drawing.
+
+        Parameters
+        ----------
+        q
+            14 joint angles [rad].
+
+        Returns
+        -------
+        Array (2, 5, 3) [mm]: per arm the base A_i, the ends of the three
+        parallelogram long sides (each of length l1 at its absolute angle
+        t2, t3, t4 in the vertical plane at azimuth t1), and the grasp point
+        B_i after the radial offset m.
+        """
+        qs = as_array(q, (N_JOINTS,), "q").reshape(N_ARMS, JOINTS_PER_ARM)
+        l1, m = self.parameters.l1_mm, self.parameters.m_mm
+        points = np.zeros((N_ARMS, 5, 3))
+        for arm, (qa, base) in enumerate(zip(qs, self.base_positions_mm, strict=True)):
+            radial = np.array([np.cos(qa[0]), np.sin(qa[0]), 0.0])
+            steps = [l1 * (np.cos(t) * radial + np.array([0.0, 0.0, np.sin(t)])) for t in qa[1:4]]
+            points[arm] = base + np.cumsum([np.zeros(3), *steps, m * radial], axis=0)
+        return points
+
     # ------------------------------------------------------ configurations
     def initial_configuration(self, parallelogram_rad: float = np.pi / 6) -> FloatArray:
         """The paper's initial configuration (eq. 1-2) for both arms [rad].
@@ -410,23 +451,14 @@ class DualArmRobot:
 def load_configuration(path: str | Path) -> FloatArray:
     """Read 14 joint angles [rad] from a JSON file ``{"q": [...]}``.
 
-    Raises :class:`InputFileError` on a missing or malformed file and
-    :class:`InvalidInputError` on a wrong length or NaN.
+    Raises :class:`InputFileError` on a missing or malformed file (including
+    angles given as strings or booleans) and :class:`InvalidInputError` on a
+    wrong length or NaN.
     """
-    file = Path(path)
-    try:
-        data = json.loads(file.read_text())
-    except FileNotFoundError as exc:
-        raise InputFileError(f"configuration file not found: {file}") from exc
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise InputFileError(f"cannot read configuration file {file}: {exc}") from exc
+    data = read_json(path, "configuration")
     if not isinstance(data, dict) or "q" not in data:
-        raise InputFileError(f"configuration file {file} needs a key 'q' with 14 angles [rad]")
-    if not isinstance(data["q"], list) or not all(
-        isinstance(v, int | float) and not isinstance(v, bool) for v in data["q"]
-    ):
-        raise InputFileError(f"'q' in {file} must be a list of numbers")
-    return as_array(data["q"], (N_JOINTS,), f"'q' in {file}")
+        raise InputFileError(f"configuration file {path} needs a key 'q' with 14 angles [rad]")
+    return as_array(number_array(data["q"], f"'q' in {path}", 1), (N_JOINTS,), f"'q' in {path}")
 
 
 class BatchEvaluator:

@@ -1,20 +1,37 @@
 """Figures of the paper study (matplotlib, no display needed).
 
 Every function returns a :class:`matplotlib.figure.Figure`; save it with
-``fig.savefig(path)``. Axes carry units.
+``fig.savefig(path)``. Axes carry units; joints are labelled with their
+1-based numbers (1-7 arm 1, 8-14 arm 2) and the paper's labels S11-S27.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from itertools import cycle
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from dualarm_opt.metrics import MotionProfile
 from dualarm_opt.model import JOINTS_PER_ARM, DualArmRobot
+from dualarm_opt.screws import InputScheme
 from dualarm_opt.selection import SelectionResult
 from dualarm_opt.solvers import TrajectoryIKResult
+
+IntArray = np.ndarray[tuple[int], np.dtype[np.int64]]
+
+#: Line styles that keep coinciding curves apart: each joint has its own pair.
+_STYLES = [("-", 2.2), ("--", 2.0), (":", 2.6), ("-.", 1.8), ((0, (5, 1)), 1.6),
+           ((0, (1, 1)), 2.2), ((0, (3, 1, 1, 1)), 1.6)]
+#: Below this platform error [mm] the symlog axis is linear, so exact zeros show as 0.
+_EXACT_MM = 1e-14
+
+
+def joint_label(joint: int) -> str:
+    """``"8 (S21)"`` for joint 8: the 1-based number and the paper's label."""
+    return f"{joint} (S{(joint - 1) // JOINTS_PER_ARM + 1}{(joint - 1) % JOINTS_PER_ARM + 1})"
 
 
 def plot_planned_vs_solved(
@@ -22,37 +39,50 @@ def plot_planned_vs_solved(
 ) -> Figure:
     """Planned platform path and the path reached by each solver (paper Fig. 4).
 
-    Left: the XY path [mm]. Right: the platform-centre error of each point
-    [mm], on a log scale, from each arm's FK.
+    Top view (X-Y) and side view (X-Z) of the platform centre implied by arm
+    1's FK, with the planned path drawn on top as a thin line; then the
+    platform-centre error of each point [mm] for the worst arm and the gap
+    between the two arms' platform centres, on a symmetric-log axis that is
+    linear below 1e-14 mm, so that exact zeros show as zeros.
     """
-    fig = Figure(figsize=(11, 4.5), layout="constrained")
-    path_ax, err_ax = fig.subplots(1, 2)
+    fig = Figure(figsize=(13, 4.6), layout="constrained")
+    top_ax, side_ax, err_ax = fig.subplots(1, 3)
     first = next(iter(results.values()))
     planned = first.trajectory.centres_mm
-    path_ax.plot(planned[:, 0], planned[:, 1], "k-", lw=3, alpha=0.3, label="planned")
-    markers = iter(["o", "x", "+", "s"])
-    for name, result in results.items():
+    markers = cycle(["o", "x", "+", "s"])
+    for k, (name, result) in enumerate(results.items()):
         centres, _ = robot.platform_poses(result.q_rad)
-        marker = next(markers, ".")
-        path_ax.plot(centres[:, 0, 0], centres[:, 0, 1], marker, ms=4, mfc="none",
-                     label=f"{name} (arm 1 FK)")
-        error = np.linalg.norm(centres - planned[:, None, :], axis=2).max(axis=1)
-        err_ax.semilogy(np.arange(len(error)), np.maximum(error, 1e-16), marker, ms=4,
-                        mfc="none", label=name)
-    path_ax.set_xlabel("X [mm]")
-    path_ax.set_ylabel("Y [mm]")
-    path_ax.set_aspect("equal", adjustable="datalim")
-    path_ax.set_title(f"Platform centre, trajectory {first.trajectory.name}")
-    path_ax.legend()
+        marker, colour = next(markers), f"C{k}"
+        for ax, (i, j) in ((top_ax, (0, 1)), (side_ax, (0, 2))):
+            ax.plot(centres[:, 0, i], centres[:, 0, j], marker, color=colour, ms=5, mfc="none",
+                    label=f"{name} (arm 1 FK)")
+        points = np.arange(result.trajectory.n_points)
+        err_ax.plot(points, result.platform_error_mm.max(axis=1), marker, color=colour, ms=4,
+                    mfc="none", label=f"{name}: worst arm vs planned")
+        err_ax.plot(points, result.closure_gap_mm, "-", color=colour, lw=1,
+                    label=f"{name}: arm 1 vs arm 2 (closure gap)")
+    for ax, (i, j), title in ((top_ax, (0, 1), "top view"), (side_ax, (0, 2), "side view")):
+        ax.plot(planned[:, i], planned[:, j], "k-", lw=0.8, zorder=5, label="planned")
+        ax.set_xlabel("X [mm]")
+        ax.set_ylabel(f"{'XYZ'[j]} [mm]")
+        ax.set_title(f"Platform centre, {title}, trajectory {first.trajectory.name}")
+        ax.legend(fontsize="small")
+    top_ax.set_aspect("equal", adjustable="datalim")
+    z = planned[:, 2]
+    side_ax.set_ylim(z.min() - 1500, z.max() + 1500)
+    err_ax.set_yscale("symlog", linthresh=_EXACT_MM)
+    err_ax.set_ylim(bottom=0)
     err_ax.set_xlabel("trajectory point")
-    err_ax.set_ylabel("platform centre error, worst arm [mm]")
-    err_ax.set_title("Solved vs planned")
-    err_ax.legend()
+    err_ax.set_ylabel("platform centre error [mm] (symlog: 0 is exact)")
+    err_ax.set_title("Solved vs planned, and closure of the chain")
+    err_ax.legend(fontsize="small", loc="center right")
     return fig
 
 
-def plot_joint_motion(profile: MotionProfile, arm: int, title: str) -> Figure:
-    """Velocity and acceleration curves of one arm's 7 joints (paper Figs. 6-9).
+def plot_joint_motion(
+    profile: MotionProfile, arm: int, title: str, actuated: InputScheme | None = None
+) -> Figure:
+    """Angle, velocity and acceleration curves of one arm's 7 joints (paper Figs. 6-9).
 
     Parameters
     ----------
@@ -62,43 +92,131 @@ def plot_joint_motion(profile: MotionProfile, arm: int, title: str) -> Figure:
         1 or 2.
     title
         Figure title.
+    actuated
+        A scheme whose actuated joints are drawn bold and marked ``actuated``
+        in the legend (for example the selected scheme).
+
+    Each joint has its own colour and line style, so curves that coincide
+    (the wrist joints under exact IK) stay distinguishable; the legend sits
+    beside the axes, off the curves.
     """
-    fig = Figure(figsize=(11, 6), layout="constrained")
-    vel_ax, acc_ax = fig.subplots(2, 1, sharex=True)
-    cols = slice((arm - 1) * JOINTS_PER_ARM, arm * JOINTS_PER_ARM)
-    for j, (v, a) in enumerate(zip(profile.velocity_rad_s[:, cols].T,
-                                   profile.acceleration_rad_s2[:, cols].T, strict=True)):
-        vel_ax.plot(profile.velocity_times_s, v, label=f"vel{j + 1}")
-        acc_ax.plot(profile.acceleration_times_s, a, label=f"acc{j + 1}")
+    fig = Figure(figsize=(12, 8), layout="constrained")
+    q_ax, vel_ax, acc_ax = fig.subplots(3, 1, sharex=True)
+    chosen = set(actuated.joints) if actuated is not None else set()
+    for k in range(JOINTS_PER_ARM):
+        col = (arm - 1) * JOINTS_PER_ARM + k
+        joint = col + 1
+        style, width = _STYLES[k]
+        bold = joint in chosen
+        label = joint_label(joint) + (", actuated" if bold else "")
+        kwargs = {"ls": style, "lw": width * (1.4 if bold else 0.8), "color": f"C{k}"}
+        q_ax.plot(profile.position_times_s, profile.position_rad[:, col], label=label, **kwargs)
+        vel_ax.plot(profile.velocity_times_s, profile.velocity_rad_s[:, col], **kwargs)
+        acc_ax.plot(profile.acceleration_times_s, profile.acceleration_rad_s2[:, col], **kwargs)
+    q_ax.set_ylabel("joint angle [rad]")
     vel_ax.set_ylabel("joint velocity [rad/s]")
     acc_ax.set_ylabel("joint acceleration [rad/s²]")
     acc_ax.set_xlabel("time [s]")
-    vel_ax.legend(ncol=7, fontsize="small")
-    acc_ax.legend(ncol=7, fontsize="small")
+    fig.legend(loc="outside right center", fontsize="small",
+               title=f"joint (arm {arm})" + ("; bold: actuated" if chosen else ""))
     fig.suptitle(title)
     return fig
 
 
-def plot_scheme_indices(result: SelectionResult) -> Figure:
-    """Bar chart of Q per candidate scheme and solver (log scale)."""
-    fig = Figure(figsize=(12, 5), layout="constrained")
-    ax = fig.subplots()
+def plot_scheme_indices(
+    result: SelectionResult, marked: Mapping[str, InputScheme] | None = None
+) -> Figure:
+    """Q per candidate scheme, one panel per solver, relative to that solver's best.
+
+    Each panel has its own linear axis in percent above the solver's best Q,
+    so the differences within a solver are readable. For a stochastic solver
+    the bars are the mean over seeds, with the standard deviation as error
+    bar and each seed's value as a dot. ``marked`` names schemes to
+    highlight (for example the paper's Table 1), by caption.
+    """
     names = list(result.selections)
+    fig = Figure(figsize=(13, 3.2 * len(names) + 2.2), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(len(names), 1, sharex=True))
     x = np.arange(len(result.candidates))
-    width = 0.8 / len(names)
-    for k, name in enumerate(names):
+    for ax, name in zip(axes, names, strict=True):
+        _scheme_panel(ax, result, name, x)
+        for caption, scheme in (marked or {}).items():
+            if scheme in result.candidates:
+                i = result.candidates.index(scheme)
+                ax.axvspan(i - 0.45, i + 0.45, color="0.85", zorder=0)
+                ax.annotate(caption, (i, 1.0), xycoords=("data", "axes fraction"),
+                            ha="center", va="top", fontsize="x-small", rotation=90)
+    axes[-1].set_xticks(x, [s.label for s in result.candidates], rotation=90,
+                        fontsize="x-small", family="monospace")
+    axes[-1].set_xlabel("candidate scheme (actuated joints, paper labels)")
+    fig.suptitle(f"Index Q per candidate, trajectory {result.trajectory.name} "
+                 "(grey: the paper's best schemes)")
+    return fig
+
+
+def _scheme_panel(ax: Axes, result: SelectionResult, name: str, x: IntArray) -> None:
+    study = result.seed_studies.get(name)
+    if study is not None:
+        q = np.array([[run.score_of(s).q_index for s in result.candidates] for run in study.runs])
+        mean = np.array([study.mean_score_of(s).q_index for s in result.candidates])
+        best = mean.min()
+        std = np.array([study.q_std[s] for s in result.candidates])
+        ax.bar(x, 100 * (mean / best - 1), 0.7, yerr=100 * std / best, capsize=2,
+               color="C1", label=f"mean of {len(study.runs)} seeds (error bar: std)")
+        for row in q:
+            ax.plot(x, 100 * (row / best - 1), ".", color="k", ms=3)
+        best_schemes: Sequence[InputScheme] = study.mean_best
+    else:
         selection = result.selections[name]
-        values = [selection.score_of(s).q_index for s in result.candidates]
-        ax.bar(x + (k - (len(names) - 1) / 2) * width, values, width, label=name)
-        for s in selection.best:
-            i = result.candidates.index(s)
-            ax.annotate("best", (x[i] + (k - (len(names) - 1) / 2) * width, values[i]),
-                        ha="center", va="bottom", fontsize="x-small", rotation=90)
-    ax.set_yscale("log")
-    ax.set_xticks(x, ["".join(f"{j:>3}" for j in s.joints) for s in result.candidates],
-                  rotation=90, fontsize="x-small")
-    ax.set_xlabel("candidate scheme (actuated joints)")
-    ax.set_ylabel("Q = sum of acceleration variances [rad²/s⁴]")
-    ax.set_title(f"Index Q per candidate, trajectory {result.trajectory.name}")
-    ax.legend()
+        values = np.array([selection.score_of(s).q_index for s in result.candidates])
+        best = values.min()
+        ax.bar(x, 100 * (values / best - 1), 0.7, color="C0", label=name)
+        best_schemes = selection.best
+    for s in best_schemes:
+        ax.annotate("best", (result.candidates.index(s), 0), ha="center", va="bottom",
+                    fontsize="x-small", color="C3")
+    ax.set_ylabel(f"{name}: Q above best [%]\n(best Q = {best:.3e} rad²/s⁴)")
+    ax.legend(fontsize="small", loc="upper left")
+
+
+def plot_robot(
+    robot: DualArmRobot, result: TrajectoryIKResult, points: Sequence[int] | None = None
+) -> Figure:
+    """The two arms and the platform at some points of a solved trajectory (3-D).
+
+    Parameters
+    ----------
+    robot
+        The robot model (for the link geometry).
+    result
+        A trajectory solve; its joint angles place the arms.
+    points
+        0-based trajectory points to draw (default the start, middle and end).
+    """
+    n = result.trajectory.n_points
+    chosen = list(points) if points is not None else [0, n // 2, n - 1]
+    fig = Figure(figsize=(9, 7), layout="constrained")
+    ax = fig.add_subplot(projection="3d")
+    path = result.trajectory.centres_mm
+    ax.plot(path[:, 0], path[:, 1], path[:, 2], "k-", lw=0.8, label="planned platform path")
+    bases = robot.base_positions_mm
+    ax.plot(*bases.T, "-", color="0.4", lw=6, alpha=0.6, label="bases (static platform)")
+    for k, i in enumerate(chosen):
+        links = robot.link_points(result.q_rad[i])
+        centres, _ = robot.platform_poses(result.q_rad[i][None])
+        colour = f"C{k}"
+        for arm in range(links.shape[0]):
+            ax.plot(*links[arm].T, "-o", color=colour, ms=3, lw=2,
+                    label=f"point {i} (t = {result.trajectory.times_s[i]:.1f} s)"
+                    if arm == 0 else None)
+        ax.plot(*np.stack([links[0, -1], centres[0, 0], links[1, -1]]).T, "-", color=colour,
+                lw=5, alpha=0.5)
+        ax.plot(*centres[0, 0], "s", color=colour, ms=6)
+    ax.set_xlabel("X [mm]")
+    ax.set_ylabel("Y [mm]")
+    ax.set_zlabel("Z [mm]")
+    ax.set_title(f"Arms and platform (thick), {result.solver} on trajectory "
+                 f"{result.trajectory.name}")
+    ax.set_aspect("equal")
+    ax.legend(fontsize="small", loc="upper left")
     return fig

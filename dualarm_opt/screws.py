@@ -14,11 +14,12 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
-from itertools import combinations
+from itertools import combinations, pairwise
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from dualarm_opt.checks import is_integer
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.model import JOINTS_PER_ARM, N_JOINTS, DualArmRobot, FloatArray, as_array
 
@@ -231,6 +232,8 @@ def _screened_conditioning(
     """
     blocks = np.moveaxis(scaled_k[:, passive_sets], 1, 0)  # (m, rows, rows)
     largest = float(np.linalg.norm(scaled_k, ord=2))
+    if largest == 0.0:  # no motion at all: every passive set is singular
+        return np.zeros(passive_sets.shape[0])
     r = np.linalg.qr(blocks, mode="r")
     bound = np.abs(np.diagonal(r, axis1=1, axis2=2)).min(axis=1) / largest
     maybe = bound > rtol
@@ -283,6 +286,28 @@ def _passive_sets(n_joints: int, n_passive: int) -> FloatArray:
     return sets
 
 
+def _check_balance(
+    chain: ClosedChain, joint_scores: Sequence[int], per_limb: int, min_score: int
+) -> None:
+    """Reject a ``per_limb`` or ``min_score`` that no balanced scheme can meet."""
+    n_actuated = chain.n_joints - chain.n_passive
+    n_limbs = len(chain.limb_sizes)
+    if not (is_integer(per_limb) and per_limb * n_limbs == n_actuated
+            and 0 <= per_limb <= min(chain.limb_sizes)):
+        raise InvalidParameterError(
+            f"per-arm count {per_limb!r} allows no balanced scheme: the {n_actuated} actuators "
+            f"split equally over {n_limbs} limbs only as {n_actuated / n_limbs:g} per limb"
+        )
+    starts = np.cumsum((0, *chain.limb_sizes))
+    best = sum(sum(sorted(joint_scores[a:b], reverse=True)[:per_limb])
+               for a, b in pairwise(starts))
+    if not is_integer(min_score) or min_score > best:
+        raise InvalidParameterError(
+            f"min_score {min_score!r} is above the largest score a balanced scheme can have "
+            f"({best})"
+        )
+
+
 def enumerate_chain_schemes(
     chain: ClosedChain,
     joint_scores: Sequence[int],
@@ -315,6 +340,7 @@ def enumerate_chain_schemes(
         )
     if not 0 < rtol < 1:
         raise InvalidParameterError(f"rtol must lie in (0, 1), got {rtol}")
+    _check_balance(chain, joint_scores, per_limb, min_score)
     passive = _passive_sets(chain.n_joints, chain.n_passive)
     cond = _screened_conditioning(
         scale_twists(chain.loop_closure_matrix, chain.length_mm), passive, rtol
@@ -325,7 +351,7 @@ def enumerate_chain_schemes(
     scores = actuated.astype(int) @ np.asarray(joint_scores, dtype=int)
     starts = np.cumsum((0, *chain.limb_sizes))[:-1]
     is_balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == per_limb, axis=1)
-    joints = np.nonzero(actuated)[1].reshape(keep.size, -1) + 1
+    joints = np.nonzero(actuated)[1].reshape(keep.size, chain.n_joints - chain.n_passive) + 1
     rows = sorted(
         (
             (InputScheme(tuple(j.tolist()), int(score), chain.limb_sizes), float(c), bool(b))
@@ -425,6 +451,8 @@ def check_schemes_along(
 ) -> list[SchemePathCheck]:
     """Check schemes along configurations, shape (n, 14) [rad], all at once."""
     qs = as_array(configurations, (-1, N_JOINTS), "configurations")
+    if qs.shape[0] == 0:
+        raise InvalidInputError("configurations: at least one configuration is needed")
     scheme_list = list(schemes)
     if not scheme_list:
         return []

@@ -11,18 +11,26 @@ best scheme that changes with the seed is solver noise, and the result says so.
 from __future__ import annotations
 
 import multiprocessing
+import signal
 from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
+from queue import Empty
 from typing import Any
 
+import numpy as np
 from numpy.typing import ArrayLike
 from scipy.stats import kendalltau
 
-from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
+from dualarm_opt.checks import positive_int, seed_tuple
+from dualarm_opt.exceptions import (
+    IKFailedError,
+    InvalidInputError,
+    InvalidParameterError,
+    UnknownNameError,
+)
 from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_index
-from dualarm_opt.model import DualArmRobot, FloatArray, RobotParameters
+from dualarm_opt.model import N_JOINTS, DualArmRobot, FloatArray, RobotParameters
 from dualarm_opt.screws import (
     InputScheme,
     SchemePathCheck,
@@ -33,6 +41,7 @@ from dualarm_opt.solvers import (
     SOLVERS,
     IKSolver,
     TrajectoryIKResult,
+    check_solver_options,
     make_solver,
     solve_trajectory,
 )
@@ -42,6 +51,8 @@ from dualarm_opt.trajectory import Trajectory
 DEFAULT_TIE_RTOL = 1e-6
 #: Solvers whose results depend on the seed.
 STOCHASTIC_SOLVERS = frozenset({"pso"})
+#: Actuated joints of a scheme: the mobility of the closed chain.
+N_ACTUATED = N_JOINTS - 6
 
 
 @dataclass(frozen=True)
@@ -110,6 +121,14 @@ def rank_schemes(
     return tuple(scores)
 
 
+def score_in(scores: Sequence[SchemeScore], scheme: InputScheme) -> SchemeScore:
+    """The entry of ``scheme`` in a ranking, or :class:`InvalidInputError`."""
+    for s in scores:
+        if s.scheme == scheme:
+            return s
+    raise InvalidInputError(f"scheme {scheme} is not a candidate")
+
+
 @dataclass(frozen=True)
 class SolverSelection:
     """Ranking of the candidates under one solver run.
@@ -144,15 +163,12 @@ class SolverSelection:
 
     def score_of(self, scheme: InputScheme) -> SchemeScore:
         """The score of ``scheme``."""
-        for s in self.scores:
-            if s.scheme == scheme:
-                return s
-        raise InvalidInputError(f"scheme {scheme} is not a candidate")
+        return score_in(self.scores, scheme)
 
 
 @dataclass(frozen=True)
 class SeedStudy:
-    """How often each scheme comes out best over repeated seeds of one solver.
+    """One stochastic solver over repeated seeds: Q averaged over seeds, and the best per seed.
 
     Attributes
     ----------
@@ -162,32 +178,78 @@ class SeedStudy:
         One selection per seed.
     best_counts
         Number of seeds in which each scheme is (co-)best.
+    mean_scores
+        Every candidate ranked by its Q averaged over the seeds, best first
+        (Q is linear in the joint variances, so this is the ranking of the
+        seed-averaged variances).
+    q_std
+        Per candidate, the sample standard deviation of Q over the seeds
+        [rad^2/s^4] (0 for one seed).
     """
 
     solver: str
     runs: tuple[SolverSelection, ...]
     best_counts: Mapping[InputScheme, int]
+    mean_scores: tuple[SchemeScore, ...]
+    q_std: Mapping[InputScheme, float]
 
     @property
     def stable(self) -> bool:
         """Whether every seed gives the same best scheme(s)."""
         return len({frozenset(r.best) for r in self.runs}) == 1
 
+    def mean_score_of(self, scheme: InputScheme) -> SchemeScore:
+        """The seed-averaged score of ``scheme``."""
+        return score_in(self.mean_scores, scheme)
+
+    @property
+    def mean_best(self) -> tuple[InputScheme, ...]:
+        """The scheme(s) of rank 1 by seed-averaged Q."""
+        return tuple(s.scheme for s in self.mean_scores if s.rank == 1)
+
+    @property
+    def lead_is_significant(self) -> bool:
+        """Whether the mean-best scheme leads the next one by more than both seed spreads."""
+        if len(self.mean_scores) < 2 or len(self.runs) < 2:
+            return False
+        first, second = self.mean_scores[0], self.mean_scores[1]
+        lead = second.q_index - first.q_index
+        return lead > self.q_std[first.scheme] + self.q_std[second.scheme]
+
     @property
     def verdict(self) -> str:
-        """One sentence on the robustness of the choice."""
+        """The outcome in words: mean-Q best, its margin, and the best of each seed."""
         n = len(self.runs)
+        mean_best = " = ".join(s.label for s in self.mean_best)
+        first = self.mean_scores[0]
+        per_seed = "; ".join(f"seed {r.seed}: {' = '.join(s.label for s in r.best)}"
+                             for r in self.runs)
         if n < 2:
-            return f"{self.solver}: one seed only; robustness to solver noise not measured"
+            return (f"{self.solver}: one seed only, best {mean_best}; robustness to solver "
+                    "noise not measured")
+        head = (f"{self.solver} over {n} seeds: best by mean Q {mean_best} "
+                f"(Q = {first.q_index:.3e} +- {self.q_std[first.scheme]:.1e} rad^2/s^4)")
         if self.stable:
-            return f"{self.solver}: the same best scheme in all {n} seeds"
-        count = max(self.best_counts.values())
-        if count == 1:
-            return (f"{self.solver}: the best scheme changes between seeds (solver noise); "
-                    f"no scheme is best in more than one of the {n} seeds")
-        top = [s.label for s, c in self.best_counts.items() if c == count]
-        return (f"{self.solver}: the best scheme changes between seeds (solver noise); "
-                f"{' and '.join(top)} best in {count} of {n}")
+            return f"{head}; the same best scheme in every seed"
+        margin = ("its lead over the next scheme exceeds the seed spread"
+                  if self.lead_is_significant else
+                  "its lead over the next scheme is within the seed spread, so the choice "
+                  "is solver noise")
+        return f"{head}; {margin}; the best changes between seeds ({per_seed})"
+
+
+def seed_study(runs: Sequence[SolverSelection], rtol: float) -> SeedStudy:
+    """Summarise the runs of one solver over seeds (see :class:`SeedStudy`)."""
+    candidates = [s.scheme for s in runs[0].scores]
+    mean_variances = np.mean([r.variances for r in runs], axis=0)
+    q = np.array([[r.score_of(c).q_index for c in candidates] for r in runs])
+    std = q.std(axis=0, ddof=1) if len(runs) > 1 else np.zeros(len(candidates))
+    return SeedStudy(
+        runs[0].solver, tuple(runs),
+        dict(Counter(scheme for run in runs for scheme in run.best)),
+        rank_schemes(mean_variances, candidates, rtol),
+        {c: float(v) for c, v in zip(candidates, std, strict=True)},
+    )
 
 
 @dataclass(frozen=True)
@@ -253,6 +315,27 @@ class _Job:
 
 #: Solvers built in a worker process, by robot parameters and job settings.
 _WORKER_SOLVERS: dict[tuple[Any, ...], IKSolver] = {}
+#: Where a worker process reports each solved point (set by :func:`_init_worker`).
+_WORKER_PROGRESS: Any = None
+
+
+def _init_worker(progress_queue: Any) -> None:
+    """Worker start-up: Ctrl-C is the main process's to handle; SIGTERM ends the worker."""
+    global _WORKER_PROGRESS
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _WORKER_PROGRESS = progress_queue
+
+
+def _solve_job(
+    solver: IKSolver, trajectory: Trajectory, job: _Job, progress: Callable[[int], None] | None
+) -> tuple[TrajectoryIKResult, dict[str, Any]]:
+    """Solve one job; a failure names the job's solver and seed."""
+    try:
+        result = solve_trajectory(solver, trajectory, seed=job.seed, progress=progress)
+    except IKFailedError as exc:
+        raise exc.with_run(job.solver, job.seed) from None
+    return result, solver.options()
 
 
 def _worker_solve(
@@ -262,8 +345,9 @@ def _worker_solve(
     key = (parameters, job.solver, tuple(sorted(job.options.items())))
     if key not in _WORKER_SOLVERS:
         _WORKER_SOLVERS[key] = make_solver(job.solver, DualArmRobot(parameters), **job.options)
-    solver = _WORKER_SOLVERS[key]
-    return solve_trajectory(solver, trajectory, seed=job.seed), solver.options()
+    queue = _WORKER_PROGRESS
+    return _solve_job(_WORKER_SOLVERS[key], trajectory, job,
+                      None if queue is None else queue.put)
 
 
 def _solve_jobs(
@@ -273,33 +357,88 @@ def _solve_jobs(
     workers: int,
     progress: Callable[[int], None] | None,
 ) -> list[tuple[TrajectoryIKResult, dict[str, Any]]]:
-    """Solve every job, in this process or spread over ``workers`` processes."""
+    """Solve every job, in this process or spread over ``workers`` processes.
+
+    Either way the first failing job in job order is the one reported, so the
+    error does not depend on the number of workers or on which finishes first.
+    """
     if workers <= 1 or len(jobs) == 1:
         built: dict[str, IKSolver] = {}
         out = []
         for job in jobs:
             if job.solver not in built:
                 built[job.solver] = make_solver(job.solver, robot, **job.options)
-            solver = built[job.solver]
-            out.append((solve_trajectory(solver, trajectory, seed=job.seed, progress=progress),
-                        solver.options()))
+            out.append(_solve_job(built[job.solver], trajectory, job, progress))
         return out
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-    with ProcessPoolExecutor(min(workers, len(jobs)), mp_context=context) as pool:
-        futures = {pool.submit(_worker_solve, robot.parameters, trajectory, job): k
-                   for k, job in enumerate(jobs)}
-        results: dict[int, tuple[TrajectoryIKResult, dict[str, Any]]] = {}
-        try:
-            for future in as_completed(futures):
-                results[futures[future]] = future.result()
-                if progress is not None:
-                    for i in range(trajectory.n_points):
-                        progress(i)
-        except BaseException:
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
-    return [results[k] for k in range(len(jobs))]
+    queue = context.Queue()
+    pool = context.Pool(min(workers, len(jobs)), _init_worker, (queue,))
+    try:
+        pending = [pool.apply_async(_worker_solve, (robot.parameters, trajectory, job))
+                   for job in jobs]
+        while not all(p.ready() for p in pending):
+            _drain(queue, progress, timeout_s=0.05)
+            _raise_first_failure(pending)
+        _drain(queue, progress, timeout_s=0.0)
+        results = [p.get() for p in pending]
+        pool.close()
+    finally:
+        pool.terminate()  # at once: Ctrl-C must not wait for running solves
+        pool.join()
+    return results
+
+
+def _drain(queue: Any, progress: Callable[[int], None] | None, timeout_s: float) -> None:
+    """Report every point the workers have finished so far."""
+    try:
+        index = queue.get(timeout=timeout_s) if timeout_s > 0 else queue.get_nowait()
+        while True:
+            if progress is not None:
+                progress(index)
+            index = queue.get_nowait()
+    except Empty:
+        return
+
+
+def _raise_first_failure(pending: Sequence[Any]) -> None:
+    """Raise the error of the first job in order, once every job before it has succeeded."""
+    for p in pending:
+        if not p.ready():
+            return
+        if not p.successful():
+            p.get()  # re-raises the worker's exception
+
+
+def _check_solvers(solvers: Sequence[str]) -> tuple[str, ...]:
+    names = tuple(solvers)
+    if not names:
+        raise InvalidInputError("solvers: at least one solver is needed")
+    for name in names:
+        if name not in SOLVERS:
+            raise UnknownNameError("solver", name, SOLVERS)
+    if len(set(names)) != len(names):
+        raise InvalidInputError(f"solvers: a solver is named twice in {', '.join(names)}")
+    return names
+
+
+def _check_candidates(candidates: Sequence[InputScheme]) -> tuple[InputScheme, ...]:
+    schemes = tuple(candidates)
+    if not schemes:
+        raise InvalidInputError("candidates: at least one candidate scheme is needed")
+    for scheme in schemes:
+        if not isinstance(scheme, InputScheme):
+            raise InvalidInputError(f"candidates must be InputScheme objects, got {scheme!r}")
+        if len(set(scheme.joints)) != N_ACTUATED or not set(scheme.joints) <= set(
+                range(1, N_JOINTS + 1)):
+            raise InvalidInputError(
+                f"candidate {scheme}: a scheme actuates {N_ACTUATED} distinct joints "
+                f"of 1-{N_JOINTS}"
+            )
+    repeated = [s for k, s in enumerate(schemes) if s in schemes[:k]]
+    if repeated:
+        raise InvalidInputError(f"candidates: scheme {repeated[0]} is listed twice")
+    return schemes
 
 
 def select_scheme(
@@ -343,22 +482,23 @@ def select_scheme(
         Called once per solved trajectory point (with several workers, for
         all points of a run when the run ends).
     """
-    if workers < 1:
-        raise InvalidParameterError(f"workers must be >= 1, got {workers}")
-    if not solvers:
-        raise InvalidInputError("at least one solver is needed")
-    for name in solvers:
-        if name not in SOLVERS:
-            raise UnknownNameError("solver", name, SOLVERS)
+    workers = positive_int("workers", workers)
+    solvers = _check_solvers(solvers)
     if difference not in DIFFERENCES:
         raise UnknownNameError("difference method", difference, DIFFERENCES)
+    if trajectory.n_points < DIFFERENCES[difference]:
+        raise InvalidInputError(
+            f"trajectory {trajectory.name!r} has {trajectory.n_points} points; selection with "
+            f"{difference} differences needs at least {DIFFERENCES[difference]}"
+        )
     _check_tie_rtol(tie_rtol)
-    if not seeds:
-        raise InvalidInputError("at least one seed is needed")
+    seeds = seed_tuple(seeds)
     if candidates is None:
         candidates = enumerate_schemes(robot, robot.initial_configuration()).candidates
-    candidates = tuple(candidates)
+    candidates = _check_candidates(candidates)
     options = solver_options or {}
+    for name in solvers:
+        check_solver_options(name, options.get(name, {}))
     jobs = [
         _Job(name, dict(options.get(name, {})), seed)
         for name in solvers
@@ -372,11 +512,8 @@ def select_scheme(
         runs.setdefault(job.solver, []).append(
             SolverSelection(job.solver, job.seed, scores, variances, ik, settings))
     selections = {name: name_runs[0] for name, name_runs in runs.items()}
-    studies = {
-        name: SeedStudy(name, tuple(runs[name]),
-                        dict(Counter(scheme for run in runs[name] for scheme in run.best)))
-        for name in runs if name in STOCHASTIC_SOLVERS
-    }
+    studies = {name: seed_study(runs[name], tie_rtol) for name in runs
+               if name in STOCHASTIC_SOLVERS}
     names = list(selections)
     taus = {
         (a, b): kendall_tau(selections[a], selections[b])
@@ -389,7 +526,11 @@ def select_scheme(
 
 
 def q_table(result: SelectionResult) -> list[dict[str, Any]]:
-    """One row per candidate: joints, score, Q and rank per solver, conditioning."""
+    """One row per candidate: joints, score, Q and rank per solver, conditioning.
+
+    For a stochastic solver, Q and rank are those of its first seed, followed
+    by the mean and standard deviation of Q over the seeds and the rank by mean.
+    """
     rows = []
     checks = {c.scheme: c for c in result.path_checks}
     for scheme in result.candidates:
@@ -400,6 +541,11 @@ def q_table(result: SelectionResult) -> list[dict[str, Any]]:
             row[f"Q_{name}_rad2_s4"] = score.q_index
             row[f"rank_{name}"] = score.rank
             row[f"tied_{name}"] = len(score.tied_with)
+            study = result.seed_studies.get(name)
+            if study is not None:
+                row[f"Q_{name}_mean_rad2_s4"] = study.mean_score_of(scheme).q_index
+                row[f"Q_{name}_std_rad2_s4"] = study.q_std[scheme]
+                row[f"rank_{name}_mean"] = study.mean_score_of(scheme).rank
         row["worst_conditioning"] = checks[scheme].worst_conditioning
         row["valid_along_path"] = checks[scheme].valid_everywhere
         rows.append(row)

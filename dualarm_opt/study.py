@@ -3,6 +3,8 @@
 Enumerates the schemes (Table 2), solves both paper trajectories with each
 solver, ranks the candidates (Table 1) and writes tables, figures and a
 report that sets the paper's published numbers beside the measured ones.
+Every argument and the output folder are checked before anything is solved;
+the folder is written all at once (:class:`~dualarm_opt.outputs.ResultFolder`).
 Every file except the timing and version lines of the report depends only on
 the settings and seeds, not on the number of worker processes.
 """
@@ -10,6 +12,7 @@ the settings and seeds, not on the number of worker processes.
 from __future__ import annotations
 
 import csv
+import io
 import platform
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -19,46 +22,57 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
-from dualarm_opt.exceptions import InputFileError
+from dualarm_opt.checks import positive_int, seed_tuple
+from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.metrics import joint_motion
 from dualarm_opt.model import DualArmRobot
-from dualarm_opt.plotting import plot_joint_motion, plot_planned_vs_solved, plot_scheme_indices
+from dualarm_opt.outputs import ResultFolder
+from dualarm_opt.paper import (
+    DEVIATIONS,
+    PAPER_BALANCED_COUNT,
+    PAPER_CANDIDATE_COUNT,
+    PAPER_ERROR_CLAIM_MM,
+    PAPER_RANK6_COUNT,
+    PAPER_TABLE1,
+    paper_table2,
+)
+from dualarm_opt.plotting import (
+    plot_joint_motion,
+    plot_planned_vs_solved,
+    plot_robot,
+    plot_scheme_indices,
+)
 from dualarm_opt.screws import InputScheme, SchemeEnumeration, enumerate_schemes
 from dualarm_opt.selection import (
+    STOCHASTIC_SOLVERS,
     SelectionResult,
+    SolverSelection,
     best_labels,
     q_table,
     select_scheme,
 )
+from dualarm_opt.solvers import TrajectoryIKResult, check_solver_options
 from dualarm_opt.trajectory import PAPER_TRAJECTORIES, paper_trajectory
 
-#: Numbers the paper publishes.
-PAPER_RANK6_COUNT = 158
-PAPER_BALANCED_COUNT = 58
-PAPER_CANDIDATE_COUNT = 26
-PAPER_ERROR_CLAIM_MM = 1e-11
-PAPER_TABLE1: dict[str, InputScheme] = {
-    "z0": InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46),
-    "z1000": InputScheme((2, 3, 4, 6, 8, 9, 10, 14), 46),
-}
-#: Deviations of the model from the paper (``model.md``).
-DEVIATIONS = (
-    "Frames: Z is vertical everywhere; the paper's eq. (6) uses y as vertical.",
-    "Eq. (8) typos fixed: `c1 s2` in n_x read as `c1 s5`, the sign inside a_y, o_z printed "
-    "twice; the orientation is R = Rz(t1 + t5) Ry(-t6) Rz(t7).",
-    "Missing parameters chosen: l1 = 1200 mm, m = 200 mm (the paper gives only l2 = 200 mm, "
-    "l3 = 250 mm).",
-    "Grasp rotation R_G = Rz(20 deg) Ry(-90 deg) instead of the paper's R_G = I, which would "
-    "put the wrist on its singularity (t6 = 0).",
-    "Initial configuration for the screw analysis: all parallelogram sides parallel "
-    "(t2 = t3 = t4), wrist axes along Z, X, Y. There one limb alone spans only 5 dimensions "
-    "(its three parallelogram twists coincide), unlike the paper's claim after eq. (4).",
-    "Rank test on twists whose linear parts are divided by 3 l1 + m, with a relative "
-    "tolerance on the smallest singular value.",
-    "PSO: one particle starts at the previous solution and the rest around it; termination "
-    "by an iteration cap and a relative stall tolerance (the paper's f < 1e-5 is never met "
-    "by eq. (12) with alpha = 1e3).",
+#: Captions of the paper's Table 1 schemes in the figures.
+PAPER_MARKS = {f"paper {traj}": scheme for traj, scheme in PAPER_TABLE1.items()}
+
+GLOSSARY = (
+    "**Passive set**: the 6 joints left unactuated; the other 8 carry actuators.",
+    "**Rank 6**: the passive joints' twists span all 6 dimensions, so locking the 8 "
+    "actuators leaves the platform no motion: the scheme is valid.",
+    "**Balanced**: 4 actuators on each arm (the paper's first principle).",
+    "**Score**: closeness to the base, 10, 8, 6, 4, 2, 2, 2 points for joints 1-7 of each "
+    "arm, summed over the actuated joints; candidates score 44 or more.",
+    "**Q**: the sum, over a scheme's 8 actuated joints, of the sample variance of the "
+    "joint's acceleration along the trajectory [rad²/s⁴] (eq. 15); smaller is smoother.",
+    "**S11-S27**: joint j of arm i is S_ij; joints 1-7 are S11-S17 and 8-14 are S21-S27.",
+    "**Conditioning**: smallest singular value of the passive joints' scaled twists over "
+    "the largest of all 14; 0 means the scheme is singular there.",
+    "**Closure gap**: distance between the platform centres implied by arm 1 and by arm 2; "
+    "0 when the two arms hold one rigid object.",
 )
 
 
@@ -87,38 +101,64 @@ class PaperStudy:
     run_time_s: float
 
 
-def _write_csv(path: Path, rows: Iterable[Mapping[str, Any]]) -> Path:
+def paper_file_names(solvers: Sequence[str]) -> tuple[str, ...]:
+    """Every file :func:`run_paper_study` writes for ``solvers``."""
+    names = ["table2.csv", "candidates.csv", "table1.csv", "report.md"]
+    for traj in PAPER_TRAJECTORIES:
+        names += [f"{traj}_fig4_planned_vs_solved.png", f"{traj}_selection.csv",
+                  f"{traj}_q_per_scheme.png", f"{traj}_robot.png"]
+        for name in solvers:
+            names += [f"{traj}_joints_{name}.csv", f"{traj}_errors_{name}.csv",
+                      *(f"{traj}_motion_{name}_arm{arm}.png" for arm in (1, 2))]
+            if name in STOCHASTIC_SOLVERS:
+                names.append(f"{traj}_seeds_{name}.csv")
+    return tuple(names)
+
+
+def csv_text(rows: Iterable[Mapping[str, Any]]) -> str:
+    """CSV text of rows with equal keys; floats written with 17 significant digits."""
     rows = list(rows)
-    with path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({k: (f"{v:.17g}" if isinstance(v, float) else v)
-                             for k, v in row.items()})
-    return path
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (f"{v:.17g}" if isinstance(v, float) else v) for k, v in row.items()})
+    return buffer.getvalue()
 
 
 def _scheme_rows(enumeration: SchemeEnumeration,
                  schemes: Sequence[InputScheme]) -> list[dict[str, Any]]:
+    paper = set(paper_table2())
     return [{"number": k + 1, "joints": " ".join(map(str, s.joints)), "labels": s.label,
-             "score": s.score, "conditioning": enumeration.conditioning[s]}
+             "score": s.score, "conditioning": enumeration.conditioning[s],
+             "in_paper_table2": s in paper}
             for k, s in enumerate(schemes)]
 
 
-def _joint_rows(q_rad: np.ndarray) -> list[dict[str, Any]]:
+def joint_rows(q_rad: np.ndarray) -> list[dict[str, Any]]:
+    """One row per point: its index and the 14 joint angles [rad]."""
     return [{"point": i, **{f"q{j + 1}_rad": float(v) for j, v in enumerate(row)}}
             for i, row in enumerate(q_rad)]
 
 
-def _error_rows(selection: SelectionResult, solver: str) -> list[dict[str, Any]]:
-    ik = selection.selections[solver].ik
-    return [{"point": i,
-             "position_error_arm1_mm": float(ik.position_error_mm[i, 0]),
-             "position_error_arm2_mm": float(ik.position_error_mm[i, 1]),
-             "orientation_error_arm1_rad": float(ik.orientation_error_rad[i, 0]),
-             "orientation_error_arm2_rad": float(ik.orientation_error_rad[i, 1]),
-             "success": bool(ik.success[i].all())}
-            for i in range(ik.trajectory.n_points)]
+def error_rows(ik: TrajectoryIKResult) -> list[dict[str, Any]]:
+    """Per point: each arm's pose errors and whether its pose is reached, and the closure."""
+    rows = []
+    for i in range(ik.trajectory.n_points):
+        row: dict[str, Any] = {"point": i}
+        for a in (0, 1):
+            row[f"position_error_arm{a + 1}_mm"] = float(ik.position_error_mm[i, a])
+            row[f"orientation_error_arm{a + 1}_rad"] = float(ik.orientation_error_rad[i, a])
+            row[f"platform_error_arm{a + 1}_mm"] = float(ik.platform_error_mm[i, a])
+            row[f"pose_reached_arm{a + 1}"] = bool(ik.success[i, a])
+        row["closure_gap_mm"] = float(ik.closure_gap_mm[i])
+        row["closure_angle_rad"] = float(ik.closure_angle_rad[i])
+        rows.append(row)
+    return rows
+
+
+def _best_joints(schemes: Sequence[InputScheme]) -> str:
+    return " | ".join(" ".join(map(str, s.joints)) for s in schemes)
 
 
 def _table1_rows(selections: Mapping[str, SelectionResult]) -> list[dict[str, Any]]:
@@ -126,24 +166,27 @@ def _table1_rows(selections: Mapping[str, SelectionResult]) -> list[dict[str, An
     for traj, result in selections.items():
         paper = PAPER_TABLE1.get(traj)
         for name, selection in result.selections.items():
-            best = selection.scores[0]
+            study = result.seed_studies.get(name)
+            best = study.mean_best if study else selection.best
+            first = study.mean_scores[0] if study else selection.scores[0]
             row: dict[str, Any] = {
-                "trajectory": traj, "solver": name, "best": best_labels(selection),
-                "best_joints": " | ".join(" ".join(map(str, s.joints)) for s in selection.best),
-                "tied_at_best": len(selection.best), "Q_rad2_s4": best.q_index,
+                "trajectory": traj, "solver": name,
+                "ranking": f"mean of {len(study.runs)} seeds" if study else "single run",
+                "best": " = ".join(s.label for s in best), "best_joints": _best_joints(best),
+                "tied_at_best": len(best), "Q_rad2_s4": first.q_index,
+                "Q_std_over_seeds_rad2_s4": study.q_std[first.scheme] if study else 0.0,
             }
             if paper is not None:
                 row["paper_best"] = paper.label
-                row["paper_best_rank"] = selection.score_of(paper).rank
-            if name in result.seed_studies:
-                row["seed_verdict"] = result.seed_studies[name].verdict
+                row["paper_best_rank"] = (study.mean_score_of(paper) if study
+                                          else selection.score_of(paper)).rank
             rows.append(row)
     return rows
 
 
-def _save(fig: Any, path: Path) -> Path:
-    fig.savefig(path, dpi=110)
-    return path
+def _seed_rows(runs: Sequence[SolverSelection]) -> list[dict[str, Any]]:
+    return [{"seed": run.seed, "best": best_labels(run), "best_joints": _best_joints(run.best),
+             "Q_rad2_s4": run.scores[0].q_index} for run in runs]
 
 
 def _versions() -> str:
@@ -157,90 +200,236 @@ def _versions() -> str:
     return f"Python {platform.python_version()}; " + ", ".join(found)
 
 
-def _report_schemes(enumeration: SchemeEnumeration) -> list[str]:
-    return [
-        "## Input schemes (screw theory, section 2.1)", "",
-        "| quantity | paper | this run |", "|---|---|---|",
+def _best_text(result: SelectionResult, name: str) -> str:
+    study = result.seed_studies.get(name)
+    if study is None:
+        return best_labels(result.selections[name])
+    return f"{' = '.join(s.label for s in study.mean_best)} (mean of {len(study.runs)} seeds)"
+
+
+def _best_sets(selections: Mapping[str, SelectionResult], name: str) -> list[frozenset[Any]]:
+    sets = []
+    for result in selections.values():
+        study = result.seed_studies.get(name)
+        sets.append(frozenset(study.mean_best if study else result.selections[name].best))
+    return sets
+
+
+def _ik_extremes(selections: Mapping[str, SelectionResult], name: str) -> dict[str, float]:
+    iks = [r.selections[name].ik for r in selections.values()]
+    return {"position": max(float(ik.position_error_mm.max()) for ik in iks),
+            "orientation": max(float(ik.orientation_error_rad.max()) for ik in iks),
+            "gap": max(float(ik.closure_gap_mm.max()) for ik in iks),
+            "reached": sum(int(ik.success.sum()) for ik in iks),
+            "total": sum(int(ik.success.size) for ik in iks)}
+
+
+def _report_summary(enumeration: SchemeEnumeration,
+                    selections: Mapping[str, SelectionResult]) -> list[str]:
+    matches = enumeration.balanced == paper_table2()
+    names = list(next(iter(selections.values())).selections)
+    lines = [
+        "## Summary of findings", "",
+        "| claim | paper | this run |", "|---|---|---|",
         f"| rank-6 passive sets of 3003 | {PAPER_RANK6_COUNT} | {enumeration.rank6_count} |",
-        f"| balanced schemes (4 per arm) | {PAPER_BALANCED_COUNT} | {len(enumeration.balanced)} |",
+        f"| balanced schemes (Table 2) | {PAPER_BALANCED_COUNT} | {len(enumeration.balanced)}"
+        f"{', every row and score identical' if matches else ', rows differ (see Table 2)'} |",
         f"| candidates (score >= 44) | {PAPER_CANDIDATE_COUNT} | {len(enumeration.candidates)} |",
-        "", "### Table 2: balanced schemes (candidates marked *)", "",
-        "| # | actuated joints | labels | score | conditioning |", "|---|---|---|---|---|",
-        *[f"| {k + 1}{'*' if s in enumeration.candidates else ''} | "
-          f"{' '.join(map(str, s.joints))} | {s.label} | {s.score} | "
-          f"{enumeration.conditioning[s]:.3e} |" for k, s in enumerate(enumeration.balanced)],
-        "", "The same in `table2.csv`; the candidates alone in `candidates.csv`.", "",
     ]
+    for traj, result in selections.items():
+        best = "; ".join(f"{n}: {_best_text(result, n)}" for n in names)
+        lines.append(f"| Table 1, {traj} | {PAPER_TABLE1[traj].label} | {best} |")
+    for name in names:
+        ext = _ik_extremes(selections, name)
+        claim = f"{PAPER_ERROR_CLAIM_MM:g} mm" if name == "pso" else "(not in the paper)"
+        lines.append(
+            f"| IK accuracy, {name} | {claim} | position error up to "
+            f"{ext['position']:.2e} mm, orientation up to {ext['orientation']:.2e} rad, closure "
+            f"gap up to {ext['gap']:.2e} mm; pose reached at {ext['reached']} of {ext['total']} "
+            "arm-points |")
+    changes = "; ".join(
+        f"{n}: {'yes' if len(set(_best_sets(selections, n))) > 1 else 'no'}" for n in names)
+    lines += [f"| the trajectory changes the best scheme | yes | {changes} |", ""]
+    lines += _conclusion(selections, names)
+    return lines
+
+
+def _conclusion(selections: Mapping[str, SelectionResult], names: Sequence[str]) -> list[str]:
+    exact = [n for n in names if n not in STOCHASTIC_SOLVERS]
+    lines = []
+    z0, z1000 = PAPER_TABLE1["z0"], PAPER_TABLE1["z1000"]
+    for name in exact:
+        same = len(set(_best_sets(selections, name))) == 1
+        tie = all(z1000 in r.selections[name].score_of(z0).tied_with for r in selections.values())
+        ranks = ", ".join(f"{t}: {r.selections[name].score_of(z0).rank} of "
+                          f"{len(r.candidates)}" for t, r in selections.items())
+        lines.append(
+            f"**Conclusion under {name} (exact IK).** "
+            + ("The same scheme wins both trajectories, so the trajectory does not change the "
+               "best scheme. " if same else "The best scheme differs between the trajectories. ")
+            + ("The paper's two best schemes tie on both trajectories (they differ only by "
+               "t6 against t7, whose accelerations vanish when the platform keeps its "
+               "orientation) " if tie else "The paper's two best schemes do not tie ")
+            + f"and rank {ranks}.")
+    for name in (n for n in names if n in STOCHASTIC_SOLVERS):
+        lines.append(f"**Under {name}**: " + " ".join(
+            f"{t}: {r.seed_studies[name].verdict}." for t, r in selections.items()
+            if name in r.seed_studies))
+    return [*lines, ""]
+
+
+def _report_schemes(enumeration: SchemeEnumeration) -> list[str]:
+    paper = paper_table2()
+    lines = [
+        "## Input schemes (screw theory, section 2.1)", "",
+        "### Table 2: balanced schemes (candidates marked *)", "",
+        "| # | actuated joints | labels | score | conditioning | matches the paper's row |",
+        "|---|---|---|---|---|---|",
+    ]
+    for k, s in enumerate(enumeration.balanced):
+        match = k < len(paper) and paper[k] == s
+        lines.append(
+            f"| {k + 1}{'*' if s in enumeration.candidates else ''} | "
+            f"{' '.join(map(str, s.joints))} | {s.label} | {s.score} | "
+            f"{enumeration.conditioning[s]:.3e} | {'yes' if match else 'no'} |")
+    return [*lines, "", "The same in `table2.csv`; the candidates alone in `candidates.csv`.", ""]
 
 
 def _report_ik(selections: Mapping[str, SelectionResult]) -> list[str]:
     lines = [
         "## Inverse kinematics (section 2.2)", "",
-        f"The paper reports errors of order {PAPER_ERROR_CLAIM_MM:g} mm for its PSO.", "",
-        "| trajectory | solver | max position error [mm] | median [mm] "
-        "| max orientation error [rad] | total solve time [s] |",
-        "|---|---|---|---|---|---|",
+        f"The paper reports errors of order {PAPER_ERROR_CLAIM_MM:g} mm for its PSO. Errors are "
+        "measured on the true FK; *pose reached* means both the position and the geodesic "
+        "orientation error are within the solver's tolerances. The closure gap is the distance "
+        "between the platform centres implied by arm 1 and by arm 2 (and the angle between "
+        "their platform orientations): a rigid object needs both to be 0.", "",
+        "| trajectory | solver | max position error [mm] | max orientation error [rad] "
+        "| max platform error vs planned [mm] | max closure gap [mm] | max closure angle [rad] "
+        "| pose reached (arm-points) | total solve time [s] |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for traj, result in selections.items():
         for name, selection in result.selections.items():
             ik = selection.ik
             lines.append(
                 f"| {traj} | {name} | {ik.position_error_mm.max():.3e} | "
-                f"{np.median(ik.position_error_mm):.3e} | {ik.orientation_error_rad.max():.3e} | "
-                f"{ik.solve_time_s.sum():.3f} |")
-    return [*lines, "", "Joint angles: `<trajectory>_joints_<solver>.csv`; pose errors: "
-            "`<trajectory>_errors_<solver>.csv`; planned vs solved: "
+                f"{ik.orientation_error_rad.max():.3e} | {ik.platform_error_mm.max():.3e} | "
+                f"{ik.closure_gap_mm.max():.3e} | {ik.closure_angle_rad.max():.3e} | "
+                f"{int(ik.success.sum())} of {ik.success.size} | {ik.solve_time_s.sum():.3f} |")
+    lines.append("")
+    if any(not s.ik.pins_orientation for r in selections.values() for s in r.selections.values()):
+        lines += ["The paper's PSO objective (eq. 12) constrains only three entries of R and "
+                  "weighs orientation no more than continuity, so it does not pin the "
+                  "orientation: its joint paths are used for selection as the paper did, but "
+                  "they do not hold the object rigidly (see the closure gap).", ""]
+    return [*lines, "Joint angles: `<trajectory>_joints_<solver>.csv`; errors and closure per "
+            "point: `<trajectory>_errors_<solver>.csv`; planned vs solved: "
             "`<trajectory>_fig4_planned_vs_solved.png`; joint curves (Figs. 6-9): "
-            "`<trajectory>_motion_<solver>_arm<n>.png`.", ""]
+            "`<trajectory>_motion_<solver>_arm<n>.png`; the robot at the start, middle and end: "
+            "`<trajectory>_robot.png`.", ""]
 
 
-def _report_table1(selections: Mapping[str, SelectionResult], seeds: Sequence[int]) -> list[str]:
+def _report_table1(selections: Mapping[str, SelectionResult]) -> list[str]:
     lines = ["## Best schemes (Table 1, section 3)", "",
-             "| trajectory | solver | best (ties joined by =) | Q [rad²/s⁴] | paper's best "
-             "| its rank here |", "|---|---|---|---|---|---|"]
-    for traj, result in selections.items():
-        paper = PAPER_TABLE1[traj]
-        for name, selection in result.selections.items():
-            lines.append(f"| {traj} | {name} | {best_labels(selection)} | "
-                         f"{selection.scores[0].q_index:.4e} | {paper.label} | "
-                         f"{selection.score_of(paper).rank} |")
+             "For a stochastic solver the ranking is by Q averaged over the seeds; the spread "
+             "is the standard deviation over seeds.", "",
+             "| trajectory | solver | ranking | best (ties joined by =) | Q [rad²/s⁴] "
+             "| paper's best | its rank here |", "|---|---|---|---|---|---|---|"]
+    for row in _table1_rows(selections):
+        q = f"{row['Q_rad2_s4']:.4e}"
+        if row["ranking"] != "single run":
+            q += f" +- {row['Q_std_over_seeds_rad2_s4']:.1e}"
+        lines.append(f"| {row['trajectory']} | {row['solver']} | {row['ranking']} | "
+                     f"{row['best']} | {q} | {row['paper_best']} | {row['paper_best_rank']} |")
     lines.append("")
     z0, z1000 = PAPER_TABLE1["z0"], PAPER_TABLE1["z1000"]
     for traj, result in selections.items():
         agree = "agree" if result.best_agree else "disagree"
         taus = ", ".join(f"{a} vs {b}: {t:.3f}" for (a, b), t in result.kendall_tau.items())
-        lines.append(f"- **{traj}**: the solvers' best schemes {agree}; Kendall tau {taus}.")
+        lines.append(f"- **{traj}**: the solvers' first-run best schemes {agree}; Kendall tau "
+                     f"{taus or 'n/a (one solver)'}.")
         for name, selection in result.selections.items():
             tied = z1000 in selection.score_of(z0).tied_with
             lines.append(f"  Under {name}, the paper's Z = 0 and Z = 1000 schemes "
                          f"{'tie' if tied else 'do not tie'} on this trajectory.")
         for study in result.seed_studies.values():
-            lines.append(f"  {study.verdict} (seeds {', '.join(map(str, seeds))}).")
+            lines.append(f"  {study.verdict}.")
+            lines += [f"  - seed {run.seed}: best {best_labels(run)} "
+                      f"(Q = {run.scores[0].q_index:.4e})" for run in study.runs]
         worst = min(result.path_checks, key=lambda c: c.worst_conditioning)
         lines.append(
             f"  Candidates singular on the path: {len(result.singular_candidates)}; worst "
             f"conditioning {worst.worst_conditioning:.3e} ({worst.scheme.label}, point "
             f"{worst.worst_index}).")
     return [*lines, "", "Q per candidate and solver: `<trajectory>_selection.csv` and "
-            "`<trajectory>_q_per_scheme.png`; best per trajectory: `table1.csv`.", ""]
+            "`<trajectory>_q_per_scheme.png`; the best per seed: `<trajectory>_seeds_pso.csv`; "
+            "best per trajectory: `table1.csv`.", ""]
 
 
 def _report(enumeration: SchemeEnumeration, selections: Mapping[str, SelectionResult],
-            seeds: Sequence[int], run_time_s: float) -> str:
+            seeds: Sequence[int], workers: int, run_time_s: float) -> str:
     first = next(iter(selections.values()))
     lines = [
         "# dualarm_opt: the paper's study reproduced", "",
+        *_report_summary(enumeration, selections),
+        "## Glossary", "", *[f"- {g}" for g in GLOSSARY], "",
         *_report_schemes(enumeration),
         *_report_ik(selections),
-        *_report_table1(selections, seeds),
+        *_report_table1(selections),
         "## Deviations from the paper", "",
         *[f"- {d}" for d in DEVIATIONS],
         "", "## Run", "",
         *[f"- {name} settings: `{dict(sel.options)}`" for name, sel in first.selections.items()],
-        f"- Seeds (pso): {list(seeds)}", f"- Run time: {run_time_s:.1f} s",
+        f"- Seeds (stochastic solvers): {list(seeds)}; worker processes: {workers}",
+        f"- Run time: {run_time_s:.1f} s. Solve times are wall-clock and vary between runs "
+        "with the machine's other load, CPU frequency scaling and the worker processes sharing "
+        "the cores; the results do not.",
         f"- Versions: {_versions()}", "",
     ]
     return "\n".join(lines)
+
+
+def _check_arguments(
+    robot: DualArmRobot | None, solvers: Sequence[str], seeds: Sequence[int], workers: int,
+    solver_options: Mapping[str, Mapping[str, Any]] | None,
+) -> tuple[DualArmRobot, tuple[str, ...], tuple[int, ...], int]:
+    names = tuple(solvers)
+    if not names or len(set(names)) != len(names):
+        raise InvalidParameterError(f"solvers: name at least one, none twice; got {names}")
+    for name in names:
+        check_solver_options(name, (solver_options or {}).get(name, {}))
+    if robot is not None and not isinstance(robot, DualArmRobot):
+        raise InvalidParameterError(f"robot must be a DualArmRobot, got {type(robot).__name__}")
+    return robot or DualArmRobot(), names, seed_tuple(seeds), positive_int("workers", workers)
+
+
+def _save(fig: Figure, path: Path) -> None:
+    fig.savefig(path, dpi=110)
+
+
+def _write_trajectory(folder: ResultFolder, robot: DualArmRobot, traj: str,
+                      result: SelectionResult) -> None:
+    iks = {name: s.ik for name, s in result.selections.items()}
+    _save(plot_planned_vs_solved(robot, iks), folder.path(f"{traj}_fig4_planned_vs_solved.png"))
+    reference = next((s for n, s in result.selections.items() if n not in STOCHASTIC_SOLVERS),
+                     next(iter(result.selections.values())))
+    _save(plot_robot(robot, reference.ik), folder.path(f"{traj}_robot.png"))
+    for name, selection in result.selections.items():
+        (folder.path(f"{traj}_joints_{name}.csv")
+         .write_text(csv_text(joint_rows(selection.ik.q_rad))))
+        folder.path(f"{traj}_errors_{name}.csv").write_text(csv_text(error_rows(selection.ik)))
+        profile = joint_motion(selection.ik.q_rad, result.trajectory)
+        study = result.seed_studies.get(name)
+        chosen = (study.mean_best if study else selection.best)[0]
+        for arm in (1, 2):
+            title = (f"Arm {arm}, trajectory {traj}, solver {name} (seed {selection.seed}); "
+                     f"bold: the best scheme {chosen.label}")
+            _save(plot_joint_motion(profile, arm, title, chosen),
+                  folder.path(f"{traj}_motion_{name}_arm{arm}.png"))
+        if study is not None:
+            folder.path(f"{traj}_seeds_{name}.csv").write_text(csv_text(_seed_rows(study.runs)))
+    folder.path(f"{traj}_selection.csv").write_text(csv_text(q_table(result)))
+    _save(plot_scheme_indices(result, PAPER_MARKS), folder.path(f"{traj}_q_per_scheme.png"))
 
 
 def run_paper_study(
@@ -258,11 +447,13 @@ def run_paper_study(
     Parameters
     ----------
     out_dir
-        Output folder, created if needed.
+        Output folder. It is replaced as a whole when the study ends; it
+        may not exist yet, or hold an earlier study (see
+        :class:`~dualarm_opt.outputs.ResultFolder`).
     solvers
-        Solvers to compare (default pso and ipopt).
+        Registered solvers to compare (default pso and ipopt).
     seeds
-        Seeds of the stochastic solvers.
+        Seeds of the stochastic solvers: distinct non-negative integers.
     solver_options
         Per solver, constructor options (for example reduced PSO settings).
     robot
@@ -271,47 +462,33 @@ def run_paper_study(
         Processes for the trajectory solves (see :func:`select_scheme`).
     progress
         Called once per solved trajectory point.
+
+    Raises
+    ------
+    OutputPathError
+        Before any solve, when the output folder cannot be written.
     """
     start = time.perf_counter()
-    out = Path(out_dir)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputFileError(f"cannot create output folder {out}: {exc}") from exc
-    robot = robot or DualArmRobot()
+    robot, solvers, seeds, workers = _check_arguments(robot, solvers, seeds, workers,
+                                                     solver_options)
+    folder = ResultFolder(out_dir, paper_file_names(solvers))
     enumeration = enumerate_schemes(robot, robot.initial_configuration())
-    files = [
-        _write_csv(out / "table2.csv", _scheme_rows(enumeration, enumeration.balanced)),
-        _write_csv(out / "candidates.csv", _scheme_rows(enumeration, enumeration.candidates)),
-    ]
-    selections: dict[str, SelectionResult] = {}
-    for traj in PAPER_TRAJECTORIES:
-        trajectory = paper_trajectory(traj)
-        result = select_scheme(robot, trajectory, solvers, enumeration.candidates, seeds=seeds,
-                               solver_options=solver_options, workers=workers,
-                               progress=progress)
-        selections[traj] = result
-        iks = {name: s.ik for name, s in result.selections.items()}
-        files.append(_save(plot_planned_vs_solved(robot, iks),
-                           out / f"{traj}_fig4_planned_vs_solved.png"))
-        for name, selection in result.selections.items():
-            files.append(_write_csv(out / f"{traj}_joints_{name}.csv",
-                                    _joint_rows(selection.ik.q_rad)))
-            files.append(_write_csv(out / f"{traj}_errors_{name}.csv", _error_rows(result, name)))
-            profile = joint_motion(selection.ik.q_rad, trajectory)
-            for arm in (1, 2):
-                title = f"Arm {arm}, trajectory {traj}, solver {name}"
-                files.append(_save(plot_joint_motion(profile, arm, title),
-                                   out / f"{traj}_motion_{name}_arm{arm}.png"))
-        files.append(_write_csv(out / f"{traj}_selection.csv", q_table(result)))
-        files.append(_save(plot_scheme_indices(result), out / f"{traj}_q_per_scheme.png"))
-        for name, study in result.seed_studies.items():
-            files.append(_write_csv(out / f"{traj}_seeds_{name}.csv", [
-                {"seed": run.seed, "best": best_labels(run), "Q_rad2_s4": run.scores[0].q_index}
-                for run in study.runs]))
-    files.append(_write_csv(out / "table1.csv", _table1_rows(selections)))
-    run_time = time.perf_counter() - start
-    report = out / "report.md"
-    report.write_text(_report(enumeration, selections, seeds, run_time))
-    files.append(report)
-    return PaperStudy(out, enumeration, selections, tuple(files), run_time)
+    selections = {
+        traj: select_scheme(robot, paper_trajectory(traj), solvers, enumeration.candidates,
+                            seeds=seeds, solver_options=solver_options, workers=workers,
+                            progress=progress)
+        for traj in PAPER_TRAJECTORIES
+    }
+    with folder:
+        folder.path("table2.csv").write_text(
+            csv_text(_scheme_rows(enumeration, enumeration.balanced)))
+        folder.path("candidates.csv").write_text(
+            csv_text(_scheme_rows(enumeration, enumeration.candidates)))
+        for traj, result in selections.items():
+            _write_trajectory(folder, robot, traj, result)
+        folder.path("table1.csv").write_text(csv_text(_table1_rows(selections)))
+        run_time = time.perf_counter() - start
+        folder.path("report.md").write_text(
+            _report(enumeration, selections, seeds, workers, run_time))
+    files = tuple(folder.final_path(name) for name in paper_file_names(solvers))
+    return PaperStudy(folder.out, enumeration, selections, files, run_time)

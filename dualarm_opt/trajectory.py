@@ -7,8 +7,6 @@ speed v [mm/s], so segment i lasts ``t_i = |P_{i+1} - P_i| / v`` [s].
 
 from __future__ import annotations
 
-import csv
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,12 +20,15 @@ from dualarm_opt.exceptions import (
     InvalidParameterError,
     UnknownNameError,
 )
+from dualarm_opt.files import number_array, read_csv_rows, read_json
 from dualarm_opt.model import FloatArray, as_array, as_rotations
 
 #: Default path speed of the paper, v = 0.1 m/s [mm/s].
 DEFAULT_SPEED_MM_S = 100.0
 #: Number of points of each paper trajectory.
 PAPER_POINTS = 91
+#: Fewest points of any trajectory: two forward differences give one acceleration.
+MIN_POINTS = 3
 
 
 @dataclass(frozen=True)
@@ -54,10 +55,7 @@ class Trajectory:
     def __post_init__(self) -> None:
         """Validate shapes, rotations, speed and distinct consecutive points."""
         c = as_array(self.centres_mm, (-1, 3), "trajectory points")
-        if c.shape[0] < 3:
-            raise InvalidInputError(
-                f"a trajectory needs at least 3 points for accelerations, got {c.shape[0]}"
-            )
+        _check_min_points(c.shape[0], MIN_POINTS, f"trajectory {self.name!r}")
         r = as_rotations(self.rotations, c.shape[0], "trajectory rotation")
         if not (np.isfinite(self.speed_mm_s) and self.speed_mm_s > 0):
             raise InvalidParameterError(
@@ -191,65 +189,92 @@ PAPER_TRAJECTORIES = ("z0", "z1000")
 
 
 def _read_csv(file: Path) -> tuple[FloatArray, FloatArray | None]:
-    with file.open(newline="") as f:
-        reader = csv.DictReader(f)
-        fields = [name.strip() for name in reader.fieldnames or []]
-        if fields[:3] != ["x", "y", "z"] or fields[3:] not in ([], ["rx", "ry", "rz"]):
-            raise InputFileError(
-                f"{file}: the CSV header must be x,y,z [mm] with optional rx,ry,rz [rad], "
-                f"got {','.join(fields)}"
-            )
-        rows = []
-        for line_no, row in enumerate(reader, start=2):
-            try:
-                rows.append([float(row[k]) for k in reader.fieldnames or []])
-            except (TypeError, ValueError) as exc:
-                raise InputFileError(f"{file}, line {line_no}: not a number ({exc})") from exc
-    data = np.array(rows, dtype=float).reshape(-1, len(fields))
+    fields, rows = read_csv_rows(file, "trajectory")
+    if fields[:3] != ["x", "y", "z"] or fields[3:] not in ([], ["rx", "ry", "rz"]):
+        shown = ",".join(fields).encode("ascii", "backslashreplace").decode()
+        raise InputFileError(
+            f"{file}: the CSV header must be x,y,z [mm] with optional rx,ry,rz [rad], got {shown}"
+        )
+    values = []
+    for line_no, row in rows:
+        try:
+            values.append([float(v) for v in row])
+        except ValueError:
+            bad = next(v for v in row if not _is_float(v))
+            raise InputFileError(f"{file}, line {line_no}: not a number: {bad[:40]!r}") from None
+    data = np.array(values, dtype=float).reshape(-1, len(fields))
     return data[:, :3], (data[:, 3:] if len(fields) == 6 else None)
 
 
-def _read_json(file: Path) -> tuple[FloatArray, FloatArray | None]:
+def _is_float(text: str) -> bool:
     try:
-        data = json.loads(file.read_text())
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise InputFileError(f"cannot read trajectory file {file}: {exc}") from exc
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _read_json(file: Path) -> tuple[FloatArray, FloatArray | None]:
+    data = read_json(file, "trajectory")
     if not isinstance(data, dict) or "points" not in data:
         raise InputFileError(f"{file}: needs a key 'points' with [[x, y, z], ...] [mm]")
-    try:
-        points = np.asarray(data["points"], dtype=float)
-        rotvecs = None if data.get("rotvecs") is None else np.asarray(data["rotvecs"], dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InputFileError(f"{file}: points and rotvecs must be lists of 3 numbers") from exc
-    return points, rotvecs
+    points = number_array(data["points"], f"'points' in {file}", 2)
+    rotvecs = data.get("rotvecs")
+    return points, (None if rotvecs is None else number_array(rotvecs, f"'rotvecs' in {file}", 2))
 
 
-def load_trajectory(path: str | Path, speed_mm_s: float = DEFAULT_SPEED_MM_S) -> Trajectory:
+def load_trajectory(
+    path: str | Path, speed_mm_s: float = DEFAULT_SPEED_MM_S, *, min_points: int = MIN_POINTS
+) -> Trajectory:
     """Read platform poses from a CSV (``x,y,z[,rx,ry,rz]``) or JSON file.
+
+    Parameters
+    ----------
+    path
+        A ``.csv`` file with the header ``x,y,z`` [mm] and optional
+        ``rx,ry,rz`` (rotation vector [rad]), or a ``.json`` file
+        ``{"points": [[x, y, z], ...], "rotvecs": [...]}``.
+    speed_mm_s
+        Path speed v [mm/s].
+    min_points
+        Fewest points the caller can use (for example 4 for a selection with
+        forward differences); fewer is an error saying so.
 
     Raises :class:`InputFileError` on a missing or malformed file and
     :class:`InvalidInputError` on bad values (NaN, wrong shape, repeated points).
     """
     file = Path(path)
-    if not file.is_file():
-        raise InputFileError(f"trajectory file not found: {file}")
     suffix = file.suffix.lower()
-    try:
-        if suffix == ".csv":
-            points, rotvecs = _read_csv(file)
-        elif suffix == ".json":
-            points, rotvecs = _read_json(file)
-        else:
-            raise InputFileError(f"{file}: trajectory files must end in .csv or .json")
-    except OSError as exc:
-        raise InputFileError(f"cannot read trajectory file {file}: {exc}") from exc
+    if suffix == ".csv":
+        points, rotvecs = _read_csv(file)
+    elif suffix == ".json":
+        points, rotvecs = _read_json(file)
+    else:
+        raise InputFileError(f"{file}: trajectory files must end in .csv or .json")
+    _check_min_points(points.shape[0] if points.ndim else 0, min_points, str(file))
     return from_poses(points, rotvecs, speed_mm_s=speed_mm_s, name=file.stem)
 
 
-def get_trajectory(spec: str, speed_mm_s: float = DEFAULT_SPEED_MM_S) -> Trajectory:
-    """A paper trajectory by name (``z0``, ``z1000``) or a trajectory file."""
+def _check_min_points(n: int, min_points: int, what: str) -> None:
+    if n < min_points:
+        raise InvalidInputError(
+            f"{what} has {n} points; this needs at least {min_points} "
+            f"({min_points - 2} accelerations for a sample variance)"
+            if min_points > MIN_POINTS else
+            f"{what} has {n} points; a trajectory needs at least {min_points} for accelerations"
+        )
+
+
+def get_trajectory(
+    spec: str, speed_mm_s: float = DEFAULT_SPEED_MM_S, *, min_points: int = MIN_POINTS
+) -> Trajectory:
+    """A paper trajectory by name (``z0``, ``z1000``) or a trajectory file.
+
+    ``min_points`` is the fewest points the caller can use (see
+    :func:`load_trajectory`).
+    """
     if spec in PAPER_TRAJECTORIES:
         return paper_trajectory(spec, speed_mm_s)
     if Path(spec).suffix.lower() in (".csv", ".json"):
-        return load_trajectory(spec, speed_mm_s)
+        return load_trajectory(spec, speed_mm_s, min_points=min_points)
     raise UnknownNameError("trajectory", spec, [*PAPER_TRAJECTORIES, "FILE.csv", "FILE.json"])

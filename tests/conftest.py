@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import settings
+
+# No example database: the test run leaves no .hypothesis/ folder in the tree.
+settings.register_profile("dualarm", database=None, deadline=None)
+settings.load_profile("dualarm")
 
 from dualarm_opt.model import DualArmRobot
 

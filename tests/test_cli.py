@@ -23,7 +23,10 @@ def test_schemes_json(capsys) -> None:
     assert len(data["balanced"]) == 58
     assert len(data["candidates"]) == 26
     assert data["rank6_count"] >= 58
-    assert data["candidates"][-1] == {"joints": [1, 2, 3, 4, 9, 10, 11, 14], "score": 48}
+    last = data["candidates"][-1]
+    assert last["joints"] == [1, 2, 3, 4, 9, 10, 11, 14] and last["score"] == 48
+    assert last["labels"] == ["S11", "S12", "S13", "S14", "S22", "S23", "S24", "S27"]
+    assert 0 < last["conditioning"] < 1
 
 
 def test_schemes_table_and_thresholds(capsys) -> None:
@@ -45,7 +48,7 @@ def test_schemes_from_file(capsys, tmp_path) -> None:
     ("content", "message"),
     [
         (None, "not found"),
-        ("{not json", "cannot read"),
+        ("{not json", "not valid JSON"),
         ('{"q": [1, 2, 3]}', "shape (14)"),
         ('{"q": [NaN, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}', "NaN"),
         ('{"angles": []}', "key 'q'"),

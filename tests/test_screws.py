@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import csv
 from itertools import combinations
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.paper import paper_table2 as PAPER_TABLE2
 from dualarm_opt.screws import (
     ClosedChain,
     InputScheme,
@@ -21,16 +20,11 @@ from dualarm_opt.screws import (
     scale_twists,
 )
 
-TABLE2 = Path(__file__).with_name("table2_paper.csv")
 
 
 def paper_table2() -> list[tuple[tuple[int, ...], int]]:
     """Table 2 of the paper, copied row by row (order as printed)."""
-    with TABLE2.open() as f:
-        return [
-            (tuple(int(row[f"j{k}"]) for k in range(1, 9)), int(row["score"]))
-            for row in csv.DictReader(f)
-        ]
+    return [(s.joints, s.score) for s in PAPER_TABLE2()]
 
 
 def brute_force_valid_sets(twists: np.ndarray, length: float, rtol: float) -> set[tuple[int, ...]]:
@@ -136,14 +130,16 @@ def test_check_along_path(robot, random_configurations) -> None:
     initial = robot.initial_configuration()
     path = np.vstack([random_configurations[:2], initial[None]])
     candidates = enumerate_schemes(robot, initial).candidates
-    # Passive wrists: both Y axes run along the line B1 B2 at the initial configuration.
-    invalid_at_initial = InputScheme((1, 2, 3, 4, 8, 9, 10, 11), 56)
-    checks = check_schemes_along(robot, [*candidates, invalid_at_initial], path)
+    # Both wrists passive: two spherical wrists share the rotation about the line B1 B2,
+    # so their six twists span only five dimensions at every configuration.
+    both_wrists_passive = InputScheme((1, 2, 3, 4, 8, 9, 10, 11), 56)
+    checks = check_schemes_along(robot, [*candidates, both_wrists_passive], path)
     for check in checks[:-1]:
         per_point = [enumerate_schemes(robot, q).conditioning.get(check.scheme, 0.0) for q in path]
         assert check.worst_conditioning == pytest.approx(min(per_point), rel=1e-9, abs=1e-15)
         assert check.worst_index == int(np.argmin(per_point))
     last = checks[-1]
     assert not last.valid_everywhere
-    assert last.worst_index == 2
     assert last.worst_conditioning < 1e-12
+    for q in path:
+        assert both_wrists_passive not in enumerate_schemes(robot, q).conditioning

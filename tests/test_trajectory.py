@@ -67,7 +67,7 @@ def test_csv_and_json_files(tmp_path) -> None:
         ("a.csv", "x,y,z\n1,2,3\n1,2,3\n1,2,4\n", InvalidInputError, "coincide"),
         ("a.json", "[1, 2]", InputFileError, "points"),
         ("a.json", '{"points": [[1, 2], [3, 4], [5, 6]]}', InvalidInputError, "shape"),
-        ("a.json", "{", InputFileError, "cannot read"),
+        ("a.json", "{", InputFileError, "not valid JSON"),
         ("a.txt", "1,2,3", InputFileError, ".csv or .json"),
     ],
 )

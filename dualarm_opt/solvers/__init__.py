@@ -11,9 +11,11 @@ dualarm_opt.exceptions.UnknownNameError: unknown solver 'newton'; available: ipo
 
 from __future__ import annotations
 
+import inspect
+from collections.abc import Mapping
 from typing import Any
 
-from dualarm_opt.exceptions import UnknownNameError
+from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
 from dualarm_opt.model import DualArmRobot
 from dualarm_opt.solvers.base import (
     IKResult,
@@ -37,9 +39,31 @@ def make_solver(name: str, robot: DualArmRobot, **options: Any) -> IKSolver:
     Raises :class:`~dualarm_opt.exceptions.UnknownNameError`, listing the
     registered names, for an unknown ``name``.
     """
+    check_solver_options(name, options)
+    return SOLVERS[name](robot, **options)
+
+
+def check_solver_options(name: str, options: Mapping[str, Any]) -> None:
+    """Raise if ``name`` is not a registered solver or an option name is not one of its own."""
     if name not in SOLVERS:
         raise UnknownNameError("solver", name, SOLVERS)
-    return SOLVERS[name](robot, **options)
+    allowed = solver_option_names(name)
+    unknown = sorted(set(options) - set(allowed))
+    if unknown:
+        raise InvalidParameterError(
+            f"unknown option {unknown[0]!r} for solver {name!r}; available: {', '.join(allowed)}"
+        )
+
+
+def solver_option_names(name: str) -> tuple[str, ...]:
+    """The keyword options the solver registered as ``name`` accepts, sorted."""
+    names: set[str] = set()
+    for cls in SOLVERS[name].__mro__:
+        if cls is object or "__init__" not in vars(cls):
+            continue
+        names.update(p.name for p in inspect.signature(vars(cls)["__init__"]).parameters.values()
+                     if p.kind is inspect.Parameter.KEYWORD_ONLY)
+    return tuple(sorted(names))
 
 
 __all__ = [
@@ -51,7 +75,9 @@ __all__ = [
     "QpSolver",
     "RawSolution",
     "TrajectoryIKResult",
+    "check_solver_options",
     "geodesic_angle",
     "make_solver",
     "solve_trajectory",
+    "solver_option_names",
 ]

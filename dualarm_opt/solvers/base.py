@@ -12,7 +12,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
-from dualarm_opt.exceptions import IKFailedError, InvalidParameterError
+from dualarm_opt.checks import positive_float, positive_int
+from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
 from dualarm_opt.model import (
     JOINTS_PER_ARM,
     N_ARMS,
@@ -30,8 +31,7 @@ EXACT_ORIENTATION_TOL_RAD = 1e-11
 
 def geodesic_angle(rotation_a: ArrayLike, rotation_b: ArrayLike) -> float:
     """Angle of the rotation between two rotation matrices [rad], in [0, pi]."""
-    relative = np.asarray(rotation_a).T @ np.asarray(rotation_b)
-    return float(Rotation.from_matrix(relative).magnitude())
+    return float(rotation_angles(np.asarray(rotation_a)[None], np.asarray(rotation_b)[None])[0])
 
 
 @dataclass(frozen=True)
@@ -47,11 +47,13 @@ class IKResult:
     orientation_error_rad
         Geodesic angle between R(q) and R_target [rad].
     success
-        The solver converged and both errors are within its tolerances.
+        The pose is reached: the position error and the true (geodesic)
+        orientation error are both within the solver's tolerances.
     iterations
         Solver iterations.
     status
-        Solver status text.
+        Solver status text; it says so when the objective does not pin the
+        orientation and the orientation was not reached.
     solve_time_s
         Wall-clock time of the solve [s]; when several arms are solved in one
         call (:meth:`IKSolver.solve_many`), this arm's equal share of it.
@@ -102,17 +104,28 @@ class IKSolver(ABC):
         position_tol_mm: float | None = None,
         orientation_tol_rad: float | None = None,
     ) -> None:
+        if not isinstance(robot, DualArmRobot):
+            raise InvalidParameterError(
+                f"robot must be a DualArmRobot, got {type(robot).__name__}"
+            )
         self.robot = robot
-        self.position_tol_mm = (
-            self.default_position_tol_mm if position_tol_mm is None else position_tol_mm
+        self.position_tol_mm = positive_float(
+            "position_tol_mm",
+            self.default_position_tol_mm if position_tol_mm is None else position_tol_mm,
         )
-        self.orientation_tol_rad = (
-            self.default_orientation_tol_rad if orientation_tol_rad is None else orientation_tol_rad
-        )
-        for label, value in (("position_tol_mm", self.position_tol_mm),
-                             ("orientation_tol_rad", self.orientation_tol_rad)):
-            if not (np.isfinite(value) and value > 0):
-                raise InvalidParameterError(f"{label} must be finite and positive, got {value}")
+        if orientation_tol_rad is None:
+            orientation_tol_rad = self.default_orientation_tol_rad
+        self.orientation_tol_rad = positive_float("orientation_tol_rad", orientation_tol_rad)
+
+    @property
+    def pins_orientation(self) -> bool:
+        """Whether the objective constrains the full orientation.
+
+        When it does not (the paper's PSO objective), a trajectory solve fails
+        only on the position error, and results that miss the orientation are
+        reported as such (``success`` False, the status says why).
+        """
+        return True
 
     @abstractmethod
     def _solve(
@@ -127,22 +140,10 @@ class IKSolver(ABC):
 
     def _pose_errors(
         self, q: FloatArray, position_mm: FloatArray, rotation: FloatArray
-    ) -> tuple[float, float, float]:
-        """Errors of ``q`` on the true FK.
-
-        Returns the position error [mm], the geodesic orientation error [rad]
-        and the orientation residual that decides success (by default the
-        geodesic error; a solver whose objective does not pin the orientation
-        may use its own residual, see :class:`~dualarm_opt.solvers.pso.PsoSolver`).
-        """
+    ) -> tuple[float, float]:
+        """Position error [mm] and geodesic orientation error [rad] of ``q`` on the true FK."""
         p, r = self.robot.arm_fk(q)
-        angle = geodesic_angle(r, rotation)
-        residual = self.orientation_residual(r, rotation, angle)
-        return float(np.linalg.norm(p - position_mm)), angle, residual
-
-    def orientation_residual(self, rotation: FloatArray, target: FloatArray, angle: float) -> float:
-        """Orientation residual compared with ``orientation_tol_rad``: the geodesic angle."""
-        return angle
+        return float(np.linalg.norm(p - position_mm)), geodesic_angle(r, rotation)
 
     def _solve_many(
         self, positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray,
@@ -179,24 +180,31 @@ class IKSolver(ABC):
         """
         p = as_array(positions_mm, (-1, 3), "target positions")
         k = p.shape[0]
+        if k == 0:
+            raise InvalidInputError("target positions: at least one target is needed")
         r = as_rotations(rotations, k, "target rotation")
+        if seeds is None:
+            seeds = list(range(k))
+        elif len(seeds) != k:
+            raise InvalidInputError(f"seeds: one seed per target is needed, got {len(seeds)} "
+                                    f"for {k} targets")
+        seeds = [positive_int("seed", s, minimum=0) for s in seeds]
         refs = np.clip(
             as_array(q_refs, (k, JOINTS_PER_ARM), "q_ref"),
             self.robot.lower_limits_rad, self.robot.upper_limits_rad,
         )
-        raws, elapsed = self._solve_many(p, r, refs, list(range(k)) if seeds is None else seeds)
+        raws, elapsed = self._solve_many(p, r, refs, seeds)
         results = []
         for raw, p_i, r_i in zip(raws, p, r, strict=True):
             q = np.clip(raw.q_rad, self.robot.lower_limits_rad, self.robot.upper_limits_rad)
-            pos_err, rot_err, residual = self._pose_errors(q, p_i, r_i)
-            ok = bool(
-                raw.converged
-                and pos_err <= self.position_tol_mm
-                and residual <= self.orientation_tol_rad
-            )
-            results.append(
-                IKResult(q, pos_err, rot_err, ok, raw.iterations, raw.status, elapsed / k)
-            )
+            pos_err, rot_err = self._pose_errors(q, p_i, r_i)
+            orientation_ok = rot_err <= self.orientation_tol_rad
+            status = raw.status
+            if not (orientation_ok or self.pins_orientation):
+                status += (f"; orientation not enforced by the {self.name} objective "
+                           f"(error {rot_err:.3g} rad)")
+            ok = pos_err <= self.position_tol_mm and orientation_ok
+            results.append(IKResult(q, pos_err, rot_err, ok, raw.iterations, status, elapsed / k))
         return results
 
     def solve(
@@ -214,7 +222,8 @@ class IKSolver(ABC):
             Reference configuration (7,) [rad], for example the previous point's
             solution; clipped into the joint limits.
         seed
-            Seed of the stochastic solvers (ignored by the deterministic ones).
+            Seed of the stochastic solvers (ignored by the deterministic ones),
+            a non-negative integer.
         """
         p = as_array(position_mm, (3,), "target position")
         r = as_array(rotation, (3, 3), "target rotation")
@@ -240,6 +249,18 @@ class TrajectoryIKResult:
         Per point and arm, shape (n, 2); times in [s].
     status
         Per point, the two arms' status texts.
+    platform_error_mm, platform_angle_rad
+        Per point and arm, the distance [mm] and angle [rad] between the
+        platform pose implied by that arm's FK and the planned one, shape (n, 2).
+    closure_gap_mm, closure_angle_rad
+        Per point, the distance [mm] between the platform centres implied by
+        arm 1 and by arm 2 and the angle [rad] between their platform
+        orientations, shape (n,): the closed chain is closed when both vanish.
+    position_tol_mm, orientation_tol_rad
+        The solver's tolerances that decide ``success`` [mm], [rad].
+    pins_orientation
+        Whether the solver's objective constrains the orientation
+        (:attr:`IKSolver.pins_orientation`).
     """
 
     solver: str
@@ -251,11 +272,23 @@ class TrajectoryIKResult:
     iterations: np.ndarray[Any, np.dtype[np.int64]]
     solve_time_s: FloatArray
     status: tuple[tuple[str, str], ...]
+    platform_error_mm: FloatArray
+    platform_angle_rad: FloatArray
+    closure_gap_mm: FloatArray
+    closure_angle_rad: FloatArray
+    position_tol_mm: float
+    orientation_tol_rad: float
+    pins_orientation: bool
 
     @property
     def all_success(self) -> bool:
-        """Whether every point of both arms succeeded."""
+        """Whether both arms reached the pose at every point."""
         return bool(np.all(self.success))
+
+    @property
+    def position_reached(self) -> np.ndarray[Any, np.dtype[np.bool_]]:
+        """Per point and arm, whether the position error is within the tolerance."""
+        return np.asarray(self.position_error_mm <= self.position_tol_mm)
 
     @property
     def first_failure(self) -> tuple[int, int] | None:
@@ -293,14 +326,16 @@ def solve_trajectory(
         Called with the index of each finished point.
     """
     robot = solver.robot
+    n_joints = JOINTS_PER_ARM * N_ARMS
     start = (
         np.tile(robot.home_configuration, N_ARMS)
         if q_start is None
-        else as_array(q_start, (JOINTS_PER_ARM * N_ARMS,), "q_start")
+        else as_array(q_start, (n_joints,), "q_start")
     )
+    seed = positive_int("seed", seed, minimum=0)
     targets_p, targets_r = robot.tool_targets(trajectory.centres_mm, trajectory.rotations)
     n = trajectory.n_points
-    q = np.zeros((n, JOINTS_PER_ARM * N_ARMS))
+    q = np.zeros((n, n_joints))
     pos_err = np.zeros((n, N_ARMS))
     rot_err = np.zeros((n, N_ARMS))
     success = np.zeros((n, N_ARMS), dtype=bool)
@@ -319,13 +354,42 @@ def solve_trajectory(
             success[i, arm] = result.success
             iterations[i, arm] = result.iterations
             times[i, arm] = result.solve_time_s
-            if not result.success and raise_on_failure:
+            failed = result.position_error_mm > solver.position_tol_mm or (
+                solver.pins_orientation and not result.success)
+            if failed and raise_on_failure:
                 raise IKFailedError(i, arm + 1, result.position_error_mm,
                                     result.orientation_error_rad, result.status)
             ref[arm] = result.q_rad
         status.append((results[0].status, results[1].status))
         if progress is not None:
             progress(i)
+    closure = closure_errors(robot, q, trajectory)
     return TrajectoryIKResult(
-        solver.name, trajectory, q, pos_err, rot_err, success, iterations, times, tuple(status)
+        solver.name, trajectory, q, pos_err, rot_err, success, iterations, times, tuple(status),
+        *closure, solver.position_tol_mm, solver.orientation_tol_rad, solver.pins_orientation,
     )
+
+
+def closure_errors(
+    robot: DualArmRobot, q_rad: FloatArray, trajectory: Trajectory
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Closed-chain errors of solved joints (n, 14) [rad] against the planned platform poses.
+
+    Returns the platform error of each arm [mm] and its angle [rad] (both
+    (n, 2)), then the gap between the two arms' platform centres [mm] and
+    the angle between their platform orientations [rad] (both (n,)).
+    """
+    centres, rotations = robot.platform_poses(q_rad)
+    planned_c, planned_r = trajectory.centres_mm, trajectory.rotations
+    platform_error = np.linalg.norm(centres - planned_c[:, None], axis=2)
+    platform_angle = np.stack(
+        [rotation_angles(rotations[:, a], planned_r) for a in range(N_ARMS)], axis=1)
+    gap = np.linalg.norm(centres[:, 0] - centres[:, 1], axis=1)
+    angle = rotation_angles(rotations[:, 0], rotations[:, 1])
+    return platform_error, platform_angle, gap, angle
+
+
+def rotation_angles(rotations_a: FloatArray, rotations_b: FloatArray) -> FloatArray:
+    """Geodesic angles between two stacks of rotation matrices (n, 3, 3) [rad], in [0, pi]."""
+    relative = np.swapaxes(rotations_a, 1, 2) @ rotations_b
+    return np.asarray(Rotation.from_matrix(relative).magnitude(), dtype=float)

@@ -21,6 +21,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.model import JOINTS_PER_ARM, DualArmRobot, FloatArray
 from dualarm_opt.solvers.base import IKSolver, RawSolution
 
@@ -54,9 +55,9 @@ class IpoptSolver(IKSolver):
         **tolerances: float,
     ) -> None:
         super().__init__(robot, **tolerances)
-        self.max_iter = max_iter
-        self.tol = tol
-        self.verbose = verbose
+        self.max_iter = positive_int("max_iter", max_iter)
+        self.tol = positive_float("tol", tol)
+        self.verbose = bool(verbose)
         self._nlps: dict[int, ca.Function] = {}
         self._nlp_for(1)
         self._nlp_for(2)

@@ -23,7 +23,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
+from dualarm_opt.checks import positive_float, positive_int
+from dualarm_opt.exceptions import UnknownNameError
 from dualarm_opt.model import JOINTS_PER_ARM, BatchEvaluator, DualArmRobot, FloatArray
 from dualarm_opt.solvers.base import IKSolver, RawSolution
 
@@ -99,16 +100,16 @@ class PsoSolver(IKSolver):
         spreads it uniformly over the joint limits. ``q_ref`` itself is always
         one particle.
     **tolerances
-        ``position_tol_mm`` (default 1 mm) and ``orientation_tol_rad`` of
-        :class:`IKSolver`. The latter bounds :meth:`orientation_residual`:
-        default 0.3 for ``"paper"`` (eq. 12 weighs orientation no more than
-        continuity and drifts, see the docs) and 0.01 rad for ``"full-pose"``.
+        ``position_tol_mm`` (default 1 mm) and ``orientation_tol_rad``
+        (default 0.01 rad) of :class:`IKSolver`. They decide whether the pose
+        is reached. Eq. (12) weighs orientation no more than continuity, so
+        under ``"paper"`` the orientation drifts: such points are reported as
+        not reached, and a trajectory solve fails only on the position.
     """
 
     name = "pso"
     default_position_tol_mm = 1.0
-    default_orientation_tol_rad = 0.3
-    full_pose_orientation_tol_rad = 0.01
+    default_orientation_tol_rad = 0.01
 
     def __init__(
         self,
@@ -129,22 +130,20 @@ class PsoSolver(IKSolver):
     ) -> None:
         if objective not in OBJECTIVES:
             raise UnknownNameError("PSO objective", objective, OBJECTIVES)
-        if objective == "full-pose":
-            tolerances.setdefault("orientation_tol_rad", self.full_pose_orientation_tol_rad)
         super().__init__(robot, **tolerances)
-        if n_particles < 2 or iterations < 1 or ftol_iter < 1:
-            raise InvalidParameterError("n_particles >= 2, iterations >= 1, ftol_iter >= 1")
-        if not (alpha > 0 and velocity_clamp_rad > 0):
-            raise InvalidParameterError("alpha and velocity_clamp_rad must be positive")
         self.objective = objective
-        self.alpha = alpha
-        self.n_particles = n_particles
-        self.iterations = iterations
-        self.ftol = ftol
-        self.ftol_iter = ftol_iter
-        self.coefficients = {"w": w, "c1": c1, "c2": c2}
-        self.velocity_clamp_rad = velocity_clamp_rad
-        self.init_spread_rad = init_spread_rad
+        self.alpha = positive_float("alpha", alpha)
+        self.n_particles = positive_int("n_particles", n_particles, minimum=2)
+        self.iterations = positive_int("iterations", iterations)
+        self.ftol = positive_float("ftol", ftol, allow_zero=True)
+        self.ftol_iter = positive_int("ftol_iter", ftol_iter)
+        self.coefficients = {"w": positive_float("w", w, allow_zero=True),
+                             "c1": positive_float("c1", c1, allow_zero=True),
+                             "c2": positive_float("c2", c2, allow_zero=True)}
+        self.velocity_clamp_rad = positive_float("velocity_clamp_rad", velocity_clamp_rad)
+        self.init_spread_rad = (None if init_spread_rad is None else
+                                positive_float("init_spread_rad", init_spread_rad,
+                                               allow_zero=True))
         self._cost = BatchEvaluator(self._build_cost(OBJECTIVES[objective]), n_particles)
 
     def _build_cost(self, entries: tuple[int, ...]) -> ca.Function:
@@ -161,17 +160,10 @@ class PsoSolver(IKSolver):
         )
         return ca.Function("pso_cost", [q, p_t, r_t, q_ref], [cost])
 
-    def orientation_residual(self, rotation: FloatArray, target: FloatArray, angle: float) -> float:
-        """The orientation term of the chosen objective, divided by alpha.
-
-        For ``"paper"``, the norm of the error on R22, R32, R33, which is what
-        eq. (12) controls (the geodesic error is still reported); for
-        ``"full-pose"``, the geodesic angle [rad].
-        """
-        if self.objective != "paper":
-            return angle
-        entries = list(PAPER_ROTATION_ENTRIES)
-        return float(np.linalg.norm(rotation.ravel()[entries] - target.ravel()[entries]))
+    @property
+    def pins_orientation(self) -> bool:
+        """False for ``"paper"``: three entries of R do not pin an orientation."""
+        return self.objective != "paper"
 
     def options(self) -> dict[str, Any]:
         """Settings for reports."""

@@ -21,7 +21,8 @@ import cvxpy as cp
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.checks import positive_float, positive_int
+from dualarm_opt.exceptions import UnknownNameError
 from dualarm_opt.model import JOINTS_PER_ARM, DualArmRobot, FloatArray
 from dualarm_opt.solvers.base import IKSolver, RawSolution
 
@@ -60,11 +61,11 @@ class QpSolver(IKSolver):
         **tolerances: float,
     ) -> None:
         super().__init__(robot, **tolerances)
-        if not (damping > 0 and max_step_rad > 0 and max_iterations >= 1):
-            raise InvalidParameterError("damping, max_step_rad and max_iterations must be positive")
-        self.damping = damping
-        self.max_step_rad = max_step_rad
-        self.max_iterations = max_iterations
+        self.damping = positive_float("damping", damping)
+        self.max_step_rad = positive_float("max_step_rad", max_step_rad)
+        self.max_iterations = positive_int("max_iterations", max_iterations)
+        if solver not in cp.installed_solvers():
+            raise UnknownNameError("cvxpy QP back-end", str(solver), cp.installed_solvers())
         self.solver = solver
         self._du = cp.Variable(JOINTS_PER_ARM)
         self._jacobian = cp.Parameter((6, JOINTS_PER_ARM))

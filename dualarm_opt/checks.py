@@ -1,0 +1,59 @@
+"""Checks of scalar arguments shared by the API: each error names the argument.
+
+Booleans are not numbers here (``True`` is not a length or an iteration
+count); numpy integer and floating scalars are.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Iterable
+from typing import TypeGuard
+
+import numpy as np
+
+from dualarm_opt.exceptions import InvalidParameterError
+
+#: Largest number of seeds a study accepts (each seed is a full trajectory solve).
+MAX_SEEDS = 10_000
+
+
+def is_integer(value: object) -> TypeGuard[int]:
+    """Whether ``value`` is an integer (numpy integers included), not a bool."""
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
+
+
+def is_real(value: object) -> TypeGuard[float]:
+    """Whether ``value`` is a real number (numpy scalars included), not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+
+
+def positive_int(name: str, value: object, minimum: int = 1) -> int:
+    """``value`` as an int >= ``minimum``, or :class:`InvalidParameterError`."""
+    if not (is_integer(value) and int(value) >= minimum):
+        raise InvalidParameterError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def positive_float(name: str, value: object, *, allow_zero: bool = False) -> float:
+    """``value`` as a finite float > 0 (or >= 0), or :class:`InvalidParameterError`."""
+    number = float(value) if is_real(value) else math.nan
+    if not (math.isfinite(number) and (number >= 0 if allow_zero else number > 0)):
+        bound = ">= 0" if allow_zero else "> 0"
+        raise InvalidParameterError(f"{name} must be a finite number {bound}, got {value!r}")
+    return number
+
+
+def seed_tuple(seeds: Iterable[object], name: str = "seeds") -> tuple[int, ...]:
+    """Distinct non-negative integer seeds, at least one and at most :data:`MAX_SEEDS`."""
+    values = tuple(seeds)
+    if not values:
+        raise InvalidParameterError(f"{name}: at least one seed is needed")
+    if len(values) > MAX_SEEDS:
+        raise InvalidParameterError(f"{name}: at most {MAX_SEEDS} seeds, got {len(values)}")
+    checked = tuple(positive_int(f"seed in {name}", s, minimum=0) for s in values)
+    if len(set(checked)) != len(checked):
+        repeated = sorted({s for s in checked if checked.count(s) > 1})
+        raise InvalidParameterError(f"{name}: repeated seed {repeated[0]}")
+    return checked

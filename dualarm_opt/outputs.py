@@ -1,0 +1,162 @@
+"""Output files and folders that are complete or absent, never half-written.
+
+A single file is written to a temporary file beside it and renamed into place
+(:func:`write_atomic`). A results folder (:class:`ResultFolder`) is filled in
+a hidden temporary folder beside it, ``.NAME.incomplete-XXXX`` holding an
+``INCOMPLETE.txt``, and swapped into place when everything is written. A run
+stopped by Ctrl-C, SIGTERM or an error removes that folder and leaves the
+previous results untouched; a run killed outright leaves a folder whose name
+and contents say it is incomplete. Every check that can fail is made before
+any work starts.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+from types import TracebackType
+
+from dualarm_opt.exceptions import OutputPathError
+
+#: File that marks a folder as written by this library (so it may be replaced).
+MARKER = ".dualarm-opt-results"
+#: File inside a folder that is still being written.
+INCOMPLETE = "INCOMPLETE.txt"
+
+
+def _probe_folder(folder: Path) -> None:
+    """Raise :class:`OutputPathError` unless a file can be created in ``folder``."""
+    if not folder.is_dir():
+        raise OutputPathError(f"cannot write into {folder}: the folder does not exist")
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        raise OutputPathError(f"cannot write into {folder}: {exc.strerror}") from None
+
+
+def check_output_file(path: str | Path, *, force: bool = False) -> Path:
+    """Check, before any work, that ``path`` can be written; return it.
+
+    The folder must exist and be writable, ``path`` must not be a folder, and
+    an existing file is only replaced with ``force``.
+    """
+    file = Path(path)
+    _probe_folder(file.parent if str(file.parent) else Path("."))
+    if file.is_dir():
+        raise OutputPathError(f"cannot write {file}: it is a folder")
+    if file.exists() and not force:
+        raise OutputPathError(f"{file} exists; pass --force to overwrite it")
+    return file
+
+
+def write_atomic(path: str | Path, data: str | bytes) -> Path:
+    """Write ``data`` to ``path`` through a temporary file and a rename."""
+    file = Path(path)
+    fd, temp = tempfile.mkstemp(dir=file.parent, prefix=f".{file.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data.encode() if isinstance(data, str) else data)
+        os.replace(temp, file)
+    except BaseException:
+        Path(temp).unlink(missing_ok=True)
+        raise
+    return file
+
+
+class ResultFolder:
+    """A results folder written all at once (see the module docstring).
+
+    Parameters
+    ----------
+    out
+        The folder to (re)place. It may not exist yet, be empty, carry the
+        library's marker, or hold only files named in ``names``; anything else
+        is refused rather than overwritten.
+    names
+        The files this run writes.
+
+    Raises
+    ------
+    OutputPathError
+        When the folder cannot be created or replaced; raised by the
+        constructor, before any work.
+    """
+
+    def __init__(self, out: str | Path, names: Iterable[str]) -> None:
+        self.out = Path(out)
+        self.names = frozenset(names)
+        self._check()
+        self._temp: Path | None = None
+
+    def _check(self) -> None:
+        out = self.out
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise OutputPathError(f"cannot create {out.parent}: {exc.strerror}") from None
+        _probe_folder(out.parent)
+        if not out.exists():
+            return
+        if not out.is_dir():
+            raise OutputPathError(f"cannot write the folder {out}: a file of that name exists")
+        entries = list(out.iterdir())
+        if any(e.name == MARKER for e in entries):
+            return
+        for entry in entries:
+            if entry.name not in self.names:
+                raise OutputPathError(
+                    f"{out} holds {entry.name}, which this command does not write; "
+                    "choose another --out folder or empty this one"
+                )
+            if not entry.is_file():
+                raise OutputPathError(f"cannot write {entry}: it is a folder")
+
+    def __enter__(self) -> ResultFolder:
+        temp = Path(tempfile.mkdtemp(dir=self.out.parent, prefix=f".{self.out.name}.incomplete-"))
+        umask = os.umask(0)
+        os.umask(umask)
+        temp.chmod(0o777 & ~umask)  # mkdtemp makes it private; results are ordinary files
+        (temp / INCOMPLETE).write_text(
+            f"This folder is incomplete: a run writing {self.out} was stopped before it ended.\n"
+        )
+        self._temp = temp
+        return self
+
+    def path(self, name: str) -> Path:
+        """Where to write the file ``name`` during the run."""
+        if self._temp is None:
+            raise OutputPathError("ResultFolder.path used outside its with-block")
+        return self._temp / name
+
+    def final_path(self, name: str) -> Path:
+        """Where the file ``name`` is once the run is complete."""
+        return self.out / name
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        temp, self._temp = self._temp, None
+        if temp is None:
+            return
+        if exc_type is not None:
+            shutil.rmtree(temp, ignore_errors=True)
+            return
+        (temp / INCOMPLETE).unlink()
+        (temp / MARKER).write_text("Written by dualarm-opt; the next run may replace it.\n")
+        self._swap(temp)
+
+    def _swap(self, temp: Path) -> None:
+        if not self.out.exists():
+            os.replace(temp, self.out)
+            return
+        old = Path(tempfile.mkdtemp(dir=self.out.parent, prefix=f".{self.out.name}.old-"))
+        os.replace(self.out, old / "previous")
+        os.replace(temp, self.out)
+        shutil.rmtree(old, ignore_errors=True)

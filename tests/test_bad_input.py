@@ -1,0 +1,278 @@
+"""Bad input: one clear line and exit 2 on the CLI, a library exception naming the argument in the API.
+
+The CLI table runs each case in-process and asserts exit code 2, exactly one
+line on stderr, no traceback and a message that names the problem; the API
+table asserts a :class:`DualArmOptError` subclass whose message names the
+argument. A hypothesis fuzz test feeds the two file loaders random bytes and
+random JSON: only library exceptions may come out.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import string
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import dualarm_opt.study
+from dualarm_opt import (
+    DualArmOptError,
+    DualArmRobot,
+    InputScheme,
+    RobotParameters,
+    check_schemes_along,
+    load_configuration,
+    load_trajectory,
+    make_solver,
+    paper_trajectory,
+    run_paper_study,
+    select_scheme,
+    solve_trajectory,
+)
+from dualarm_opt.cli import main
+from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
+
+ZERO_CONFIGURATION = json.dumps({"q": [0] * 14})
+THREE_POINTS = "x,y,z\n3000,400,0\n2990,450,0\n2980,500,0\n"
+
+
+def cli(capsys, argv: list[str]) -> tuple[int, str, str]:
+    """Run the CLI in-process; argparse errors exit through SystemExit."""
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+# (id, files to create {name: bytes}, argv with {tmp} for the folder, words the message has)
+BAD_CLI = [
+    ("csv-not-utf8", {"t.csv": b"x,y,z\n\x80,0,0\n"}, ["ik", "--trajectory", "{tmp}/t.csv"],
+     "not UTF-8"),
+    ("csv-field-too-long", {"t.csv": b'x,y,z\n"' + b"1" * 200_000 + b'",0,0\n'},
+     ["ik", "--trajectory", "{tmp}/t.csv"], "field limit"),
+    ("csv-bom-bad-header", {"t.csv": "\ufeffa,b,c\n1,2,3\n".encode()},
+     ["ik", "--trajectory", "{tmp}/t.csv"], "got a,b,c"),
+    ("csv-extra-values", {"t.csv": b"x,y,z\n1,2,3,4\n5,6,7\n8,9,1\n"},
+     ["ik", "--trajectory", "{tmp}/t.csv"], "line 2: 4 values"),
+    ("json-huge-integer", {"t.json": b'{"points": [[1' + b"0" * 400 + b", 0, 0]]}"},
+     ["ik", "--trajectory", "{tmp}/t.json"], "too large"),
+    ("json-deep", {"t.json": b'{"points": ' + b"[" * 100_000 + b"]" * 100_000 + b"}"},
+     ["ik", "--trajectory", "{tmp}/t.json"], "nested too deeply"),
+    ("json-strings", {"t.json": b'{"points": [["1", "2", "3"], [4, 5, 6], [7, 8, 9]]}'},
+     ["ik", "--trajectory", "{tmp}/t.json"], "must hold numbers"),
+    ("json-booleans", {"t.json": b'{"points": [[true, 2, 3], [4, 5, 6], [7, 8, 9]]}'},
+     ["ik", "--trajectory", "{tmp}/t.json"], "must hold numbers"),
+    ("config-huge-integer", {"q.json": b'{"q": [1' + b"0" * 400 + b"]}"},
+     ["schemes", "--configuration", "{tmp}/q.json"], "too large"),
+    ("config-deep", {"q.json": b'{"q": ' + b"[" * 100_000 + b"]" * 100_000 + b"}"},
+     ["schemes", "--configuration", "{tmp}/q.json"], "nested too deeply"),
+    ("config-strings", {"q.json": json.dumps({"q": ["0"] * 14}).encode()},
+     ["schemes", "--configuration", "{tmp}/q.json"], "must hold numbers"),
+    ("seeds-huge", {}, ["select", "--seeds", "1000000000000"], "between 1 and 10000"),
+    ("seeds-zero", {}, ["paper", "--seeds", "0", "--out", "{tmp}/r"], "between 1 and 10000"),
+    ("seed-negative", {}, ["ik", "--seed", "-1"], "must be >= 0, got -1"),
+    ("workers-zero", {}, ["select", "--workers", "0"], "must be >= 1, got 0"),
+    ("per-arm-3", {}, ["schemes", "--per-arm", "3"], "allows no balanced scheme"),
+    ("per-arm-8", {}, ["schemes", "--per-arm", "8"], "allows no balanced scheme"),
+    ("min-score-too-high", {}, ["schemes", "--min-score", "57"], "largest score"),
+    ("select-three-points", {"t.csv": THREE_POINTS.encode()},
+     ["select", "--trajectory", "{tmp}/t.csv", "--solvers", "ipopt"], "at least 4"),
+    ("ik-out-exists", {"q.csv": b"old"}, ["ik", "--out", "{tmp}/q.csv"], "--force"),
+    ("ik-out-is-folder", {"d/keep": b""}, ["ik", "--out", "{tmp}/d"], "is a folder"),
+    ("ik-out-no-folder", {}, ["ik", "--out", "{tmp}/missing/q.csv"], "does not exist"),
+    ("paper-report-is-folder", {"r/report.md/x": b""}, ["paper", "--out", "{tmp}/r"],
+     "report.md: it is a folder"),
+    ("paper-table2-is-folder", {"r/table2.csv/x": b""}, ["paper", "--out", "{tmp}/r"],
+     "table2.csv: it is a folder"),
+    ("paper-foreign-folder", {"r/notes.txt": b"mine"}, ["paper", "--out", "{tmp}/r"],
+     "does not write"),
+    ("paper-out-is-file", {"r": b""}, ["paper", "--out", "{tmp}/r"], "a file of that name"),
+]
+
+
+@pytest.mark.parametrize(("files", "argv", "words"), [c[1:] for c in BAD_CLI],
+                         ids=[c[0] for c in BAD_CLI])
+def test_cli_bad_input_is_one_line_exit_2(capsys, tmp_path, monkeypatch, files, argv,
+                                          words) -> None:
+    for name, content in files.items():
+        path = tmp_path / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(content)
+
+    def no_solving(*args, **kwargs):
+        raise AssertionError("solved before checking the input")
+
+    monkeypatch.setattr(dualarm_opt.study, "select_scheme", no_solving)
+    code, out, err = cli(capsys, [a.replace("{tmp}", str(tmp_path)) for a in argv])
+    assert code == 2, err
+    assert err.count("\n") == 1, err
+    assert "Traceback" not in err and "\ufeff" not in err
+    assert words in err
+    assert out == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        {Path(n).parts[0] for n in files})  # nothing written, no temporary folder left
+
+
+def _sys_is_read_only() -> bool:
+    try:
+        os.mkdir("/sys/dualarm-probe")
+    except OSError:
+        return Path("/sys").is_dir()
+    os.rmdir("/sys/dualarm-probe")
+    return False
+
+
+@pytest.mark.skipif(not _sys_is_read_only(), reason="needs a folder that even root cannot write")
+def test_paper_out_in_read_only_folder(capsys) -> None:
+    code, _, err = cli(capsys, ["paper", "--out", "/sys/dualarm-results"])
+    assert code == 2 and err.count("\n") == 1 and "cannot write into /sys" in err
+
+
+@pytest.mark.skipif(os.getuid() == 0, reason="root writes into read-only folders")
+def test_paper_out_in_chmod_read_only_folder(capsys, tmp_path) -> None:
+    tmp_path.chmod(0o555)
+    try:
+        code, _, err = cli(capsys, ["paper", "--out", str(tmp_path / "r")])
+    finally:
+        tmp_path.chmod(0o755)
+    assert code == 2 and "cannot write into" in err
+
+
+def test_bom_is_accepted(capsys, tmp_path) -> None:
+    path = tmp_path / "t.csv"
+    path.write_bytes("\ufeffx,y,z\n3000,400,0\n2990,450,0\n2980,500,0\n".encode())
+    code, out, _ = cli(capsys, ["ik", "--trajectory", str(path)])
+    assert code == 0 and "3 points" in out
+
+
+def test_configuration_without_rank_6_sets(capsys, tmp_path, robot) -> None:
+    path = tmp_path / "q.json"
+    path.write_text(ZERO_CONFIGURATION)
+    result = dualarm_opt.enumerate_schemes(robot, np.zeros(14))
+    assert (result.rank6_count, result.valid, result.balanced) == (0, (), ())
+    assert result.n_subsets == 3003 and result.conditioning == {}
+    code, out, _ = cli(capsys, ["schemes", "--configuration", str(path)])
+    assert code == 0
+    assert "rank-6 passive sets:   0" in out and "No balanced scheme" in out
+    code, out, _ = cli(capsys, ["schemes", "--configuration", str(path), "--json"])
+    assert json.loads(out)["balanced"] == []
+
+
+def _api_cases(robot: DualArmRobot):
+    solver = make_solver("ipopt", robot)
+    trajectory = paper_trajectory("z0")
+    candidate = InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48)
+    p, r = np.zeros((1, 3)), np.eye(3)[None]
+    return [
+        ("parameters", lambda: DualArmRobot("abc")),
+        ("l1_mm", lambda: RobotParameters(l1_mm=True)),
+        ("upper_limits_rad", lambda: RobotParameters(upper_limits_rad=(1.0,) * 6)),
+        ("seed", lambda: solve_trajectory(solver, trajectory, seed=-1)),
+        ("seed", lambda: solve_trajectory(solver, trajectory, seed=1.5)),
+        ("seed", lambda: select_scheme(robot, trajectory, ("ipopt",), seeds=(0, -2))),
+        ("repeated seed", lambda: select_scheme(robot, trajectory, ("ipopt",), seeds=(1, 1))),
+        ("workers", lambda: select_scheme(robot, trajectory, ("ipopt",), workers=1.5)),
+        ("workers", lambda: select_scheme(robot, trajectory, ("ipopt",), workers=0)),
+        ("workers", lambda: run_paper_study(workers="2")),
+        ("'foo'", lambda: make_solver("ipopt", robot, foo=1)),
+        ("max_iter", lambda: make_solver("ipopt", robot, max_iter=-1)),
+        ("tol", lambda: make_solver("ipopt", robot, tol=-1e-9)),
+        ("init_spread_rad", lambda: make_solver("pso", robot, init_spread_rad=-0.1)),
+        ("alpha", lambda: make_solver("pso", robot, alpha=float("inf"))),
+        ("QP back-end", lambda: make_solver("qp", robot, solver="NOSUCH")),
+        ("at least one target", lambda: solver.solve_many(np.zeros((0, 3)), np.zeros((0, 3, 3)),
+                                                          np.zeros((0, 7)))),
+        ("one seed per target", lambda: solver.solve_many(p, r, robot.home_configuration[None],
+                                                          seeds=[0, 1])),
+        ("at least one configuration", lambda: check_schemes_along(robot, [candidate],
+                                                                   np.zeros((0, 14)))),
+        ("candidates", lambda: select_scheme(robot, trajectory, ("ipopt",), candidates=[])),
+        ("listed twice", lambda: select_scheme(robot, trajectory, ("ipopt",),
+                                               candidates=[candidate, candidate])),
+        ("named twice", lambda: select_scheme(robot, trajectory, ("ipopt", "ipopt"))),
+        ("'bar'", lambda: select_scheme(robot, trajectory, ("ipopt",),
+                                        solver_options={"ipopt": {"bar": 1}})),
+        ("per-arm", lambda: dualarm_opt.enumerate_schemes(robot, np.zeros(14), per_arm=5)),
+    ]
+
+
+@pytest.mark.parametrize("index", range(24))
+def test_api_bad_arguments_raise_library_errors(robot, index) -> None:
+    word, call = _api_cases(robot)[index]
+    with pytest.raises(DualArmOptError, match=word):
+        call()
+
+
+def test_api_case_count(robot) -> None:
+    assert len(_api_cases(robot)) == 24
+
+
+def test_numpy_lengths_and_list_limits_are_accepted(robot) -> None:
+    lower = list(robot.parameters.lower_limits_rad)
+    params = RobotParameters(l1_mm=np.int64(1200), m_mm=np.float32(200.0), lower_limits_rad=lower)
+    assert isinstance(params.l1_mm, float) and params.l1_mm == 1200.0
+    assert params.lower_limits_rad == tuple(lower)
+    hash(params)  # the worker pool keys solvers by parameters
+    trajectory = paper_trajectory("z0")
+    short = dualarm_opt.from_poses(trajectory.centres_mm[:5])
+    result = select_scheme(DualArmRobot(params), short, ("ipopt", "qp"), workers=2,
+                           candidates=[InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48)])
+    assert result.selections["ipopt"].ik.all_success
+
+
+def test_candidates_checked_before_solving(robot, monkeypatch) -> None:
+    monkeypatch.setattr(dualarm_opt.selection, "_solve_jobs",
+                        lambda *a, **k: pytest.fail("solved before checking"))
+    with pytest.raises(InvalidInputError, match="at least one candidate"):
+        select_scheme(robot, paper_trajectory("z0"), ("ipopt",), candidates=[])
+    with pytest.raises(InvalidParameterError, match="unknown option"):
+        select_scheme(robot, paper_trajectory("z0"), ("pso",), solver_options={"pso": {"x": 1}})
+
+
+TEXT = st.text(alphabet=string.printable + "\ufeff\x80é", max_size=200)
+JSON = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=True) | st.text(max_size=5),
+    lambda children: st.lists(children, max_size=5) | st.dictionaries(
+        st.sampled_from(["q", "points", "rotvecs", "x"]), children, max_size=3),
+    max_leaves=30,
+)
+
+
+def _only_library_errors(call) -> None:
+    try:
+        call()
+    except DualArmOptError:
+        pass
+
+
+@settings(max_examples=150)
+@given(data=st.binary(max_size=300) | TEXT.map(str.encode), suffix=st.sampled_from([".csv",
+                                                                                    ".json"]))
+def test_fuzz_loaders_with_random_bytes(tmp_path_factory, data, suffix) -> None:
+    path = tmp_path_factory.mktemp("fuzz") / f"f{suffix}"
+    path.write_bytes(data)
+    _only_library_errors(lambda: load_trajectory(path))
+    _only_library_errors(lambda: load_configuration(path))
+
+
+@settings(max_examples=150)
+@given(value=JSON)
+def test_fuzz_loaders_with_random_json(tmp_path_factory, value) -> None:
+    path = tmp_path_factory.mktemp("fuzz") / "f.json"
+    path.write_text(json.dumps(value))
+    _only_library_errors(lambda: load_trajectory(path))
+    _only_library_errors(lambda: load_configuration(path))
+
+
+def test_input_file_errors_are_input_file_errors(tmp_path) -> None:
+    path = tmp_path / "t.csv"
+    path.write_bytes(b"x,y,z\n\x80,0,0\n")
+    with pytest.raises(InputFileError, match="not UTF-8"):
+        load_trajectory(path)
