@@ -1,31 +1,43 @@
 """Benchmark of the main job: the whole paper study with default settings.
 
-Prints the wall-clock time of ``run_paper_study`` (PSO with the paper's
-settings over 3 seeds, and IPOPT, on both trajectories, with all figures and
-tables) for 1 and 2 worker processes, and the peak memory of this process.
-Target (2-core machine): <= 60 s with the default settings.
+Runs ``run_paper_study`` (PSO with the paper's settings over 3 seeds, and
+IPOPT, on both trajectories, with all figures and tables) ``--repeat`` times
+for each number of worker processes and prints every run and the median,
+then the peak memory of this process. Target (2-core machine): <= 60 s.
 
-Usage: ``python benchmarks/bench_paper.py [workers ...]`` (default: 2 1)
+Usage: ``python benchmarks/bench_paper.py [--repeat N] [workers ...]``
+(default: 3 repeats, workers 2 and 1)
 """
 
 from __future__ import annotations
 
+import argparse
+import platform
 import resource
-import sys
+import statistics
 import tempfile
 import time
+from datetime import date
 
 from dualarm_opt.study import run_paper_study
 
 
 def main() -> None:
-    for workers in [int(w) for w in sys.argv[1:]] or [2, 1]:
-        with tempfile.TemporaryDirectory() as out:
-            start = time.perf_counter()
-            study = run_paper_study(out, workers=workers)
-            elapsed = time.perf_counter() - start
-        print(f"paper study, {workers} worker(s): {elapsed:.1f} s, {len(study.files)} files "
-              "(target <= 60 s)")
+    parser = argparse.ArgumentParser(description="Time the paper study.")
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("workers", type=int, nargs="*", default=[2, 1])
+    args = parser.parse_args()
+    print(f"{date.today()}, {platform.machine()}, {platform.python_version()}")
+    for workers in args.workers:
+        times = []
+        for _ in range(args.repeat):
+            with tempfile.TemporaryDirectory() as out:
+                start = time.perf_counter()
+                run_paper_study(f"{out}/results", workers=workers)
+                times.append(time.perf_counter() - start)
+        runs = ", ".join(f"{t:.1f}" for t in times)
+        print(f"paper study, {workers} worker(s): median {statistics.median(times):.1f} s "
+              f"over {len(times)} runs ({runs} s); target <= 60 s")
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"peak resident memory of the main process: {peak_mib:.0f} MiB")
 

@@ -12,6 +12,7 @@ from dualarm_opt.exceptions import (
     InputFileError,
     InvalidInputError,
     InvalidParameterError,
+    OutputPathError,
     UnknownNameError,
 )
 from dualarm_opt.metrics import MotionProfile, acceleration_variance, joint_motion, scheme_index
@@ -69,6 +70,7 @@ __all__ = [
     "InvalidInputError",
     "InvalidParameterError",
     "MotionProfile",
+    "OutputPathError",
     "PaperStudy",
     "RobotParameters",
     "SchemeEnumeration",

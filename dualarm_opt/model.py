@@ -1,4 +1,4 @@
-"""Symbolic kinematic model of the dual-arm robot (``model.md``).
+"""Symbolic kinematic model of the dual-arm robot (the model page, ``docs/model.md``).
 
 The model is written once in CasADi symbols and compiled into functions:
 the forward kinematics (FK) of one arm in its base frame, both tool poses in
@@ -64,7 +64,7 @@ def _rows(matrix: ca.SX) -> ca.SX:
 
 
 def default_grasp_rotation() -> FloatArray:
-    """Default grasp rotation R_G = Rz(20 deg) Ry(-90 deg) of ``model.md``."""
+    """Default grasp rotation R_G = Rz(20 deg) Ry(-90 deg) of the model (``docs/model.md``)."""
     return rot_z(np.deg2rad(20.0)) @ rot_y(np.deg2rad(-90.0))
 
 
@@ -176,12 +176,12 @@ def _limits(values: object, name: str) -> FloatArray:
 
 
 class DualArmRobot:
-    """The closed-chain dual-arm robot of ``model.md``, compiled once into CasADi.
+    """The closed-chain dual-arm robot of ``docs/model.md``, compiled once into CasADi.
 
     Parameters
     ----------
     parameters
-        Geometry and limits; the defaults are those of ``model.md``.
+        Geometry and limits; the defaults are those of ``docs/model.md``.
 
     Examples
     --------
@@ -356,7 +356,7 @@ class DualArmRobot:
     def tool_targets(
         self, centres_mm: ArrayLike, rotations: ArrayLike
     ) -> tuple[FloatArray, FloatArray]:
-        """Per-arm tool targets from platform poses (closure of ``model.md``).
+        """Per-arm tool targets from platform poses (the closure of ``docs/model.md``).
 
         Parameters
         ----------

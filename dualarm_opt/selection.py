@@ -410,7 +410,8 @@ def _raise_first_failure(pending: Sequence[Any]) -> None:
             p.get()  # re-raises the worker's exception
 
 
-def _check_solvers(solvers: Sequence[str]) -> tuple[str, ...]:
+def check_solver_names(solvers: Sequence[str]) -> tuple[str, ...]:
+    """At least one registered solver name, none twice."""
     names = tuple(solvers)
     if not names:
         raise InvalidInputError("solvers: at least one solver is needed")
@@ -483,7 +484,7 @@ def select_scheme(
         all points of a run when the run ends).
     """
     workers = positive_int("workers", workers)
-    solvers = _check_solvers(solvers)
+    solvers = check_solver_names(solvers)
     if difference not in DIFFERENCES:
         raise UnknownNameError("difference method", difference, DIFFERENCES)
     if trajectory.n_points < DIFFERENCES[difference]:

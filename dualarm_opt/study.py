@@ -50,6 +50,7 @@ from dualarm_opt.selection import (
     SelectionResult,
     SolverSelection,
     best_labels,
+    check_solver_names,
     q_table,
     select_scheme,
 )
@@ -393,9 +394,7 @@ def _check_arguments(
     robot: DualArmRobot | None, solvers: Sequence[str], seeds: Sequence[int], workers: int,
     solver_options: Mapping[str, Mapping[str, Any]] | None,
 ) -> tuple[DualArmRobot, tuple[str, ...], tuple[int, ...], int]:
-    names = tuple(solvers)
-    if not names or len(set(names)) != len(names):
-        raise InvalidParameterError(f"solvers: name at least one, none twice; got {names}")
+    names = check_solver_names(solvers)
     for name in names:
         check_solver_options(name, (solver_options or {}).get(name, {}))
     if robot is not None and not isinstance(robot, DualArmRobot):

@@ -232,16 +232,20 @@ def load_trajectory(
     ----------
     path
         A ``.csv`` file with the header ``x,y,z`` [mm] and optional
-        ``rx,ry,rz`` (rotation vector [rad]), or a ``.json`` file
-        ``{"points": [[x, y, z], ...], "rotvecs": [...]}``.
+        ``rx,ry,rz`` (rotation vector [rad]), or a ``.json`` file with the
+        keys ``points`` (a list of [x, y, z] [mm]) and optional ``rotvecs``.
     speed_mm_s
         Path speed v [mm/s].
     min_points
         Fewest points the caller can use (for example 4 for a selection with
         forward differences); fewer is an error saying so.
 
-    Raises :class:`InputFileError` on a missing or malformed file and
-    :class:`InvalidInputError` on bad values (NaN, wrong shape, repeated points).
+    Raises
+    ------
+    InputFileError
+        On a missing or malformed file.
+    InvalidInputError
+        On bad values (NaN, wrong shape, repeated points, too few points).
     """
     file = Path(path)
     suffix = file.suffix.lower()

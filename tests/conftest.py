@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from hypothesis import settings
 
+from dualarm_opt.model import DualArmRobot
+
 # No example database: the test run leaves no .hypothesis/ folder in the tree.
 settings.register_profile("dualarm", database=None, deadline=None)
 settings.load_profile("dualarm")
-
-from dualarm_opt.model import DualArmRobot
 
 
 @pytest.fixture(scope="session")

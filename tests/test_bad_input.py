@@ -1,4 +1,4 @@
-"""Bad input: one clear line and exit 2 on the CLI, a library exception naming the argument in the API.
+"""Bad input: one line and exit 2 on the CLI, a library exception naming the argument in the API.
 
 The CLI table runs each case in-process and asserts exit code 2, exactly one
 line on stderr, no traceback and a message that names the problem; the API
@@ -9,6 +9,7 @@ random JSON: only library exceptions may come out.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import string
@@ -246,10 +247,8 @@ JSON = st.recursive(
 
 
 def _only_library_errors(call) -> None:
-    try:
+    with contextlib.suppress(DualArmOptError):
         call()
-    except DualArmOptError:
-        pass
 
 
 @settings(max_examples=150)

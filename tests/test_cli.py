@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -94,12 +96,6 @@ def test_ik_unreachable_file_exits_1(capsys, tmp_path) -> None:
     assert err.count("\n") == 1
 
 
-def test_ik_output_folder_checked_first(capsys, tmp_path) -> None:
-    code, out, err = run(capsys, "ik", "--out", str(tmp_path / "missing" / "q.csv"))
-    assert code == 2 and out == ""
-    assert "folder does not exist" in err
-
-
 def test_unknown_solver_is_one_line(capsys) -> None:
     with pytest.raises(SystemExit) as info:
         main(["ik", "--solver", "newton"])
@@ -157,3 +153,63 @@ def test_paper_writes_every_file_deterministically(capsys, tmp_path) -> None:
     assert len(table2) == 59
     for csv_file in sorted(outputs[0].glob("*.csv")):
         assert csv_file.read_bytes() == (outputs[1] / csv_file.name).read_bytes(), csv_file.name
+
+
+@pytest.mark.parametrize("command", ["schemes", "ik", "select", "paper"])
+def test_help_starts_with_a_sentence_and_shows_an_example(capsys, command) -> None:
+    with pytest.raises(SystemExit) as info:
+        main([command, "--help"])
+    out, _ = capsys.readouterr()
+    assert info.value.code == 0
+    first = out.splitlines()[0]
+    assert first[0].isupper() and first.endswith(".") and not first.startswith("usage")
+    assert f"example:\n  dualarm-opt {command}" in out
+
+
+def test_bare_command_lists_commands_and_version(capsys) -> None:
+    code, out, _ = run(capsys)
+    assert code == 0
+    for command in ("schemes", "ik", "select", "paper"):
+        assert f"    {command}" in out
+    with pytest.raises(SystemExit):
+        main(["--version"])
+    assert capsys.readouterr().out.strip() == "dualarm-opt 0.1.0"
+
+
+def test_select_json_schemes_are_objects_with_explicit_ties(capsys) -> None:
+    code, out, _ = run(capsys, "select", "--trajectory", "z0", "--solvers", "ipopt", "--json")
+    assert code == 0
+    data = json.loads(out)
+    best = data["best"]["ipopt"][0]
+    assert isinstance(best["joints"], list) and all(isinstance(j, int) for j in best["joints"])
+    assert best["labels"][0].startswith("S1")
+    by_joints = {tuple(c["joints"]): c for c in data["candidates"]}
+    paper_z0 = by_joints[(2, 3, 4, 7, 8, 9, 10, 13)]["solvers"]["ipopt"]
+    assert [2, 3, 4, 6, 8, 9, 10, 14] in paper_z0["tied_with"]  # the paper's two best tie
+    other = by_joints[(2, 3, 4, 6, 8, 9, 10, 14)]["solvers"]["ipopt"]
+    assert other["rank"] == paper_z0["rank"]
+
+
+def test_ik_pso_never_claims_the_pose(capsys, tmp_path) -> None:
+    out_file = tmp_path / "q.csv"
+    out_file.write_text("old")
+    code, out, _ = run(capsys, "ik", "--solver", "pso", "--out", str(out_file), "--force",
+                       "--errors")
+    assert code == 0
+    assert "reach the pose at every point" not in out
+    assert "does not enforce the orientation" in out and "closure gap" in out
+    header = out_file.read_text().splitlines()[0].split(",")
+    assert header[:2] == ["point", "q1_rad"] and "closure_gap_mm" in header
+    assert "pose_reached_arm2" in header
+    rows = np.genfromtxt(out_file, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert rows.shape == (91,) and float(rows["closure_gap_mm"].max()) > 1.0
+
+
+def test_closed_pipe_is_quiet() -> None:
+    proc = subprocess.Popen([sys.executable, "-m", "dualarm_opt.cli", "schemes"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # like `| head -0`: the reader is gone before the output comes
+    err = proc.stderr.read().decode()
+    proc.wait(timeout=60)
+    assert err == "" and proc.returncode == 141

@@ -56,7 +56,7 @@ def test_folder_of_expected_files_is_accepted_but_not_a_foreign_one(tmp_path) ->
     (tmp_path / "ours" / "a.csv").write_text("from an older version")
     ResultFolder(tmp_path / "ours", ["a.csv"])
     (tmp_path / "ours" / "thesis.tex").write_text("precious")
-    with pytest.raises(OutputPathError, match="thesis.tex"):
+    with pytest.raises(OutputPathError, match=r"thesis\.tex"):
         ResultFolder(tmp_path / "ours", ["a.csv"])
 
 

@@ -21,7 +21,6 @@ from dualarm_opt.screws import (
 )
 
 
-
 def paper_table2() -> list[tuple[tuple[int, ...], int]]:
     """Table 2 of the paper, copied row by row (order as printed)."""
     return [(s.joints, s.score) for s in PAPER_TABLE2()]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from dualarm_opt.exceptions import IKFailedError
 from dualarm_opt.screws import InputScheme
 from dualarm_opt.selection import (
     SchemeScore,
@@ -13,7 +14,7 @@ from dualarm_opt.selection import (
     rank_schemes,
     select_scheme,
 )
-from dualarm_opt.trajectory import paper_trajectory
+from dualarm_opt.trajectory import from_poses, paper_trajectory
 
 A = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46)
 B = InputScheme((2, 3, 4, 6, 8, 9, 10, 14), 46)
@@ -156,3 +157,48 @@ def test_bad_arguments_fail_before_solving(robot) -> None:
         select_scheme(robot, traj, ("ipopt",), tie_rtol=2.0)
     with pytest.raises(InvalidParameterError):
         select_scheme(robot, traj, ("ipopt",), workers=0)
+
+
+FAST_PSO = {"pso": {"n_particles": 30, "iterations": 10, "position_tol_mm": 5000.0}}
+
+
+@pytest.fixture(scope="module")
+def pso_seeds(robot):
+    short = from_poses(paper_trajectory("z0").centres_mm[:12])
+    return select_scheme(robot, short, ("pso", "ipopt"), seeds=(3, 4, 5),
+                         solver_options=FAST_PSO, workers=2)
+
+
+def test_seed_study_averages_q_over_seeds(pso_seeds) -> None:
+    study = pso_seeds.seed_studies["pso"]
+    assert [r.seed for r in study.runs] == [3, 4, 5]
+    for scheme in pso_seeds.candidates:
+        per_seed = [r.score_of(scheme).q_index for r in study.runs]
+        assert study.mean_score_of(scheme).q_index == pytest.approx(np.mean(per_seed), rel=1e-12)
+        assert study.q_std[scheme] == pytest.approx(np.std(per_seed, ddof=1), rel=1e-12)
+    means = [s.q_index for s in study.mean_scores]
+    assert means == sorted(means)
+    assert study.mean_best == tuple(s.scheme for s in study.mean_scores if s.rank == 1)
+    assert study.stable or ("over 3 seeds" in study.verdict and "seed 4:" in study.verdict)
+
+
+def test_progress_per_point_with_workers(robot) -> None:
+    short = from_poses(paper_trajectory("z1000").centres_mm[:6])
+    calls: list[int] = []
+    select_scheme(robot, short, ("pso", "ipopt"), seeds=(0, 1), solver_options=FAST_PSO,
+                  workers=2, progress=calls.append)
+    assert sorted(calls) == sorted(list(range(6)) * 3)
+
+
+def test_failure_is_the_same_whatever_the_workers(robot) -> None:
+    far = from_poses([[3000.0, 400.0, 0.0], [3300.0, 400.0, 0.0], [5000.0, 400.0, 0.0],
+                      [7000.0, 400.0, 0.0]])
+    messages = []
+    for workers in (1, 2):
+        with pytest.raises(IKFailedError) as info:
+            select_scheme(robot, far, ("pso", "ipopt"), seeds=(0, 1), workers=workers,
+                          solver_options={"pso": {"n_particles": 20, "iterations": 5}})
+        messages.append(str(info.value))
+        assert (info.value.solver, info.value.seed) == ("pso", 0)
+    assert messages[0] == messages[1]
+    assert "(pso, seed 0) at point" in messages[0]

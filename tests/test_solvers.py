@@ -8,6 +8,7 @@ import pytest
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, UnknownNameError
 from dualarm_opt.model import DualArmRobot
 from dualarm_opt.solvers import SOLVERS, IKResult, make_solver, solve_trajectory
+from dualarm_opt.solvers.base import closure_errors
 from dualarm_opt.trajectory import line, paper_trajectory
 
 #: Reduced settings that keep the PSO tests short.
@@ -224,3 +225,40 @@ def test_rotating_platform(robot, solvers) -> None:
             p, r = robot.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
             assert np.abs(p - target_p[:, arm]).max() <= 1e-9
             assert np.abs(r - target_r[:, arm]).max() <= 1e-10
+
+
+def test_closure_errors_match_a_closed_form(robot) -> None:
+    """Turning arm 2's base joint by d moves its platform centre on a circle about its base axis."""
+    traj = paper_trajectory("z0")
+    exact = solve_trajectory(make_solver("ipopt", robot), traj)
+    assert exact.closure_gap_mm.max() < 1e-9 and exact.closure_angle_rad.max() < 1e-12
+    assert exact.platform_error_mm.max() < 1e-9 and exact.platform_angle_rad.max() < 1e-12
+    d = 0.01
+    turned = exact.q_rad.copy()
+    turned[:, 7] += d
+    platform_error, platform_angle, gap, angle = closure_errors(robot, turned, traj)
+    radius = np.hypot(*(traj.centres_mm[:, :2] - robot.base_positions_mm[1, :2]).T)
+    np.testing.assert_allclose(gap, 2 * radius * np.sin(d / 2), rtol=1e-9)
+    np.testing.assert_allclose(angle, d, rtol=1e-9)
+    np.testing.assert_allclose(platform_error[:, 1], gap, rtol=1e-9)
+    assert platform_error[:, 0].max() < 1e-9 and platform_angle[:, 0].max() < 1e-12
+
+
+def test_success_means_the_pose_is_reached(robot) -> None:
+    """The paper objective does not pin the orientation: such points are not called reached."""
+    p, r = first_target(robot)
+    exact = make_solver("ipopt", robot).solve(p, r, robot.home_configuration)
+    paper = make_solver("pso", robot, n_particles=100, iterations=60, position_tol_mm=5.0)
+    assert not paper.pins_orientation and make_solver("pso", robot, objective="full-pose",
+                                                      n_particles=2).pins_orientation
+    q_ref = exact.q_rad.copy()
+    q_ref[4:] += 0.3  # a wrist far from the exact one: the continuity term keeps it there
+    result = paper.solve(p, r, q_ref, seed=0)
+    assert result.position_error_mm <= paper.position_tol_mm
+    assert result.orientation_error_rad > paper.orientation_tol_rad
+    assert not result.success
+    assert "orientation not enforced by the pso objective" in result.status
+    path = line([3000.0, 400.0, 0.0], [2999.0, 402.0, 0.0], n_points=4)
+    traj_result = solve_trajectory(paper, path, q_start=np.tile(q_ref, 2))  # no raise
+    assert not traj_result.all_success and traj_result.position_reached.all()
+    assert traj_result.closure_gap_mm.max() > 1.0  # the object is not held rigidly

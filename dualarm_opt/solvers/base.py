@@ -70,10 +70,13 @@ class IKResult:
 
 @dataclass(frozen=True)
 class RawSolution:
-    """What a solver back-end returns before the common checks."""
+    """What a solver back-end returns before the common checks.
+
+    There is no "converged" flag: success is decided on the true pose errors
+    only, never on the back-end's own status (which goes into ``status``).
+    """
 
     q_rad: FloatArray
-    converged: bool
     iterations: int
     status: str
 

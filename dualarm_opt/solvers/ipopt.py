@@ -142,7 +142,7 @@ class IpoptSolver(IKSolver):
             return [raws[0] for raws, _ in separate], elapsed + sum(t for _, t in separate)
         q = np.asarray(out["x"]).reshape(k, JOINTS_PER_ARM)
         raw = [
-            RawSolution(q_i, bool(stats["success"]), int(stats.get("iter_count", 0)),
+            RawSolution(q_i, int(stats.get("iter_count", 0)),
                         str(stats["return_status"]))
             for q_i in q
         ]

@@ -213,4 +213,4 @@ class PsoSolver(IKSolver):
             f"{'converged (ftol)' if stopped else 'iteration cap'} after {iterations} "
             f"iterations, best cost {best_cost:.6g}"
         )
-        return RawSolution(np.asarray(best_pos, dtype=float), True, iterations, status)
+        return RawSolution(np.asarray(best_pos, dtype=float), iterations, status)
