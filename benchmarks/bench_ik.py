@@ -2,7 +2,8 @@
 
 For each solver: build time, per-point median solve time (one arm, one point)
 and the total of the paper study, 2 trajectories x 91 points x 2 arms = 364
-solves, with the accuracy reached. Targets (2-core machine): ipopt <= 1 ms
+solves, with the accuracy reached and the closure gap between the two arms'
+platforms. Targets (2-core machine): ipopt <= 1 ms
 median per point and <= 0.5 s for the study; pso (paper settings) <= 30 s.
 
 Usage: ``python benchmarks/bench_ik.py [solver ...]``
@@ -27,7 +28,7 @@ def bench(name: str, robot: DualArmRobot) -> None:
     registered, options = VARIANTS.get(name, (name, {}))
     solver = make_solver(registered, robot, **options)
     build = time.perf_counter() - start
-    per_solve, pos, rot, total = [], [], [], 0.0
+    per_solve, pos, rot, gaps, total = [], [], [], [], 0.0
     for traj in PAPER_TRAJECTORIES:
         start = time.perf_counter()
         result = solve_trajectory(solver, paper_trajectory(traj), raise_on_failure=False)
@@ -35,15 +36,17 @@ def bench(name: str, robot: DualArmRobot) -> None:
         per_solve.append(result.solve_time_s.ravel())
         pos.append(result.position_error_mm.ravel())
         rot.append(result.orientation_error_rad.ravel())
+        gaps.append(result.closure_gap_mm)
         failed = int((~result.success).sum())
         if failed:
-            print(f"  {name} {traj}: {failed} of {result.success.size} solves outside tolerance")
+            print(f"  {name} {traj}: pose not reached in {failed} of {result.success.size} "
+                  "solves")
     times, p, r = np.concatenate(per_solve), np.concatenate(pos), np.concatenate(rot)
     print(f"{name:>13}: build {build * 1e3:7.1f} ms | per point median "
           f"{np.median(times) * 1e3:7.3f} ms | study (364 solves) {total:7.3f} s | "
           f"position error max {p.max():.2e} mm, "
           f"median {np.median(p):.2e} mm | orientation error max {r.max():.2e} rad, "
-          f"median {np.median(r):.2e} rad")
+          f"median {np.median(r):.2e} rad | closure gap max {np.concatenate(gaps).max():.2e} mm")
 
 
 def bench_single_arm(robot: DualArmRobot) -> None:

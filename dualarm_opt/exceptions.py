@@ -106,11 +106,6 @@ class IKFailedError(DualArmOptError):
             f"{orientation_error_rad:.3g} rad ({status})"
         )
 
-    def with_run(self, solver: str, seed: int) -> IKFailedError:
-        """The same failure, naming the solver and seed of the run."""
-        return IKFailedError(self.point_index, self.arm, self.position_error_mm,
-                             self.orientation_error_rad, self.status, solver, seed)
-
     def __reduce__(
         self,
     ) -> tuple[type[IKFailedError], tuple[int, int, float, float, str, str | None, int | None]]:

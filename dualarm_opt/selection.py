@@ -23,12 +23,7 @@ from numpy.typing import ArrayLike
 from scipy.stats import kendalltau
 
 from dualarm_opt.checks import positive_int, seed_tuple
-from dualarm_opt.exceptions import (
-    IKFailedError,
-    InvalidInputError,
-    InvalidParameterError,
-    UnknownNameError,
-)
+from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
 from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_index
 from dualarm_opt.model import N_JOINTS, DualArmRobot, FloatArray, RobotParameters
 from dualarm_opt.screws import (
@@ -330,12 +325,8 @@ def _init_worker(progress_queue: Any) -> None:
 def _solve_job(
     solver: IKSolver, trajectory: Trajectory, job: _Job, progress: Callable[[int], None] | None
 ) -> tuple[TrajectoryIKResult, dict[str, Any]]:
-    """Solve one job; a failure names the job's solver and seed."""
-    try:
-        result = solve_trajectory(solver, trajectory, seed=job.seed, progress=progress)
-    except IKFailedError as exc:
-        raise exc.with_run(job.solver, job.seed) from None
-    return result, solver.options()
+    """Solve one job (a failure names the job's solver and seed)."""
+    return solve_trajectory(solver, trajectory, seed=job.seed, progress=progress), solver.options()
 
 
 def _worker_solve(

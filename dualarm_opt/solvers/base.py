@@ -361,7 +361,7 @@ def solve_trajectory(
                 solver.pins_orientation and not result.success)
             if failed and raise_on_failure:
                 raise IKFailedError(i, arm + 1, result.position_error_mm,
-                                    result.orientation_error_rad, result.status)
+                                    result.orientation_error_rad, result.status, solver.name, seed)
             ref[arm] = result.q_rad
         status.append((results[0].status, results[1].status))
         if progress is not None:
