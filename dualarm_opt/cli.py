@@ -25,16 +25,11 @@ from tqdm import tqdm
 from dualarm_opt import __version__
 from dualarm_opt.checks import MAX_SEEDS
 from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
+from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, get_mechanism
 from dualarm_opt.metrics import DIFFERENCES
-from dualarm_opt.model import DualArmRobot, FloatArray, load_configuration
+from dualarm_opt.model import DualArmRobot, FloatArray
 from dualarm_opt.outputs import check_output_file, write_atomic
-from dualarm_opt.screws import (
-    DEFAULT_MIN_SCORE,
-    DEFAULT_PER_ARM,
-    InputScheme,
-    SchemeEnumeration,
-    enumerate_schemes,
-)
+from dualarm_opt.screws import InputScheme, SchemeEnumeration, enumerate_mechanism_schemes
 from dualarm_opt.selection import (
     STOCHASTIC_SOLVERS,
     SchemeScore,
@@ -49,9 +44,6 @@ from dualarm_opt.trajectory import PAPER_POINTS, PAPER_TRAJECTORIES, get_traject
 PROG = "dualarm-opt"
 #: Default worker processes: the machine's cores, at most 2 (2 solvers x seeds per trajectory).
 DEFAULT_WORKERS = max(1, min(2, os.cpu_count() or 1))
-NAMED_CONFIGURATIONS: dict[str, Callable[[DualArmRobot], FloatArray]] = {
-    "paper-initial": lambda robot: robot.initial_configuration(),
-}
 #: Exit codes besides 0 (success), 1 (failed computation) and 2 (bad input).
 EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_BROKEN_PIPE = 130, 143, 141
 
@@ -64,12 +56,26 @@ class Terminated(BaseException):
     """SIGTERM arrived; raised like :class:`KeyboardInterrupt` so clean-up runs."""
 
 
-def _configuration(robot: DualArmRobot, spec: str) -> FloatArray:
-    if spec in NAMED_CONFIGURATIONS:
-        return NAMED_CONFIGURATIONS[spec](robot)
+def _configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
+    """A named configuration of the mechanism, or one read from a JSON file."""
+    if spec is None:
+        spec = "paper-initial" if "paper-initial" in mechanism.configurations else "home"
+    if spec in mechanism.configurations:
+        return mechanism.configuration(spec)
     if spec.endswith(".json"):
-        return load_configuration(spec)
-    raise UnknownNameError("configuration", spec, [*NAMED_CONFIGURATIONS, "FILE.json"])
+        return mechanism.load_configuration(spec)
+    raise UnknownNameError("configuration", spec, [*mechanism.configurations, "FILE.json"])
+
+
+def _by_limb(mechanism: Mechanism, scheme: InputScheme) -> dict[str, list[str]]:
+    """The scheme's actuated joints by limb name and joint name."""
+    names = [(limb.name, joint.name) for limb in mechanism.limbs
+             for joint in limb.independent_joints]
+    out: dict[str, list[str]] = {limb.name: [] for limb in mechanism.limbs}
+    for j in scheme.joints:
+        limb, joint = names[j - 1]
+        out[limb].append(joint)
+    return out
 
 
 def scheme_json(scheme: InputScheme, **extra: Any) -> dict[str, Any]:
@@ -94,13 +100,18 @@ def scheme_table(
     return "\n".join(lines)
 
 
-def enumeration_summary(result: SchemeEnumeration) -> str:
-    """Counts and Table-2-like listing of an enumeration."""
+def enumeration_summary(result: SchemeEnumeration, paper: bool = True, rank: int = 6) -> str:
+    """Counts and Table-2-like listing of an enumeration; ``paper`` adds the paper's counts.
+
+    ``rank`` is the rank a valid passive set has: 6 (k - 1) for k limbs.
+    """
+    notes = (["   (paper: 158)", "   (paper, 4 per arm: 58)", "   (paper, >= 44: 26)"] if paper
+             else ["", "", ""])
     lines = [
         f"passive sets tried:    {result.n_subsets}",
-        f"rank-6 passive sets:   {result.rank6_count}   (paper: 158)",
-        f"balanced ({result.per_limb} per arm):  {len(result.balanced)}   (paper, 4 per arm: 58)",
-        f"candidates (>= {result.min_score}):   {len(result.candidates)}   (paper, >= 44: 26)",
+        f"rank-{rank} passive sets:   {result.rank6_count}{notes[0]}",
+        f"balanced ({result.per_limb} per limb):  {len(result.balanced)}{notes[1]}",
+        f"candidates (>= {result.min_score}):   {len(result.candidates)}{notes[2]}",
     ]
     if not result.balanced:
         return "\n".join([*lines, "", "No balanced scheme is valid at this configuration."])
@@ -112,16 +123,18 @@ def enumeration_summary(result: SchemeEnumeration) -> str:
 
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
-    robot = DualArmRobot()
-    result = enumerate_schemes(
-        robot, _configuration(robot, args.configuration),
-        min_score=args.min_score, per_arm=args.per_arm,
+    mechanism = get_mechanism(args.mechanism)
+    result = enumerate_mechanism_schemes(
+        mechanism, _configuration(mechanism, args.configuration),
+        min_score=args.min_score, per_limb=args.per_arm,
     )
     if args.json:
         def as_json(s: InputScheme) -> dict[str, Any]:
-            return scheme_json(s, conditioning=result.conditioning[s])
+            return scheme_json(s, conditioning=result.conditioning[s],
+                               by_limb=_by_limb(mechanism, s))
 
         print(json.dumps({
+            "mechanism": mechanism.name,
             "configuration_rad": np.asarray(result.configuration_rad).tolist(),
             "n_subsets": result.n_subsets,
             "rank6_count": result.rank6_count,
@@ -131,7 +144,9 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
             "candidates": [as_json(s) for s in result.candidates],
         }, indent=2))
     else:
-        print(enumeration_summary(result))
+        at_paper_initial = args.configuration in (None, "paper-initial")
+        print(enumeration_summary(result, paper=mechanism.name == "paper" and at_paper_initial,
+                                  rank=6 * (len(mechanism.limbs) - 1)))
     return 0
 
 
@@ -435,17 +450,24 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", parser_class=_Parser, title="commands",
                                 metavar="COMMAND")
 
-    schemes = _command(sub, "schemes", "List the valid 8-actuator schemes at a configuration "
-                       "(screw theory).", "dualarm-opt schemes --min-score 46 --json")
+    schemes = _command(sub, "schemes", "List the valid actuation schemes of a mechanism at a "
+                       "configuration (screw theory).", "dualarm-opt schemes --min-score 46 --json")
     schemes.add_argument(
-        "--configuration", default="paper-initial",
-        help="paper-initial or a JSON file {\"q\": [14 angles, rad]} (default: paper-initial)",
+        "--mechanism", default="paper",
+        help=f"a built-in mechanism ({', '.join(BUILTIN_MECHANISMS)}) or a mechanism file "
+             "FILE.toml (default paper)",
     )
-    schemes.add_argument("--min-score", type=_int_in(0), default=DEFAULT_MIN_SCORE,
-                         help=f"candidate score threshold (default {DEFAULT_MIN_SCORE})")
-    schemes.add_argument("--per-arm", type=_int_in(0), default=DEFAULT_PER_ARM,
-                         help="actuators per arm of a balanced scheme; 8 actuators over 2 arms "
-                              f"(default {DEFAULT_PER_ARM})")
+    schemes.add_argument(
+        "--configuration",
+        help="a named configuration (paper-initial, home) or a JSON file {\"q\": [angles, rad]} "
+             "or {\"limbs\": {NAME: [...]}} (default: paper-initial for the paper, else home)",
+    )
+    schemes.add_argument("--min-score", type=_int_in(0),
+                         help="candidate score threshold (default: the mechanism's, 44 for the "
+                              "paper)")
+    schemes.add_argument("--per-arm", "--per-limb", dest="per_arm", type=_int_in(0),
+                         help="actuators per limb of a balanced scheme; the mobility split "
+                              "equally over the limbs (default: the mechanism's, 4 for the paper)")
     schemes.add_argument("--json", action="store_true", help="print one JSON object")
     schemes.set_defaults(func=_cmd_schemes)
 

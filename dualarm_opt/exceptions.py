@@ -112,3 +112,7 @@ class IKFailedError(DualArmOptError):
         """Pickle with the constructor's arguments (for worker processes)."""
         return (type(self), (self.point_index, self.arm, self.position_error_mm,
                              self.orientation_error_rad, self.status, self.solver, self.seed))
+
+
+class MechanismFileError(InputFileError):
+    """A mechanism file or one of its URDF files is malformed; the message names the key."""

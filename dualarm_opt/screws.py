@@ -21,14 +21,14 @@ from numpy.typing import ArrayLike
 
 from dualarm_opt.checks import is_integer
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
+from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism.paper import PAPER_JOINT_SCORES, PAPER_MIN_SCORE, PAPER_PER_ARM
 from dualarm_opt.model import JOINTS_PER_ARM, N_JOINTS, DualArmRobot, FloatArray, as_array
 
-#: Base-proximity score of each joint of one arm (paper 2.1.3).
-PAPER_JOINT_SCORES: tuple[int, ...] = (10, 8, 6, 4, 2, 2, 2)
 #: Default minimum score of a candidate scheme (paper: 26 schemes >= 44).
-DEFAULT_MIN_SCORE = 44
+DEFAULT_MIN_SCORE = PAPER_MIN_SCORE
 #: Default number of actuators per arm (paper principle 1).
-DEFAULT_PER_ARM = 4
+DEFAULT_PER_ARM = PAPER_PER_ARM
 #: Default relative tolerance of the rank test (smallest / largest singular value).
 DEFAULT_RTOL = 1e-8
 
@@ -417,6 +417,63 @@ def enumerate_schemes(
     return enumerate_chain_schemes(
         robot_chain(robot, q), PAPER_JOINT_SCORES * 2, per_limb=per_arm,
         min_score=min_score, rtol=rtol, configuration_rad=q,
+    )
+
+
+def mechanism_chain(mechanism: Mechanism, configuration: ArrayLike) -> ClosedChain:
+    """The closed chain of a :class:`~dualarm_opt.mechanism.Mechanism` at ``configuration``."""
+    twists = mechanism.twists(configuration)
+    return ClosedChain(tuple(twists[:, cols] for cols in mechanism.limb_slices),
+                       mechanism.characteristic_length_mm)
+
+
+def mobility(mechanism: Mechanism, configuration: ArrayLike | None = None) -> int:
+    """Degrees of freedom: independent joints minus the rank of the loop-closure matrix.
+
+    Computed at ``configuration`` (default the mechanism's home configuration).
+    """
+    q = mechanism.home_configuration if configuration is None else configuration
+    return mechanism_chain(mechanism, q).mobility
+
+
+def enumerate_mechanism_schemes(
+    mechanism: Mechanism,
+    configuration: ArrayLike,
+    *,
+    per_limb: int | None = None,
+    min_score: int | None = None,
+    rtol: float = DEFAULT_RTOL,
+) -> SchemeEnumeration:
+    """Every valid input scheme of ``mechanism`` at ``configuration``.
+
+    ``per_limb`` and ``min_score`` default to the mechanism's own (a
+    mechanism without a per-limb count splits its mobility equally over its
+    limbs). For the paper mechanism the result equals :func:`enumerate_schemes`.
+
+    Examples
+    --------
+    >>> from dualarm_opt.mechanism import paper_mechanism
+    >>> paper = paper_mechanism()
+    >>> result = enumerate_mechanism_schemes(paper, paper.configuration("paper-initial"))
+    >>> result.rank6_count, len(result.balanced), len(result.candidates)
+    (152, 58, 26)
+    """
+    q = mechanism.check_configuration(configuration, "configuration")
+    chain = mechanism_chain(mechanism, q)
+    if per_limb is None:
+        per_limb = mechanism.per_limb
+    if per_limb is None:
+        k = len(mechanism.limbs)
+        if chain.mobility % k:
+            raise InvalidParameterError(
+                f"mechanism {mechanism.name!r}: its mobility {chain.mobility} does not split "
+                f"equally over {k} limbs; give per_limb"
+            )
+        per_limb = chain.mobility // k
+    return enumerate_chain_schemes(
+        chain, mechanism.joint_scores, per_limb=per_limb,
+        min_score=mechanism.min_score if min_score is None else min_score,
+        rtol=rtol, configuration_rad=q,
     )
 
 

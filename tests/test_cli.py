@@ -68,10 +68,10 @@ def test_bad_configuration_file(capsys, tmp_path, content, message) -> None:
 
 
 def test_unknown_configuration_name(capsys) -> None:
-    code, _, err = run(capsys, "schemes", "--configuration", "home")
+    code, _, err = run(capsys, "schemes", "--configuration", "upright")
     assert code == 2
-    assert "unknown configuration 'home'" in err
-    assert "paper-initial" in err
+    assert "unknown configuration 'upright'" in err
+    assert "paper-initial" in err and "home" in err
 
 
 def test_ik_json_and_csv(capsys, tmp_path) -> None:

@@ -1,0 +1,26 @@
+"""Mechanisms described by data: joints, serial limbs, and the closed chain they form.
+
+A :class:`Mechanism` is built from :class:`Limb` objects (each a chain of
+:class:`Joint` objects, URDF-like, with mimic joints), from a mechanism file
+(:func:`load_mechanism`, TOML with URDF limbs) or by name
+(:func:`get_mechanism`: ``"paper"`` is the paper's robot).
+"""
+
+from dualarm_opt.mechanism.builtins import BUILTIN_MECHANISMS, get_mechanism
+from dualarm_opt.mechanism.file import load_mechanism
+from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
+from dualarm_opt.mechanism.limb import Limb
+from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.paper import paper_mechanism
+
+__all__ = [
+    "BUILTIN_MECHANISMS",
+    "KINDS",
+    "Joint",
+    "Limb",
+    "Mechanism",
+    "Mimic",
+    "get_mechanism",
+    "load_mechanism",
+    "paper_mechanism",
+]

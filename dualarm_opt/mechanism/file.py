@@ -1,0 +1,124 @@
+"""Mechanism files (TOML): limbs from URDF files, their placement, grasps, homes and scores.
+
+All lengths in a mechanism file are in metres, as in URDF; the library works
+in mm and rad. The format (every key; see the documentation for an example)::
+
+    name = "dual-panda"
+
+    [[limbs]]
+    name = "left"
+    urdf = "panda.urdf"              # path relative to this file
+    base_link = "panda_link0"
+    tip_link = "panda_link8"
+    base_xyz = [0.0, 0.35, 0.0]      # pose of base_link in the world frame [m]
+    base_rpy = [0.0, 0.0, 0.0]       # URDF convention (fixed-axis roll, pitch, yaw) [rad]
+    grasp_xyz = [0.0, 0.2, 0.0]      # pose of tip_link in the platform frame [m]
+    grasp_rpy = [3.141592653589793, 0.0, 0.0]
+    home = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]   # optional; default mid-range
+    scores = [10, 8, 6, 4, 2, 2, 2]                 # optional
+
+    [selection]                      # optional
+    per_limb = 4                     # default: mobility / number of limbs
+    min_score = 44                   # default: no threshold
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError
+from dualarm_opt.files import read_text
+from dualarm_opt.mechanism.joint import transform_from
+from dualarm_opt.mechanism.limb import Limb
+from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.urdf import MM_PER_M, limb_joints
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+LIMB_KEYS = {"name", "urdf", "base_link", "tip_link", "base_xyz", "base_rpy", "grasp_xyz",
+             "grasp_rpy", "home", "scores"}
+REQUIRED_LIMB_KEYS = ("name", "urdf", "base_link", "tip_link")
+SELECTION_KEYS = {"per_limb", "min_score"}
+
+
+def _numbers(value: Any, where: str, n: int | None) -> np.ndarray:
+    ok = isinstance(value, list) and all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    if not ok or (n is not None and len(value) != n) or not np.all(np.isfinite(value)):
+        size = f"{n} " if n is not None else ""
+        raise MechanismFileError(f"{where} must be a list of {size}finite numbers")
+    return np.array(value, dtype=float)
+
+
+def _pose(table: dict[str, Any], prefix: str, where: str) -> np.ndarray:
+    xyz = _numbers(table.get(f"{prefix}_xyz", [0.0, 0.0, 0.0]), f"{where}.{prefix}_xyz", 3)
+    rpy = _numbers(table.get(f"{prefix}_rpy", [0.0, 0.0, 0.0]), f"{where}.{prefix}_rpy", 3)
+    return transform_from(xyz * MM_PER_M, Rotation.from_euler("xyz", rpy).as_matrix())
+
+
+def _limb(table: Any, folder: Path, where: str) -> Limb:
+    if not isinstance(table, dict):
+        raise MechanismFileError(f"{where} must be a table")
+    unknown = sorted(set(table) - LIMB_KEYS)
+    if unknown:
+        raise MechanismFileError(f"{where}: unknown key {unknown[0]!r}; keys: "
+                                 f"{', '.join(sorted(LIMB_KEYS))}")
+    for key in REQUIRED_LIMB_KEYS:
+        if not isinstance(table.get(key), str):
+            raise MechanismFileError(f"{where}.{key} is missing (a string is needed)")
+    joints = limb_joints(folder / table["urdf"], table["base_link"], table["tip_link"])
+    home = None
+    if "home" in table:
+        independent = [j for j in joints if j.independent]
+        values = _numbers(table["home"], f"{where}.home", len(independent))
+        home = values * np.array([MM_PER_M if j.kind == "prismatic" else 1.0 for j in independent])
+    scores = None
+    if "scores" in table:
+        scores = tuple(int(s) for s in _numbers(table["scores"], f"{where}.scores", None))
+    try:
+        return Limb(table["name"], joints, _pose(table, "base", where),
+                    _pose(table, "grasp", where), home, scores)
+    except InvalidParameterError as exc:
+        raise MechanismFileError(f"{where}: {exc}") from None
+
+
+def load_mechanism(path: str | Path) -> Mechanism:
+    """Read a mechanism file (TOML, see the module docstring).
+
+    Raises :class:`~dualarm_opt.exceptions.MechanismFileError` with one line
+    naming the file and the key or URDF element at fault.
+    """
+    file = Path(path)
+    try:
+        data = tomllib.loads(read_text(file, "mechanism"))
+    except tomllib.TOMLDecodeError as exc:
+        raise MechanismFileError(f"{file} is not valid TOML: {exc}") from None
+    unknown = sorted(set(data) - {"name", "limbs", "selection"})
+    if unknown:
+        raise MechanismFileError(f"{file}: unknown key {unknown[0]!r}; keys: name, limbs, "
+                                 "selection")
+    if not isinstance(data.get("name"), str):
+        raise MechanismFileError(f"{file}: name is missing (a string is needed)")
+    limbs = data.get("limbs")
+    if not isinstance(limbs, list) or len(limbs) < 2:
+        raise MechanismFileError(f"{file}: [[limbs]] needs at least two limb tables")
+    built = [_limb(t, file.parent, f"{file}: limbs[{k}]") for k, t in enumerate(limbs)]
+    selection = data.get("selection", {})
+    if not isinstance(selection, dict) or set(selection) - SELECTION_KEYS:
+        raise MechanismFileError(f"{file}: [selection] takes only per_limb and min_score")
+    for key in SELECTION_KEYS & set(selection):
+        if not isinstance(selection[key], int) or isinstance(selection[key], bool):
+            raise MechanismFileError(f"{file}: selection.{key} must be an integer")
+    try:
+        return Mechanism(data["name"], built, per_limb=selection.get("per_limb"),
+                         min_score=selection.get("min_score", 0))
+    except InvalidParameterError as exc:
+        raise MechanismFileError(f"{file}: {exc}") from None

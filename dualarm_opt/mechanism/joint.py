@@ -1,0 +1,126 @@
+"""One joint of a serial limb, as in URDF: an origin, a motion about an axis, limits, mimic.
+
+Lengths are in mm (a URDF's metres are converted when it is read), angles in
+rad. The joint's transform from its parent link to its child link is
+``origin @ motion(value)``: a rotation about ``axis`` by the value for a
+revolute or continuous joint, a translation along ``axis`` by it [mm] for a
+prismatic one, nothing for a fixed one. A mimic joint has no variable of its
+own: its value is ``multiplier * q_master + offset``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.model import FloatArray
+
+#: Joint kinds the model supports (URDF's ``floating`` and ``planar`` are not).
+KINDS = ("revolute", "continuous", "prismatic", "fixed")
+
+
+@dataclass(frozen=True)
+class Mimic:
+    """A joint driven by another joint of the same limb: ``multiplier * q_master + offset``.
+
+    Attributes
+    ----------
+    master
+        Name of the independent joint it follows.
+    multiplier
+        Factor on the master's value.
+    offset
+        Offset [rad] or [mm].
+    """
+
+    master: str
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class Joint:
+    """A joint: its kind, its origin in the parent link, its axis, limits and mimic.
+
+    Attributes
+    ----------
+    name
+        Joint name (unique in its limb).
+    kind
+        One of :data:`KINDS`.
+    origin
+        Homogeneous transform (4, 4) from the parent link to the joint frame,
+        translation in mm.
+    axis
+        Unit axis (3,) in the joint frame.
+    lower, upper
+        Limits [rad] or [mm]; infinite for a continuous joint.
+    mimic
+        The master joint, when this joint follows one.
+    """
+
+    name: str
+    kind: str
+    origin: FloatArray
+    axis: FloatArray
+    lower: float = -np.inf
+    upper: float = np.inf
+    mimic: Mimic | None = None
+
+    def __post_init__(self) -> None:
+        """Check the kind, the transform, the axis and the limits."""
+        if self.kind not in KINDS:
+            raise InvalidParameterError(
+                f"joint {self.name!r}: type {self.kind!r} is not supported; supported: "
+                f"{', '.join(KINDS)}"
+            )
+        origin = np.asarray(self.origin, dtype=float)
+        if origin.shape != (4, 4) or not np.all(np.isfinite(origin)):
+            raise InvalidParameterError(f"joint {self.name!r}: origin must be a finite 4 x 4 "
+                                        "transform")
+        axis = np.asarray(self.axis, dtype=float)
+        norm = float(np.linalg.norm(axis)) if axis.shape == (3,) else 0.0
+        if self.kind != "fixed" and not (np.isfinite(norm) and norm > 0):
+            raise InvalidParameterError(f"joint {self.name!r}: axis must be 3 finite numbers, "
+                                        "not all zero")
+        if self.independent and not self.lower < self.upper:
+            raise InvalidParameterError(
+                f"joint {self.name!r}: lower limit {self.lower} must be below upper {self.upper}"
+            )
+        object.__setattr__(self, "origin", origin)
+        object.__setattr__(self, "axis", axis / norm if norm > 0 else np.zeros(3))
+
+    @property
+    def independent(self) -> bool:
+        """Whether the joint has a variable of its own (not fixed, not a mimic)."""
+        return self.kind != "fixed" and self.mimic is None
+
+    def transform(self, value: ca.SX) -> ca.SX:
+        """Symbolic transform (4, 4) from the parent link to the child link at ``value``."""
+        origin = ca.SX(ca.DM(self.origin))
+        if self.kind == "fixed":
+            return origin
+        motion = ca.SX.eye(4)
+        axis = ca.DM(self.axis)
+        if self.kind == "prismatic":
+            motion[:3, 3] = axis * value
+        else:
+            motion[:3, :3] = rotation_about(axis, value)
+        return origin @ motion
+
+
+def rotation_about(axis: ca.DM, angle: ca.SX) -> ca.SX:
+    """Rodrigues' formula: the rotation by ``angle`` [rad] about the unit ``axis``."""
+    k = ca.skew(axis)
+    return ca.SX.eye(3) + ca.sin(angle) * k + (1 - ca.cos(angle)) * (k @ k)
+
+
+def transform_from(xyz: FloatArray, rotation: FloatArray) -> FloatArray:
+    """Homogeneous transform (4, 4) from a translation and a rotation matrix."""
+    out = np.eye(4)
+    out[:3, :3] = rotation
+    out[:3, 3] = xyz
+    return out

@@ -1,0 +1,129 @@
+"""A serial limb: a chain of joints from a base link to a tip link that holds the platform."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.mechanism.joint import Joint
+from dualarm_opt.model import FloatArray
+
+#: Independent joints a limb needs to reach a full 6-D pose.
+MIN_INDEPENDENT = 6
+
+
+def default_scores(n: int) -> tuple[int, ...]:
+    """Base-proximity scores ``2 max(1, 6 - k)`` of the k-th joint from the base (1-based)."""
+    return tuple(2 * max(1, 6 - k) for k in range(1, n + 1))
+
+
+@dataclass(frozen=True, eq=False)
+class Limb:
+    """One limb of a mechanism.
+
+    Attributes
+    ----------
+    name
+        Limb name (unique in its mechanism).
+    joints
+        The joints from the base link to the tip link, in order.
+    base
+        Pose (4, 4) of the base link in the world frame [mm].
+    grasp
+        Pose (4, 4) of the tip link in the platform frame [mm].
+    home_rad
+        Home values of the independent joints [rad] or [mm]; default the
+        middle of each joint's limits (0 for a continuous joint).
+    scores
+        Base-proximity score of each independent joint; default
+        :func:`default_scores`.
+    """
+
+    name: str
+    joints: tuple[Joint, ...]
+    base: FloatArray
+    grasp: FloatArray
+    home_rad: FloatArray | None = None
+    scores: tuple[int, ...] | None = None
+
+    def __post_init__(self) -> None:
+        """Check names, mimic masters, the number of independent joints, home and scores."""
+        names = [j.name for j in self.joints]
+        if len(set(names)) != len(names):
+            raise InvalidParameterError(f"limb {self.name!r}: a joint name appears twice")
+        independent = {j.name for j in self.joints if j.independent}
+        for joint in self.joints:
+            if joint.mimic is not None and joint.mimic.master not in independent:
+                raise InvalidParameterError(
+                    f"limb {self.name!r}: joint {joint.name!r} mimics {joint.mimic.master!r}, "
+                    "which is not an independent joint of this limb"
+                )
+        n = len(independent)
+        if n < MIN_INDEPENDENT:
+            raise InvalidParameterError(
+                f"limb {self.name!r} has {n} independent joints; a limb needs at least "
+                f"{MIN_INDEPENDENT} to reach a full 6-D pose"
+            )
+        for label in ("base", "grasp"):
+            pose = np.asarray(getattr(self, label), dtype=float)
+            if pose.shape != (4, 4) or not np.all(np.isfinite(pose)):
+                raise InvalidParameterError(f"limb {self.name!r}: {label} must be a finite 4 x 4 "
+                                            "transform")
+            object.__setattr__(self, label, pose)
+        lower, upper = self.lower_limits, self.upper_limits
+        home = (np.where(np.isfinite(lower + upper), (lower + upper) / 2, 0.0)
+                if self.home_rad is None else np.asarray(self.home_rad, dtype=float))
+        if home.shape != (n,) or np.any(home < lower) or np.any(home > upper):
+            raise InvalidParameterError(
+                f"limb {self.name!r}: home needs {n} values within the joint limits"
+            )
+        scores = default_scores(n) if self.scores is None else tuple(self.scores)
+        if len(scores) != n:
+            raise InvalidParameterError(f"limb {self.name!r}: scores needs {n} values")
+        object.__setattr__(self, "home_rad", home)
+        object.__setattr__(self, "scores", scores)
+
+    @property
+    def independent_joints(self) -> tuple[Joint, ...]:
+        """The joints with a variable of their own, from the base."""
+        return tuple(j for j in self.joints if j.independent)
+
+    @property
+    def n_independent(self) -> int:
+        """Number of independent joint variables."""
+        return len(self.independent_joints)
+
+    @property
+    def lower_limits(self) -> FloatArray:
+        """Lower limits of the independent joints [rad] or [mm]."""
+        return np.array([j.lower for j in self.independent_joints])
+
+    @property
+    def upper_limits(self) -> FloatArray:
+        """Upper limits of the independent joints [rad] or [mm]."""
+        return np.array([j.upper for j in self.independent_joints])
+
+    @property
+    def reach_mm(self) -> float:
+        """Sum of the joint origins' offsets along the chain [mm]: a bound on its reach."""
+        return float(sum(np.linalg.norm(j.origin[:3, 3]) for j in self.joints))
+
+    def tip_pose(self, q: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """Symbolic tip position (3,) [mm] and rotation (3, 3) in the world frame.
+
+        ``q`` holds the independent joints in order; a mimic joint's value is
+        ``multiplier * q_master + offset``, so derivatives flow to the master
+        through the chain rule.
+        """
+        index = {j.name: k for k, j in enumerate(self.independent_joints)}
+        transform = ca.SX(ca.DM(self.base))
+        for joint in self.joints:
+            if joint.mimic is not None:
+                value = joint.mimic.multiplier * q[index[joint.mimic.master]] + joint.mimic.offset
+            else:
+                value = q[index[joint.name]] if joint.independent else ca.SX(0)
+            transform = transform @ joint.transform(value)
+        return transform[:3, 3], transform[:3, :3]

@@ -1,0 +1,217 @@
+"""A closed-chain mechanism: a 6-DoF platform held by k >= 2 serial limbs, built once in CasADi.
+
+From the limbs' data alone the mechanism builds, symbolically: every limb's
+tip pose in the world frame, the joint twists in the world frame derived by
+differentiating those poses (a mimic joint contributes through the chain
+rule, so a parallelogram comes out as a pure translation), and their
+vectorised forms. The joint vector holds every limb's independent joints, limb
+after limb; schemes number them from 1 across the whole mechanism.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from itertools import pairwise
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+from numpy.typing import ArrayLike
+
+from dualarm_opt.exceptions import InputFileError, InvalidParameterError, UnknownNameError
+from dualarm_opt.files import number_array, read_json
+from dualarm_opt.mechanism.limb import Limb
+from dualarm_opt.model import FloatArray, as_array
+
+
+def _rows(matrix: ca.SX) -> ca.SX:
+    """A 3 x 3 symbolic matrix as 9 entries, row by row."""
+    return ca.reshape(matrix.T, 9, 1)
+
+
+class Mechanism:
+    """A platform held by serial limbs, with its symbolic kinematics compiled once.
+
+    Parameters
+    ----------
+    name
+        Mechanism name.
+    limbs
+        At least two limbs with distinct names.
+    per_limb
+        Default actuators per limb of a balanced scheme (None: the mobility
+        divided by the number of limbs, when it is a whole number).
+    min_score
+        Default candidate threshold on the score (default 0: no threshold).
+    configurations
+        Named configurations besides ``"home"``, each with every independent
+        joint [rad] or [mm].
+    """
+
+    def __init__(
+        self,
+        name: str,
+        limbs: Sequence[Limb],
+        *,
+        per_limb: int | None = None,
+        min_score: int = 0,
+        configurations: Mapping[str, ArrayLike] | None = None,
+    ) -> None:
+        self.name = name
+        self.limbs = tuple(limbs)
+        if len(self.limbs) < 2:
+            raise InvalidParameterError(f"mechanism {name!r}: a closed chain needs at least "
+                                        f"two limbs, got {len(self.limbs)}")
+        names = [limb.name for limb in self.limbs]
+        if len(set(names)) != len(names):
+            raise InvalidParameterError(f"mechanism {name!r}: a limb name appears twice")
+        self.per_limb = per_limb
+        self.min_score = min_score
+        self._build()
+        self.configurations = {"home": self.home_configuration}
+        for key, q in (configurations or {}).items():
+            self.configurations[key] = self.check_configuration(q, f"configuration {key!r}")
+
+    # ------------------------------------------------------------- layout
+    @property
+    def limb_sizes(self) -> tuple[int, ...]:
+        """Independent joints of each limb."""
+        return tuple(limb.n_independent for limb in self.limbs)
+
+    @property
+    def n_joints(self) -> int:
+        """Independent joints of the whole mechanism."""
+        return sum(self.limb_sizes)
+
+    @property
+    def limb_slices(self) -> tuple[slice, ...]:
+        """Where each limb's joints sit in the mechanism's joint vector."""
+        starts = np.cumsum((0, *self.limb_sizes))
+        return tuple(slice(int(a), int(b)) for a, b in pairwise(starts))
+
+    @property
+    def lower_limits_rad(self) -> FloatArray:
+        """Lower limits of every independent joint [rad] or [mm]."""
+        return np.concatenate([limb.lower_limits for limb in self.limbs])
+
+    @property
+    def upper_limits_rad(self) -> FloatArray:
+        """Upper limits of every independent joint [rad] or [mm]."""
+        return np.concatenate([limb.upper_limits for limb in self.limbs])
+
+    @property
+    def home_configuration(self) -> FloatArray:
+        """Every limb's home values, limb after limb [rad] or [mm]."""
+        return np.concatenate([np.asarray(limb.home_rad) for limb in self.limbs])
+
+    @property
+    def joint_scores(self) -> tuple[int, ...]:
+        """Base-proximity score of every independent joint."""
+        return tuple(s for limb in self.limbs for s in (limb.scores or ()))
+
+    @property
+    def characteristic_length_mm(self) -> float:
+        """Length that scales linear twist parts for rank tests: the longest limb's reach [mm]."""
+        return max(limb.reach_mm for limb in self.limbs)
+
+    # -------------------------------------------------------------- build
+    def _build(self) -> None:
+        q = ca.SX.sym("q", self.n_joints)
+        outputs, twists = [], []
+        for limb, cols in zip(self.limbs, self.limb_slices, strict=True):
+            p, r = limb.tip_pose(q[cols])
+            outputs += [p, _rows(r)]
+            d_rotation = ca.jacobian(ca.vec(r), q[cols])
+            d_position = ca.jacobian(p, q[cols])
+            for j in range(limb.n_independent):
+                w = ca.reshape(d_rotation[:, j], 3, 3) @ r.T
+                omega = ca.vertcat(w[2, 1], w[0, 2], w[1, 0])
+                twists.append(ca.vertcat(omega, d_position[:, j] - ca.cross(omega, p)))
+        #: Every limb's tip pose in the world: q -> p_1, R_1 (9, row by row), p_2, ...
+        self.tip_poses_function = ca.Function("tip_poses", [q], outputs)
+        #: Joint twists (omega; v) about the world origin: q -> 6 x n_joints.
+        self.twists_function = ca.Function("twists", [q], [ca.horzcat(*twists)])
+        self._maps: dict[tuple[str, int], ca.Function] = {}
+
+    def _mapped(self, function: ca.Function, n: int) -> ca.Function:
+        key = (function.name(), n)
+        if key not in self._maps:
+            self._maps[key] = function.map(n)
+        return self._maps[key]
+
+    # ------------------------------------------------------------ numeric
+    def check_configuration(self, q: ArrayLike, name: str = "q") -> FloatArray:
+        """Validate every independent joint's value and return them as an array."""
+        return as_array(q, (self.n_joints,), name)
+
+    def tip_poses(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Every limb's tip position (k, 3) [mm] and rotation (k, 3, 3) in the world frame."""
+        out = self.tip_poses_function(self.check_configuration(q))
+        positions = np.array([np.asarray(p).ravel() for p in out[::2]])
+        rotations = np.array([np.asarray(r).reshape(3, 3) for r in out[1::2]])
+        return positions, rotations
+
+    def twists(self, q: ArrayLike) -> FloatArray:
+        """Joint twists (omega; v) in the world frame about its origin, shape (6, n_joints)."""
+        return np.asarray(self.twists_function(self.check_configuration(q)))
+
+    def twists_many(self, q: ArrayLike) -> FloatArray:
+        """Vectorised :meth:`twists`: shape (m, n_joints) in, (m, 6, n_joints) out."""
+        qs = as_array(q, (-1, self.n_joints), "q")
+        out = np.asarray(self._mapped(self.twists_function, qs.shape[0])(qs.T))
+        return np.ascontiguousarray(out.reshape(6, qs.shape[0], self.n_joints).transpose(1, 0, 2))
+
+    def tool_targets(
+        self, centres_mm: ArrayLike, rotations: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """Per-limb tip targets in the world frame from platform poses.
+
+        Parameters
+        ----------
+        centres_mm
+            Platform positions, shape (n, 3) [mm].
+        rotations
+            Platform rotations, shape (n, 3, 3).
+
+        Returns
+        -------
+        positions, rotations
+            Shapes (n, k, 3) [mm] and (n, k, 3, 3): platform pose times each
+            limb's grasp.
+        """
+        c = as_array(centres_mm, (-1, 3), "centres_mm")
+        r = as_array(rotations, (c.shape[0], 3, 3), "rotations")
+        grasps = np.stack([limb.grasp for limb in self.limbs])
+        positions = c[:, None] + np.einsum("nij,kj->nki", r, grasps[:, :3, 3])
+        tips = np.einsum("nij,kjl->nkil", r, grasps[:, :3, :3])
+        return positions, tips
+
+    def configuration(self, name: str) -> FloatArray:
+        """A named configuration (``"home"`` and the mechanism's own)."""
+        if name not in self.configurations:
+            raise UnknownNameError("configuration", name, self.configurations)
+        return self.configurations[name]
+
+    def load_configuration(self, path: str | Path) -> FloatArray:
+        """Read a configuration file of this mechanism [rad] or [mm].
+
+        JSON ``{"q": [...]}`` with every independent joint in limb order, or
+        ``{"limbs": {"NAME": [...], ...}}`` with each limb's joints.
+        """
+        data = read_json(path, "configuration")
+        if isinstance(data, dict) and "q" in data:
+            q = number_array(data["q"], f"'q' in {path}", 1)
+            return as_array(q, (self.n_joints,), f"'q' in {path}")
+        if isinstance(data, dict) and isinstance(data.get("limbs"), dict):
+            given = data["limbs"]
+            missing = [limb.name for limb in self.limbs if limb.name not in given]
+            extra = sorted(set(given) - {limb.name for limb in self.limbs})
+            if missing or extra:
+                raise InputFileError(f"'limbs' in {path} needs exactly the limbs "
+                                     f"{', '.join(limb.name for limb in self.limbs)}")
+            parts = [as_array(number_array(given[limb.name], f"'{limb.name}' in {path}", 1),
+                              (limb.n_independent,), f"'{limb.name}' in {path}")
+                     for limb in self.limbs]
+            return np.concatenate(parts)
+        raise InputFileError(f"configuration file {path} needs a key 'q' with "
+                             f"{self.n_joints} values or a key 'limbs'")

@@ -1,0 +1,97 @@
+"""The joints of one limb read from a URDF file (with yourdfpy; meshes are never loaded).
+
+A URDF may describe more than the limb (hands, fingers, other branches):
+only the path of joints from ``base_link`` to ``tip_link`` counts. Lengths
+are converted from the URDF's metres to mm.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError
+from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
+
+#: Metres to millimetres.
+MM_PER_M = 1000.0
+
+
+def _load(path: Path) -> Any:
+    from yourdfpy import URDF  # imported here: only mechanism files need it
+
+    if not path.is_file():
+        raise MechanismFileError(f"URDF file not found: {path}")
+    logging.getLogger("yourdfpy").setLevel(logging.ERROR)
+    try:
+        return URDF.load(str(path), build_scene_graph=False, build_collision_scene_graph=False,
+                         load_meshes=False, load_collision_meshes=False)
+    except Exception as exc:  # yourdfpy and lxml raise many kinds; each is a bad file
+        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise MechanismFileError(f"{path}: not a readable URDF file ({message})") from None
+
+
+def _chain(robot: Any, path: Path, base_link: str, tip_link: str) -> list[Any]:
+    links = {link.name for link in robot.robot.links}
+    for key, link in (("base_link", base_link), ("tip_link", tip_link)):
+        if link not in links:
+            raise MechanismFileError(f"{path}: {key} {link!r} is not a link of this URDF")
+    parents: dict[str, Any] = {}
+    for joint in robot.robot.joints:
+        if joint.child in parents:
+            raise MechanismFileError(f"{path}: link {joint.child!r} has two parent joints "
+                                     "(a loop); a limb must be a chain")
+        parents[joint.child] = joint
+    chain, link, seen = [], tip_link, {tip_link}
+    while link != base_link:
+        joint = parents.get(link)
+        if joint is None:
+            raise MechanismFileError(f"{path}: no chain of joints leads from {base_link!r} to "
+                                     f"{tip_link!r}")
+        chain.append(joint)
+        link = joint.parent
+        if link in seen:
+            raise MechanismFileError(f"{path}: the joints above {tip_link!r} form a loop")
+        seen.add(link)
+    return chain[::-1]
+
+
+def _joint(urdf_joint: Any, path: Path) -> Joint:
+    kind = urdf_joint.type
+    if kind not in KINDS:
+        raise MechanismFileError(
+            f"{path}: joint {urdf_joint.name!r} has type {kind!r}; supported: {', '.join(KINDS)}")
+    origin = np.eye(4) if urdf_joint.origin is None else np.array(urdf_joint.origin, dtype=float)
+    origin[:3, 3] *= MM_PER_M
+    axis = np.array([1.0, 0.0, 0.0] if urdf_joint.axis is None else urdf_joint.axis, dtype=float)
+    scale = MM_PER_M if kind == "prismatic" else 1.0
+    lower, upper = -np.inf, np.inf
+    if kind in ("revolute", "prismatic"):
+        limit = urdf_joint.limit
+        if limit is None or limit.lower is None or limit.upper is None:
+            raise MechanismFileError(f"{path}: joint {urdf_joint.name!r} ({kind}) needs "
+                                     "<limit lower=... upper=...>")
+        lower, upper = float(limit.lower) * scale, float(limit.upper) * scale
+    mimic = None
+    if urdf_joint.mimic is not None:
+        mimic = Mimic(urdf_joint.mimic.joint,
+                      1.0 if urdf_joint.mimic.multiplier is None else urdf_joint.mimic.multiplier,
+                      0.0 if urdf_joint.mimic.offset is None else urdf_joint.mimic.offset * scale)
+    try:
+        return Joint(urdf_joint.name, kind, origin, axis, lower, upper, mimic)
+    except InvalidParameterError as exc:
+        raise MechanismFileError(f"{path}: {exc}") from None
+
+
+def limb_joints(path: str | Path, base_link: str, tip_link: str) -> tuple[Joint, ...]:
+    """The joints from ``base_link`` to ``tip_link`` of a URDF file, lengths in mm.
+
+    Raises :class:`~dualarm_opt.exceptions.MechanismFileError` naming the file
+    and the element: an unreadable file, an unknown link, no chain between the
+    links, a loop, an unsupported joint type, a missing limit.
+    """
+    file = Path(path)
+    return tuple(_joint(j, file) for j in _chain(_load(file), file, base_link, tip_link))

@@ -1,0 +1,186 @@
+"""Mechanisms described by data: the paper robot three ways, URDF limbs, mechanism files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yourdfpy
+
+from dualarm_opt.cli import main
+from dualarm_opt.exceptions import (
+    InputFileError,
+    InvalidParameterError,
+    MechanismFileError,
+    UnknownNameError,
+)
+from dualarm_opt.mechanism import Mechanism, get_mechanism, load_mechanism, paper_mechanism
+from dualarm_opt.paper import paper_table2
+from dualarm_opt.screws import enumerate_mechanism_schemes, mobility
+
+DATA = Path(__file__).parents[1] / "dualarm_opt" / "data"
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return paper_mechanism()
+
+
+@pytest.fixture(scope="module")
+def paper_file():
+    return load_mechanism(DATA / "paper.toml")
+
+
+def test_paper_mechanism_is_the_closed_form_model(robot, paper, random_configurations) -> None:
+    for q in [robot.initial_configuration(), *random_configurations]:
+        np.testing.assert_allclose(paper.twists(q), robot.twists(q), atol=1e-9)
+        positions, rotations = paper.tip_poses(q)
+        closed_p, closed_r = robot.tool_poses(q)
+        np.testing.assert_allclose(positions, closed_p, atol=1e-9)
+        np.testing.assert_allclose(rotations, closed_r, atol=1e-12)
+    np.testing.assert_allclose(paper.home_configuration, np.tile(robot.home_configuration, 2))
+    assert paper.characteristic_length_mm == pytest.approx(robot.characteristic_length_mm)
+
+
+def test_twists_are_derivatives_of_the_tip_poses(paper, random_configurations) -> None:
+    q, h = random_configurations[0], 1e-6
+    twists = paper.twists(q)
+    for j in range(paper.n_joints):
+        limb = 0 if j < 7 else 1
+        step = np.zeros(paper.n_joints)
+        step[j] = h
+        (p_plus, r_plus), (p_minus, r_minus) = paper.tip_poses(q + step), paper.tip_poses(q - step)
+        d_r = (r_plus[limb] - r_minus[limb]) / (2 * h)
+        omega_x = d_r @ paper.tip_poses(q)[1][limb].T
+        omega = np.array([omega_x[2, 1], omega_x[0, 2], omega_x[1, 0]])
+        p = paper.tip_poses(q)[0][limb]
+        v = (p_plus[limb] - p_minus[limb]) / (2 * h) - np.cross(omega, p)
+        np.testing.assert_allclose(twists[:3, j], omega, atol=1e-7)
+        np.testing.assert_allclose(twists[3:, j], v, rtol=1e-6, atol=1e-4)
+    # Mimic joints through the chain rule: the parallelograms are pure translations.
+    assert np.abs(twists[:3, [1, 2, 3, 8, 9, 10]]).max() < 1e-12
+
+
+def test_table_2_from_the_mechanism_and_from_its_file(paper, paper_file) -> None:
+    for mechanism, q in ((paper, paper.configuration("paper-initial")),
+                         (paper_file, paper.configuration("paper-initial"))):
+        result = enumerate_mechanism_schemes(mechanism, q)
+        assert result.rank6_count == 152
+        assert result.balanced == paper_table2()
+        assert len(result.candidates) == 26
+        assert mobility(mechanism) == 8
+
+
+def test_file_paper_agrees_with_the_python_one(paper, paper_file, random_configurations) -> None:
+    for q in random_configurations:
+        np.testing.assert_allclose(paper_file.twists(q), paper.twists(q), atol=1e-9)
+    centres = np.array([[3000.0, 400.0, 0.0], [2500.0, 900.0, 1000.0]])
+    rotations = np.stack([np.eye(3), np.eye(3)])
+    for a, b in zip(paper_file.tool_targets(centres, rotations),
+                    paper.tool_targets(centres, rotations), strict=True):
+        np.testing.assert_allclose(a, b, atol=1e-9)
+    np.testing.assert_allclose(paper_file.home_configuration, paper.home_configuration)
+    np.testing.assert_allclose(paper_file.lower_limits_rad, paper.lower_limits_rad)
+    assert paper_file.joint_scores == paper.joint_scores
+    assert (paper_file.per_limb, paper_file.min_score) == (4, 44)
+
+
+def test_urdf_limb_against_yourdfpy_forward_kinematics(paper_file, random_configurations) -> None:
+    """Independent reference: yourdfpy's own scene graph (mimic joints included) in metres."""
+    urdf = yourdfpy.URDF.load(str(DATA / "paper_arm.urdf"), load_meshes=False)
+    limb = paper_file.limbs[0]
+    for q in random_configurations:
+        urdf.update_cfg({j.name: v for j, v in zip(limb.independent_joints, q[:7], strict=True)})
+        reference = urdf.get_transform("grasp_link", "base_link")
+        positions, rotations = paper_file.tip_poses(q)
+        np.testing.assert_allclose(positions[0] - limb.base[:3, 3], reference[:3, 3] * 1000,
+                                   atol=1e-9)
+        np.testing.assert_allclose(rotations[0], reference[:3, :3], atol=1e-12)
+
+
+def test_configuration_file_by_limb(tmp_path, paper) -> None:
+    q = paper.configuration("paper-initial")
+    path = tmp_path / "q.json"
+    path.write_text(json.dumps({"limbs": {"arm2": q[7:].tolist(), "arm1": q[:7].tolist()}}))
+    np.testing.assert_array_equal(paper.load_configuration(path), q)
+    path.write_text(json.dumps({"limbs": {"arm1": q[:7].tolist()}}))
+    with pytest.raises(InputFileError, match="exactly the limbs arm1, arm2"):
+        paper.load_configuration(path)
+
+
+def test_schemes_cli_on_a_mechanism_file(capsys) -> None:
+    code = main(["schemes", "--mechanism", str(DATA / "paper.toml"), "--configuration", "home",
+                 "--json"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and data["mechanism"] == "paper"
+    first = data["balanced"][0]
+    assert sum(len(v) for v in first["by_limb"].values()) == 8
+    assert set(first["by_limb"]) == {"arm1", "arm2"}
+
+
+ARM_URDF = (DATA / "paper_arm.urdf").read_text()
+LIMB = """
+[[limbs]]
+name = "{name}"
+urdf = "{urdf}"
+base_link = "base_link"
+tip_link = "{tip}"
+base_xyz = [0.0, {y}, 0.0]
+"""
+
+
+def write_mechanism(tmp_path: Path, *, urdf: str = ARM_URDF, tip: str = "grasp_link",
+                    extra: str = "", head: str = 'name = "m"\n') -> Path:
+    (tmp_path / "arm.urdf").write_text(urdf)
+    limbs = "".join(LIMB.format(name=n, urdf="arm.urdf", tip=tip, y=y)
+                    for n, y in (("a", 0.25), ("b", -0.25)))
+    path = tmp_path / "m.toml"
+    path.write_text(head + limbs + extra)
+    return path
+
+
+BAD_FILES = [
+    ("toml", {"head": 'name = "m\n'}, "not valid TOML"),
+    ("missing-name", {"head": ""}, "name is missing"),
+    ("unknown-key", {"extra": "colour = 1\n"}, "unknown key 'colour'"),
+    ("unknown-link", {"tip": "hand"}, "tip_link 'hand' is not a link"),
+    ("no-path", {"urdf": ARM_URDF.replace('<link name="base_link"/>',
+                                          '<link name="base_link"/><link name="island"/>'),
+                 "tip": "island"}, "no chain of joints"),
+    ("not-urdf", {"urdf": "<robot"}, "not a readable URDF"),
+    ("floating", {"urdf": ARM_URDF.replace('name="t7" type="revolute"',
+                                           'name="t7" type="floating"')}, "type 'floating'"),
+    ("mimic-unknown", {"urdf": ARM_URDF.replace('<mimic joint="t3"', '<mimic joint="t9"')},
+     "mimics 't9'"),
+    ("too-few-joints", {"tip": "link_t5"}, "at least 6"),
+    ("selection", {"extra": '[selection]\nper_limb = "4"\n'}, "selection.per_limb"),
+]
+
+
+@pytest.mark.parametrize(("kwargs", "words"), [c[1:] for c in BAD_FILES],
+                         ids=[c[0] for c in BAD_FILES])
+def test_bad_mechanism_files_are_one_clear_line(capsys, tmp_path, kwargs, words) -> None:
+    path = write_mechanism(tmp_path, **kwargs)
+    with pytest.raises(MechanismFileError, match=words.replace("(", r"\(")) as info:
+        load_mechanism(path)
+    assert "\n" not in str(info.value) and str(path.parent) in str(info.value)
+    code = main(["schemes", "--mechanism", str(path)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and words in err
+
+
+def test_bad_numbers_in_a_mechanism_file(tmp_path) -> None:
+    path = write_mechanism(tmp_path)
+    path.write_text(path.read_text().replace("base_xyz = [0.0, 0.25, 0.0]",
+                                             'base_xyz = [0.0, "x", 0.0]'))
+    with pytest.raises(MechanismFileError, match=r"limbs\[0\].base_xyz must be a list of 3"):
+        load_mechanism(path)
+
+
+def test_unknown_mechanism_and_too_few_limbs(paper) -> None:
+    with pytest.raises(UnknownNameError, match=r"unknown mechanism 'nope'; available: FILE\.toml"):
+        get_mechanism("nope")
+    with pytest.raises(InvalidParameterError, match="at least two limbs"):
+        Mechanism("one", paper.limbs[:1])
