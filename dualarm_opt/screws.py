@@ -11,6 +11,7 @@ linear parts on one scale.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
@@ -265,6 +266,9 @@ class SchemeEnumeration:
         The thresholds used.
     configuration_rad
         The robot configuration analysed [rad], when there is one.
+    balanced_only
+        Whether only the balanced passive sets were tried (``n_subsets`` and
+        ``valid`` then count balanced sets only).
     """
 
     n_subsets: int
@@ -276,6 +280,33 @@ class SchemeEnumeration:
     min_score: int
     per_limb: int
     configuration_rad: FloatArray | None = None
+    balanced_only: bool = False
+
+
+#: Up to this many passive sets, every subset is tried; beyond it only the balanced ones.
+MAX_ALL_SUBSETS = 200_000
+#: Passive sets tested per batch (bounds the memory of the batched QR and SVD).
+CHUNK = 4096
+
+
+def _balanced_passive_sets(limb_sizes: Sequence[int], per_limb: int) -> FloatArray:
+    """The passive sets of the balanced schemes: the product of per-limb choices, 0-based.
+
+    Built without a Python loop over sets: one index grid over the per-limb
+    combinations (for example 6^6 = 46,656 sets for a Stewart platform).
+    """
+    starts = np.cumsum((0, *limb_sizes))
+    choices = [np.array(list(combinations(range(a, b), b - a - per_limb)), dtype=int)
+               .reshape(-1, b - a - per_limb) for a, b in pairwise(starts)]
+    grid = np.indices([len(c) for c in choices]).reshape(len(choices), -1).T
+    return np.concatenate([c[grid[:, i]] for i, c in enumerate(choices)], axis=1)
+
+
+def _chunked_conditioning(scaled_k: FloatArray, passive: FloatArray, rtol: float) -> FloatArray:
+    """:func:`_screened_conditioning` over batches of :data:`CHUNK` passive sets."""
+    parts = [_screened_conditioning(scaled_k, passive[a : a + CHUNK], rtol)
+             for a in range(0, passive.shape[0], CHUNK)]
+    return np.concatenate(parts) if parts else np.zeros(0)
 
 
 @lru_cache(maxsize=8)
@@ -316,8 +347,9 @@ def enumerate_chain_schemes(
     min_score: int,
     rtol: float = DEFAULT_RTOL,
     configuration_rad: FloatArray | None = None,
+    balanced_only: bool | None = None,
 ) -> SchemeEnumeration:
-    """Enumerate the valid schemes of any closed chain, batched over all subsets.
+    """Enumerate the valid schemes of any closed chain, batched over the subsets.
 
     Parameters
     ----------
@@ -333,6 +365,10 @@ def enumerate_chain_schemes(
         Validity threshold on the relative smallest scaled singular value.
     configuration_rad
         The configuration the chain's twists belong to, kept in the result.
+    balanced_only
+        Try only the balanced passive sets (then ``valid`` holds only
+        balanced schemes). Default: every subset when there are at most
+        :data:`MAX_ALL_SUBSETS`, else only the balanced ones.
     """
     if len(joint_scores) != chain.n_joints:
         raise InvalidInputError(
@@ -341,8 +377,11 @@ def enumerate_chain_schemes(
     if not 0 < rtol < 1:
         raise InvalidParameterError(f"rtol must lie in (0, 1), got {rtol}")
     _check_balance(chain, joint_scores, per_limb, min_score)
-    passive = _passive_sets(chain.n_joints, chain.n_passive)
-    cond = _screened_conditioning(
+    if balanced_only is None:
+        balanced_only = math.comb(chain.n_joints, chain.n_passive) > MAX_ALL_SUBSETS
+    passive = (_balanced_passive_sets(chain.limb_sizes, per_limb) if balanced_only
+               else _passive_sets(chain.n_joints, chain.n_passive))
+    cond = _chunked_conditioning(
         scale_twists(chain.loop_closure_matrix, chain.length_mm), passive, rtol
     )
     keep = np.flatnonzero(cond > rtol)
@@ -352,10 +391,12 @@ def enumerate_chain_schemes(
     starts = np.cumsum((0, *chain.limb_sizes))[:-1]
     is_balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == per_limb, axis=1)
     joints = np.nonzero(actuated)[1].reshape(keep.size, chain.n_joints - chain.n_passive) + 1
+    sizes = chain.limb_sizes
     rows = sorted(
         (
-            (InputScheme(tuple(j.tolist()), int(score), chain.limb_sizes), float(c), bool(b))
-            for j, score, c, b in zip(joints, scores, cond[keep], is_balanced, strict=True)
+            (InputScheme(tuple(j), int(score), sizes), float(c), bool(b))
+            for j, score, c, b in zip(joints.tolist(), scores.tolist(), cond[keep].tolist(),
+                                      is_balanced.tolist(), strict=True)
         ),
         key=lambda row: row[0].table_key(),
     )
@@ -370,6 +411,7 @@ def enumerate_chain_schemes(
         min_score=min_score,
         per_limb=per_limb,
         configuration_rad=configuration_rad,
+        balanced_only=balanced_only,
     )
 
 

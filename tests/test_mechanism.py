@@ -184,3 +184,41 @@ def test_unknown_mechanism_and_too_few_limbs(paper) -> None:
         get_mechanism("nope")
     with pytest.raises(InvalidParameterError, match="at least two limbs"):
         Mechanism("one", paper.limbs[:1])
+
+
+def stewart_closed_configuration(stewart, centre_mm, rotation) -> np.ndarray:
+    """Closed-form IK of the 6-UPS platform (independent of the library's model)."""
+    from scipy.spatial.transform import Rotation
+
+    q = []
+    for limb in stewart.limbs:
+        frame, base = limb.base[:3, :3], limb.base[:3, 3]
+        leg = frame.T @ (centre_mm + rotation @ limb.grasp[:3, 3] - base)
+        length = np.linalg.norm(leg)
+        b = np.arcsin(leg[0] / length)
+        a = np.arctan2(-leg[1], leg[2])
+        universal = Rotation.from_euler("XY", [a, b]).as_matrix()
+        wanted = universal.T @ frame.T @ rotation @ limb.grasp[:3, :3]
+        q += [a, b, length, *Rotation.from_matrix(wanted).as_euler("XYZ")]
+    return np.array(q)
+
+
+def test_stewart_platform_mobility_and_its_known_scheme() -> None:
+    from scipy.spatial.transform import Rotation
+
+    stewart = get_mechanism("stewart")
+    assert (stewart.n_joints, len(stewart.limbs), mobility(stewart)) == (36, 6, 6)
+    legs = tuple(range(3, 37, 6))  # the six prismatic joints, 1-based
+    rotation = Rotation.from_rotvec([0.1, -0.15, 0.2]).as_matrix()
+    centre = np.array([40.0, -30.0, 620.0])
+    q = stewart_closed_configuration(stewart, centre, rotation)
+    targets_p, targets_r = stewart.tool_targets(centre[None], rotation[None])
+    positions, rotations = stewart.tip_poses(q)
+    np.testing.assert_allclose(positions, targets_p[0], atol=1e-9)  # the chain is closed
+    np.testing.assert_allclose(rotations, targets_r[0], atol=1e-12)
+    assert mobility(stewart, q) == 6
+    for configuration in (stewart.home_configuration, q):
+        result = enumerate_mechanism_schemes(stewart, configuration)
+        assert result.balanced_only and result.n_subsets == 6**6
+        scheme = next(s for s in result.balanced if s.joints == legs)
+        assert result.conditioning[scheme] > 1e-6

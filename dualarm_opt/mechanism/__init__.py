@@ -12,6 +12,7 @@ from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.mechanism.paper import paper_mechanism
+from dualarm_opt.mechanism.stewart import stewart_mechanism
 
 __all__ = [
     "BUILTIN_MECHANISMS",
@@ -23,4 +24,5 @@ __all__ = [
     "get_mechanism",
     "load_mechanism",
     "paper_mechanism",
+    "stewart_mechanism",
 ]

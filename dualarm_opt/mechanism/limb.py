@@ -108,8 +108,11 @@ class Limb:
 
     @property
     def reach_mm(self) -> float:
-        """Sum of the joint origins' offsets along the chain [mm]: a bound on its reach."""
-        return float(sum(np.linalg.norm(j.origin[:3, 3]) for j in self.joints))
+        """A bound on the limb's reach [mm]: its joint offsets plus its prismatic strokes."""
+        offsets = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in self.joints)
+        strokes = sum(max(abs(j.lower), abs(j.upper)) for j in self.joints
+                      if j.kind == "prismatic")
+        return offsets + float(strokes)
 
     def tip_pose(self, q: ca.SX) -> tuple[ca.SX, ca.SX]:
         """Symbolic tip position (3,) [mm] and rotation (3, 3) in the world frame.
