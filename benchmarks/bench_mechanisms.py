@@ -1,9 +1,9 @@
 """Benchmark of the enumeration on mechanisms described by data.
 
-Prints the median time of the scheme enumeration for the paper mechanism
-(every one of the 3003 passive sets) and the Stewart platform (the 46,656
-balanced ones, in chunks), and the peak memory of this process.
-Targets: paper <= 5 ms; Stewart <= 2 s and <= 1 GiB.
+Prints the median time of the scheme enumeration for the paper mechanism and
+the dual Panda (every one of the 3003 passive sets) and the Stewart platform
+(the 46,656 balanced ones, in chunks), and the peak memory of this process.
+Targets: paper <= 5 ms; dual Panda <= 50 ms; Stewart <= 2 s and <= 1 GiB.
 
 Usage: ``python benchmarks/bench_mechanisms.py [--repeat N]``
 """
@@ -17,7 +17,7 @@ import statistics
 import time
 from datetime import date
 
-from dualarm_opt.mechanism import paper_mechanism, stewart_mechanism
+from dualarm_opt.mechanism import dual_panda_mechanism, paper_mechanism, stewart_mechanism
 from dualarm_opt.screws import enumerate_mechanism_schemes
 
 
@@ -39,6 +39,10 @@ def main() -> None:
     q = paper.configuration("paper-initial")
     t = median_time(lambda: enumerate_mechanism_schemes(paper, q), 4 * args.repeat)
     print(f"paper mechanism, all 3003 passive sets: median {t * 1e3:.2f} ms (target <= 5 ms)")
+    panda = dual_panda_mechanism()
+    home = panda.home_configuration
+    t = median_time(lambda: enumerate_mechanism_schemes(panda, home), 4 * args.repeat)
+    print(f"dual Panda, all 3003 passive sets: median {t * 1e3:.2f} ms (target <= 50 ms)")
     stewart = stewart_mechanism()
     home = stewart.home_configuration
     t = median_time(lambda: enumerate_mechanism_schemes(stewart, home), args.repeat)

@@ -222,3 +222,33 @@ def test_stewart_platform_mobility_and_its_known_scheme() -> None:
         assert result.balanced_only and result.n_subsets == 6**6
         scheme = next(s for s in result.balanced if s.joints == legs)
         assert result.conditioning[scheme] > 1e-6
+
+
+def test_dual_panda_home_holds_the_box_and_has_mobility_8() -> None:
+    from dualarm_opt.mechanism.dual_panda import HOME_PLATFORM_MM
+
+    panda = get_mechanism("dual-panda")
+    assert (panda.n_joints, mobility(panda)) == (14, 8)
+    targets_p, targets_r = panda.tool_targets(HOME_PLATFORM_MM[None], np.eye(3)[None])
+    positions, rotations = panda.tip_poses(panda.home_configuration)
+    np.testing.assert_allclose(positions, targets_p[0], atol=1e-6)  # mm
+    np.testing.assert_allclose(rotations, targets_r[0], atol=1e-9)
+    assert np.linalg.norm(positions[0] - positions[1]) == pytest.approx(400.0, abs=1e-6)
+    result = enumerate_mechanism_schemes(panda, panda.home_configuration)
+    assert not result.balanced_only and result.n_subsets == 3003
+    assert all(sum(1 for j in s.joints if j <= 7) == 4 for s in result.balanced)
+    assert 0 < len(result.balanced) <= result.rank6_count <= 3003
+
+
+def test_panda_urdf_against_yourdfpy() -> None:
+    panda = get_mechanism("dual-panda")
+    urdf = yourdfpy.URDF.load(str(DATA / "panda_arm.urdf"), load_meshes=False)
+    limb = panda.limbs[0]
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(panda.lower_limits_rad, panda.upper_limits_rad, (5, 14)):
+        urdf.update_cfg({j.name: v for j, v in zip(limb.independent_joints, q[:7], strict=True)})
+        reference = limb.base @ np.diag([1000.0, 1000.0, 1000.0, 1.0]) @ urdf.get_transform(
+            "panda_link8", "panda_link0") @ np.diag([1e-3, 1e-3, 1e-3, 1.0])
+        positions, rotations = panda.tip_poses(q)
+        np.testing.assert_allclose(positions[0], reference[:3, 3], atol=1e-9)
+        np.testing.assert_allclose(rotations[0], reference[:3, :3], atol=1e-12)

@@ -7,6 +7,7 @@ A :class:`Mechanism` is built from :class:`Limb` objects (each a chain of
 """
 
 from dualarm_opt.mechanism.builtins import BUILTIN_MECHANISMS, get_mechanism
+from dualarm_opt.mechanism.dual_panda import dual_panda_mechanism
 from dualarm_opt.mechanism.file import load_mechanism
 from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
 from dualarm_opt.mechanism.limb import Limb
@@ -21,6 +22,7 @@ __all__ = [
     "Limb",
     "Mechanism",
     "Mimic",
+    "dual_panda_mechanism",
     "get_mechanism",
     "load_mechanism",
     "paper_mechanism",

@@ -1,0 +1,25 @@
+"""Two Franka Emika Panda arms holding a 0.4 m wide box: a built-in mechanism file.
+
+The arms are the kinematic URDF ``data/panda_arm.urdf`` (the manufacturer's
+published joint origins and limits); the mechanism file
+``data/dual_panda.toml`` places them 0.7 m apart and grasps the box by its
+side faces. The home configuration holds the box at :data:`HOME_PLATFORM_MM`.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+
+import numpy as np
+
+from dualarm_opt.mechanism.file import load_mechanism
+from dualarm_opt.mechanism.mechanism import Mechanism
+
+#: Box centre at the home configuration [mm]; the box is level (rotation identity).
+HOME_PLATFORM_MM = np.array([500.0, 0.0, 400.0])
+
+
+def dual_panda_mechanism() -> Mechanism:
+    """The dual-Panda mechanism (14 joints, mobility 8), read from its shipped file."""
+    with resources.as_file(resources.files("dualarm_opt") / "data" / "dual_panda.toml") as path:
+        return load_mechanism(path)
