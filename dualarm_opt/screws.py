@@ -463,7 +463,7 @@ def enumerate_schemes(
 
 
 def mechanism_chain(mechanism: Mechanism, configuration: ArrayLike) -> ClosedChain:
-    """The closed chain of a :class:`~dualarm_opt.mechanism.mechanism.Mechanism` at ``q``."""
+    """The closed chain of a :class:`~dualarm_opt.mechanism.mechanism.Mechanism`."""
     twists = mechanism.twists(configuration)
     return ClosedChain(tuple(twists[:, cols] for cols in mechanism.limb_slices),
                        mechanism.characteristic_length_mm)
