@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
 from dualarm_opt.files import number_array, read_json
+from dualarm_opt.kinematics import MappedFunctions, angular_jacobian, rows
 
 FloatArray = NDArray[np.float64]
 
@@ -56,11 +57,6 @@ def _sym_rot_y(a: ca.SX) -> ca.SX:
 def _sym_rot_z(a: ca.SX) -> ca.SX:
     c, s = ca.cos(a), ca.sin(a)
     return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
-
-
-def _rows(matrix: ca.SX) -> ca.SX:
-    """Flatten a 3 x 3 symbolic matrix row by row into a 9 x 1 column."""
-    return ca.reshape(matrix.T, 9, 1)
 
 
 def default_grasp_rotation() -> FloatArray:
@@ -207,7 +203,8 @@ class DualArmRobot:
         #: Grasp offsets of B_1, B_2 from the platform centre, platform frame [mm].
         self.grasp_offsets_mm = np.array([[0.0, p.l2_mm, 0.0], [0.0, -p.l2_mm, 0.0]])
         self._build()
-        self._maps: dict[tuple[str, int], ca.Function] = {}
+        #: Mapped forms of the functions, built once per size.
+        self.mapped = MappedFunctions()
 
     @property
     def characteristic_length_mm(self) -> float:
@@ -225,15 +222,10 @@ class DualArmRobot:
         #: FK of one arm: q (7) -> grasp point (3) [mm] in its base frame and
         #: the tool rotation as 9 entries, row by row.
         self.fk_function = ca.Function(
-            "arm_fk", [q], [position, _rows(rotation)], ["q"], ["p", "R"]
+            "arm_fk", [q], [position, rows(rotation)], ["q"], ["p", "R"]
         )
         d_position = ca.jacobian(position, q)
-        d_rotation = ca.jacobian(ca.vec(rotation), q)
-        omegas = []
-        for j in range(JOINTS_PER_ARM):
-            w = ca.reshape(d_rotation[:, j], 3, 3) @ rotation.T
-            omegas.append(ca.vertcat(w[2, 1], w[0, 2], w[1, 0]))
-        angular = ca.horzcat(*omegas)
+        angular = angular_jacobian(rotation, q)
         #: Differential kinematics of one arm: q (7) -> linear velocity
         #: Jacobian dp/dq (3 x 7) [mm/rad] and angular Jacobian (3 x 7).
         self.jacobian_function = ca.Function(
@@ -260,13 +252,6 @@ class DualArmRobot:
         self.twists_function = ca.Function(
             "twists", [q14], [ca.horzcat(*twists)], ["q"], ["S"]
         )
-
-    def mapped(self, function: ca.Function, n: int) -> ca.Function:
-        """Return ``function`` mapped over ``n`` columns, built once and cached."""
-        key = (function.name(), n)
-        if key not in self._maps:
-            self._maps[key] = function.map(n)
-        return self._maps[key]
 
     # --------------------------------------------------------------- numeric
     def check_arm_configuration(self, q: ArrayLike, name: str = "q") -> FloatArray:

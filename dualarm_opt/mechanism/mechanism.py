@@ -20,13 +20,9 @@ from numpy.typing import ArrayLike
 
 from dualarm_opt.exceptions import InputFileError, InvalidParameterError, UnknownNameError
 from dualarm_opt.files import number_array, read_json
+from dualarm_opt.kinematics import MappedFunctions, angular_jacobian, rows
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.model import FloatArray, as_array
-
-
-def _rows(matrix: ca.SX) -> ca.SX:
-    """A 3 x 3 symbolic matrix as 9 entries, row by row."""
-    return ca.reshape(matrix.T, 9, 1)
 
 
 class Mechanism:
@@ -120,24 +116,18 @@ class Mechanism:
         outputs, twists = [], []
         for limb, cols in zip(self.limbs, self.limb_slices, strict=True):
             p, r = limb.tip_pose(q[cols])
-            outputs += [p, _rows(r)]
-            d_rotation = ca.jacobian(ca.vec(r), q[cols])
+            outputs += [p, rows(r)]
+            angular = angular_jacobian(r, q[cols])
             d_position = ca.jacobian(p, q[cols])
             for j in range(limb.n_independent):
-                w = ca.reshape(d_rotation[:, j], 3, 3) @ r.T
-                omega = ca.vertcat(w[2, 1], w[0, 2], w[1, 0])
+                omega = angular[:, j]
                 twists.append(ca.vertcat(omega, d_position[:, j] - ca.cross(omega, p)))
         #: Every limb's tip pose in the world: q -> p_1, R_1 (9, row by row), p_2, ...
         self.tip_poses_function = ca.Function("tip_poses", [q], outputs)
         #: Joint twists (omega; v) about the world origin: q -> 6 x n_joints.
         self.twists_function = ca.Function("twists", [q], [ca.horzcat(*twists)])
-        self._maps: dict[tuple[str, int], ca.Function] = {}
-
-    def _mapped(self, function: ca.Function, n: int) -> ca.Function:
-        key = (function.name(), n)
-        if key not in self._maps:
-            self._maps[key] = function.map(n)
-        return self._maps[key]
+        #: Mapped forms of the functions, built once per size.
+        self.mapped = MappedFunctions()
 
     # ------------------------------------------------------------ numeric
     def check_configuration(self, q: ArrayLike, name: str = "q") -> FloatArray:
@@ -158,7 +148,7 @@ class Mechanism:
     def twists_many(self, q: ArrayLike) -> FloatArray:
         """Vectorised :meth:`twists`: shape (m, n_joints) in, (m, 6, n_joints) out."""
         qs = as_array(q, (-1, self.n_joints), "q")
-        out = np.asarray(self._mapped(self.twists_function, qs.shape[0])(qs.T))
+        out = np.asarray(self.mapped(self.twists_function, qs.shape[0])(qs.T))
         return np.ascontiguousarray(out.reshape(6, qs.shape[0], self.n_joints).transpose(1, 0, 2))
 
     def tool_targets(
