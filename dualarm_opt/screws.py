@@ -12,7 +12,9 @@ linear parts on one scale.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from itertools import combinations, pairwise
@@ -303,9 +305,18 @@ def _balanced_passive_sets(limb_sizes: Sequence[int], per_limb: int) -> FloatArr
 
 
 def _chunked_conditioning(scaled_k: FloatArray, passive: FloatArray, rtol: float) -> FloatArray:
-    """:func:`_screened_conditioning` over batches of :data:`CHUNK` passive sets."""
-    parts = [_screened_conditioning(scaled_k, passive[a : a + CHUNK], rtol)
-             for a in range(0, passive.shape[0], CHUNK)]
+    """:func:`_screened_conditioning` over batches of :data:`CHUNK` passive sets.
+
+    Several batches run on threads, one per core: numpy's batched QR and SVD
+    release the GIL, and each batch's result does not depend on the others.
+    """
+    chunks = [passive[a : a + CHUNK] for a in range(0, passive.shape[0], CHUNK)]
+    threads = min(len(chunks), os.cpu_count() or 1)
+    if threads <= 1:
+        parts = [_screened_conditioning(scaled_k, c, rtol) for c in chunks]
+    else:
+        with ThreadPoolExecutor(threads) as pool:
+            parts = list(pool.map(lambda c: _screened_conditioning(scaled_k, c, rtol), chunks))
     return np.concatenate(parts) if parts else np.zeros(0)
 
 
@@ -391,15 +402,15 @@ def enumerate_chain_schemes(
     starts = np.cumsum((0, *chain.limb_sizes))[:-1]
     is_balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == per_limb, axis=1)
     joints = np.nonzero(actuated)[1].reshape(keep.size, chain.n_joints - chain.n_passive) + 1
+    # Table 2 order (InputScheme.table_key: score, then joints descending), sorted in numpy.
+    order = np.lexsort((*(-joints[:, k] for k in range(joints.shape[1] - 1, -1, -1)), scores))
     sizes = chain.limb_sizes
-    rows = sorted(
-        (
-            (InputScheme(tuple(j), int(score), sizes), float(c), bool(b))
-            for j, score, c, b in zip(joints.tolist(), scores.tolist(), cond[keep].tolist(),
-                                      is_balanced.tolist(), strict=True)
-        ),
-        key=lambda row: row[0].table_key(),
-    )
+    rows = [
+        (InputScheme(tuple(j), int(score), sizes), float(c), bool(b))
+        for j, score, c, b in zip(joints[order].tolist(), scores[order].tolist(),
+                                  cond[keep][order].tolist(), is_balanced[order].tolist(),
+                                  strict=True)
+    ]
     balanced = tuple(scheme for scheme, _, b in rows if b)
     return SchemeEnumeration(
         n_subsets=passive.shape[0],
