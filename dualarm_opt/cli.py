@@ -37,7 +37,14 @@ from dualarm_opt.selection import (
     best_labels,
     select_scheme,
 )
-from dualarm_opt.solvers import SOLVERS, TrajectoryIKResult, make_solver, solve_trajectory
+from dualarm_opt.solvers import (
+    SOLVERS,
+    TrajectoryIKResult,
+    make_limb_solvers,
+    make_solver,
+    solve_mechanism_trajectory,
+    solve_trajectory,
+)
 from dualarm_opt.study import csv_text, error_rows, joint_rows, run_paper_study
 from dualarm_opt.trajectory import PAPER_POINTS, PAPER_TRAJECTORIES, get_trajectory
 
@@ -189,7 +196,9 @@ def ik_text(summary: Mapping[str, Any]) -> list[str]:
     n, reached, total = summary["points"], summary["pose_reached"], summary["arm_points"]
     head = f"{summary['solver']} on {summary['trajectory']}: {n} points, "
     if summary["all_success"]:
-        head += "both arms reach the pose at every point"
+        limbs = summary["arm_points"] // n
+        head += ("both arms reach" if limbs == 2 else f"all {limbs} limbs reach")
+        head += " the pose at every point"
     else:
         head += (f"pose reached at {reached} of {total} arm-points (position within tolerance "
                  f"at {summary['position_reached']})")
@@ -213,11 +222,19 @@ def ik_text(summary: Mapping[str, Any]) -> list[str]:
 
 def _cmd_ik(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out else None
-    robot = DualArmRobot()
-    trajectory = get_trajectory(args.trajectory)
-    solver = make_solver(args.solver, robot)
+    mechanism = get_mechanism(args.mechanism)
+    spec = args.trajectory or mechanism.default_trajectory
+    if spec is None:
+        raise CliError(f"mechanism {mechanism.name!r} has no default trajectory; give --trajectory")
+    trajectory = get_trajectory(spec)
     with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
-        result = solve_trajectory(solver, trajectory, seed=args.seed, progress=step)
+        if args.mechanism == "paper":  # the closed-form model: both arms in one solver
+            result = solve_trajectory(make_solver(args.solver, DualArmRobot()), trajectory,
+                                      seed=args.seed, progress=step)
+        else:
+            result = solve_mechanism_trajectory(make_limb_solvers(args.solver, mechanism),
+                                                mechanism, trajectory, seed=args.seed,
+                                                progress=step)
     summary = ik_summary(result)
     if out is not None:
         rows = joint_rows(result.q_rad)
@@ -434,6 +451,14 @@ def _trajectory_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _mechanism_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--mechanism", default="paper",
+        help=f"a built-in mechanism ({', '.join(BUILTIN_MECHANISMS)}) or a mechanism file "
+             "FILE.toml (default paper)",
+    )
+
+
 def _command(sub: Any, name: str, summary: str, example: str) -> _Parser:
     parser: _Parser = sub.add_parser(name, help=summary, summary=summary,
                                      epilog=f"example:\n  {example}")
@@ -452,11 +477,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     schemes = _command(sub, "schemes", "List the valid actuation schemes of a mechanism at a "
                        "configuration (screw theory).", "dualarm-opt schemes --min-score 46 --json")
-    schemes.add_argument(
-        "--mechanism", default="paper",
-        help=f"a built-in mechanism ({', '.join(BUILTIN_MECHANISMS)}) or a mechanism file "
-             "FILE.toml (default paper)",
-    )
+    _mechanism_argument(schemes)
     schemes.add_argument(
         "--configuration",
         help="a named configuration (paper-initial, home) or a JSON file {\"q\": [angles, rad]} "
@@ -471,9 +492,14 @@ def build_parser() -> argparse.ArgumentParser:
     schemes.add_argument("--json", action="store_true", help="print one JSON object")
     schemes.set_defaults(func=_cmd_schemes)
 
-    ik = _command(sub, "ik", "Solve the inverse kinematics of both arms along a trajectory.",
+    ik = _command(sub, "ik", "Solve the inverse kinematics of every limb along a trajectory.",
                   "dualarm-opt ik --trajectory z1000 --solver ipopt --out q.csv --errors")
-    _trajectory_argument(ik)
+    _mechanism_argument(ik)
+    ik.add_argument(
+        "--trajectory",
+        help="z0, z1000, panda-arc, stewart-lift, or a file: CSV x,y,z[,rx,ry,rz] or JSON "
+             "{\"points\": ...} (default: the mechanism's, z0 for the paper)",
+    )
     ik.add_argument("--solver", default="ipopt", choices=sorted(SOLVERS),
                     help="IK solver (default ipopt)")
     ik.add_argument("--seed", type=_int_in(0), default=0, help="random seed (pso)")

@@ -207,6 +207,11 @@ class DualArmRobot:
         self.mapped = MappedFunctions()
 
     @property
+    def arm_joints(self) -> int:
+        """Joints of one arm (7); the IK solvers solve either arm in its base frame."""
+        return JOINTS_PER_ARM
+
+    @property
     def characteristic_length_mm(self) -> float:
         """Length 3 l1 + m that scales linear twist parts for rank tests [mm]."""
         return 3.0 * self.parameters.l1_mm + self.parameters.m_mm

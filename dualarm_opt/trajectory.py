@@ -188,6 +188,25 @@ def paper_trajectory(name: str, speed_mm_s: float = DEFAULT_SPEED_MM_S) -> Traje
 PAPER_TRAJECTORIES = ("z0", "z1000")
 
 
+def panda_arc() -> Trajectory:
+    """The dual Panda's default: the box centre on a quarter circle of radius 100 mm.
+
+    From the dual Panda's home box pose (500, 0, 400) mm, counter-clockwise
+    about (400, 0) in the plane Z = 400 mm, 61 points, the box level.
+    """
+    return arc(centre_mm=(400.0, 0.0), start_mm=(500.0, 0.0), angle_rad=np.pi / 2, z_mm=400.0,
+               n_points=61, name="panda-arc")
+
+
+def stewart_lift() -> Trajectory:
+    """The Stewart platform's default: a straight 71 mm move up and sideways, 21 points."""
+    return line([0.0, 0.0, 600.0], [50.0, 30.0, 640.0], n_points=21, name="stewart-lift")
+
+
+#: Trajectories by name (the paper's arcs and the built-in mechanisms' defaults).
+NAMED_TRAJECTORIES = {"panda-arc": panda_arc, "stewart-lift": stewart_lift}
+
+
 def _read_csv(file: Path) -> tuple[FloatArray, FloatArray | None]:
     fields, rows = read_csv_rows(file, "trajectory")
     if fields[:3] != ["x", "y", "z"] or fields[3:] not in ([], ["rx", "ry", "rz"]):
@@ -272,13 +291,16 @@ def _check_min_points(n: int, min_points: int, what: str) -> None:
 def get_trajectory(
     spec: str, speed_mm_s: float = DEFAULT_SPEED_MM_S, *, min_points: int = MIN_POINTS
 ) -> Trajectory:
-    """A paper trajectory by name (``z0``, ``z1000``) or a trajectory file.
+    """A named trajectory (``z0``, ``z1000``, ``panda-arc``, ``stewart-lift``) or a file.
 
     ``min_points`` is the fewest points the caller can use (see
     :func:`load_trajectory`).
     """
     if spec in PAPER_TRAJECTORIES:
         return paper_trajectory(spec, speed_mm_s)
+    if spec in NAMED_TRAJECTORIES:
+        return NAMED_TRAJECTORIES[spec]().with_speed(speed_mm_s)
     if Path(spec).suffix.lower() in (".csv", ".json"):
         return load_trajectory(spec, speed_mm_s, min_points=min_points)
-    raise UnknownNameError("trajectory", spec, [*PAPER_TRAJECTORIES, "FILE.csv", "FILE.json"])
+    raise UnknownNameError("trajectory", spec,
+                           [*PAPER_TRAJECTORIES, *NAMED_TRAJECTORIES, "FILE.csv", "FILE.json"])

@@ -252,3 +252,58 @@ def test_panda_urdf_against_yourdfpy() -> None:
         positions, rotations = panda.tip_poses(q)
         np.testing.assert_allclose(positions[0], reference[:3, 3], atol=1e-9)
         np.testing.assert_allclose(rotations[0], reference[:3, :3], atol=1e-12)
+
+
+def test_ipopt_on_the_paper_mechanism_follows_the_closed_form_paths(robot, paper) -> None:
+    from dualarm_opt import make_solver, paper_trajectory, solve_trajectory
+    from dualarm_opt.solvers import make_limb_solvers, solve_mechanism_trajectory
+
+    solvers = make_limb_solvers("ipopt", paper)
+    for traj in ("z0", "z1000"):
+        trajectory = paper_trajectory(traj)
+        closed = solve_trajectory(make_solver("ipopt", robot), trajectory)
+        limbs = solve_mechanism_trajectory(solvers, paper, trajectory)
+        np.testing.assert_allclose(limbs.q_rad, closed.q_rad, atol=1e-8)
+        assert limbs.all_success and limbs.closure_gap_mm.max() < 1e-9
+
+
+def test_ik_along_the_built_in_trajectories(capsys) -> None:
+    from scipy.spatial.transform import Rotation
+
+    from dualarm_opt.solvers import make_limb_solvers, solve_mechanism_trajectory
+    from dualarm_opt.trajectory import get_trajectory
+
+    panda = get_mechanism("dual-panda")
+    result = solve_mechanism_trajectory(make_limb_solvers("ipopt", panda), panda,
+                                        get_trajectory(panda.default_trajectory))
+    assert result.all_success and result.closure_gap_mm.max() < 1e-9
+    assert np.all(result.q_rad >= panda.lower_limits_rad)
+    assert np.all(result.q_rad <= panda.upper_limits_rad)
+    stewart = get_mechanism("stewart")
+    lift = get_trajectory(stewart.default_trajectory)
+    result = solve_mechanism_trajectory(make_limb_solvers("ipopt", stewart), stewart, lift)
+    assert result.all_success
+    for i in (0, 10, 20):  # each 6-joint limb has one solution near home: the closed form's
+        rotation = Rotation.from_matrix(lift.rotations[i]).as_matrix()
+        expected = stewart_closed_configuration(stewart, lift.centres_mm[i], rotation)
+        np.testing.assert_allclose(result.q_rad[i], expected, atol=1e-8)
+    code = main(["ik", "--mechanism", "dual-panda", "--json"])
+    summary = json.loads(capsys.readouterr().out)
+    assert code == 0 and summary["all_success"] and summary["trajectory"] == "panda-arc"
+
+
+def test_limb_solvers_must_match_the_mechanism(paper) -> None:
+    from dualarm_opt import make_solver, paper_trajectory
+    from dualarm_opt.solvers import make_limb_solvers, solve_mechanism_trajectory
+
+    panda_solvers = make_limb_solvers("ipopt", get_mechanism("dual-panda"))
+    with pytest.raises(InvalidParameterError, match="one per limb"):
+        solve_mechanism_trajectory(panda_solvers[:1], paper, paper_trajectory("z0"))
+    with pytest.raises(InvalidParameterError, match="solve_mechanism_trajectory"):
+        from dualarm_opt import solve_trajectory
+
+        solve_trajectory(panda_solvers[0], paper_trajectory("z0"))
+    pso = make_solver("pso", make_limb_solvers("ipopt", paper)[0].robot, n_particles=20,
+                      iterations=5)
+    p, r = paper.tool_targets(np.array([[3000.0, 400.0, 0.0]]), np.eye(3)[None])
+    assert pso.solve(p[0, 0], r[0, 0], paper.limbs[0].home_rad).q_rad.shape == (7,)

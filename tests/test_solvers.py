@@ -236,7 +236,8 @@ def test_closure_errors_match_a_closed_form(robot) -> None:
     d = 0.01
     turned = exact.q_rad.copy()
     turned[:, 7] += d
-    platform_error, platform_angle, gap, angle = closure_errors(robot, turned, traj)
+    platform_error, platform_angle, gap, angle = closure_errors(*robot.platform_poses(turned),
+                                                                traj)
     radius = np.hypot(*(traj.centres_mm[:, :2] - robot.base_positions_mm[1, :2]).T)
     np.testing.assert_allclose(gap, 2 * radius * np.sin(d / 2), rtol=1e-9)
     np.testing.assert_allclose(angle, d, rtol=1e-9)

@@ -22,4 +22,6 @@ HOME_PLATFORM_MM = np.array([500.0, 0.0, 400.0])
 def dual_panda_mechanism() -> Mechanism:
     """The dual-Panda mechanism (14 joints, mobility 8), read from its shipped file."""
     with resources.as_file(resources.files("dualarm_opt") / "data" / "dual_panda.toml") as path:
-        return load_mechanism(path)
+        mechanism = load_mechanism(path)
+    mechanism.default_trajectory = "panda-arc"
+    return mechanism

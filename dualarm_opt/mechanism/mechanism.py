@@ -42,6 +42,9 @@ class Mechanism:
     configurations
         Named configurations besides ``"home"``, each with every independent
         joint [rad] or [mm].
+    default_trajectory
+        Name of the trajectory commands use when none is given (see
+        :func:`~dualarm_opt.trajectory.get_trajectory`), if any.
     """
 
     def __init__(
@@ -52,8 +55,10 @@ class Mechanism:
         per_limb: int | None = None,
         min_score: int = 0,
         configurations: Mapping[str, ArrayLike] | None = None,
+        default_trajectory: str | None = None,
     ) -> None:
         self.name = name
+        self.default_trajectory = default_trajectory
         self.limbs = tuple(limbs)
         if len(self.limbs) < 2:
             raise InvalidParameterError(f"mechanism {name!r}: a closed chain needs at least "
@@ -175,6 +180,28 @@ class Mechanism:
         positions = c[:, None] + np.einsum("nij,kj->nki", r, grasps[:, :3, 3])
         tips = np.einsum("nij,kjl->nkil", r, grasps[:, :3, :3])
         return positions, tips
+
+    def platform_poses(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """The platform pose each limb implies at many configurations (tip pose times grasp^-1).
+
+        Parameters
+        ----------
+        q
+            Configurations, shape (m, n_joints).
+
+        Returns
+        -------
+        centres, rotations
+            Shapes (m, k, 3) [mm] and (m, k, 3, 3).
+        """
+        qs = as_array(q, (-1, self.n_joints), "q")
+        out = self.mapped(self.tip_poses_function, qs.shape[0])(qs.T)
+        tips_p = np.stack([np.asarray(p).T for p in out[::2]], axis=1)
+        tips_r = np.stack([np.asarray(r).T.reshape(-1, 3, 3) for r in out[1::2]], axis=1)
+        grasps = np.stack([limb.grasp for limb in self.limbs])
+        rotations = tips_r @ np.swapaxes(grasps[:, :3, :3], 1, 2)
+        centres = tips_p - np.einsum("mkij,kj->mki", rotations, grasps[:, :3, 3])
+        return centres, rotations
 
     def configuration(self, name: str) -> FloatArray:
         """A named configuration (``"home"`` and the mechanism's own)."""

@@ -66,4 +66,5 @@ def paper_mechanism(parameters: RobotParameters | None = None) -> Mechanism:
         for arm in range(2)
     ]
     return Mechanism("paper", limbs, per_limb=PAPER_PER_ARM, min_score=PAPER_MIN_SCORE,
-                     configurations={"paper-initial": robot.initial_configuration()})
+                     configurations={"paper-initial": robot.initial_configuration()},
+                     default_trajectory="z0")

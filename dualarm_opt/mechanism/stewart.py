@@ -64,4 +64,4 @@ def stewart_mechanism(
         )
         limbs.append(Limb(f"leg{i + 1}", joints, base=transform_from(b, frame),
                           grasp=transform_from(g, frame)))
-    return Mechanism("stewart", limbs, per_limb=1)
+    return Mechanism("stewart", limbs, per_limb=1, default_trajectory="stewart-lift")

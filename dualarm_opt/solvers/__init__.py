@@ -16,13 +16,16 @@ from collections.abc import Mapping
 from typing import Any
 
 from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
-from dualarm_opt.model import DualArmRobot
+from dualarm_opt.mechanism.limb_model import LimbModel
+from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.solvers.base import (
+    ArmModel,
     IKResult,
     IKSolver,
     RawSolution,
     TrajectoryIKResult,
     geodesic_angle,
+    solve_mechanism_trajectory,
     solve_trajectory,
 )
 from dualarm_opt.solvers.ipopt import IpoptSolver
@@ -33,14 +36,24 @@ from dualarm_opt.solvers.qp import QpSolver
 SOLVERS: dict[str, type[IKSolver]] = {cls.name: cls for cls in (PsoSolver, IpoptSolver, QpSolver)}
 
 
-def make_solver(name: str, robot: DualArmRobot, **options: Any) -> IKSolver:
-    """Build the solver registered as ``name`` for ``robot``.
+def make_solver(name: str, robot: ArmModel, **options: Any) -> IKSolver:
+    """Build the solver registered as ``name`` for ``robot`` (an arm or a limb model).
 
     Raises :class:`~dualarm_opt.exceptions.UnknownNameError`, listing the
     registered names, for an unknown ``name``.
     """
     check_solver_options(name, options)
     return SOLVERS[name](robot, **options)
+
+
+def make_limb_solvers(name: str, mechanism: Mechanism, **options: Any) -> tuple[IKSolver, ...]:
+    """One solver registered as ``name`` per limb of ``mechanism``.
+
+    For :func:`~dualarm_opt.solvers.base.solve_mechanism_trajectory`.
+    """
+    check_solver_options(name, options)
+    return tuple(make_solver(name, LimbModel(mechanism, i), **options)
+                 for i in range(len(mechanism.limbs)))
 
 
 def check_solver_options(name: str, options: Mapping[str, Any]) -> None:
@@ -68,6 +81,7 @@ def solver_option_names(name: str) -> tuple[str, ...]:
 
 __all__ = [
     "SOLVERS",
+    "ArmModel",
     "IKResult",
     "IKSolver",
     "IpoptSolver",
@@ -77,7 +91,9 @@ __all__ = [
     "TrajectoryIKResult",
     "check_solver_options",
     "geodesic_angle",
+    "make_limb_solvers",
     "make_solver",
+    "solve_mechanism_trajectory",
     "solve_trajectory",
     "solver_option_names",
 ]

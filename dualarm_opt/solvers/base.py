@@ -6,7 +6,7 @@ import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -14,6 +14,8 @@ from scipy.spatial.transform import Rotation
 
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
+from dualarm_opt.mechanism.limb_model import LimbModel
+from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.model import (
     JOINTS_PER_ARM,
     N_ARMS,
@@ -32,6 +34,43 @@ EXACT_ORIENTATION_TOL_RAD = 1e-11
 def geodesic_angle(rotation_a: ArrayLike, rotation_b: ArrayLike) -> float:
     """Angle of the rotation between two rotation matrices [rad], in [0, pi]."""
     return float(rotation_angles(np.asarray(rotation_a)[None], np.asarray(rotation_b)[None])[0])
+
+
+@runtime_checkable
+class ArmModel(Protocol):
+    """What an IK solver needs of the serial chain it solves (one arm or limb).
+
+    :class:`~dualarm_opt.model.DualArmRobot` is one (either arm, in its base
+    frame) and :class:`~dualarm_opt.mechanism.limb_model.LimbModel` another
+    (one limb of any mechanism, in the world frame).
+    """
+
+    @property
+    def arm_joints(self) -> int:
+        """Independent joints of the chain."""
+
+    @property
+    def lower_limits_rad(self) -> FloatArray:
+        """Lower limits [rad] or [mm], shape (arm_joints,)."""
+
+    @property
+    def upper_limits_rad(self) -> FloatArray:
+        """Upper limits [rad] or [mm], shape (arm_joints,)."""
+
+    @property
+    def characteristic_length_mm(self) -> float:
+        """Length that scales position errors against orientation errors [mm]."""
+
+    @property
+    def fk_function(self) -> Any:
+        """CasADi function q -> tip position (3) [mm] and rotation (9, row by row)."""
+
+    @property
+    def jacobian_function(self) -> Any:
+        """CasADi function q -> dp/dq (3 x n) and the angular Jacobian (3 x n)."""
+
+    def arm_fk(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Numeric tip position (3,) [mm] and rotation (3, 3)."""
 
 
 @dataclass(frozen=True)
@@ -102,14 +141,14 @@ class IKSolver(ABC):
 
     def __init__(
         self,
-        robot: DualArmRobot,
+        robot: ArmModel,
         *,
         position_tol_mm: float | None = None,
         orientation_tol_rad: float | None = None,
     ) -> None:
-        if not isinstance(robot, DualArmRobot):
+        if not isinstance(robot, ArmModel):
             raise InvalidParameterError(
-                f"robot must be a DualArmRobot, got {type(robot).__name__}"
+                f"robot must be a DualArmRobot or a LimbModel, got {type(robot).__name__}"
             )
         self.robot = robot
         self.position_tol_mm = positive_float(
@@ -193,7 +232,7 @@ class IKSolver(ABC):
                                     f"for {k} targets")
         seeds = [positive_int("seed", s, minimum=0) for s in seeds]
         refs = np.clip(
-            as_array(q_refs, (k, JOINTS_PER_ARM), "q_ref"),
+            as_array(q_refs, (k, self.robot.arm_joints), "q_ref"),
             self.robot.lower_limits_rad, self.robot.upper_limits_rad,
         )
         raws, elapsed = self._solve_many(p, r, refs, seeds)
@@ -230,7 +269,7 @@ class IKSolver(ABC):
         """
         p = as_array(position_mm, (3,), "target position")
         r = as_array(rotation, (3, 3), "target rotation")
-        q = self.robot.check_arm_configuration(q_ref, "q_ref")
+        q = as_array(q_ref, (self.robot.arm_joints,), "q_ref")
         return self.solve_many(p[None], r[None], q[None], seeds=[seed])[0]
 
 
@@ -251,7 +290,7 @@ class TrajectoryIKResult:
     success, iterations, solve_time_s
         Per point and arm, shape (n, 2); times in [s].
     status
-        Per point, the two arms' status texts.
+        Per point, each limb's status text.
     platform_error_mm, platform_angle_rad
         Per point and arm, the distance [mm] and angle [rad] between the
         platform pose implied by that arm's FK and the planned one, shape (n, 2).
@@ -274,7 +313,7 @@ class TrajectoryIKResult:
     success: np.ndarray[Any, np.dtype[np.bool_]]
     iterations: np.ndarray[Any, np.dtype[np.int64]]
     solve_time_s: FloatArray
-    status: tuple[tuple[str, str], ...]
+    status: tuple[tuple[str, ...], ...]
     platform_error_mm: FloatArray
     platform_angle_rad: FloatArray
     closure_gap_mm: FloatArray
@@ -329,66 +368,155 @@ def solve_trajectory(
         Called with the index of each finished point.
     """
     robot = solver.robot
-    n_joints = JOINTS_PER_ARM * N_ARMS
+    if not isinstance(robot, DualArmRobot):
+        raise InvalidParameterError(
+            "solve_trajectory needs a solver built for a DualArmRobot; for a mechanism use "
+            "solve_mechanism_trajectory"
+        )
     start = (
         np.tile(robot.home_configuration, N_ARMS)
         if q_start is None
-        else as_array(q_start, (n_joints,), "q_start")
+        else as_array(q_start, (JOINTS_PER_ARM * N_ARMS,), "q_start")
     )
-    seed = positive_int("seed", seed, minimum=0)
     targets_p, targets_r = robot.tool_targets(trajectory.centres_mm, trajectory.rotations)
-    n = trajectory.n_points
-    q = np.zeros((n, n_joints))
-    pos_err = np.zeros((n, N_ARMS))
-    rot_err = np.zeros((n, N_ARMS))
-    success = np.zeros((n, N_ARMS), dtype=bool)
-    iterations = np.zeros((n, N_ARMS), dtype=np.int64)
-    times = np.zeros((n, N_ARMS))
-    status: list[tuple[str, str]] = []
-    seeds = np.random.SeedSequence(seed).generate_state(n * N_ARMS).reshape(n, N_ARMS)
-    ref = start.reshape(N_ARMS, JOINTS_PER_ARM).copy()
+    tracked = _track([(solver, list(range(N_ARMS)))], targets_p, targets_r,
+                     list(start.reshape(N_ARMS, JOINTS_PER_ARM)), seed, raise_on_failure,
+                     progress)
+    return _result(solver, trajectory, tracked, *robot.platform_poses(tracked[0]))
+
+
+def solve_mechanism_trajectory(
+    solvers: Sequence[IKSolver],
+    mechanism: Mechanism,
+    trajectory: Trajectory,
+    *,
+    q_start: ArrayLike | None = None,
+    seed: int = 0,
+    raise_on_failure: bool = True,
+    progress: Callable[[int], None] | None = None,
+) -> TrajectoryIKResult:
+    """Solve every limb of ``mechanism`` at every point, each warm-started from the previous point.
+
+    Parameters
+    ----------
+    solvers
+        One solver per limb, built on that limb's
+        :class:`~dualarm_opt.mechanism.limb_model.LimbModel` (see
+        :func:`~dualarm_opt.solvers.make_limb_solvers`).
+    mechanism
+        The mechanism.
+    trajectory
+        The platform trajectory.
+    q_start
+        Reference for the first point, every independent joint; default the
+        mechanism's home configuration.
+    seed, raise_on_failure, progress
+        As for :func:`solve_trajectory`.
+    """
+    models = [s.robot for s in solvers]
+    if len(solvers) != len(mechanism.limbs) or not all(
+            isinstance(m, LimbModel) and m.index == i for i, m in enumerate(models)):
+        raise InvalidParameterError(
+            f"solvers: one per limb of mechanism {mechanism.name!r}, in limb order, each built "
+            "on that limb's LimbModel"
+        )
+    start = (mechanism.home_configuration if q_start is None
+             else mechanism.check_configuration(q_start, "q_start"))
+    targets_p, targets_r = mechanism.tool_targets(trajectory.centres_mm, trajectory.rotations)
+    tracked = _track([(solver, [i]) for i, solver in enumerate(solvers)], targets_p, targets_r,
+                     [start[cols] for cols in mechanism.limb_slices], seed, raise_on_failure,
+                     progress)
+    return _result(solvers[0], trajectory, tracked, *mechanism.platform_poses(tracked[0]))
+
+
+_Tracked = tuple[FloatArray, FloatArray, FloatArray, np.ndarray[Any, np.dtype[np.bool_]],
+                 np.ndarray[Any, np.dtype[np.int64]], FloatArray, tuple[tuple[str, ...], ...]]
+
+
+def _track(
+    groups: Sequence[tuple[IKSolver, list[int]]],
+    targets_p: FloatArray,
+    targets_r: FloatArray,
+    start: Sequence[FloatArray],
+    seed: int,
+    raise_on_failure: bool,
+    progress: Callable[[int], None] | None,
+) -> _Tracked:
+    """Follow per-limb targets (n, k, ...) point by point, each limb warm-started.
+
+    ``groups`` pairs each solver with the limbs it solves (together, in one
+    :meth:`IKSolver.solve_many` call per point). Returns the joints (n, sum of
+    the limbs' joints) and, per point and limb, the errors, success,
+    iterations, times and status texts.
+    """
+    seed = positive_int("seed", seed, minimum=0)
+    n, k = targets_p.shape[:2]
+    sizes = [len(q) for q in start]
+    offsets = np.cumsum((0, *sizes))
+    q = np.zeros((n, int(offsets[-1])))
+    pos_err, rot_err, times = np.zeros((n, k)), np.zeros((n, k)), np.zeros((n, k))
+    success = np.zeros((n, k), dtype=bool)
+    iterations = np.zeros((n, k), dtype=np.int64)
+    status = [["" for _ in range(k)] for _ in range(n)]
+    seeds = np.random.SeedSequence(seed).generate_state(n * k).reshape(n, k)
+    ref = [np.array(q_limb, dtype=float) for q_limb in start]
     for i in range(n):
-        results = solver.solve_many(targets_p[i], targets_r[i], ref, seeds=seeds[i].tolist())
-        for arm, result in enumerate(results):
-            cols = slice(arm * JOINTS_PER_ARM, (arm + 1) * JOINTS_PER_ARM)
-            q[i, cols] = result.q_rad
-            pos_err[i, arm] = result.position_error_mm
-            rot_err[i, arm] = result.orientation_error_rad
-            success[i, arm] = result.success
-            iterations[i, arm] = result.iterations
-            times[i, arm] = result.solve_time_s
-            failed = result.position_error_mm > solver.position_tol_mm or (
-                solver.pins_orientation and not result.success)
-            if failed and raise_on_failure:
-                raise IKFailedError(i, arm + 1, result.position_error_mm,
-                                    result.orientation_error_rad, result.status, solver.name, seed)
-            ref[arm] = result.q_rad
-        status.append((results[0].status, results[1].status))
+        for solver, limbs in groups:
+            results = solver.solve_many(targets_p[i, limbs], targets_r[i, limbs],
+                                        np.array([ref[a] for a in limbs]),
+                                        seeds=seeds[i, limbs].tolist())
+            for limb, result in zip(limbs, results, strict=True):
+                q[i, offsets[limb] : offsets[limb + 1]] = result.q_rad
+                pos_err[i, limb] = result.position_error_mm
+                rot_err[i, limb] = result.orientation_error_rad
+                success[i, limb] = result.success
+                iterations[i, limb] = result.iterations
+                times[i, limb] = result.solve_time_s
+                status[i][limb] = result.status
+                failed = result.position_error_mm > solver.position_tol_mm or (
+                    solver.pins_orientation and not result.success)
+                if failed and raise_on_failure:
+                    raise IKFailedError(i, limb + 1, result.position_error_mm,
+                                        result.orientation_error_rad, result.status,
+                                        solver.name, seed)
+                ref[limb] = result.q_rad
         if progress is not None:
             progress(i)
-    closure = closure_errors(robot, q, trajectory)
+    return (q, pos_err, rot_err, success, iterations, times,
+            tuple(tuple(row) for row in status))
+
+
+def _result(
+    solver: IKSolver, trajectory: Trajectory, tracked: _Tracked,
+    platform_centres_mm: FloatArray, platform_rotations: FloatArray,
+) -> TrajectoryIKResult:
+    closure = closure_errors(platform_centres_mm, platform_rotations, trajectory)
     return TrajectoryIKResult(
-        solver.name, trajectory, q, pos_err, rot_err, success, iterations, times, tuple(status),
-        *closure, solver.position_tol_mm, solver.orientation_tol_rad, solver.pins_orientation,
+        solver.name, trajectory, *tracked, *closure, solver.position_tol_mm,
+        solver.orientation_tol_rad, solver.pins_orientation,
     )
 
 
 def closure_errors(
-    robot: DualArmRobot, q_rad: FloatArray, trajectory: Trajectory
+    platform_centres_mm: FloatArray, platform_rotations: FloatArray, trajectory: Trajectory
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Closed-chain errors of solved joints (n, 14) [rad] against the planned platform poses.
+    """Closed-chain errors of the platform poses implied by each limb, shape (n, k, ...).
 
-    Returns the platform error of each arm [mm] and its angle [rad] (both
-    (n, 2)), then the gap between the two arms' platform centres [mm] and
-    the angle between their platform orientations [rad] (both (n,)).
+    Returns the platform error of each limb against the planned pose [mm]
+    and its angle [rad] (both (n, k)), then the largest distance between
+    limb 1's platform centre and another limb's [mm] and the largest angle
+    between their platform orientations [rad] (both (n,); for two limbs, the
+    gap between the two).
     """
-    centres, rotations = robot.platform_poses(q_rad)
+    centres, rotations = platform_centres_mm, platform_rotations
+    k = centres.shape[1]
     planned_c, planned_r = trajectory.centres_mm, trajectory.rotations
     platform_error = np.linalg.norm(centres - planned_c[:, None], axis=2)
     platform_angle = np.stack(
-        [rotation_angles(rotations[:, a], planned_r) for a in range(N_ARMS)], axis=1)
-    gap = np.linalg.norm(centres[:, 0] - centres[:, 1], axis=1)
-    angle = rotation_angles(rotations[:, 0], rotations[:, 1])
+        [rotation_angles(rotations[:, a], planned_r) for a in range(k)], axis=1)
+    gap = np.linalg.norm(centres[:, 1:] - centres[:, :1], axis=2).max(axis=1)
+    angle = np.stack([rotation_angles(rotations[:, 0], rotations[:, a]) for a in range(1, k)],
+                     axis=1).max(axis=1)
     return platform_error, platform_angle, gap, angle
 
 

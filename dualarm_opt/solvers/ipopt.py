@@ -22,8 +22,8 @@ import casadi as ca
 import numpy as np
 
 from dualarm_opt.checks import positive_float, positive_int
-from dualarm_opt.model import JOINTS_PER_ARM, DualArmRobot, FloatArray
-from dualarm_opt.solvers.base import IKSolver, RawSolution
+from dualarm_opt.model import FloatArray
+from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
 
 class IpoptSolver(IKSolver):
@@ -47,7 +47,7 @@ class IpoptSolver(IKSolver):
 
     def __init__(
         self,
-        robot: DualArmRobot,
+        robot: ArmModel,
         *,
         max_iter: int = 200,
         tol: float = 1e-14,
@@ -68,10 +68,11 @@ class IpoptSolver(IKSolver):
             return self._nlps[n_arms]
         robot = self.robot
         length = robot.characteristic_length_mm
+        n = robot.arm_joints
         qs, params, costs, constraints = [], [], [], []
         for _ in range(n_arms):
-            q = ca.SX.sym("q", JOINTS_PER_ARM)
-            target = ca.SX.sym("target", 3 + 9 + JOINTS_PER_ARM)
+            q = ca.SX.sym("q", n)
+            target = ca.SX.sym("target", 3 + 9 + n)
             p_t, r_t, q_ref = target[:3], ca.reshape(target[3:12], 3, 3).T, target[12:]
             p, r_rows = robot.fk_function(q)
             relative = r_t.T @ ca.reshape(r_rows, 3, 3).T
@@ -140,7 +141,7 @@ class IpoptSolver(IKSolver):
             separate = [self._solve_many(p[None], r[None], q[None], [s])
                         for p, r, q, s in zip(positions_mm, rotations, q_refs, seeds, strict=True)]
             return [raws[0] for raws, _ in separate], elapsed + sum(t for _, t in separate)
-        q = np.asarray(out["x"]).reshape(k, JOINTS_PER_ARM)
+        q = np.asarray(out["x"]).reshape(k, self.robot.arm_joints)
         raw = [
             RawSolution(q_i, int(stats.get("iter_count", 0)),
                         str(stats["return_status"]))

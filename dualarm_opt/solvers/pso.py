@@ -25,8 +25,8 @@ import numpy as np
 
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import UnknownNameError
-from dualarm_opt.model import JOINTS_PER_ARM, BatchEvaluator, DualArmRobot, FloatArray
-from dualarm_opt.solvers.base import IKSolver, RawSolution
+from dualarm_opt.model import BatchEvaluator, FloatArray
+from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
 #: Entries of R in the paper's objective: R22, R32, R33 (1-based) as row-major indices.
 PAPER_ROTATION_ENTRIES = (4, 7, 8)
@@ -113,7 +113,7 @@ class PsoSolver(IKSolver):
 
     def __init__(
         self,
-        robot: DualArmRobot,
+        robot: ArmModel,
         *,
         objective: str = "paper",
         alpha: float = 1e3,
@@ -147,10 +147,11 @@ class PsoSolver(IKSolver):
         self._cost = BatchEvaluator(self._build_cost(OBJECTIVES[objective]), n_particles)
 
     def _build_cost(self, entries: tuple[int, ...]) -> ca.Function:
-        q = ca.SX.sym("q", JOINTS_PER_ARM)
+        n = self.robot.arm_joints
+        q = ca.SX.sym("q", n)
         p_t = ca.SX.sym("p_t", 3)
         r_t = ca.SX.sym("r_t", len(entries))
-        q_ref = ca.SX.sym("q_ref", JOINTS_PER_ARM)
+        q_ref = ca.SX.sym("q_ref", n)
         p, r_rows = self.robot.fk_function(q)
         selected = ca.vertcat(*[r_rows[k] for k in entries])
         cost = (
@@ -185,9 +186,10 @@ class PsoSolver(IKSolver):
 
         rng = np.random.default_rng(seed)
         if self.init_spread_rad is None:
-            init = rng.uniform(lower, upper, size=(self.n_particles, JOINTS_PER_ARM))
+            init = rng.uniform(lower, upper, size=(self.n_particles, self.robot.arm_joints))
         else:
-            init = q_ref + rng.normal(0.0, self.init_spread_rad, (self.n_particles, JOINTS_PER_ARM))
+            init = q_ref + rng.normal(0.0, self.init_spread_rad,
+                                      (self.n_particles, self.robot.arm_joints))
             init = np.clip(init, lower, upper)
         init[0] = q_ref  # the previous point's solution is one of the particles
         # pyswarms draws from the global state when it builds the swarm and at
@@ -195,7 +197,7 @@ class PsoSolver(IKSolver):
         with isolated_global_seed(seed), _pyswarms_logging_untouched():
             optimizer = GlobalBestPSO(
                 n_particles=self.n_particles,
-                dimensions=JOINTS_PER_ARM,
+                dimensions=self.robot.arm_joints,
                 options=dict(self.coefficients),
                 bounds=(lower, upper),
                 bh_strategy="nearest",

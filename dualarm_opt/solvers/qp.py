@@ -23,8 +23,8 @@ from scipy.spatial.transform import Rotation
 
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import UnknownNameError
-from dualarm_opt.model import JOINTS_PER_ARM, DualArmRobot, FloatArray
-from dualarm_opt.solvers.base import IKSolver, RawSolution
+from dualarm_opt.model import FloatArray
+from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
 
 class QpSolver(IKSolver):
@@ -52,7 +52,7 @@ class QpSolver(IKSolver):
 
     def __init__(
         self,
-        robot: DualArmRobot,
+        robot: ArmModel,
         *,
         damping: float = 1e-4,
         max_step_rad: float = 0.2,
@@ -67,11 +67,12 @@ class QpSolver(IKSolver):
         if solver not in cp.installed_solvers():
             raise UnknownNameError("cvxpy QP back-end", str(solver), cp.installed_solvers())
         self.solver = solver
-        self._du = cp.Variable(JOINTS_PER_ARM)
-        self._jacobian = cp.Parameter((6, JOINTS_PER_ARM))
+        n = robot.arm_joints
+        self._du = cp.Variable(n)
+        self._jacobian = cp.Parameter((6, n))
         self._error = cp.Parameter(6)
-        self._lower = cp.Parameter(JOINTS_PER_ARM)
-        self._upper = cp.Parameter(JOINTS_PER_ARM)
+        self._lower = cp.Parameter(n)
+        self._upper = cp.Parameter(n)
         objective = cp.sum_squares(self._jacobian @ self._du - self._error)
         objective += damping * cp.sum_squares(self._du)
         self._problem = cp.Problem(
