@@ -46,7 +46,13 @@ from dualarm_opt.solvers import (
     solve_trajectory,
 )
 from dualarm_opt.study import csv_text, error_rows, joint_rows, run_paper_study
-from dualarm_opt.trajectory import PAPER_POINTS, PAPER_TRAJECTORIES, get_trajectory
+from dualarm_opt.trajectory import (
+    MIN_POINTS,
+    PAPER_POINTS,
+    PAPER_TRAJECTORIES,
+    Trajectory,
+    get_trajectory,
+)
 
 PROG = "dualarm-opt"
 #: Default worker processes: the machine's cores, at most 2 (2 solvers x seeds per trajectory).
@@ -220,13 +226,18 @@ def ik_text(summary: Mapping[str, Any]) -> list[str]:
     return lines
 
 
+def _mechanism_trajectory(mechanism: Mechanism, spec: str | None, min_points: int) -> Trajectory:
+    """The trajectory named on the command line, or the mechanism's default."""
+    spec = spec or mechanism.default_trajectory
+    if spec is None:
+        raise CliError(f"mechanism {mechanism.name!r} has no default trajectory; give --trajectory")
+    return get_trajectory(spec, min_points=min_points)
+
+
 def _cmd_ik(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out else None
     mechanism = get_mechanism(args.mechanism)
-    spec = args.trajectory or mechanism.default_trajectory
-    if spec is None:
-        raise CliError(f"mechanism {mechanism.name!r} has no default trajectory; give --trajectory")
-    trajectory = get_trajectory(spec)
+    trajectory = _mechanism_trajectory(mechanism, args.trajectory, MIN_POINTS)
     with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
         if args.mechanism == "paper":  # the closed-form model: both arms in one solver
             result = solve_trajectory(make_solver(args.solver, DualArmRobot()), trajectory,
@@ -350,13 +361,14 @@ def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
 
 
 def _cmd_select(args: argparse.Namespace) -> int:
-    robot = DualArmRobot()
-    trajectory = get_trajectory(args.trajectory, min_points=DIFFERENCES["forward"])
+    mechanism = get_mechanism(args.mechanism)
+    trajectory = _mechanism_trajectory(mechanism, args.trajectory, DIFFERENCES["forward"])
+    model = DualArmRobot() if args.mechanism == "paper" else mechanism
     solvers = _solver_list(args.solvers)
     seeds = tuple(range(args.seed, args.seed + args.seeds))
     total = _runs(solvers, args.seeds) * trajectory.n_points
     with progress_bar(total, f"select {trajectory.name}") as step:
-        result = select_scheme(robot, trajectory, solvers, seeds=seeds,
+        result = select_scheme(model, trajectory, solvers, seeds=seeds,
                                solver_options=_pso_options(args), workers=args.workers,
                                progress=step)
     print(json.dumps(selection_json(result), indent=2) if args.json else selection_text(result))
@@ -446,8 +458,9 @@ class _Parser(argparse.ArgumentParser):
 
 def _trajectory_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--trajectory", default="z0",
-        help="z0, z1000, or a file: CSV x,y,z[,rx,ry,rz] or JSON {\"points\": ...} (default z0)",
+        "--trajectory",
+        help="z0, z1000, panda-arc, stewart-lift, or a file: CSV x,y,z[,rx,ry,rz] or JSON "
+             "{\"points\": ...} (default: the mechanism's, z0 for the paper)",
     )
 
 
@@ -495,11 +508,7 @@ def build_parser() -> argparse.ArgumentParser:
     ik = _command(sub, "ik", "Solve the inverse kinematics of every limb along a trajectory.",
                   "dualarm-opt ik --trajectory z1000 --solver ipopt --out q.csv --errors")
     _mechanism_argument(ik)
-    ik.add_argument(
-        "--trajectory",
-        help="z0, z1000, panda-arc, stewart-lift, or a file: CSV x,y,z[,rx,ry,rz] or JSON "
-             "{\"points\": ...} (default: the mechanism's, z0 for the paper)",
-    )
+    _trajectory_argument(ik)
     ik.add_argument("--solver", default="ipopt", choices=sorted(SOLVERS),
                     help="IK solver (default ipopt)")
     ik.add_argument("--seed", type=_int_in(0), default=0, help="random seed (pso)")
@@ -513,6 +522,7 @@ def build_parser() -> argparse.ArgumentParser:
     select = _command(sub, "select", "Rank the candidate schemes by Q along a trajectory, "
                       "under each solver.", "dualarm-opt select --trajectory z1000 "
                       "--solvers pso,ipopt --seeds 3")
+    _mechanism_argument(select)
     _trajectory_argument(select)
     select.add_argument("--solvers", default="pso,ipopt",
                         help="comma-separated solvers (default pso,ipopt)")

@@ -207,6 +207,16 @@ class DualArmRobot:
         self.mapped = MappedFunctions()
 
     @property
+    def n_joints(self) -> int:
+        """Joints of the closed chain (14)."""
+        return N_JOINTS
+
+    @property
+    def limb_slices(self) -> tuple[slice, ...]:
+        """Where each arm's joints sit in the 14-joint vector."""
+        return tuple(slice(a * JOINTS_PER_ARM, (a + 1) * JOINTS_PER_ARM) for a in range(N_ARMS))
+
+    @property
     def arm_joints(self) -> int:
         """Joints of one arm (7); the IK solvers solve either arm in its base frame."""
         return JOINTS_PER_ARM

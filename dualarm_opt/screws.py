@@ -13,11 +13,12 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from itertools import combinations, pairwise
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -311,13 +312,19 @@ def _chunked_conditioning(scaled_k: FloatArray, passive: FloatArray, rtol: float
     release the GIL, and each batch's result does not depend on the others.
     """
     chunks = [passive[a : a + CHUNK] for a in range(0, passive.shape[0], CHUNK)]
+    parts = _on_threads(lambda c: _screened_conditioning(scaled_k, c, rtol), chunks)
+    return np.concatenate(parts) if parts else np.zeros(0)
+
+
+def _on_threads(
+    work: Callable[[np.ndarray[Any, Any]], FloatArray], chunks: Sequence[np.ndarray[Any, Any]]
+) -> list[FloatArray]:
+    """``work`` on every chunk, on one thread per core when there are several chunks."""
     threads = min(len(chunks), os.cpu_count() or 1)
     if threads <= 1:
-        parts = [_screened_conditioning(scaled_k, c, rtol) for c in chunks]
-    else:
-        with ThreadPoolExecutor(threads) as pool:
-            parts = list(pool.map(lambda c: _screened_conditioning(scaled_k, c, rtol), chunks))
-    return np.concatenate(parts) if parts else np.zeros(0)
+        return [work(c) for c in chunks]
+    with ThreadPoolExecutor(threads) as pool:
+        return list(pool.map(work, chunks))
 
 
 @lru_cache(maxsize=8)
@@ -553,27 +560,37 @@ class SchemePathCheck:
 
 
 def check_schemes_along(
-    robot: DualArmRobot,
+    robot: DualArmRobot | Mechanism,
     schemes: Iterable[InputScheme],
     configurations: ArrayLike,
     *,
     rtol: float = DEFAULT_RTOL,
 ) -> list[SchemePathCheck]:
-    """Check schemes along configurations, shape (n, 14) [rad], all at once."""
-    qs = as_array(configurations, (-1, N_JOINTS), "configurations")
+    """Check schemes along configurations, shape (n, n_joints) [rad], all at once.
+
+    ``robot`` is the paper's closed-form model or any mechanism.
+    """
+    qs = as_array(configurations, (-1, robot.n_joints), "configurations")
     if qs.shape[0] == 0:
         raise InvalidInputError("configurations: at least one configuration is needed")
     scheme_list = list(schemes)
     if not scheme_list:
         return []
     twists = robot.twists_many(qs)
-    k = loop_closure((twists[:, :, :JOINTS_PER_ARM], twists[:, :, JOINTS_PER_ARM:]))
+    k = loop_closure([twists[:, :, cols] for cols in robot.limb_slices])
     scaled = scale_twists(k, robot.characteristic_length_mm)
-    everything = np.arange(N_JOINTS)
-    passive = np.array([np.setdiff1d(everything, s.index) for s in scheme_list])
-    if passive.shape[1] != 6:
-        raise InvalidInputError("every scheme must actuate exactly 8 of the 14 joints")
-    cond = conditioning(scaled, passive)  # (n, m)
+    n = robot.n_joints
+    n_passive = 6 * (len(robot.limb_slices) - 1)
+    if any(len(set(s.index)) != n - n_passive or max(s.index) >= n for s in scheme_list):
+        raise InvalidInputError(f"every scheme must actuate exactly {n - n_passive} "
+                                f"of the {n} joints")
+    actuated = np.zeros((len(scheme_list), n), dtype=bool)
+    actuated[np.arange(len(scheme_list))[:, None], [s.index for s in scheme_list]] = True
+    sets = np.nonzero(~actuated)[1].reshape(len(scheme_list), n_passive)
+    step = max(1, CHUNK // qs.shape[0])  # at most about CHUNK blocks in memory at once
+    parts = _on_threads(lambda chunk: conditioning(scaled, chunk),
+                        [sets[a : a + step] for a in range(0, sets.shape[0], step)])
+    cond = np.concatenate(parts, axis=1)  # (n configurations, m schemes)
     worst = np.argmin(cond, axis=0)
     return [
         SchemePathCheck(s, float(cond[w, k]), int(w), bool(cond[w, k] > rtol))

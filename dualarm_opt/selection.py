@@ -15,6 +15,7 @@ import signal
 from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from queue import Empty
 from typing import Any
 
@@ -24,12 +25,14 @@ from scipy.stats import kendalltau
 
 from dualarm_opt.checks import positive_int, seed_tuple
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
+from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_index
-from dualarm_opt.model import N_JOINTS, DualArmRobot, FloatArray, RobotParameters
+from dualarm_opt.model import DualArmRobot, FloatArray, RobotParameters
 from dualarm_opt.screws import (
     InputScheme,
     SchemePathCheck,
     check_schemes_along,
+    enumerate_mechanism_schemes,
     enumerate_schemes,
 )
 from dualarm_opt.solvers import (
@@ -37,7 +40,9 @@ from dualarm_opt.solvers import (
     IKSolver,
     TrajectoryIKResult,
     check_solver_options,
+    make_limb_solvers,
     make_solver,
+    solve_mechanism_trajectory,
     solve_trajectory,
 )
 from dualarm_opt.trajectory import Trajectory
@@ -46,8 +51,6 @@ from dualarm_opt.trajectory import Trajectory
 DEFAULT_TIE_RTOL = 1e-6
 #: Solvers whose results depend on the seed.
 STOCHASTIC_SOLVERS = frozenset({"pso"})
-#: Actuated joints of a scheme: the mobility of the closed chain.
-N_ACTUATED = N_JOINTS - 6
 
 
 @dataclass(frozen=True)
@@ -116,12 +119,11 @@ def rank_schemes(
     return tuple(scores)
 
 
-def score_in(scores: Sequence[SchemeScore], scheme: InputScheme) -> SchemeScore:
-    """The entry of ``scheme`` in a ranking, or :class:`InvalidInputError`."""
-    for s in scores:
-        if s.scheme == scheme:
-            return s
-    raise InvalidInputError(f"scheme {scheme} is not a candidate")
+def score_in(index: Mapping[InputScheme, SchemeScore], scheme: InputScheme) -> SchemeScore:
+    """The entry of ``scheme`` in a ranking's index, or :class:`InvalidInputError`."""
+    if scheme not in index:
+        raise InvalidInputError(f"scheme {scheme} is not a candidate")
+    return index[scheme]
 
 
 @dataclass(frozen=True)
@@ -156,9 +158,13 @@ class SolverSelection:
         """The scheme(s) of rank 1: several when they tie."""
         return tuple(s.scheme for s in self.scores if s.rank == 1)
 
+    @cached_property
+    def _index(self) -> dict[InputScheme, SchemeScore]:
+        return {s.scheme: s for s in self.scores}
+
     def score_of(self, scheme: InputScheme) -> SchemeScore:
         """The score of ``scheme``."""
-        return score_in(self.scores, scheme)
+        return score_in(self._index, scheme)
 
 
 @dataclass(frozen=True)
@@ -193,9 +199,13 @@ class SeedStudy:
         """Whether every seed gives the same best scheme(s)."""
         return len({frozenset(r.best) for r in self.runs}) == 1
 
+    @cached_property
+    def _index(self) -> dict[InputScheme, SchemeScore]:
+        return {s.scheme: s for s in self.mean_scores}
+
     def mean_score_of(self, scheme: InputScheme) -> SchemeScore:
         """The seed-averaged score of ``scheme``."""
-        return score_in(self.mean_scores, scheme)
+        return score_in(self._index, scheme)
 
     @property
     def mean_best(self) -> tuple[InputScheme, ...]:
@@ -308,8 +318,12 @@ class _Job:
     seed: int
 
 
-#: Solvers built in a worker process, by robot parameters and job settings.
-_WORKER_SOLVERS: dict[tuple[Any, ...], IKSolver] = {}
+#: The model a selection runs on: the paper's closed-form robot or any mechanism.
+Model = DualArmRobot | Mechanism
+#: What solves one job: a solver for both arms of the paper robot, or one per limb.
+Built = IKSolver | tuple[IKSolver, ...]
+#: Solvers built in a worker process, by model and job settings.
+_WORKER_SOLVERS: dict[tuple[Any, ...], Built] = {}
 #: Where a worker process reports each solved point (set by :func:`_init_worker`).
 _WORKER_PROGRESS: Any = None
 
@@ -322,27 +336,47 @@ def _init_worker(progress_queue: Any) -> None:
     _WORKER_PROGRESS = progress_queue
 
 
+def _build(model: Model, job: _Job) -> Built:
+    """The solver(s) of a job: one for both arms of the paper robot, else one per limb."""
+    if isinstance(model, Mechanism):
+        return make_limb_solvers(job.solver, model, **job.options)
+    return make_solver(job.solver, model, **job.options)
+
+
 def _solve_job(
-    solver: IKSolver, trajectory: Trajectory, job: _Job, progress: Callable[[int], None] | None
+    model: Model, built: Built, trajectory: Trajectory, job: _Job,
+    progress: Callable[[int], None] | None,
 ) -> tuple[TrajectoryIKResult, dict[str, Any]]:
     """Solve one job (a failure names the job's solver and seed)."""
-    return solve_trajectory(solver, trajectory, seed=job.seed, progress=progress), solver.options()
+    solvers = built if isinstance(built, tuple) else (built,)
+    if isinstance(model, Mechanism):
+        result = solve_mechanism_trajectory(solvers, model, trajectory, seed=job.seed,
+                                            progress=progress)
+    else:
+        result = solve_trajectory(solvers[0], trajectory, seed=job.seed, progress=progress)
+    return result, solvers[0].options()
 
 
 def _worker_solve(
-    parameters: RobotParameters, trajectory: Trajectory, job: _Job
+    spec: RobotParameters | Mechanism, trajectory: Trajectory, job: _Job
 ) -> tuple[TrajectoryIKResult, dict[str, Any]]:
-    """Solve one job in a worker process, building its solver once per process."""
-    key = (parameters, job.solver, tuple(sorted(job.options.items())))
+    """Solve one job in a worker process, building its solver(s) once per process.
+
+    ``spec`` is the paper robot's parameters or a mechanism (pickled as data,
+    its CasADi functions rebuilt here).
+    """
+    model: Model = spec if isinstance(spec, Mechanism) else DualArmRobot(spec)
+    name = spec.name if isinstance(spec, Mechanism) else spec
+    key = (name, job.solver, tuple(sorted(job.options.items())))
     if key not in _WORKER_SOLVERS:
-        _WORKER_SOLVERS[key] = make_solver(job.solver, DualArmRobot(parameters), **job.options)
+        _WORKER_SOLVERS[key] = _build(model, job)
     queue = _WORKER_PROGRESS
-    return _solve_job(_WORKER_SOLVERS[key], trajectory, job,
+    return _solve_job(model, _WORKER_SOLVERS[key], trajectory, job,
                       None if queue is None else queue.put)
 
 
 def _solve_jobs(
-    robot: DualArmRobot,
+    robot: Model,
     trajectory: Trajectory,
     jobs: Sequence[_Job],
     workers: int,
@@ -354,20 +388,20 @@ def _solve_jobs(
     error does not depend on the number of workers or on which finishes first.
     """
     if workers <= 1 or len(jobs) == 1:
-        built: dict[str, IKSolver] = {}
+        built: dict[str, Built] = {}
         out = []
         for job in jobs:
             if job.solver not in built:
-                built[job.solver] = make_solver(job.solver, robot, **job.options)
-            out.append(_solve_job(built[job.solver], trajectory, job, progress))
+                built[job.solver] = _build(robot, job)
+            out.append(_solve_job(robot, built[job.solver], trajectory, job, progress))
         return out
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
     queue = context.Queue()
     pool = context.Pool(min(workers, len(jobs)), _init_worker, (queue,))
     try:
-        pending = [pool.apply_async(_worker_solve, (robot.parameters, trajectory, job))
-                   for job in jobs]
+        spec = robot if isinstance(robot, Mechanism) else robot.parameters
+        pending = [pool.apply_async(_worker_solve, (spec, trajectory, job)) for job in jobs]
         while not all(p.ready() for p in pending):
             _drain(queue, progress, timeout_s=0.05)
             _raise_first_failure(pending)
@@ -414,27 +448,42 @@ def check_solver_names(solvers: Sequence[str]) -> tuple[str, ...]:
     return names
 
 
-def _check_candidates(candidates: Sequence[InputScheme]) -> tuple[InputScheme, ...]:
+def _check_candidates(
+    candidates: Sequence[InputScheme], n_joints: int, n_actuated: int
+) -> tuple[InputScheme, ...]:
     schemes = tuple(candidates)
     if not schemes:
         raise InvalidInputError("candidates: at least one candidate scheme is needed")
     for scheme in schemes:
         if not isinstance(scheme, InputScheme):
             raise InvalidInputError(f"candidates must be InputScheme objects, got {scheme!r}")
-        if len(set(scheme.joints)) != N_ACTUATED or not set(scheme.joints) <= set(
-                range(1, N_JOINTS + 1)):
+        if len(set(scheme.joints)) != n_actuated or not set(scheme.joints) <= set(
+                range(1, n_joints + 1)):
             raise InvalidInputError(
-                f"candidate {scheme}: a scheme actuates {N_ACTUATED} distinct joints "
-                f"of 1-{N_JOINTS}"
+                f"candidate {scheme}: a scheme actuates {n_actuated} distinct joints "
+                f"of 1-{n_joints}"
             )
-    repeated = [s for k, s in enumerate(schemes) if s in schemes[:k]]
+    repeated = [s for s, count in Counter(schemes).items() if count > 1]
     if repeated:
         raise InvalidInputError(f"candidates: scheme {repeated[0]} is listed twice")
     return schemes
 
 
+def default_candidates(robot: Model) -> tuple[InputScheme, ...]:
+    """The candidates at the model's reference configuration.
+
+    The paper's initial configuration for the paper robot (the 26 of Table
+    2 with score >= 44); for another mechanism its home configuration and its
+    own selection defaults.
+    """
+    if isinstance(robot, Mechanism):
+        name = "paper-initial" if "paper-initial" in robot.configurations else "home"
+        return enumerate_mechanism_schemes(robot, robot.configuration(name)).candidates
+    return enumerate_schemes(robot, robot.initial_configuration()).candidates
+
+
 def select_scheme(
-    robot: DualArmRobot,
+    robot: Model,
     trajectory: Trajectory,
     solvers: Sequence[str] = ("pso", "ipopt"),
     candidates: Sequence[InputScheme] | None = None,
@@ -451,14 +500,14 @@ def select_scheme(
     Parameters
     ----------
     robot
-        The robot model.
+        The paper's closed-form robot or any mechanism.
     trajectory
         The platform trajectory.
     solvers
         Registered solver names.
     candidates
-        Schemes to compare; default the candidates of :func:`enumerate_schemes`
-        at the paper's initial configuration (26, score >= 44).
+        Schemes to compare; default :func:`default_candidates` (for the paper
+        robot the 26 of Table 2 with score >= 44).
     seeds
         Seeds of the stochastic solvers; deterministic solvers run once.
     difference
@@ -486,8 +535,9 @@ def select_scheme(
     _check_tie_rtol(tie_rtol)
     seeds = seed_tuple(seeds)
     if candidates is None:
-        candidates = enumerate_schemes(robot, robot.initial_configuration()).candidates
-    candidates = _check_candidates(candidates)
+        candidates = default_candidates(robot)
+    n_passive = 6 * (len(robot.limb_slices) - 1)
+    candidates = _check_candidates(candidates, robot.n_joints, robot.n_joints - n_passive)
     options = solver_options or {}
     for name in solvers:
         check_solver_options(name, options.get(name, {}))

@@ -307,3 +307,24 @@ def test_limb_solvers_must_match_the_mechanism(paper) -> None:
                       iterations=5)
     p, r = paper.tool_targets(np.array([[3000.0, 400.0, 0.0]]), np.eye(3)[None])
     assert pso.solve(p[0, 0], r[0, 0], paper.limbs[0].home_rad).q_rad.shape == (7,)
+
+
+def test_selection_on_a_mechanism_does_not_depend_on_the_workers() -> None:
+    from dualarm_opt import check_schemes_along, from_poses, select_scheme
+    from dualarm_opt.trajectory import get_trajectory
+
+    panda = get_mechanism("dual-panda")
+    short = from_poses(get_trajectory("panda-arc").centres_mm[:8], name="short")
+    serial = select_scheme(panda, short, ("ipopt", "qp"), workers=1)
+    pooled = select_scheme(panda, short, ("ipopt", "qp"), workers=2)
+    assert len(serial.candidates) == len(enumerate_mechanism_schemes(
+        panda, panda.home_configuration).candidates)
+    for name in ("ipopt", "qp"):
+        np.testing.assert_array_equal(serial.selections[name].ik.q_rad,
+                                      pooled.selections[name].ik.q_rad)
+        assert serial.selections[name].best == pooled.selections[name].best
+    checks = check_schemes_along(panda, serial.candidates[:5], serial.selections["ipopt"].ik.q_rad)
+    for check in checks:
+        per_point = [enumerate_mechanism_schemes(panda, q).conditioning[check.scheme]
+                     for q in serial.selections["ipopt"].ik.q_rad]
+        assert check.worst_conditioning == pytest.approx(min(per_point), rel=1e-9)

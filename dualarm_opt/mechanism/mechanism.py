@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from itertools import pairwise
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -72,6 +73,12 @@ class Mechanism:
         self.configurations = {"home": self.home_configuration}
         for key, q in (configurations or {}).items():
             self.configurations[key] = self.check_configuration(q, f"configuration {key!r}")
+
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        """Pickle the data only; the CasADi functions are rebuilt (for worker processes)."""
+        named = {k: v for k, v in self.configurations.items() if k != "home"}
+        return (_rebuild, (self.name, self.limbs, self.per_limb, self.min_score, named,
+                           self.default_trajectory))
 
     # ------------------------------------------------------------- layout
     @property
@@ -232,3 +239,11 @@ class Mechanism:
             return np.concatenate(parts)
         raise InputFileError(f"configuration file {path} needs a key 'q' with "
                              f"{self.n_joints} values or a key 'limbs'")
+
+
+def _rebuild(
+    name: str, limbs: Sequence[Limb], per_limb: int | None, min_score: int,
+    configurations: Mapping[str, ArrayLike], default_trajectory: str | None,
+) -> Mechanism:
+    return Mechanism(name, limbs, per_limb=per_limb, min_score=min_score,
+                     configurations=configurations, default_trajectory=default_trajectory)
