@@ -16,17 +16,17 @@ import time
 
 import numpy as np
 
-from dualarm_opt.model import DualArmRobot
-from dualarm_opt.solvers import SOLVERS, make_solver, solve_trajectory
+from dualarm_opt.mechanism import Mechanism, paper_mechanism
+from dualarm_opt.solvers import SOLVERS, make_limb_solvers, solve_trajectory
 from dualarm_opt.trajectory import PAPER_TRAJECTORIES, paper_trajectory
 
 VARIANTS = {"pso-full-pose": ("pso", {"objective": "full-pose"})}
 
 
-def bench(name: str, robot: DualArmRobot) -> None:
+def bench(name: str, robot: Mechanism) -> None:
     start = time.perf_counter()
     registered, options = VARIANTS.get(name, (name, {}))
-    solver = make_solver(registered, robot, **options)
+    solver = make_limb_solvers(registered, robot, **options)
     build = time.perf_counter() - start
     per_solve, pos, rot, gaps, total = [], [], [], [], 0.0
     for traj in PAPER_TRAJECTORIES:
@@ -49,12 +49,12 @@ def bench(name: str, robot: DualArmRobot) -> None:
           f"median {np.median(r):.2e} rad | closure gap max {np.concatenate(gaps).max():.2e} mm")
 
 
-def bench_single_arm(robot: DualArmRobot) -> None:
+def bench_single_arm(robot: Mechanism) -> None:
     """Median time of one single-arm ``solve`` call along z0, each warm-started."""
-    solver = make_solver("ipopt", robot)
+    solver = make_limb_solvers("ipopt", robot).solvers[0]
     traj = paper_trajectory("z0")
-    targets_p, targets_r = robot.tool_targets(traj.centres_mm, traj.rotations)
-    q = robot.home_configuration
+    targets_p, targets_r = robot.limb_targets(traj.centres_mm, traj.rotations)
+    q = robot.limbs[0].home_rad
     times = []
     for p, r in zip(targets_p[:, 0], targets_r[:, 0], strict=True):
         result = solver.solve(p, r, q)
@@ -65,7 +65,7 @@ def bench_single_arm(robot: DualArmRobot) -> None:
 
 
 def main() -> None:
-    robot = DualArmRobot()
+    robot = paper_mechanism()
     if not sys.argv[1:]:
         bench_single_arm(robot)
     for name in sys.argv[1:] or [*sorted(SOLVERS), *VARIANTS]:

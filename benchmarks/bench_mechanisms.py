@@ -18,7 +18,7 @@ import time
 from datetime import date
 
 from dualarm_opt.mechanism import dual_panda_mechanism, paper_mechanism, stewart_mechanism
-from dualarm_opt.screws import enumerate_mechanism_schemes
+from dualarm_opt.screws import enumerate_schemes
 
 
 def median_time(call, repeat: int) -> float:
@@ -37,15 +37,15 @@ def main() -> None:
     print(f"{date.today()}, {platform.machine()}, {platform.python_version()}")
     paper = paper_mechanism()
     q = paper.configuration("paper-initial")
-    t = median_time(lambda: enumerate_mechanism_schemes(paper, q), 4 * args.repeat)
+    t = median_time(lambda: enumerate_schemes(paper, q), 4 * args.repeat)
     print(f"paper mechanism, all 3003 passive sets: median {t * 1e3:.2f} ms (target <= 5 ms)")
     panda = dual_panda_mechanism()
     home = panda.home_configuration
-    t = median_time(lambda: enumerate_mechanism_schemes(panda, home), 4 * args.repeat)
+    t = median_time(lambda: enumerate_schemes(panda, home), 4 * args.repeat)
     print(f"dual Panda, all 3003 passive sets: median {t * 1e3:.2f} ms (target <= 50 ms)")
     stewart = stewart_mechanism()
     home = stewart.home_configuration
-    t = median_time(lambda: enumerate_mechanism_schemes(stewart, home), args.repeat)
+    t = median_time(lambda: enumerate_schemes(stewart, home), args.repeat)
     print(f"Stewart platform, 46,656 balanced passive sets: median {t:.2f} s (target <= 2 s)")
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"peak resident memory: {peak_mib:.0f} MiB (target <= 1024 MiB)")

@@ -13,7 +13,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from dualarm_opt.model import DualArmRobot
+from dualarm_opt.mechanism import paper_mechanism
 from dualarm_opt.screws import check_schemes_along, enumerate_schemes
 
 
@@ -28,11 +28,11 @@ def median_ms(func: Callable[[], object], repeats: int = 50) -> float:
 
 
 def main() -> None:
-    robot = DualArmRobot()
-    initial = robot.initial_configuration()
+    robot = paper_mechanism()
+    initial = robot.configuration("paper-initial")
     candidates = enumerate_schemes(robot, initial).candidates
     rng = np.random.default_rng(0)
-    lower, upper = np.tile(robot.lower_limits_rad, 2), np.tile(robot.upper_limits_rad, 2)
+    lower, upper = robot.lower_limits_rad, robot.upper_limits_rad
     path = rng.uniform(lower, upper, size=(91, 14))
     paper = median_ms(lambda: enumerate_schemes(robot, initial))
     general = median_ms(lambda: enumerate_schemes(robot, path[0]))

@@ -1,9 +1,11 @@
-"""dualarm_opt: actuator input scheme selection for a dual-arm robot.
+"""dualarm_opt: which joints of a closed-chain mechanism to actuate.
 
-Two 7-joint arms holding one object form a closed chain with mobility 8. The
-library enumerates the valid 8-actuator schemes by screw theory, solves the
-inverse kinematics along trajectories (PSO, IPOPT, QP) on one symbolic CasADi
-model, and picks the scheme whose actuated joints move most smoothly.
+A mechanism is a platform held by serial limbs (two 7-joint arms holding one
+object, a dual Panda, a Stewart platform, or a mechanism file with URDF
+limbs). The library builds its kinematics once in CasADi symbols, enumerates
+the valid actuation schemes by screw theory, solves the inverse kinematics
+along trajectories (PSO, IPOPT, QP), and picks the scheme whose actuated
+joints move most smoothly, as the paper does for its dual-arm robot.
 """
 
 from dualarm_opt.exceptions import (
@@ -15,8 +17,18 @@ from dualarm_opt.exceptions import (
     OutputPathError,
     UnknownNameError,
 )
+from dualarm_opt.mechanism import (
+    BUILTIN_MECHANISMS,
+    Joint,
+    Limb,
+    Mechanism,
+    Mimic,
+    RobotParameters,
+    get_mechanism,
+    load_mechanism,
+    paper_mechanism,
+)
 from dualarm_opt.metrics import MotionProfile, acceleration_variance, joint_motion, scheme_index
-from dualarm_opt.model import DualArmRobot, RobotParameters, load_configuration
 from dualarm_opt.screws import (
     ClosedChain,
     InputScheme,
@@ -25,8 +37,10 @@ from dualarm_opt.screws import (
     check_schemes_along,
     enumerate_chain_schemes,
     enumerate_schemes,
+    mobility,
     reciprocal_product,
     reciprocal_screws,
+    scheme_for,
 )
 from dualarm_opt.selection import (
     SchemeScore,
@@ -40,7 +54,9 @@ from dualarm_opt.solvers import (
     SOLVERS,
     IKResult,
     IKSolver,
+    LimbSolvers,
     TrajectoryIKResult,
+    make_limb_solvers,
     make_solver,
     solve_trajectory,
 )
@@ -58,10 +74,10 @@ from dualarm_opt.trajectory import (
 __version__ = "0.1.0"
 
 __all__ = [
+    "BUILTIN_MECHANISMS",
     "SOLVERS",
     "ClosedChain",
     "DualArmOptError",
-    "DualArmRobot",
     "IKFailedError",
     "IKResult",
     "IKSolver",
@@ -69,6 +85,11 @@ __all__ = [
     "InputScheme",
     "InvalidInputError",
     "InvalidParameterError",
+    "Joint",
+    "Limb",
+    "LimbSolvers",
+    "Mechanism",
+    "Mimic",
     "MotionProfile",
     "OutputPathError",
     "PaperStudy",
@@ -89,17 +110,22 @@ __all__ = [
     "enumerate_chain_schemes",
     "enumerate_schemes",
     "from_poses",
+    "get_mechanism",
     "get_trajectory",
     "joint_motion",
     "line",
-    "load_configuration",
+    "load_mechanism",
     "load_trajectory",
+    "make_limb_solvers",
     "make_solver",
+    "mobility",
+    "paper_mechanism",
     "paper_trajectory",
     "rank_schemes",
     "reciprocal_product",
     "reciprocal_screws",
     "run_paper_study",
+    "scheme_for",
     "scheme_index",
     "select_scheme",
     "solve_trajectory",

@@ -23,13 +23,18 @@ import numpy as np
 from tqdm import tqdm
 
 from dualarm_opt import __version__
+from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import MAX_SEEDS
 from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, get_mechanism
 from dualarm_opt.metrics import DIFFERENCES
-from dualarm_opt.model import DualArmRobot, FloatArray
 from dualarm_opt.outputs import check_output_file, write_atomic
-from dualarm_opt.screws import InputScheme, SchemeEnumeration, enumerate_mechanism_schemes
+from dualarm_opt.screws import (
+    InputScheme,
+    SchemeEnumeration,
+    actuated_by_limb,
+    enumerate_schemes,
+)
 from dualarm_opt.selection import (
     STOCHASTIC_SOLVERS,
     SchemeScore,
@@ -41,8 +46,6 @@ from dualarm_opt.solvers import (
     SOLVERS,
     TrajectoryIKResult,
     make_limb_solvers,
-    make_solver,
-    solve_mechanism_trajectory,
     solve_trajectory,
 )
 from dualarm_opt.study import csv_text, error_rows, joint_rows, run_paper_study
@@ -80,21 +83,10 @@ def _configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
     raise UnknownNameError("configuration", spec, [*mechanism.configurations, "FILE.json"])
 
 
-def _by_limb(mechanism: Mechanism, scheme: InputScheme) -> dict[str, list[str]]:
-    """The scheme's actuated joints by limb name and joint name."""
-    names = [(limb.name, joint.name) for limb in mechanism.limbs
-             for joint in limb.independent_joints]
-    out: dict[str, list[str]] = {limb.name: [] for limb in mechanism.limbs}
-    for j in scheme.joints:
-        limb, joint = names[j - 1]
-        out[limb].append(joint)
-    return out
-
-
-def scheme_json(scheme: InputScheme, **extra: Any) -> dict[str, Any]:
-    """JSON form of a scheme: 1-based joints, paper labels, score and any extra fields."""
+def scheme_json(scheme: InputScheme, mechanism: Mechanism, **extra: Any) -> dict[str, Any]:
+    """JSON form of a scheme: 1-based joints, labels, joints by limb name, score, extra fields."""
     return {"joints": list(scheme.joints), "labels": list(scheme.labels),
-            "score": scheme.score, **extra}
+            "by_limb": actuated_by_limb(mechanism, scheme), "score": scheme.score, **extra}
 
 
 def scheme_table(
@@ -137,14 +129,13 @@ def enumeration_summary(result: SchemeEnumeration, paper: bool = True, rank: int
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
     mechanism = get_mechanism(args.mechanism)
-    result = enumerate_mechanism_schemes(
+    result = enumerate_schemes(
         mechanism, _configuration(mechanism, args.configuration),
         min_score=args.min_score, per_limb=args.per_arm,
     )
     if args.json:
         def as_json(s: InputScheme) -> dict[str, Any]:
-            return scheme_json(s, conditioning=result.conditioning[s],
-                               by_limb=_by_limb(mechanism, s))
+            return scheme_json(s, mechanism, conditioning=result.conditioning[s])
 
         print(json.dumps({
             "mechanism": mechanism.name,
@@ -239,13 +230,8 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     mechanism = get_mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, MIN_POINTS)
     with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
-        if args.mechanism == "paper":  # the closed-form model: both arms in one solver
-            result = solve_trajectory(make_solver(args.solver, DualArmRobot()), trajectory,
-                                      seed=args.seed, progress=step)
-        else:
-            result = solve_mechanism_trajectory(make_limb_solvers(args.solver, mechanism),
-                                                mechanism, trajectory, seed=args.seed,
-                                                progress=step)
+        result = solve_trajectory(make_limb_solvers(args.solver, mechanism), trajectory,
+                                  seed=args.seed, progress=step)
     summary = ik_summary(result)
     if out is not None:
         rows = joint_rows(result.q_rad)
@@ -281,8 +267,12 @@ def _score_json(score: SchemeScore) -> dict[str, Any]:
             "tied_with": [list(s.joints) for s in score.tied_with]}
 
 
-def selection_json(result: SelectionResult) -> dict[str, Any]:
-    """JSON form of a selection: every scheme as joints and labels, ties explicit."""
+def selection_json(result: SelectionResult, mechanism: Mechanism) -> dict[str, Any]:
+    """JSON form of a selection: every scheme as joints, labels and names, ties explicit."""
+
+    def js(scheme: InputScheme, **extra: Any) -> dict[str, Any]:
+        return scheme_json(scheme, mechanism, **extra)
+
     checks = {c.scheme: c for c in result.path_checks}
     candidates = []
     for scheme in result.candidates:
@@ -293,24 +283,24 @@ def selection_json(result: SelectionResult) -> dict[str, Any]:
             if study is not None:
                 per_solver[name]["seed_mean"] = {**_score_json(study.mean_score_of(scheme)),
                                                  "Q_std_rad2_s4": study.q_std[scheme]}
-        candidates.append(scheme_json(
+        candidates.append(js(
             scheme, worst_conditioning=checks[scheme].worst_conditioning,
             valid_along_path=checks[scheme].valid_everywhere, solvers=per_solver))
     return {
         "trajectory": result.trajectory.name,
         "tie_rtol": result.tie_rtol,
         "candidates": candidates,
-        "best": {name: [scheme_json(s) for s in sel.best]
+        "best": {name: [js(s) for s in sel.best]
                  for name, sel in result.selections.items()},
         "best_agree": result.best_agree,
         "kendall_tau": {f"{a}-{b}": t for (a, b), t in result.kendall_tau.items()},
         "seeds": {name: {"verdict": st.verdict, "stable": st.stable,
-                         "mean_best": [scheme_json(s) for s in st.mean_best],
+                         "mean_best": [js(s) for s in st.mean_best],
                          "lead_is_significant": st.lead_is_significant,
-                         "per_seed": [{"seed": r.seed, "best": [scheme_json(s) for s in r.best]}
+                         "per_seed": [{"seed": r.seed, "best": [js(s) for s in r.best]}
                                       for r in st.runs]}
                   for name, st in result.seed_studies.items()},
-        "singular_candidates": [scheme_json(s) for s in result.singular_candidates],
+        "singular_candidates": [js(s) for s in result.singular_candidates],
     }
 
 
@@ -326,7 +316,8 @@ def selection_text(result: SelectionResult) -> str:
             scores = [study.mean_score_of(s) for s in result.candidates]
             extra[f"Q {name} mean"] = [f"{sc.q_index:.4e}" for sc in scores]
             extra[f"Q {name} std"] = [f"{study.q_std[s]:.1e}" for s in result.candidates]
-        extra[f"rank {name}"] = [f"{sc.rank}{'=' if sc.tied_with else ''}" for sc in scores]
+        extra[f"rank {name}"] = [f"{sc.rank}{'=' if len(sc.tie_group) > 1 else ''}"
+                                 for sc in scores]
     checks = {c.scheme: c for c in result.path_checks}
     extra["conditioning"] = [f"{checks[s].worst_conditioning:.2e}" for s in result.candidates]
     lines = [f"Trajectory {result.trajectory.name}: Q [rad^2/s^4] per candidate, averaged over "
@@ -363,15 +354,15 @@ def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
 def _cmd_select(args: argparse.Namespace) -> int:
     mechanism = get_mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, DIFFERENCES["forward"])
-    model = DualArmRobot() if args.mechanism == "paper" else mechanism
     solvers = _solver_list(args.solvers)
     seeds = tuple(range(args.seed, args.seed + args.seeds))
     total = _runs(solvers, args.seeds) * trajectory.n_points
     with progress_bar(total, f"select {trajectory.name}") as step:
-        result = select_scheme(model, trajectory, solvers, seeds=seeds,
+        result = select_scheme(mechanism, trajectory, solvers, seeds=seeds,
                                solver_options=_pso_options(args), workers=args.workers,
                                progress=step)
-    print(json.dumps(selection_json(result), indent=2) if args.json else selection_text(result))
+    print(json.dumps(selection_json(result, mechanism), indent=2) if args.json
+          else selection_text(result))
     return 0
 
 
@@ -513,7 +504,8 @@ def build_parser() -> argparse.ArgumentParser:
                     help="IK solver (default ipopt)")
     ik.add_argument("--seed", type=_int_in(0), default=0, help="random seed (pso)")
     ik.add_argument("--json", action="store_true", help="print the summary as JSON")
-    ik.add_argument("--out", metavar="FILE.csv", help="write the n x 14 joint angles [rad]")
+    ik.add_argument("--out", metavar="FILE.csv",
+                    help="write every joint's value per point [rad] or [mm]")
     ik.add_argument("--errors", action="store_true",
                     help="add each point's pose errors and closure gap to --out")
     ik.add_argument("--force", action="store_true", help="overwrite an existing --out file")

@@ -67,8 +67,8 @@ class IKFailedError(DualArmOptError):
     ----------
     point_index
         0-based index of the first failing point, as in the trajectory file.
-    arm
-        1-based arm number (1 or 2).
+    limb
+        1-based number of the failing limb.
     position_error_mm
         Residual position error of the returned solution [mm].
     orientation_error_rad
@@ -79,20 +79,24 @@ class IKFailedError(DualArmOptError):
         Registry name of the solver, when known.
     seed
         Seed of the trajectory solve, when known.
+    limb_name
+        Name of the failing limb, when known.
     """
 
     def __init__(
         self,
         point_index: int,
-        arm: int,
+        limb: int,
         position_error_mm: float,
         orientation_error_rad: float,
         status: str,
         solver: str | None = None,
         seed: int | None = None,
+        limb_name: str | None = None,
     ) -> None:
         self.point_index = point_index
-        self.arm = arm
+        self.limb = limb
+        self.limb_name = limb_name
         self.position_error_mm = position_error_mm
         self.orientation_error_rad = orientation_error_rad
         self.status = status
@@ -101,17 +105,20 @@ class IKFailedError(DualArmOptError):
         run = "" if solver is None else f" ({solver}" + ("" if seed is None else f", seed {seed}")
         run += ")" if run else ""
         super().__init__(
-            f"inverse kinematics failed{run} at point {point_index} (arm {arm}): "
+            f"inverse kinematics failed{run} at point {point_index} (limb {limb}"
+            f"{'' if limb_name is None else f' {limb_name!r}'}): "
             f"position error {position_error_mm:.3g} mm, orientation error "
             f"{orientation_error_rad:.3g} rad ({status})"
         )
 
     def __reduce__(
         self,
-    ) -> tuple[type[IKFailedError], tuple[int, int, float, float, str, str | None, int | None]]:
+    ) -> tuple[type[IKFailedError],
+               tuple[int, int, float, float, str, str | None, int | None, str | None]]:
         """Pickle with the constructor's arguments (for worker processes)."""
-        return (type(self), (self.point_index, self.arm, self.position_error_mm,
-                             self.orientation_error_rad, self.status, self.solver, self.seed))
+        return (type(self), (self.point_index, self.limb, self.position_error_mm,
+                             self.orientation_error_rad, self.status, self.solver, self.seed,
+                             self.limb_name))
 
 
 class MechanismFileError(InputFileError):

@@ -7,6 +7,9 @@ the symbolic rotation, ``[omega_j]x = (dR/dq_j) R^T``.
 from __future__ import annotations
 
 import casadi as ca
+import numpy as np
+
+from dualarm_opt.arrays import FloatArray
 
 
 def rows(matrix: ca.SX) -> ca.SX:
@@ -36,3 +39,40 @@ class MappedFunctions:
         if key not in self._maps:
             self._maps[key] = function.map(n)
         return self._maps[key]
+
+
+class BatchEvaluator:
+    """Evaluate a CasADi function on ``n`` columns at once, with no copies.
+
+    The function is mapped over ``n`` columns of its first input; the other
+    inputs are shared by all columns. Inputs and the first output live in
+    numpy buffers that CasADi reads and writes in place (``Function.buffer``),
+    which avoids converting arrays to ``DM`` on every call.
+
+    Parameters
+    ----------
+    function
+        A function whose first input is a column and whose first output is a
+        scalar per column.
+    n
+        Number of columns (for example the swarm size).
+    """
+
+    def __init__(self, function: ca.Function, n: int) -> None:
+        shared = list(range(1, function.n_in()))
+        self._mapped = function.map(f"{function.name()}_batch", "serial", n, shared, [])
+        self._inputs = [np.zeros(self._mapped.nnz_in(i)) for i in range(function.n_in())]
+        self._output = np.zeros(self._mapped.nnz_out(0))
+        self._buffer, self._evaluate = self._mapped.buffer()
+        # The SWIG typemap takes (buffer, size) from one memoryview; the stubs list both.
+        for i, array in enumerate(self._inputs):
+            self._buffer.set_arg(i, memoryview(array))  # type: ignore[call-arg, arg-type]
+        self._buffer.set_res(0, memoryview(self._output))  # type: ignore[call-arg, arg-type]
+
+    def __call__(self, columns: FloatArray, *shared: FloatArray) -> FloatArray:
+        """Evaluate on ``columns`` (shape (n, k), one row per column) and the shared inputs."""
+        self._inputs[0][:] = np.ravel(columns)  # row-major (n, k) == column-major (k, n)
+        for array, value in zip(self._inputs[1:], shared, strict=True):
+            array[:] = np.ravel(value)
+        self._evaluate()
+        return np.array(self._output, dtype=float)

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.exceptions import InvalidInputError, UnknownNameError
-from dualarm_opt.model import FloatArray, as_array
 from dualarm_opt.screws import InputScheme
 from dualarm_opt.trajectory import Trajectory
 

@@ -14,7 +14,11 @@ import io
 from functools import cache
 from importlib import resources
 
+from dualarm_opt.mechanism.paper import PAPER_ARM_JOINTS
 from dualarm_opt.screws import InputScheme
+
+#: Joints per arm of the paper's robot, for the schemes' labels.
+_SIZES = (PAPER_ARM_JOINTS, PAPER_ARM_JOINTS)
 
 #: Rank-6 passive sets of the 3003 (paper 2.1.3).
 PAPER_RANK6_COUNT = 158
@@ -26,8 +30,8 @@ PAPER_CANDIDATE_COUNT = 26
 PAPER_ERROR_CLAIM_MM = 1e-11
 #: Table 1: the best scheme per trajectory.
 PAPER_TABLE1: dict[str, InputScheme] = {
-    "z0": InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46),
-    "z1000": InputScheme((2, 3, 4, 6, 8, 9, 10, 14), 46),
+    "z0": InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46, _SIZES),
+    "z1000": InputScheme((2, 3, 4, 6, 8, 9, 10, 14), 46, _SIZES),
 }
 
 #: Deviations of the model from the paper (the documentation's model page).
@@ -55,6 +59,6 @@ def paper_table2() -> tuple[InputScheme, ...]:
     """Table 2 of the paper, row by row in the printed order (58 schemes with scores)."""
     text = resources.files("dualarm_opt").joinpath("data/paper_table2.csv").read_text()
     return tuple(
-        InputScheme(tuple(int(row[f"j{k}"]) for k in range(1, 9)), int(row["score"]))
+        InputScheme(tuple(int(row[f"j{k}"]) for k in range(1, 9)), int(row["score"]), _SIZES)
         for row in csv.DictReader(io.StringIO(text))
     )

@@ -2,7 +2,8 @@
 
 Every function returns a :class:`matplotlib.figure.Figure`; save it with
 ``fig.savefig(path)``. Axes carry units; joints are labelled with their
-1-based numbers (1-7 arm 1, 8-14 arm 2) and the paper's labels S11-S27.
+1-based numbers across the mechanism and their labels ``S<limb><joint>``
+(for the paper's robot 1-7 are arm 1, 8-14 arm 2, S11-S27).
 """
 
 from __future__ import annotations
@@ -14,9 +15,9 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.metrics import MotionProfile
-from dualarm_opt.model import JOINTS_PER_ARM, DualArmRobot
-from dualarm_opt.screws import InputScheme
+from dualarm_opt.screws import InputScheme, joint_label
 from dualarm_opt.selection import SelectionResult
 from dualarm_opt.solvers import TrajectoryIKResult
 
@@ -29,21 +30,22 @@ _STYLES = [("-", 2.2), ("--", 2.0), (":", 2.6), ("-.", 1.8), ((0, (5, 1)), 1.6),
 _EXACT_MM = 1e-14
 
 
-def joint_label(joint: int) -> str:
-    """``"8 (S21)"`` for joint 8: the 1-based number and the paper's label."""
-    return f"{joint} (S{(joint - 1) // JOINTS_PER_ARM + 1}{(joint - 1) % JOINTS_PER_ARM + 1})"
+def numbered_label(joint: int, limb_sizes: Sequence[int]) -> str:
+    """``"8 (S21)"`` for joint 8 of the paper's robot: the 1-based number and its label."""
+    return f"{joint} ({joint_label(joint, limb_sizes)})"
 
 
 def plot_planned_vs_solved(
-    robot: DualArmRobot, results: Mapping[str, TrajectoryIKResult]
+    mechanism: Mechanism, results: Mapping[str, TrajectoryIKResult]
 ) -> Figure:
     """Planned platform path and the path reached by each solver (paper Fig. 4).
 
-    Top view (X-Y) and side view (X-Z) of the platform centre implied by arm
+    Top view (X-Y) and side view (X-Z) of the platform centre implied by limb
     1's FK, with the planned path drawn on top as a thin line; then the
-    platform-centre error of each point [mm] for the worst arm and the gap
-    between the two arms' platform centres, on a symmetric-log axis that is
-    linear below 1e-14 mm, so that exact zeros show as zeros.
+    platform-centre error of each point [mm] for the worst limb and the
+    closure gap (the largest distance between the platform centres the limbs
+    imply), on a symmetric-log axis that is linear below 1e-14 mm, so that
+    exact zeros show as zeros.
     """
     fig = Figure(figsize=(13, 4.6), layout="constrained")
     top_ax, side_ax, err_ax = fig.subplots(1, 3)
@@ -51,16 +53,16 @@ def plot_planned_vs_solved(
     planned = first.trajectory.centres_mm
     markers = cycle(["o", "x", "+", "s"])
     for k, (name, result) in enumerate(results.items()):
-        centres, _ = robot.platform_poses(result.q_rad)
+        centres, _ = mechanism.platform_poses(result.q_rad)
         marker, colour = next(markers), f"C{k}"
         for ax, (i, j) in ((top_ax, (0, 1)), (side_ax, (0, 2))):
             ax.plot(centres[:, 0, i], centres[:, 0, j], marker, color=colour, ms=5, mfc="none",
-                    label=f"{name} (arm 1 FK)")
+                    label=f"{name} (limb 1 FK)")
         points = np.arange(result.trajectory.n_points)
         err_ax.plot(points, result.platform_error_mm.max(axis=1), marker, color=colour, ms=4,
-                    mfc="none", label=f"{name}: worst arm vs planned")
+                    mfc="none", label=f"{name}: worst limb vs planned")
         err_ax.plot(points, result.closure_gap_mm, "-", color=colour, lw=1,
-                    label=f"{name}: arm 1 vs arm 2 (closure gap)")
+                    label=f"{name}: between limbs (closure gap)")
     for ax, (i, j), title in ((top_ax, (0, 1), "top view"), (side_ax, (0, 2), "side view")):
         ax.plot(planned[:, i], planned[:, j], "k-", lw=0.8, zorder=5, label="planned")
         ax.set_xlabel("X [mm]")
@@ -69,7 +71,8 @@ def plot_planned_vs_solved(
         ax.legend(fontsize="small")
     top_ax.set_aspect("equal", adjustable="datalim")
     z = planned[:, 2]
-    side_ax.set_ylim(z.min() - 1500, z.max() + 1500)
+    margin_mm = 0.75 * max(float(np.ptp(planned, axis=0).max()), 1.0)
+    side_ax.set_ylim(z.min() - margin_mm, z.max() + margin_mm)
     err_ax.set_yscale("symlog", linthresh=_EXACT_MM)
     err_ax.set_ylim(bottom=0)
     err_ax.set_xlabel("trajectory point")
@@ -80,16 +83,19 @@ def plot_planned_vs_solved(
 
 
 def plot_joint_motion(
-    profile: MotionProfile, arm: int, title: str, actuated: InputScheme | None = None
+    profile: MotionProfile, mechanism: Mechanism, limb: int, title: str,
+    actuated: InputScheme | None = None,
 ) -> Figure:
-    """Angle, velocity and acceleration curves of one arm's 7 joints (paper Figs. 6-9).
+    """Angle, velocity and acceleration curves of one limb's joints (paper Figs. 6-9).
 
     Parameters
     ----------
     profile
-        Motion of all 14 joints.
-    arm
-        1 or 2.
+        Motion of every joint of the mechanism.
+    mechanism
+        The mechanism (for the limbs' joints).
+    limb
+        1-based limb number.
     title
         Figure title.
     actuated
@@ -103,13 +109,15 @@ def plot_joint_motion(
     fig = Figure(figsize=(12, 8), layout="constrained")
     q_ax, vel_ax, acc_ax = fig.subplots(3, 1, sharex=True)
     chosen = set(actuated.joints) if actuated is not None else set()
-    for k in range(JOINTS_PER_ARM):
-        col = (arm - 1) * JOINTS_PER_ARM + k
+    cols = range(mechanism.n_joints)[mechanism.limb_slices[limb - 1]]
+    names = [j.name for j in mechanism.limbs[limb - 1].independent_joints]
+    for k, (col, name) in enumerate(zip(cols, names, strict=True)):
         joint = col + 1
-        style, width = _STYLES[k]
+        style, width = _STYLES[k % len(_STYLES)]
         bold = joint in chosen
-        label = joint_label(joint) + (", actuated" if bold else "")
-        kwargs = {"ls": style, "lw": width * (1.4 if bold else 0.8), "color": f"C{k}"}
+        label = (f"{numbered_label(joint, mechanism.limb_sizes)} {name}"
+                 + (", actuated" if bold else ""))
+        kwargs = {"ls": style, "lw": width * (1.4 if bold else 0.8), "color": f"C{k % 10}"}
         q_ax.plot(profile.position_times_s, profile.position_rad[:, col], label=label, **kwargs)
         vel_ax.plot(profile.velocity_times_s, profile.velocity_rad_s[:, col], **kwargs)
         acc_ax.plot(profile.acceleration_times_s, profile.acceleration_rad_s2[:, col], **kwargs)
@@ -118,7 +126,8 @@ def plot_joint_motion(
     acc_ax.set_ylabel("joint acceleration [rad/s²]")
     acc_ax.set_xlabel("time [s]")
     fig.legend(loc="outside right center", fontsize="small",
-               title=f"joint (arm {arm})" + ("; bold: actuated" if chosen else ""))
+               title=f"joint ({mechanism.limbs[limb - 1].name})"
+               + ("; bold: actuated" if chosen else ""))
     fig.suptitle(title)
     return fig
 
@@ -148,7 +157,7 @@ def plot_scheme_indices(
                             ha="center", va="top", fontsize="x-small", rotation=90)
     axes[-1].set_xticks(x, [s.label for s in result.candidates], rotation=90,
                         fontsize="x-small", family="monospace")
-    axes[-1].set_xlabel("candidate scheme (actuated joints, paper labels)")
+    axes[-1].set_xlabel("candidate scheme (actuated joints, labels S<limb><joint>)")
     fig.suptitle(f"Index Q per candidate, trajectory {result.trajectory.name} "
                  "(grey: the paper's best schemes)")
     return fig
@@ -180,16 +189,16 @@ def _scheme_panel(ax: Axes, result: SelectionResult, name: str, x: IntArray) -> 
 
 
 def plot_robot(
-    robot: DualArmRobot, result: TrajectoryIKResult, points: Sequence[int] | None = None
+    mechanism: Mechanism, result: TrajectoryIKResult, points: Sequence[int] | None = None
 ) -> Figure:
-    """The two arms and the platform at some points of a solved trajectory (3-D).
+    """The limbs and the platform at some points of a solved trajectory (3-D).
 
     Parameters
     ----------
-    robot
-        The robot model (for the link geometry).
+    mechanism
+        The mechanism (for the link geometry: every joint frame's origin).
     result
-        A trajectory solve; its joint angles place the arms.
+        A trajectory solve; its joint values place the limbs.
     points
         0-based trajectory points to draw (default the start, middle and end).
     """
@@ -199,23 +208,23 @@ def plot_robot(
     ax = fig.add_subplot(projection="3d")
     path = result.trajectory.centres_mm
     ax.plot(path[:, 0], path[:, 1], path[:, 2], "k-", lw=0.8, label="planned platform path")
-    bases = robot.base_positions_mm
+    bases = np.array([limb.base[:3, 3] for limb in mechanism.limbs])
     ax.plot(*bases.T, "-", color="0.4", lw=6, alpha=0.6, label="bases (static platform)")
     for k, i in enumerate(chosen):
-        links = robot.link_points(result.q_rad[i])
-        centres, _ = robot.platform_poses(result.q_rad[i][None])
+        links = mechanism.joint_points(result.q_rad[i])
+        centres, _ = mechanism.platform_poses(result.q_rad[i][None])
         colour = f"C{k}"
-        for arm in range(links.shape[0]):
-            ax.plot(*links[arm].T, "-o", color=colour, ms=3, lw=2,
+        for limb, limb_points in enumerate(links):
+            ax.plot(*limb_points.T, "-o", color=colour, ms=3, lw=2,
                     label=f"point {i} (t = {result.trajectory.times_s[i]:.1f} s)"
-                    if arm == 0 else None)
-        ax.plot(*np.stack([links[0, -1], centres[0, 0], links[1, -1]]).T, "-", color=colour,
-                lw=5, alpha=0.5)
+                    if limb == 0 else None)
+            ax.plot(*np.stack([limb_points[-1], centres[0, 0]]).T, "-", color=colour,
+                    lw=5, alpha=0.5)
         ax.plot(*centres[0, 0], "s", color=colour, ms=6)
     ax.set_xlabel("X [mm]")
     ax.set_ylabel("Y [mm]")
     ax.set_zlabel("Z [mm]")
-    ax.set_title(f"Arms and platform (thick), {result.solver} on trajectory "
+    ax.set_title(f"Limbs and platform (thick), {result.solver} on trajectory "
                  f"{result.trajectory.name}")
     ax.set_aspect("equal")
     ax.legend(fontsize="small", loc="upper left")

@@ -23,16 +23,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.checks import is_integer
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.mechanism import Mechanism
-from dualarm_opt.mechanism.paper import PAPER_JOINT_SCORES, PAPER_MIN_SCORE, PAPER_PER_ARM
-from dualarm_opt.model import JOINTS_PER_ARM, N_JOINTS, DualArmRobot, FloatArray, as_array
 
-#: Default minimum score of a candidate scheme (paper: 26 schemes >= 44).
-DEFAULT_MIN_SCORE = PAPER_MIN_SCORE
-#: Default number of actuators per arm (paper principle 1).
-DEFAULT_PER_ARM = PAPER_PER_ARM
 #: Default relative tolerance of the rank test (smallest / largest singular value).
 DEFAULT_RTOL = 1e-8
 
@@ -74,35 +69,52 @@ def scale_twists(twists: ArrayLike, length_mm: float) -> FloatArray:
     return t
 
 
+def limb_and_joint(joint: int, limb_sizes: Sequence[int]) -> tuple[int, int]:
+    """The 1-based limb and joint within it of a 1-based joint number across the mechanism."""
+    bounds = np.cumsum((0, *limb_sizes))
+    if not 1 <= joint <= bounds[-1]:
+        raise InvalidInputError(f"joint {joint} is not one of 1-{bounds[-1]}")
+    limb = int(np.searchsorted(bounds, joint, side="left"))
+    return limb, int(joint - bounds[limb - 1])
+
+
+def joint_label(joint: int, limb_sizes: Sequence[int]) -> str:
+    """``S<limb><joint>`` for a 1-based joint number, as the paper's S11-S27.
+
+    With more than 9 limbs or more than 9 joints in a limb the two numbers
+    are separated by a dot (``S1.10``).
+    """
+    limb, within = limb_and_joint(joint, limb_sizes)
+    dot = "." if len(limb_sizes) > 9 or max(limb_sizes) > 9 else ""
+    return f"S{limb}{dot}{within}"
+
+
 @dataclass(frozen=True)
 class InputScheme:
-    """A set of actuated joints, as the paper's 1-based joint numbers.
+    """A set of actuated joints, as 1-based joint numbers across the whole mechanism.
 
     Frozen and hashable, so it can key a dict. Order by :meth:`table_key`.
+    :func:`scheme_for` builds one from a mechanism and joint numbers.
 
     Attributes
     ----------
     joints
-        Actuated joints, 1-based, ascending (1-7 arm 1, 8-14 arm 2).
+        Actuated joints, 1-based, ascending, limb after limb (for the paper's
+        robot 1-7 are arm 1 and 8-14 arm 2).
     score
         Base-proximity score (sum of the joint scores).
     limb_sizes
-        Joints per limb, for labels.
+        Independent joints per limb, for labels.
     """
 
     joints: tuple[int, ...]
     score: int
-    limb_sizes: tuple[int, ...] = field(default=(JOINTS_PER_ARM, JOINTS_PER_ARM), compare=False)
+    limb_sizes: tuple[int, ...] = field(compare=False)
 
     @property
     def labels(self) -> tuple[str, ...]:
-        """Paper labels of the joints, for example ``("S12", "S13", ...)``."""
-        bounds = np.cumsum((0, *self.limb_sizes))
-        out = []
-        for j in self.joints:
-            limb = int(np.searchsorted(bounds, j, side="left"))
-            out.append(f"S{limb}{j - bounds[limb - 1]}")
-        return tuple(out)
+        """Labels of the joints (:func:`joint_label`), as the paper's ``("S12", "S13", ...)``."""
+        return tuple(joint_label(j, self.limb_sizes) for j in self.joints)
 
     @property
     def label(self) -> str:
@@ -344,7 +356,7 @@ def _check_balance(
     if not (is_integer(per_limb) and per_limb * n_limbs == n_actuated
             and 0 <= per_limb <= min(chain.limb_sizes)):
         raise InvalidParameterError(
-            f"per-arm count {per_limb!r} allows no balanced scheme: the {n_actuated} actuators "
+            f"per-limb count {per_limb!r} allows no balanced scheme: the {n_actuated} actuators "
             f"split equally over {n_limbs} limbs only as {n_actuated / n_limbs:g} per limb"
         )
     starts = np.cumsum((0, *chain.limb_sizes))
@@ -433,58 +445,37 @@ def enumerate_chain_schemes(
     )
 
 
-def robot_chain(robot: DualArmRobot, configuration: ArrayLike) -> ClosedChain:
-    """The closed chain of ``robot`` at ``configuration`` (14 angles [rad])."""
-    twists = robot.twists(configuration)
-    return ClosedChain(
-        (twists[:, :JOINTS_PER_ARM], twists[:, JOINTS_PER_ARM:]),
-        robot.characteristic_length_mm,
-    )
-
-
-def enumerate_schemes(
-    robot: DualArmRobot,
-    configuration: ArrayLike,
-    *,
-    min_score: int = DEFAULT_MIN_SCORE,
-    per_arm: int = DEFAULT_PER_ARM,
-    rtol: float = DEFAULT_RTOL,
-) -> SchemeEnumeration:
-    """Every valid 8-actuator scheme of ``robot`` at ``configuration``.
-
-    Parameters
-    ----------
-    robot
-        The robot model.
-    configuration
-        14 joint angles [rad], for example ``robot.initial_configuration()``.
-    min_score
-        Candidate threshold on the base-proximity score.
-    per_arm
-        Actuators per arm of a balanced scheme.
-    rtol
-        A passive set is valid when its relative smallest scaled singular
-        value exceeds ``rtol``.
-
-    Examples
-    --------
-    >>> robot = DualArmRobot()
-    >>> result = enumerate_schemes(robot, robot.initial_configuration())
-    >>> len(result.balanced), len(result.candidates)
-    (58, 26)
-    """
-    q = as_array(configuration, (N_JOINTS,), "configuration")
-    return enumerate_chain_schemes(
-        robot_chain(robot, q), PAPER_JOINT_SCORES * 2, per_limb=per_arm,
-        min_score=min_score, rtol=rtol, configuration_rad=q,
-    )
-
-
 def mechanism_chain(mechanism: Mechanism, configuration: ArrayLike) -> ClosedChain:
     """The closed chain of a :class:`~dualarm_opt.mechanism.mechanism.Mechanism`."""
     twists = mechanism.twists(configuration)
     return ClosedChain(tuple(twists[:, cols] for cols in mechanism.limb_slices),
                        mechanism.characteristic_length_mm)
+
+
+def scheme_for(mechanism: Mechanism, joints: Iterable[int]) -> InputScheme:
+    """The scheme of ``mechanism`` actuating ``joints`` (1-based numbers), with its score.
+
+    Raises :class:`InvalidInputError` naming the problem when a joint number
+    is out of range or repeated.
+    """
+    chosen = tuple(sorted(int(j) for j in joints))
+    n = mechanism.n_joints
+    if len(set(chosen)) != len(chosen) or not all(1 <= j <= n for j in chosen):
+        raise InvalidInputError(f"scheme joints {list(chosen)}: distinct joint numbers "
+                                f"1-{n} of mechanism {mechanism.name!r} are needed")
+    scores = mechanism.joint_scores
+    return InputScheme(chosen, sum(scores[j - 1] for j in chosen), mechanism.limb_sizes)
+
+
+def actuated_by_limb(mechanism: Mechanism, scheme: InputScheme) -> dict[str, list[str]]:
+    """The scheme's actuated joints by limb name and joint name, every limb listed."""
+    names = [(limb.name, joint.name) for limb in mechanism.limbs
+             for joint in limb.independent_joints]
+    out: dict[str, list[str]] = {limb.name: [] for limb in mechanism.limbs}
+    for j in scheme.joints:
+        limb, joint = names[j - 1]
+        out[limb].append(joint)
+    return out
 
 
 def mobility(mechanism: Mechanism, configuration: ArrayLike | None = None) -> int:
@@ -496,7 +487,7 @@ def mobility(mechanism: Mechanism, configuration: ArrayLike | None = None) -> in
     return mechanism_chain(mechanism, q).mobility
 
 
-def enumerate_mechanism_schemes(
+def enumerate_schemes(
     mechanism: Mechanism,
     configuration: ArrayLike,
     *,
@@ -508,13 +499,14 @@ def enumerate_mechanism_schemes(
 
     ``per_limb`` and ``min_score`` default to the mechanism's own (a
     mechanism without a per-limb count splits its mobility equally over its
-    limbs). For the paper mechanism the result equals :func:`enumerate_schemes`.
+    limbs). ``rtol`` is the validity threshold on the relative smallest scaled
+    singular value.
 
     Examples
     --------
     >>> from dualarm_opt.mechanism import paper_mechanism
     >>> paper = paper_mechanism()
-    >>> result = enumerate_mechanism_schemes(paper, paper.configuration("paper-initial"))
+    >>> result = enumerate_schemes(paper, paper.configuration("paper-initial"))
     >>> result.rank6_count, len(result.balanced), len(result.candidates)
     (152, 58, 26)
     """
@@ -560,27 +552,24 @@ class SchemePathCheck:
 
 
 def check_schemes_along(
-    robot: DualArmRobot | Mechanism,
+    mechanism: Mechanism,
     schemes: Iterable[InputScheme],
     configurations: ArrayLike,
     *,
     rtol: float = DEFAULT_RTOL,
 ) -> list[SchemePathCheck]:
-    """Check schemes along configurations, shape (n, n_joints) [rad], all at once.
-
-    ``robot`` is the paper's closed-form model or any mechanism.
-    """
-    qs = as_array(configurations, (-1, robot.n_joints), "configurations")
+    """Check schemes along configurations of ``mechanism``, shape (n, n_joints), at once."""
+    qs = as_array(configurations, (-1, mechanism.n_joints), "configurations")
     if qs.shape[0] == 0:
         raise InvalidInputError("configurations: at least one configuration is needed")
     scheme_list = list(schemes)
     if not scheme_list:
         return []
-    twists = robot.twists_many(qs)
-    k = loop_closure([twists[:, :, cols] for cols in robot.limb_slices])
-    scaled = scale_twists(k, robot.characteristic_length_mm)
-    n = robot.n_joints
-    n_passive = 6 * (len(robot.limb_slices) - 1)
+    twists = mechanism.twists_many(qs)
+    k = loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices])
+    scaled = scale_twists(k, mechanism.characteristic_length_mm)
+    n = mechanism.n_joints
+    n_passive = 6 * (len(mechanism.limb_slices) - 1)
     if any(len(set(s.index)) != n - n_passive or max(s.index) >= n for s in scheme_list):
         raise InvalidInputError(f"every scheme must actuate exactly {n - n_passive} "
                                 f"of the {n} joints")

@@ -23,26 +23,23 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.stats import kendalltau
 
+from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_int, seed_tuple
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_index
-from dualarm_opt.model import DualArmRobot, FloatArray, RobotParameters
 from dualarm_opt.screws import (
     InputScheme,
     SchemePathCheck,
     check_schemes_along,
-    enumerate_mechanism_schemes,
     enumerate_schemes,
 )
 from dualarm_opt.solvers import (
     SOLVERS,
-    IKSolver,
+    LimbSolvers,
     TrajectoryIKResult,
     check_solver_options,
     make_limb_solvers,
-    make_solver,
-    solve_mechanism_trajectory,
     solve_trajectory,
 )
 from dualarm_opt.trajectory import Trajectory
@@ -65,14 +62,21 @@ class SchemeScore:
         Q of eq. (15) [rad^2/s^4].
     rank
         1-based competition rank; tied schemes share the rank.
-    tied_with
-        The other schemes within the tie tolerance of this one.
+    tie_group
+        Every scheme of this one's tie group, this one included, best first;
+        one tuple shared by the whole group (so a ranking of g tied schemes
+        holds g entries, not g squared).
     """
 
     scheme: InputScheme
     q_index: float
     rank: int
-    tied_with: tuple[InputScheme, ...]
+    tie_group: tuple[InputScheme, ...]
+
+    @property
+    def tied_with(self) -> tuple[InputScheme, ...]:
+        """The other schemes within the tie tolerance of this one."""
+        return tuple(s for s in self.tie_group if s != self.scheme)
 
 
 def _check_tie_rtol(rtol: float) -> None:
@@ -93,8 +97,8 @@ def rank_schemes(
     Joints 12 and 13 have equal variance, so two schemes that differ only
     there tie:
 
-    >>> a = InputScheme((1, 2, 3, 4, 8, 9, 10, 12), 0)
-    >>> b = InputScheme((1, 2, 3, 4, 8, 9, 10, 13), 0)
+    >>> a = InputScheme((1, 2, 3, 4, 8, 9, 10, 12), 0, (7, 7))
+    >>> b = InputScheme((1, 2, 3, 4, 8, 9, 10, 13), 0, (7, 7))
     >>> [s.rank for s in rank_schemes([1.0] * 11 + [0.0, 0.0, 1.0], [a, b])]
     [1, 1]
     """
@@ -109,12 +113,11 @@ def rank_schemes(
             groups[-1].append(k)
         else:
             groups.append([k])
-    scores = []
+    scores: list[SchemeScore] = []
     rank = 1
     for group in groups:
-        for k in group:
-            others = tuple(candidates[j] for j in group if j != k)
-            scores.append(SchemeScore(candidates[k], values[k], rank, others))
+        members = tuple(candidates[j] for j in group)
+        scores.extend(SchemeScore(candidates[k], values[k], rank, members) for k in group)
         rank += len(group)
     return tuple(scores)
 
@@ -139,7 +142,7 @@ class SolverSelection:
     scores
         Every candidate, best first.
     variances
-        Acceleration variance of each of the 14 joints [rad^2/s^4].
+        Acceleration variance of every joint [rad^2/s^4] (or [mm^2/s^4] for a prismatic one).
     ik
         The trajectory IK behind the ranking.
     options
@@ -318,12 +321,8 @@ class _Job:
     seed: int
 
 
-#: The model a selection runs on: the paper's closed-form robot or any mechanism.
-Model = DualArmRobot | Mechanism
-#: What solves one job: a solver for both arms of the paper robot, or one per limb.
-Built = IKSolver | tuple[IKSolver, ...]
-#: Solvers built in a worker process, by model and job settings.
-_WORKER_SOLVERS: dict[tuple[Any, ...], Built] = {}
+#: Solvers built in a worker process, by mechanism and job settings.
+_WORKER_SOLVERS: dict[tuple[Any, ...], LimbSolvers] = {}
 #: Where a worker process reports each solved point (set by :func:`_init_worker`).
 _WORKER_PROGRESS: Any = None
 
@@ -336,47 +335,32 @@ def _init_worker(progress_queue: Any) -> None:
     _WORKER_PROGRESS = progress_queue
 
 
-def _build(model: Model, job: _Job) -> Built:
-    """The solver(s) of a job: one for both arms of the paper robot, else one per limb."""
-    if isinstance(model, Mechanism):
-        return make_limb_solvers(job.solver, model, **job.options)
-    return make_solver(job.solver, model, **job.options)
-
-
 def _solve_job(
-    model: Model, built: Built, trajectory: Trajectory, job: _Job,
+    built: LimbSolvers, trajectory: Trajectory, job: _Job,
     progress: Callable[[int], None] | None,
 ) -> tuple[TrajectoryIKResult, dict[str, Any]]:
     """Solve one job (a failure names the job's solver and seed)."""
-    solvers = built if isinstance(built, tuple) else (built,)
-    if isinstance(model, Mechanism):
-        result = solve_mechanism_trajectory(solvers, model, trajectory, seed=job.seed,
-                                            progress=progress)
-    else:
-        result = solve_trajectory(solvers[0], trajectory, seed=job.seed, progress=progress)
-    return result, solvers[0].options()
+    result = solve_trajectory(built, trajectory, seed=job.seed, progress=progress)
+    return result, built.options()
 
 
 def _worker_solve(
-    spec: RobotParameters | Mechanism, trajectory: Trajectory, job: _Job
+    mechanism: Mechanism, trajectory: Trajectory, job: _Job
 ) -> tuple[TrajectoryIKResult, dict[str, Any]]:
-    """Solve one job in a worker process, building its solver(s) once per process.
+    """Solve one job in a worker process, building its solvers once per process.
 
-    ``spec`` is the paper robot's parameters or a mechanism (pickled as data,
-    its CasADi functions rebuilt here).
+    The mechanism arrives pickled as data; its CasADi functions are rebuilt here.
     """
-    model: Model = spec if isinstance(spec, Mechanism) else DualArmRobot(spec)
-    name = spec.name if isinstance(spec, Mechanism) else spec
-    key = (name, job.solver, tuple(sorted(job.options.items())))
+    key = (mechanism.name, job.solver, tuple(sorted(job.options.items())))
     if key not in _WORKER_SOLVERS:
-        _WORKER_SOLVERS[key] = _build(model, job)
+        _WORKER_SOLVERS[key] = make_limb_solvers(job.solver, mechanism, **job.options)
     queue = _WORKER_PROGRESS
-    return _solve_job(model, _WORKER_SOLVERS[key], trajectory, job,
+    return _solve_job(_WORKER_SOLVERS[key], trajectory, job,
                       None if queue is None else queue.put)
 
 
 def _solve_jobs(
-    robot: Model,
+    mechanism: Mechanism,
     trajectory: Trajectory,
     jobs: Sequence[_Job],
     workers: int,
@@ -388,20 +372,19 @@ def _solve_jobs(
     error does not depend on the number of workers or on which finishes first.
     """
     if workers <= 1 or len(jobs) == 1:
-        built: dict[str, Built] = {}
+        built: dict[str, LimbSolvers] = {}
         out = []
         for job in jobs:
             if job.solver not in built:
-                built[job.solver] = _build(robot, job)
-            out.append(_solve_job(robot, built[job.solver], trajectory, job, progress))
+                built[job.solver] = make_limb_solvers(job.solver, mechanism, **job.options)
+            out.append(_solve_job(built[job.solver], trajectory, job, progress))
         return out
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
     queue = context.Queue()
     pool = context.Pool(min(workers, len(jobs)), _init_worker, (queue,))
     try:
-        spec = robot if isinstance(robot, Mechanism) else robot.parameters
-        pending = [pool.apply_async(_worker_solve, (spec, trajectory, job)) for job in jobs]
+        pending = [pool.apply_async(_worker_solve, (mechanism, trajectory, job)) for job in jobs]
         while not all(p.ready() for p in pending):
             _drain(queue, progress, timeout_s=0.05)
             _raise_first_failure(pending)
@@ -469,21 +452,18 @@ def _check_candidates(
     return schemes
 
 
-def default_candidates(robot: Model) -> tuple[InputScheme, ...]:
-    """The candidates at the model's reference configuration.
+def default_candidates(mechanism: Mechanism) -> tuple[InputScheme, ...]:
+    """The candidates at the mechanism's reference configuration, with its own defaults.
 
-    The paper's initial configuration for the paper robot (the 26 of Table
-    2 with score >= 44); for another mechanism its home configuration and its
-    own selection defaults.
+    The reference is its ``"paper-initial"`` configuration when it has one
+    (the paper's robot: the 26 of Table 2 with score >= 44), else ``"home"``.
     """
-    if isinstance(robot, Mechanism):
-        name = "paper-initial" if "paper-initial" in robot.configurations else "home"
-        return enumerate_mechanism_schemes(robot, robot.configuration(name)).candidates
-    return enumerate_schemes(robot, robot.initial_configuration()).candidates
+    name = "paper-initial" if "paper-initial" in mechanism.configurations else "home"
+    return enumerate_schemes(mechanism, mechanism.configuration(name)).candidates
 
 
 def select_scheme(
-    robot: Model,
+    mechanism: Mechanism,
     trajectory: Trajectory,
     solvers: Sequence[str] = ("pso", "ipopt"),
     candidates: Sequence[InputScheme] | None = None,
@@ -499,8 +479,9 @@ def select_scheme(
 
     Parameters
     ----------
-    robot
-        The paper's closed-form robot or any mechanism.
+    mechanism
+        The mechanism (for example :func:`~dualarm_opt.mechanism.get_mechanism`
+        ``("paper")``).
     trajectory
         The platform trajectory.
     solvers
@@ -523,6 +504,9 @@ def select_scheme(
         Called once per solved trajectory point (with several workers, for
         all points of a run when the run ends).
     """
+    if not isinstance(mechanism, Mechanism):
+        raise InvalidParameterError(
+            f"mechanism must be a Mechanism, got {type(mechanism).__name__}")
     workers = positive_int("workers", workers)
     solvers = check_solver_names(solvers)
     if difference not in DIFFERENCES:
@@ -535,9 +519,10 @@ def select_scheme(
     _check_tie_rtol(tie_rtol)
     seeds = seed_tuple(seeds)
     if candidates is None:
-        candidates = default_candidates(robot)
-    n_passive = 6 * (len(robot.limb_slices) - 1)
-    candidates = _check_candidates(candidates, robot.n_joints, robot.n_joints - n_passive)
+        candidates = default_candidates(mechanism)
+    n_passive = 6 * (len(mechanism.limbs) - 1)
+    candidates = _check_candidates(candidates, mechanism.n_joints,
+                                   mechanism.n_joints - n_passive)
     options = solver_options or {}
     for name in solvers:
         check_solver_options(name, options.get(name, {}))
@@ -546,7 +531,7 @@ def select_scheme(
         for name in solvers
         for seed in (seeds if name in STOCHASTIC_SOLVERS else seeds[:1])
     ]
-    solved = _solve_jobs(robot, trajectory, jobs, workers, progress)
+    solved = _solve_jobs(mechanism, trajectory, jobs, workers, progress)
     runs: dict[str, list[SolverSelection]] = {}
     for job, (ik, settings) in zip(jobs, solved, strict=True):
         variances = joint_motion(ik.q_rad, trajectory, difference).acceleration_variance
@@ -563,7 +548,7 @@ def select_scheme(
     }
     reference = next((selections[n] for n in names if n not in STOCHASTIC_SOLVERS),
                      selections[names[0]])
-    checks = tuple(check_schemes_along(robot, candidates, reference.ik.q_rad))
+    checks = tuple(check_schemes_along(mechanism, candidates, reference.ik.q_rad))
     return SelectionResult(trajectory, candidates, selections, studies, taus, checks, tie_rtol)
 
 
@@ -582,7 +567,7 @@ def q_table(result: SelectionResult) -> list[dict[str, Any]]:
             score = selection.score_of(scheme)
             row[f"Q_{name}_rad2_s4"] = score.q_index
             row[f"rank_{name}"] = score.rank
-            row[f"tied_{name}"] = len(score.tied_with)
+            row[f"tied_{name}"] = len(score.tie_group) - 1
             study = result.seed_studies.get(name)
             if study is not None:
                 row[f"Q_{name}_mean_rad2_s4"] = study.mean_score_of(scheme).q_index

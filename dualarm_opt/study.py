@@ -26,8 +26,8 @@ from matplotlib.figure import Figure
 
 from dualarm_opt.checks import positive_int, seed_tuple
 from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.mechanism import Mechanism, paper_mechanism
 from dualarm_opt.metrics import joint_motion
-from dualarm_opt.model import DualArmRobot
 from dualarm_opt.outputs import ResultFolder
 from dualarm_opt.paper import (
     DEVIATIONS,
@@ -137,7 +137,7 @@ def _scheme_rows(enumeration: SchemeEnumeration,
 
 
 def joint_rows(q_rad: np.ndarray) -> list[dict[str, Any]]:
-    """One row per point: its index and the 14 joint angles [rad]."""
+    """One row per point: its index and every joint's value [rad] (or [mm] for a prismatic one)."""
     return [{"point": i, **{f"q{j + 1}_rad": float(v) for j, v in enumerate(row)}}
             for i, row in enumerate(q_rad)]
 
@@ -391,28 +391,32 @@ def _report(enumeration: SchemeEnumeration, selections: Mapping[str, SelectionRe
 
 
 def _check_arguments(
-    robot: DualArmRobot | None, solvers: Sequence[str], seeds: Sequence[int], workers: int,
+    mechanism: Mechanism | None, solvers: Sequence[str], seeds: Sequence[int], workers: int,
     solver_options: Mapping[str, Mapping[str, Any]] | None,
-) -> tuple[DualArmRobot, tuple[str, ...], tuple[int, ...], int]:
+) -> tuple[Mechanism, tuple[str, ...], tuple[int, ...], int]:
     names = check_solver_names(solvers)
     for name in names:
         check_solver_options(name, (solver_options or {}).get(name, {}))
-    if robot is not None and not isinstance(robot, DualArmRobot):
-        raise InvalidParameterError(f"robot must be a DualArmRobot, got {type(robot).__name__}")
-    return robot or DualArmRobot(), names, seed_tuple(seeds), positive_int("workers", workers)
+    if mechanism is not None and (not isinstance(mechanism, Mechanism)
+                                  or "paper-initial" not in mechanism.configurations):
+        raise InvalidParameterError(
+            "mechanism must be the paper's robot, paper_mechanism(parameters), got "
+            f"{getattr(mechanism, 'name', type(mechanism).__name__)!r}")
+    return (mechanism or paper_mechanism(), names, seed_tuple(seeds),
+            positive_int("workers", workers))
 
 
 def _save(fig: Figure, path: Path) -> None:
     fig.savefig(path, dpi=110)
 
 
-def _write_trajectory(folder: ResultFolder, robot: DualArmRobot, traj: str,
+def _write_trajectory(folder: ResultFolder, mechanism: Mechanism, traj: str,
                       result: SelectionResult) -> None:
     iks = {name: s.ik for name, s in result.selections.items()}
-    _save(plot_planned_vs_solved(robot, iks), folder.path(f"{traj}_fig4_planned_vs_solved.png"))
+    _save(plot_planned_vs_solved(mechanism, iks), folder.path(f"{traj}_fig4_planned_vs_solved.png"))
     reference = next((s for n, s in result.selections.items() if n not in STOCHASTIC_SOLVERS),
                      next(iter(result.selections.values())))
-    _save(plot_robot(robot, reference.ik), folder.path(f"{traj}_robot.png"))
+    _save(plot_robot(mechanism, reference.ik), folder.path(f"{traj}_robot.png"))
     for name, selection in result.selections.items():
         (folder.path(f"{traj}_joints_{name}.csv")
          .write_text(csv_text(joint_rows(selection.ik.q_rad))))
@@ -423,7 +427,7 @@ def _write_trajectory(folder: ResultFolder, robot: DualArmRobot, traj: str,
         for arm in (1, 2):
             title = (f"Arm {arm}, trajectory {traj}, solver {name} (seed {selection.seed}); "
                      f"bold: the best scheme {chosen.label}")
-            _save(plot_joint_motion(profile, arm, title, chosen),
+            _save(plot_joint_motion(profile, mechanism, arm, title, chosen),
                   folder.path(f"{traj}_motion_{name}_arm{arm}.png"))
         if study is not None:
             folder.path(f"{traj}_seeds_{name}.csv").write_text(csv_text(_seed_rows(study.runs)))
@@ -437,7 +441,7 @@ def run_paper_study(
     solvers: Sequence[str] = ("pso", "ipopt"),
     seeds: Sequence[int] = (0, 1, 2),
     solver_options: Mapping[str, Mapping[str, Any]] | None = None,
-    robot: DualArmRobot | None = None,
+    mechanism: Mechanism | None = None,
     workers: int = 1,
     progress: Callable[[int], None] | None = None,
 ) -> PaperStudy:
@@ -455,8 +459,10 @@ def run_paper_study(
         Seeds of the stochastic solvers: distinct non-negative integers.
     solver_options
         Per solver, constructor options (for example reduced PSO settings).
-    robot
-        The robot model (default :class:`DualArmRobot`).
+    mechanism
+        The paper's robot (default :func:`~dualarm_opt.mechanism.paper_mechanism`
+        with the parameters of ``docs/model.md``; pass ``paper_mechanism(p)``
+        for other :class:`~dualarm_opt.mechanism.paper.RobotParameters`).
     workers
         Processes for the trajectory solves (see :func:`select_scheme`).
     progress
@@ -468,12 +474,12 @@ def run_paper_study(
         Before any solve, when the output folder cannot be written.
     """
     start = time.perf_counter()
-    robot, solvers, seeds, workers = _check_arguments(robot, solvers, seeds, workers,
-                                                     solver_options)
+    mechanism, solvers, seeds, workers = _check_arguments(mechanism, solvers, seeds, workers,
+                                                         solver_options)
     folder = ResultFolder(out_dir, paper_file_names(solvers))
-    enumeration = enumerate_schemes(robot, robot.initial_configuration())
+    enumeration = enumerate_schemes(mechanism, mechanism.configuration("paper-initial"))
     selections = {
-        traj: select_scheme(robot, paper_trajectory(traj), solvers, enumeration.candidates,
+        traj: select_scheme(mechanism, paper_trajectory(traj), solvers, enumeration.candidates,
                             seeds=seeds, solver_options=solver_options, workers=workers,
                             progress=progress)
         for traj in PAPER_TRAJECTORIES
@@ -484,7 +490,7 @@ def run_paper_study(
         folder.path("candidates.csv").write_text(
             csv_text(_scheme_rows(enumeration, enumeration.candidates)))
         for traj, result in selections.items():
-            _write_trajectory(folder, robot, traj, result)
+            _write_trajectory(folder, mechanism, traj, result)
         folder.path("table1.csv").write_text(csv_text(_table1_rows(selections)))
         run_time = time.perf_counter() - start
         folder.path("report.md").write_text(

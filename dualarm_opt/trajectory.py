@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
+from dualarm_opt.arrays import FloatArray, as_array, as_rotations
 from dualarm_opt.exceptions import (
     InputFileError,
     InvalidInputError,
@@ -21,7 +22,6 @@ from dualarm_opt.exceptions import (
     UnknownNameError,
 )
 from dualarm_opt.files import number_array, read_csv_rows, read_json
-from dualarm_opt.model import FloatArray, as_array, as_rotations
 
 #: Default path speed of the paper, v = 0.1 m/s [mm/s].
 DEFAULT_SPEED_MM_S = 100.0
@@ -300,7 +300,7 @@ def get_trajectory(
         return paper_trajectory(spec, speed_mm_s)
     if spec in NAMED_TRAJECTORIES:
         return NAMED_TRAJECTORIES[spec]().with_speed(speed_mm_s)
-    if Path(spec).suffix.lower() in (".csv", ".json"):
+    if isinstance(spec, str | Path) and Path(spec).suffix.lower() in (".csv", ".json"):
         return load_trajectory(spec, speed_mm_s, min_points=min_points)
-    raise UnknownNameError("trajectory", spec,
+    raise UnknownNameError("trajectory", str(spec),
                            [*PAPER_TRAJECTORIES, *NAMED_TRAJECTORIES, "FILE.csv", "FILE.json"])

@@ -1,4 +1,7 @@
-"""Shared fixtures: one robot per test session (its CasADi functions are built once)."""
+"""Shared fixtures: the paper mechanism, its closed-form reference and one arm's model.
+
+Each is built once per test session (their CasADi functions are compiled once).
+"""
 
 from __future__ import annotations
 
@@ -10,8 +13,10 @@ import numpy as np
 import pytest
 from hypothesis import settings
 from hypothesis.configuration import set_hypothesis_home_dir
+from reference_model import DualArmRobot
 
-from dualarm_opt.model import DualArmRobot
+from dualarm_opt.mechanism import Mechanism, paper_mechanism
+from dualarm_opt.mechanism.limb_model import LimbModel
 
 # The test run leaves nothing behind: no example database, and hypothesis's
 # caches (for example of unicode data) in a folder removed when the run ends.
@@ -26,14 +31,25 @@ def pytest_unconfigure(config: pytest.Config) -> None:
 
 
 @pytest.fixture(scope="session")
-def robot() -> DualArmRobot:
+def paper() -> Mechanism:
+    """The package's paper robot, built as data."""
+    return paper_mechanism()
+
+
+@pytest.fixture(scope="session")
+def reference() -> DualArmRobot:
+    """The closed-form model of the paper robot, written independently in the tests."""
     return DualArmRobot()
 
 
 @pytest.fixture(scope="session")
-def random_configurations(robot: DualArmRobot) -> np.ndarray:
+def arm(paper: Mechanism) -> LimbModel:
+    """Arm 1 of the paper robot as the IK solvers see it (in its base frame)."""
+    return LimbModel(paper, 0)
+
+
+@pytest.fixture(scope="session")
+def random_configurations(paper: Mechanism) -> np.ndarray:
     """Five random 14-joint configurations inside the joint limits [rad]."""
     rng = np.random.default_rng(20261214)
-    lower = np.tile(robot.lower_limits_rad, 2)
-    upper = np.tile(robot.upper_limits_rad, 2)
-    return rng.uniform(lower, upper, size=(5, 14))
+    return rng.uniform(paper.lower_limits_rad, paper.upper_limits_rad, size=(5, 14))

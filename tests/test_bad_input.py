@@ -23,20 +23,20 @@ from hypothesis import strategies as st
 import dualarm_opt.study
 from dualarm_opt import (
     DualArmOptError,
-    DualArmRobot,
-    InputScheme,
     RobotParameters,
     check_schemes_along,
-    load_configuration,
     load_trajectory,
-    make_solver,
+    make_limb_solvers,
+    paper_mechanism,
     paper_trajectory,
     run_paper_study,
+    scheme_for,
     select_scheme,
     solve_trajectory,
 )
 from dualarm_opt.cli import main
 from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
+from dualarm_opt.mechanism import Mechanism
 
 ZERO_CONFIGURATION = json.dumps({"q": [0] * 14})
 THREE_POINTS = "x,y,z\n3000,400,0\n2990,450,0\n2980,500,0\n"
@@ -153,10 +153,10 @@ def test_bom_is_accepted(capsys, tmp_path) -> None:
     assert code == 0 and "3 points" in out
 
 
-def test_configuration_without_rank_6_sets(capsys, tmp_path, robot) -> None:
+def test_configuration_without_rank_6_sets(capsys, tmp_path, paper) -> None:
     path = tmp_path / "q.json"
     path.write_text(ZERO_CONFIGURATION)
-    result = dualarm_opt.enumerate_schemes(robot, np.zeros(14))
+    result = dualarm_opt.enumerate_schemes(paper, np.zeros(14))
     assert (result.rank6_count, result.valid, result.balanced) == (0, (), ())
     assert result.n_subsets == 3003 and result.conditioning == {}
     code, out, _ = cli(capsys, ["schemes", "--configuration", str(path)])
@@ -166,31 +166,32 @@ def test_configuration_without_rank_6_sets(capsys, tmp_path, robot) -> None:
     assert json.loads(out)["balanced"] == []
 
 
-def _api_cases(robot: DualArmRobot):
-    solver = make_solver("ipopt", robot)
+def _api_cases(robot: Mechanism):
+    solvers = make_limb_solvers("ipopt", robot)
+    solver = solvers.solvers[0]
     trajectory = paper_trajectory("z0")
-    candidate = InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48)
+    candidate = scheme_for(robot, (1, 2, 3, 4, 9, 10, 11, 14))
     p, r = np.zeros((1, 3)), np.eye(3)[None]
     return [
-        ("parameters", lambda: DualArmRobot("abc")),
+        ("parameters", lambda: paper_mechanism("abc")),
         ("l1_mm", lambda: RobotParameters(l1_mm=True)),
         ("upper_limits_rad", lambda: RobotParameters(upper_limits_rad=(1.0,) * 6)),
-        ("seed", lambda: solve_trajectory(solver, trajectory, seed=-1)),
-        ("seed", lambda: solve_trajectory(solver, trajectory, seed=1.5)),
+        ("seed", lambda: solve_trajectory(solvers, trajectory, seed=-1)),
+        ("seed", lambda: solve_trajectory(solvers, trajectory, seed=1.5)),
         ("seed", lambda: select_scheme(robot, trajectory, ("ipopt",), seeds=(0, -2))),
         ("repeated seed", lambda: select_scheme(robot, trajectory, ("ipopt",), seeds=(1, 1))),
         ("workers", lambda: select_scheme(robot, trajectory, ("ipopt",), workers=1.5)),
         ("workers", lambda: select_scheme(robot, trajectory, ("ipopt",), workers=0)),
         ("workers", lambda: run_paper_study(workers="2")),
-        ("'foo'", lambda: make_solver("ipopt", robot, foo=1)),
-        ("max_iter", lambda: make_solver("ipopt", robot, max_iter=-1)),
-        ("tol", lambda: make_solver("ipopt", robot, tol=-1e-9)),
-        ("init_spread_rad", lambda: make_solver("pso", robot, init_spread_rad=-0.1)),
-        ("alpha", lambda: make_solver("pso", robot, alpha=float("inf"))),
-        ("QP back-end", lambda: make_solver("qp", robot, solver="NOSUCH")),
+        ("'foo'", lambda: make_limb_solvers("ipopt", robot, foo=1)),
+        ("max_iter", lambda: make_limb_solvers("ipopt", robot, max_iter=-1)),
+        ("tol", lambda: make_limb_solvers("ipopt", robot, tol=-1e-9)),
+        ("init_spread_rad", lambda: make_limb_solvers("pso", robot, init_spread_rad=-0.1)),
+        ("alpha", lambda: make_limb_solvers("pso", robot, alpha=float("inf"))),
+        ("QP back-end", lambda: make_limb_solvers("qp", robot, solver="NOSUCH")),
         ("at least one target", lambda: solver.solve_many(np.zeros((0, 3)), np.zeros((0, 3, 3)),
                                                           np.zeros((0, 7)))),
-        ("one seed per target", lambda: solver.solve_many(p, r, robot.home_configuration[None],
+        ("one seed per target", lambda: solver.solve_many(p, r, robot.home_configuration[None, :7],
                                                           seeds=[0, 1])),
         ("at least one configuration", lambda: check_schemes_along(robot, [candidate],
                                                                    np.zeros((0, 14)))),
@@ -200,41 +201,42 @@ def _api_cases(robot: DualArmRobot):
         ("named twice", lambda: select_scheme(robot, trajectory, ("ipopt", "ipopt"))),
         ("'bar'", lambda: select_scheme(robot, trajectory, ("ipopt",),
                                         solver_options={"ipopt": {"bar": 1}})),
-        ("per-arm", lambda: dualarm_opt.enumerate_schemes(robot, np.zeros(14), per_arm=5)),
+        ("per-limb", lambda: dualarm_opt.enumerate_schemes(robot, np.zeros(14), per_limb=5)),
     ]
 
 
 @pytest.mark.parametrize("index", range(24))
-def test_api_bad_arguments_raise_library_errors(robot, index) -> None:
-    word, call = _api_cases(robot)[index]
+def test_api_bad_arguments_raise_library_errors(paper, index) -> None:
+    word, call = _api_cases(paper)[index]
     with pytest.raises(DualArmOptError, match=word):
         call()
 
 
-def test_api_case_count(robot) -> None:
-    assert len(_api_cases(robot)) == 24
+def test_api_case_count(paper) -> None:
+    assert len(_api_cases(paper)) == 24
 
 
-def test_numpy_lengths_and_list_limits_are_accepted(robot) -> None:
-    lower = list(robot.parameters.lower_limits_rad)
+def test_numpy_lengths_and_list_limits_are_accepted() -> None:
+    lower = list(RobotParameters().lower_limits_rad)
     params = RobotParameters(l1_mm=np.int64(1200), m_mm=np.float32(200.0), lower_limits_rad=lower)
     assert isinstance(params.l1_mm, float) and params.l1_mm == 1200.0
     assert params.lower_limits_rad == tuple(lower)
     hash(params)  # the worker pool keys solvers by parameters
     trajectory = paper_trajectory("z0")
     short = dualarm_opt.from_poses(trajectory.centres_mm[:5])
-    result = select_scheme(DualArmRobot(params), short, ("ipopt", "qp"), workers=2,
-                           candidates=[InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48)])
+    mechanism = paper_mechanism(params)
+    result = select_scheme(mechanism, short, ("ipopt", "qp"), workers=2,
+                           candidates=[scheme_for(mechanism, (1, 2, 3, 4, 9, 10, 11, 14))])
     assert result.selections["ipopt"].ik.all_success
 
 
-def test_candidates_checked_before_solving(robot, monkeypatch) -> None:
+def test_candidates_checked_before_solving(paper, monkeypatch) -> None:
     monkeypatch.setattr(dualarm_opt.selection, "_solve_jobs",
                         lambda *a, **k: pytest.fail("solved before checking"))
     with pytest.raises(InvalidInputError, match="at least one candidate"):
-        select_scheme(robot, paper_trajectory("z0"), ("ipopt",), candidates=[])
+        select_scheme(paper, paper_trajectory("z0"), ("ipopt",), candidates=[])
     with pytest.raises(InvalidParameterError, match="unknown option"):
-        select_scheme(robot, paper_trajectory("z0"), ("pso",), solver_options={"pso": {"x": 1}})
+        select_scheme(paper, paper_trajectory("z0"), ("pso",), solver_options={"pso": {"x": 1}})
 
 
 TEXT = st.text(alphabet=string.printable + "\ufeff\x80é", max_size=200)
@@ -254,20 +256,20 @@ def _only_library_errors(call) -> None:
 @settings(max_examples=150)
 @given(data=st.binary(max_size=300) | TEXT.map(str.encode), suffix=st.sampled_from([".csv",
                                                                                     ".json"]))
-def test_fuzz_loaders_with_random_bytes(tmp_path_factory, data, suffix) -> None:
+def test_fuzz_loaders_with_random_bytes(tmp_path_factory, paper, data, suffix) -> None:
     path = tmp_path_factory.mktemp("fuzz") / f"f{suffix}"
     path.write_bytes(data)
     _only_library_errors(lambda: load_trajectory(path))
-    _only_library_errors(lambda: load_configuration(path))
+    _only_library_errors(lambda: paper.load_configuration(path))
 
 
 @settings(max_examples=150)
 @given(value=JSON)
-def test_fuzz_loaders_with_random_json(tmp_path_factory, value) -> None:
+def test_fuzz_loaders_with_random_json(tmp_path_factory, paper, value) -> None:
     path = tmp_path_factory.mktemp("fuzz") / "f.json"
     path.write_text(json.dumps(value))
     _only_library_errors(lambda: load_trajectory(path))
-    _only_library_errors(lambda: load_configuration(path))
+    _only_library_errors(lambda: paper.load_configuration(path))
 
 
 def test_input_file_errors_are_input_file_errors(tmp_path) -> None:

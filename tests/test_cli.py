@@ -92,7 +92,7 @@ def test_ik_unreachable_file_exits_1(capsys, tmp_path) -> None:
     path.write_text("x,y,z\n3000,400,0\n5000,400,0\n7000,400,0\n")
     code, _, err = run(capsys, "ik", "--trajectory", str(path))
     assert code == 1
-    assert "point 1 (arm 1)" in err
+    assert "point 1 (limb 1 'arm1')" in err
     assert err.count("\n") == 1
 
 

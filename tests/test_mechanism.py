@@ -16,16 +16,11 @@ from dualarm_opt.exceptions import (
     MechanismFileError,
     UnknownNameError,
 )
-from dualarm_opt.mechanism import Mechanism, get_mechanism, load_mechanism, paper_mechanism
+from dualarm_opt.mechanism import Mechanism, get_mechanism, load_mechanism
 from dualarm_opt.paper import paper_table2
-from dualarm_opt.screws import enumerate_mechanism_schemes, mobility
+from dualarm_opt.screws import enumerate_schemes, mobility
 
 DATA = Path(__file__).parents[1] / "dualarm_opt" / "data"
-
-
-@pytest.fixture(scope="module")
-def paper():
-    return paper_mechanism()
 
 
 @pytest.fixture(scope="module")
@@ -33,15 +28,14 @@ def paper_file():
     return load_mechanism(DATA / "paper.toml")
 
 
-def test_paper_mechanism_is_the_closed_form_model(robot, paper, random_configurations) -> None:
-    for q in [robot.initial_configuration(), *random_configurations]:
-        np.testing.assert_allclose(paper.twists(q), robot.twists(q), atol=1e-9)
-        positions, rotations = paper.tip_poses(q)
-        closed_p, closed_r = robot.tool_poses(q)
-        np.testing.assert_allclose(positions, closed_p, atol=1e-9)
-        np.testing.assert_allclose(rotations, closed_r, atol=1e-12)
-    np.testing.assert_allclose(paper.home_configuration, np.tile(robot.home_configuration, 2))
-    assert paper.characteristic_length_mm == pytest.approx(robot.characteristic_length_mm)
+def test_paper_mechanism_defaults(paper, reference) -> None:
+    from dualarm_opt.mechanism.paper import paper_home_configuration
+
+    home = paper_home_configuration(reference.parameters)
+    np.testing.assert_allclose(paper.home_configuration, np.tile(home, 2))
+    assert np.all(home > paper.limbs[0].lower_limits) and np.all(home < paper.limbs[0].upper_limits)
+    assert paper.characteristic_length_mm == pytest.approx(reference.characteristic_length_mm)
+    assert paper.limbs[0].same_chain(paper.limbs[1])
 
 
 def test_twists_are_derivatives_of_the_tip_poses(paper, random_configurations) -> None:
@@ -66,7 +60,7 @@ def test_twists_are_derivatives_of_the_tip_poses(paper, random_configurations) -
 def test_table_2_from_the_mechanism_and_from_its_file(paper, paper_file) -> None:
     for mechanism, q in ((paper, paper.configuration("paper-initial")),
                          (paper_file, paper.configuration("paper-initial"))):
-        result = enumerate_mechanism_schemes(mechanism, q)
+        result = enumerate_schemes(mechanism, q)
         assert result.rank6_count == 152
         assert result.balanced == paper_table2()
         assert len(result.candidates) == 26
@@ -218,7 +212,7 @@ def test_stewart_platform_mobility_and_its_known_scheme() -> None:
     np.testing.assert_allclose(rotations, targets_r[0], atol=1e-12)
     assert mobility(stewart, q) == 6
     for configuration in (stewart.home_configuration, q):
-        result = enumerate_mechanism_schemes(stewart, configuration)
+        result = enumerate_schemes(stewart, configuration)
         assert result.balanced_only and result.n_subsets == 6**6
         scheme = next(s for s in result.balanced if s.joints == legs)
         assert result.conditioning[scheme] > 1e-6
@@ -234,7 +228,7 @@ def test_dual_panda_home_holds_the_box_and_has_mobility_8() -> None:
     np.testing.assert_allclose(positions, targets_p[0], atol=1e-6)  # mm
     np.testing.assert_allclose(rotations, targets_r[0], atol=1e-9)
     assert np.linalg.norm(positions[0] - positions[1]) == pytest.approx(400.0, abs=1e-6)
-    result = enumerate_mechanism_schemes(panda, panda.home_configuration)
+    result = enumerate_schemes(panda, panda.home_configuration)
     assert not result.balanced_only and result.n_subsets == 3003
     assert all(sum(1 for j in s.joints if j <= 7) == 4 for s in result.balanced)
     assert 0 < len(result.balanced) <= result.rank6_count <= 3003
@@ -254,15 +248,17 @@ def test_panda_urdf_against_yourdfpy() -> None:
         np.testing.assert_allclose(rotations[0], reference[:3, :3], atol=1e-12)
 
 
-def test_ipopt_on_the_paper_mechanism_follows_the_closed_form_paths(robot, paper) -> None:
+def test_ipopt_on_the_paper_mechanism_follows_the_closed_form_paths(reference, paper) -> None:
+    """The chain-of-transforms arm against an IPOPT solver built on the closed-form arm."""
     from dualarm_opt import make_solver, paper_trajectory, solve_trajectory
-    from dualarm_opt.solvers import make_limb_solvers, solve_mechanism_trajectory
+    from dualarm_opt.solvers import LimbSolvers, make_limb_solvers
 
     solvers = make_limb_solvers("ipopt", paper)
+    closed_form = make_solver("ipopt", reference)
     for traj in ("z0", "z1000"):
         trajectory = paper_trajectory(traj)
-        closed = solve_trajectory(make_solver("ipopt", robot), trajectory)
-        limbs = solve_mechanism_trajectory(solvers, paper, trajectory)
+        closed = solve_trajectory(LimbSolvers(paper, (closed_form, closed_form)), trajectory)
+        limbs = solve_trajectory(solvers, trajectory)
         np.testing.assert_allclose(limbs.q_rad, closed.q_rad, atol=1e-8)
         assert limbs.all_success and limbs.closure_gap_mm.max() < 1e-9
 
@@ -270,18 +266,18 @@ def test_ipopt_on_the_paper_mechanism_follows_the_closed_form_paths(robot, paper
 def test_ik_along_the_built_in_trajectories(capsys) -> None:
     from scipy.spatial.transform import Rotation
 
-    from dualarm_opt.solvers import make_limb_solvers, solve_mechanism_trajectory
+    from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
     from dualarm_opt.trajectory import get_trajectory
 
     panda = get_mechanism("dual-panda")
-    result = solve_mechanism_trajectory(make_limb_solvers("ipopt", panda), panda,
-                                        get_trajectory(panda.default_trajectory))
+    result = solve_trajectory(make_limb_solvers("ipopt", panda),
+                              get_trajectory(panda.default_trajectory))
     assert result.all_success and result.closure_gap_mm.max() < 1e-9
     assert np.all(result.q_rad >= panda.lower_limits_rad)
     assert np.all(result.q_rad <= panda.upper_limits_rad)
     stewart = get_mechanism("stewart")
     lift = get_trajectory(stewart.default_trajectory)
-    result = solve_mechanism_trajectory(make_limb_solvers("ipopt", stewart), stewart, lift)
+    result = solve_trajectory(make_limb_solvers("ipopt", stewart), lift)
     assert result.all_success
     for i in (0, 10, 20):  # each 6-joint limb has one solution near home: the closed form's
         rotation = Rotation.from_matrix(lift.rotations[i]).as_matrix()
@@ -293,19 +289,22 @@ def test_ik_along_the_built_in_trajectories(capsys) -> None:
 
 
 def test_limb_solvers_must_match_the_mechanism(paper) -> None:
-    from dualarm_opt import make_solver, paper_trajectory
-    from dualarm_opt.solvers import make_limb_solvers, solve_mechanism_trajectory
+    from dualarm_opt import make_solver, paper_trajectory, solve_trajectory
+    from dualarm_opt.solvers import LimbSolvers, make_limb_solvers
 
     panda_solvers = make_limb_solvers("ipopt", get_mechanism("dual-panda"))
     with pytest.raises(InvalidParameterError, match="one per limb"):
-        solve_mechanism_trajectory(panda_solvers[:1], paper, paper_trajectory("z0"))
-    with pytest.raises(InvalidParameterError, match="solve_mechanism_trajectory"):
-        from dualarm_opt import solve_trajectory
-
-        solve_trajectory(panda_solvers[0], paper_trajectory("z0"))
-    pso = make_solver("pso", make_limb_solvers("ipopt", paper)[0].robot, n_particles=20,
-                      iterations=5)
-    p, r = paper.tool_targets(np.array([[3000.0, 400.0, 0.0]]), np.eye(3)[None])
+        LimbSolvers(paper, panda_solvers.solvers[:1])
+    with pytest.raises(InvalidParameterError, match="make_limb_solvers"):
+        solve_trajectory(panda_solvers.solvers[0], paper_trajectory("z0"))  # type: ignore[arg-type]
+    built = make_limb_solvers("ipopt", paper)
+    assert built.solvers[0] is built.solvers[1]  # the two arms share one chain and one solver
+    assert [limbs for _, limbs in built.groups()] == [[0, 1]]
+    assert len({id(s) for s in panda_solvers.solvers}) == 1  # the Pandas share one too
+    stewart = make_limb_solvers("qp", get_mechanism("stewart"))
+    assert len({id(s) for s in stewart.solvers}) == 6  # six leg geometries
+    pso = make_solver("pso", built.solvers[0].robot, n_particles=20, iterations=5)
+    p, r = paper.limb_targets(np.array([[3000.0, 400.0, 0.0]]), np.eye(3)[None])
     assert pso.solve(p[0, 0], r[0, 0], paper.limbs[0].home_rad).q_rad.shape == (7,)
 
 
@@ -317,7 +316,7 @@ def test_selection_on_a_mechanism_does_not_depend_on_the_workers() -> None:
     short = from_poses(get_trajectory("panda-arc").centres_mm[:8], name="short")
     serial = select_scheme(panda, short, ("ipopt", "qp"), workers=1)
     pooled = select_scheme(panda, short, ("ipopt", "qp"), workers=2)
-    assert len(serial.candidates) == len(enumerate_mechanism_schemes(
+    assert len(serial.candidates) == len(enumerate_schemes(
         panda, panda.home_configuration).candidates)
     for name in ("ipopt", "qp"):
         np.testing.assert_array_equal(serial.selections[name].ik.q_rad,
@@ -325,6 +324,6 @@ def test_selection_on_a_mechanism_does_not_depend_on_the_workers() -> None:
         assert serial.selections[name].best == pooled.selections[name].best
     checks = check_schemes_along(panda, serial.candidates[:5], serial.selections["ipopt"].ik.q_rad)
     for check in checks:
-        per_point = [enumerate_mechanism_schemes(panda, q).conditioning[check.scheme]
+        per_point = [enumerate_schemes(panda, q).conditioning[check.scheme]
                      for q in serial.selections["ipopt"].ik.q_rad]
         assert check.worst_conditioning == pytest.approx(min(per_point), rel=1e-9)

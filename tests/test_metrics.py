@@ -10,6 +10,9 @@ from dualarm_opt.metrics import acceleration_variance, joint_motion, scheme_inde
 from dualarm_opt.screws import InputScheme
 from dualarm_opt.trajectory import from_poses, line
 
+#: Joints per limb of the paper robot, for the schemes' labels.
+PAPER = (7, 7)
+
 
 def test_forward_differences_of_eq_14() -> None:
     # Uneven spacing: segments of 10, 20 and 40 mm at 10 mm/s take 1, 2 and 4 s.
@@ -36,7 +39,7 @@ def test_q_is_a_variance_sum_on_a_hand_made_curve() -> None:
     rng = np.random.default_rng(1)
     acc = rng.normal(size=(30, 14)) * np.arange(1, 15)
     variances = acceleration_variance(acc)
-    scheme = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46)
+    scheme = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46, PAPER)
     direct = 0.0
     for j in scheme.joints:
         x = acc[:, j - 1]
@@ -48,7 +51,7 @@ def test_metric_input_errors() -> None:
     with pytest.raises(InvalidInputError):
         acceleration_variance(np.ones((1, 14)))
     with pytest.raises(InvalidInputError):
-        scheme_index(np.ones(7), InputScheme((1, 2, 3, 4, 8, 9, 10, 11), 0))
+        scheme_index(np.ones(7), InputScheme((1, 2, 3, 4, 8, 9, 10, 11), 0, PAPER))
     t = line([0, 0, 0], [1, 0, 0], n_points=5)
     with pytest.raises(InvalidInputError, match="shape"):
         joint_motion(np.ones((4, 14)), t)

@@ -10,7 +10,7 @@ from mpl_toolkits.mplot3d import Axes3D
 from dualarm_opt.metrics import joint_motion
 from dualarm_opt.paper import PAPER_TABLE1
 from dualarm_opt.plotting import (
-    joint_label,
+    numbered_label,
     plot_joint_motion,
     plot_planned_vs_solved,
     plot_robot,
@@ -20,22 +20,26 @@ from dualarm_opt.screws import InputScheme
 from dualarm_opt.selection import select_scheme
 from dualarm_opt.trajectory import from_poses, paper_trajectory
 
+#: Joints per limb of the paper robot, for the schemes' labels.
+PAPER = (7, 7)
+
 
 @pytest.fixture(scope="module")
-def selection(robot):
+def selection(paper):
     short = from_poses(paper_trajectory("z1000").centres_mm[:10])
-    return select_scheme(robot, short, ("pso", "ipopt"), seeds=(0, 1), workers=1,
+    return select_scheme(paper, short, ("pso", "ipopt"), seeds=(0, 1), workers=1,
                          solver_options={"pso": {"n_particles": 30, "iterations": 10,
                                                  "position_tol_mm": 5000.0}})
 
 
 def test_joint_labels() -> None:
-    assert [joint_label(j) for j in (1, 7, 8, 14)] == ["1 (S11)", "7 (S17)", "8 (S21)",
-                                                       "14 (S27)"]
+    assert [numbered_label(j, PAPER) for j in (1, 7, 8, 14)] == ["1 (S11)", "7 (S17)",
+                                                                 "8 (S21)", "14 (S27)"]
+    assert numbered_label(12, (6, 10)) == "12 (S2.6)"  # a limb of 10 joints: S<limb>.<joint>
 
 
-def test_fig4_has_top_and_side_views_and_a_symlog_error_axis(robot, selection) -> None:
-    fig = plot_planned_vs_solved(robot, {n: s.ik for n, s in selection.selections.items()})
+def test_fig4_has_top_and_side_views_and_a_symlog_error_axis(paper, selection) -> None:
+    fig = plot_planned_vs_solved(paper, {n: s.ik for n, s in selection.selections.items()})
     top, side, err = fig.axes
     assert side.get_ylabel() == "Z [mm]" and top.get_ylabel() == "Y [mm]"
     assert err.get_yscale() == "symlog"
@@ -46,14 +50,14 @@ def test_fig4_has_top_and_side_views_and_a_symlog_error_axis(robot, selection) -
     assert np.all(ipopt.get_ydata() >= 0)  # not clipped to a floor
 
 
-def test_joint_motion_shows_angles_arm_2_numbers_and_actuated_joints(selection) -> None:
+def test_joint_motion_shows_angles_arm_2_numbers_and_actuated_joints(paper, selection) -> None:
     ik = selection.selections["ipopt"].ik
-    scheme = InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48)
-    fig = plot_joint_motion(joint_motion(ik.q_rad, ik.trajectory), 2, "arm 2", scheme)
+    scheme = InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48, PAPER)
+    fig = plot_joint_motion(joint_motion(ik.q_rad, ik.trajectory), paper, 2, "arm 2", scheme)
     assert [ax.get_ylabel().split(" [")[0] for ax in fig.axes] == [
         "joint angle", "joint velocity", "joint acceleration"]
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert labels[0] == "8 (S21)" and labels[1] == "9 (S22), actuated"
+    assert labels[0] == "8 (S21) t1" and labels[1] == "9 (S22) t2, actuated"
     assert sum("actuated" in label for label in labels) == 4
     styles = {(line.get_linestyle(), line.get_color()) for line in fig.axes[0].get_lines()}
     assert len(styles) == 7  # coinciding curves stay distinguishable
@@ -72,19 +76,21 @@ def test_scheme_indices_one_panel_per_solver_with_labels_and_paper_marks(selecti
     assert spreads == [True, False]  # the PSO's spread over seeds, none for IPOPT
 
 
-def test_robot_picture_draws_both_arms_at_three_points(robot, selection) -> None:
-    fig = plot_robot(robot, selection.selections["ipopt"].ik)
+def test_robot_picture_draws_both_arms_at_three_points(paper, selection) -> None:
+    fig = plot_robot(paper, selection.selections["ipopt"].ik)
     ax = fig.axes[0]
     assert isinstance(ax, Axes3D)
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert sum(text.startswith("point ") for text in legend) == 3
 
 
-def test_link_points_end_at_the_grasp_points(robot, random_configurations) -> None:
+def test_joint_points_run_from_the_base_to_the_grasp_point(paper, reference,
+                                                           random_configurations) -> None:
     for q in random_configurations:
-        points = robot.link_points(q)
-        grasp, _ = robot.tool_poses(q)
-        np.testing.assert_allclose(points[:, -1], grasp, atol=1e-9)
-        np.testing.assert_allclose(points[:, 0], robot.base_positions_mm)
-        links = np.linalg.norm(np.diff(points, axis=1), axis=2)
-        np.testing.assert_allclose(links[:, :3], robot.parameters.l1_mm)
+        grasp, _ = reference.tool_poses(q)
+        for arm, points in enumerate(paper.joint_points(q)):
+            np.testing.assert_allclose(points[-1], grasp[arm], atol=1e-9)
+            np.testing.assert_allclose(points[0], reference.base_positions_mm[arm])
+            links = np.linalg.norm(np.diff(points, axis=0), axis=1)
+            links = links[links > 1e-9]  # joints without an offset add no link
+            np.testing.assert_allclose(links, [1200.0] * 3 + [200.0], atol=1e-9)

@@ -9,13 +9,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from dualarm_opt.mechanism import paper_mechanism
 from dualarm_opt.metrics import joint_motion
-from dualarm_opt.model import DualArmRobot
 from dualarm_opt.screws import enumerate_schemes
 from dualarm_opt.selection import rank_schemes
 from dualarm_opt.trajectory import from_poses
 
-CANDIDATES = enumerate_schemes(DualArmRobot(), DualArmRobot().initial_configuration()).candidates
+_PAPER = paper_mechanism()
+CANDIDATES = enumerate_schemes(_PAPER, _PAPER.configuration("paper-initial")).candidates
 variances = arrays(np.float64, 14, elements=st.floats(0.0, 1.0, allow_nan=False))
 
 

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.mechanism.paper import paper_initial_configuration
 from dualarm_opt.paper import paper_table2 as PAPER_TABLE2
 from dualarm_opt.screws import (
     ClosedChain,
@@ -19,6 +20,9 @@ from dualarm_opt.screws import (
     reciprocal_screws,
     scale_twists,
 )
+
+#: Joints per limb of the paper robot, for the schemes' labels.
+PAPER = (7, 7)
 
 
 def paper_table2() -> list[tuple[tuple[int, ...], int]]:
@@ -39,8 +43,8 @@ def brute_force_valid_sets(twists: np.ndarray, length: float, rtol: float) -> se
     return valid
 
 
-def test_balanced_schemes_are_table_2(robot) -> None:
-    result = enumerate_schemes(robot, robot.initial_configuration())
+def test_balanced_schemes_are_table_2(paper) -> None:
+    result = enumerate_schemes(paper, paper.configuration("paper-initial"))
     table = paper_table2()
     assert len(table) == 58
     assert [(s.joints, s.score) for s in result.balanced] == table
@@ -50,25 +54,27 @@ def test_balanced_schemes_are_table_2(robot) -> None:
     assert result.rank6_count == len(result.valid) >= len(result.balanced)
 
 
-def test_rank_count_does_not_depend_on_parallelogram_angle(robot) -> None:
+def test_rank_count_does_not_depend_on_parallelogram_angle(paper) -> None:
     counts = {
-        enumerate_schemes(robot, robot.initial_configuration(a)).rank6_count
+        enumerate_schemes(paper, paper_initial_configuration(a)).rank6_count
         for a in (np.pi / 6, np.pi / 4, 1.0)
     }
     assert len(counts) == 1
 
 
-def test_batched_enumeration_matches_plain_rank(robot, random_configurations) -> None:
+def test_batched_enumeration_matches_plain_rank(paper, reference, random_configurations) -> None:
+    """The package's batched enumeration against a plain loop on the closed-form twists."""
     for q in random_configurations[:3]:
-        result = enumerate_schemes(robot, q)
-        expected = brute_force_valid_sets(robot.twists(q), robot.characteristic_length_mm, 1e-8)
+        result = enumerate_schemes(paper, q)
+        expected = brute_force_valid_sets(reference.twists(q), reference.characteristic_length_mm,
+                                          1e-8)
         assert {s.joints for s in result.valid} == expected
         for s in result.balanced:
             assert sum(j <= 7 for j in s.joints) == 4
 
 
-def test_candidates_respect_thresholds(robot, random_configurations) -> None:
-    result = enumerate_schemes(robot, random_configurations[0], min_score=40, per_arm=4)
+def test_candidates_respect_thresholds(paper, random_configurations) -> None:
+    result = enumerate_schemes(paper, random_configurations[0], min_score=40, per_limb=4)
     assert all(s.score >= 40 for s in result.candidates)
     assert set(result.candidates) <= set(result.balanced)
     scores = [s.table_key() for s in result.balanced]
@@ -97,12 +103,12 @@ def test_generic_chain_with_three_limbs() -> None:
     assert set(result.candidates) == {s for s in balanced if s.score >= 20}
 
 
-def test_reciprocal_product_and_screws(robot, random_configurations) -> None:
-    s = robot.twists(robot.initial_configuration())
+def test_reciprocal_product_and_screws(paper, random_configurations) -> None:
+    s = paper.twists(paper.configuration("paper-initial"))
     # A revolute twist is reciprocal to itself (zero pitch).
     assert reciprocal_product(s[:, 0], s[:, 0]) == pytest.approx(0.0)
     # At a general configuration a limb spans 6 dimensions: no constraint screw (eq. 4).
-    general = robot.twists(random_configurations[0])
+    general = paper.twists(random_configurations[0])
     assert reciprocal_screws(scale_twists(general[:, :7], 3800.0)).shape == (6, 0)
     # At the initial configuration the three parallel parallelogram twists coincide, so one
     # limb alone spans 5 dimensions and has one constraint screw (a deviation from eq. 4).
@@ -117,28 +123,29 @@ def test_reciprocal_product_and_screws(robot, random_configurations) -> None:
     np.testing.assert_allclose(reciprocal_product(axes.T[:, None, :], basis.T[None]), 0, atol=1e-12)
 
 
-def test_scheme_labels_and_validation(robot) -> None:
-    scheme = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46)
+def test_scheme_labels_and_validation(paper) -> None:
+    scheme = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46, PAPER)
     assert scheme.label == "S12 S13 S14 S17 S21 S22 S23 S26"
-    assert {scheme: 1}[InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46)] == 1
+    assert {scheme: 1}[InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46, PAPER)] == 1
     with pytest.raises(InvalidInputError, match="8 of the 14"):
-        check_schemes_along(robot, [InputScheme((1, 2), 18)], robot.initial_configuration()[None])
+        check_schemes_along(paper, [InputScheme((1, 2), 18, PAPER)],
+                            paper.configuration("paper-initial")[None])
 
 
-def test_check_along_path(robot, random_configurations) -> None:
-    initial = robot.initial_configuration()
+def test_check_along_path(paper, random_configurations) -> None:
+    initial = paper.configuration("paper-initial")
     path = np.vstack([random_configurations[:2], initial[None]])
-    candidates = enumerate_schemes(robot, initial).candidates
+    candidates = enumerate_schemes(paper, initial).candidates
     # Both wrists passive: two spherical wrists share the rotation about the line B1 B2,
     # so their six twists span only five dimensions at every configuration.
-    both_wrists_passive = InputScheme((1, 2, 3, 4, 8, 9, 10, 11), 56)
-    checks = check_schemes_along(robot, [*candidates, both_wrists_passive], path)
+    both_wrists_passive = InputScheme((1, 2, 3, 4, 8, 9, 10, 11), 56, PAPER)
+    checks = check_schemes_along(paper, [*candidates, both_wrists_passive], path)
     for check in checks[:-1]:
-        per_point = [enumerate_schemes(robot, q).conditioning.get(check.scheme, 0.0) for q in path]
+        per_point = [enumerate_schemes(paper, q).conditioning.get(check.scheme, 0.0) for q in path]
         assert check.worst_conditioning == pytest.approx(min(per_point), rel=1e-9, abs=1e-15)
         assert check.worst_index == int(np.argmin(per_point))
     last = checks[-1]
     assert not last.valid_everywhere
     assert last.worst_conditioning < 1e-12
     for q in path:
-        assert both_wrists_passive not in enumerate_schemes(robot, q).conditioning
+        assert both_wrists_passive not in enumerate_schemes(paper, q).conditioning

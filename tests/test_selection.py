@@ -16,10 +16,13 @@ from dualarm_opt.selection import (
 )
 from dualarm_opt.trajectory import from_poses, paper_trajectory
 
-A = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46)
-B = InputScheme((2, 3, 4, 6, 8, 9, 10, 14), 46)
-C = InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48)
-D = InputScheme((2, 3, 4, 7, 8, 9, 10, 11), 48)
+#: Joints per limb of the paper robot, for the schemes' labels.
+PAPER = (7, 7)
+
+A = InputScheme((2, 3, 4, 7, 8, 9, 10, 13), 46, PAPER)
+B = InputScheme((2, 3, 4, 6, 8, 9, 10, 14), 46, PAPER)
+C = InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48, PAPER)
+D = InputScheme((2, 3, 4, 7, 8, 9, 10, 11), 48, PAPER)
 
 
 def test_ties_when_schemes_differ_in_equal_variance_joints() -> None:
@@ -29,6 +32,7 @@ def test_ties_when_schemes_differ_in_equal_variance_joints() -> None:
     by_scheme = {s.scheme: s for s in scores}
     assert by_scheme[A].rank == by_scheme[B].rank
     assert by_scheme[A].tied_with == (B,) and by_scheme[B].tied_with == (A,)
+    assert by_scheme[A].tie_group is by_scheme[B].tie_group  # one tuple per group
     ranks = sorted(s.rank for s in scores)
     assert ranks[:2] == [ranks[0]] * 2  # competition ranking: the next rank skips
     assert len({by_scheme[C].rank, by_scheme[D].rank, by_scheme[A].rank}) == 3
@@ -46,7 +50,7 @@ def test_no_tie_beyond_tolerance() -> None:
 def fake_selection(name: str, values: dict[InputScheme, float]) -> SolverSelection:
     """A selection whose Q values are set by hand (distinct values, no ties)."""
     order = sorted(values, key=values.__getitem__)
-    scores = tuple(SchemeScore(s, values[s], k + 1, ()) for k, s in enumerate(order))
+    scores = tuple(SchemeScore(s, values[s], k + 1, (s,)) for k, s in enumerate(order))
     return SolverSelection(name, 0, scores, np.zeros(14), None)  # type: ignore[arg-type]
 
 
@@ -80,9 +84,9 @@ def test_kendall_tau_on_constructed_rankings() -> None:
 
 
 @pytest.fixture(scope="module")
-def selection(robot):
+def selection(paper):
     fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
-    return select_scheme(robot, paper_trajectory("z0"), ("pso", "ipopt", "qp"),
+    return select_scheme(paper, paper_trajectory("z0"), ("pso", "ipopt", "qp"),
                          seeds=(0, 1), solver_options=fast)
 
 
@@ -111,9 +115,9 @@ def test_exact_ik_ties_the_wrist_joints(selection) -> None:
     assert B in ipopt.score_of(A).tied_with
 
 
-def test_same_seed_same_ranking(robot, selection) -> None:
+def test_same_seed_same_ranking(paper, selection) -> None:
     fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
-    again = select_scheme(robot, paper_trajectory("z0"), ("pso",), seeds=(0, 1),
+    again = select_scheme(paper, paper_trajectory("z0"), ("pso",), seeds=(0, 1),
                           solver_options=fast)
     first = [(s.scheme, s.rank) for s in selection.selections["pso"].scores]
     second = [(s.scheme, s.rank) for s in again.selections["pso"].scores]
@@ -122,9 +126,9 @@ def test_same_seed_same_ranking(robot, selection) -> None:
                                   again.selections["pso"].ik.q_rad)
 
 
-def test_workers_do_not_change_results(robot, selection) -> None:
+def test_workers_do_not_change_results(paper, selection) -> None:
     fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
-    parallel = select_scheme(robot, paper_trajectory("z0"), ("pso", "ipopt", "qp"),
+    parallel = select_scheme(paper, paper_trajectory("z0"), ("pso", "ipopt", "qp"),
                              seeds=(0, 1), solver_options=fast, workers=2)
     for name in ("pso", "ipopt", "qp"):
         np.testing.assert_array_equal(parallel.selections[name].ik.q_rad,
@@ -138,34 +142,36 @@ def test_failures_cross_process_boundaries() -> None:
 
     from dualarm_opt.exceptions import IKFailedError, UnknownNameError
 
-    error = pickle.loads(pickle.dumps(IKFailedError(7, 2, 12.5, 0.1, "Infeasible")))
-    assert (error.point_index, error.arm, error.position_error_mm) == (7, 2, 12.5)
-    assert "point 7 (arm 2)" in str(error)
+    error = pickle.loads(pickle.dumps(IKFailedError(7, 2, 12.5, 0.1, "Infeasible", "ipopt", 3,
+                                                    "arm2")))
+    assert (error.point_index, error.limb, error.position_error_mm) == (7, 2, 12.5)
+    assert (error.solver, error.seed, error.limb_name) == ("ipopt", 3, "arm2")
+    assert "(ipopt, seed 3) at point 7 (limb 2 'arm2')" in str(error)
     unknown = pickle.loads(pickle.dumps(UnknownNameError("solver", "x", ["a", "b"])))
     assert str(unknown) == "unknown solver 'x'; available: a, b"
 
 
-def test_bad_arguments_fail_before_solving(robot) -> None:
+def test_bad_arguments_fail_before_solving(paper) -> None:
     from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
 
     traj = paper_trajectory("z0")
     with pytest.raises(UnknownNameError, match="available: ipopt, pso, qp"):
-        select_scheme(robot, traj, ("ipopt", "lbfgs"))
+        select_scheme(paper, traj, ("ipopt", "lbfgs"))
     with pytest.raises(UnknownNameError, match="difference method"):
-        select_scheme(robot, traj, ("ipopt",), difference="spline")
+        select_scheme(paper, traj, ("ipopt",), difference="spline")
     with pytest.raises(InvalidParameterError):
-        select_scheme(robot, traj, ("ipopt",), tie_rtol=2.0)
+        select_scheme(paper, traj, ("ipopt",), tie_rtol=2.0)
     with pytest.raises(InvalidParameterError):
-        select_scheme(robot, traj, ("ipopt",), workers=0)
+        select_scheme(paper, traj, ("ipopt",), workers=0)
 
 
 FAST_PSO = {"pso": {"n_particles": 30, "iterations": 10, "position_tol_mm": 5000.0}}
 
 
 @pytest.fixture(scope="module")
-def pso_seeds(robot):
+def pso_seeds(paper):
     short = from_poses(paper_trajectory("z0").centres_mm[:12])
-    return select_scheme(robot, short, ("pso", "ipopt"), seeds=(3, 4, 5),
+    return select_scheme(paper, short, ("pso", "ipopt"), seeds=(3, 4, 5),
                          solver_options=FAST_PSO, workers=2)
 
 
@@ -182,21 +188,21 @@ def test_seed_study_averages_q_over_seeds(pso_seeds) -> None:
     assert study.stable or ("over 3 seeds" in study.verdict and "seed 4:" in study.verdict)
 
 
-def test_progress_per_point_with_workers(robot) -> None:
+def test_progress_per_point_with_workers(paper) -> None:
     short = from_poses(paper_trajectory("z1000").centres_mm[:6])
     calls: list[int] = []
-    select_scheme(robot, short, ("pso", "ipopt"), seeds=(0, 1), solver_options=FAST_PSO,
+    select_scheme(paper, short, ("pso", "ipopt"), seeds=(0, 1), solver_options=FAST_PSO,
                   workers=2, progress=calls.append)
     assert sorted(calls) == sorted(list(range(6)) * 3)
 
 
-def test_failure_is_the_same_whatever_the_workers(robot) -> None:
+def test_failure_is_the_same_whatever_the_workers(paper) -> None:
     far = from_poses([[3000.0, 400.0, 0.0], [3300.0, 400.0, 0.0], [5000.0, 400.0, 0.0],
                       [7000.0, 400.0, 0.0]])
     messages = []
     for workers in (1, 2):
         with pytest.raises(IKFailedError) as info:
-            select_scheme(robot, far, ("pso", "ipopt"), seeds=(0, 1), workers=workers,
+            select_scheme(paper, far, ("pso", "ipopt"), seeds=(0, 1), workers=workers,
                           solver_options={"pso": {"n_particles": 20, "iterations": 5}})
         messages.append(str(info.value))
         assert (info.value.solver, info.value.seed) == ("pso", 0)

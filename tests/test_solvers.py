@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from reference_model import DualArmRobot
 
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, UnknownNameError
-from dualarm_opt.model import DualArmRobot
-from dualarm_opt.solvers import SOLVERS, IKResult, make_solver, solve_trajectory
+from dualarm_opt.solvers import SOLVERS, IKResult, make_limb_solvers, make_solver, solve_trajectory
 from dualarm_opt.solvers.base import closure_errors
 from dualarm_opt.trajectory import line, paper_trajectory
 
@@ -16,14 +16,22 @@ FAST_OPTIONS = {"pso": {"n_particles": 100, "iterations": 60}}
 
 
 @pytest.fixture(scope="module")
-def solvers(robot):
-    return {name: make_solver(name, robot, **FAST_OPTIONS.get(name, {})) for name in SOLVERS}
+def limb_solvers(paper):
+    """Per solver, the paper mechanism's limb solvers (both arms share one)."""
+    return {name: make_limb_solvers(name, paper, **FAST_OPTIONS.get(name, {}))
+            for name in SOLVERS}
 
 
 @pytest.fixture(scope="module")
-def exact_paper_results(robot, solvers):
+def solvers(limb_solvers):
+    """Per solver, the single-arm solver (arm 1 = arm 2 in its base frame)."""
+    return {name: built.solvers[0] for name, built in limb_solvers.items()}
+
+
+@pytest.fixture(scope="module")
+def exact_paper_results(limb_solvers):
     return {
-        (name, traj): solve_trajectory(solvers[name], paper_trajectory(traj))
+        (name, traj): solve_trajectory(limb_solvers[name], paper_trajectory(traj))
         for name in ("ipopt", "qp")
         for traj in ("z0", "z1000")
     }
@@ -36,17 +44,17 @@ def first_target(robot: DualArmRobot):
 
 
 @pytest.mark.parametrize("name", sorted(SOLVERS))
-def test_contract_reachable_target(robot, solvers, name) -> None:
-    p, r = first_target(robot)
-    exact = solvers["ipopt"].solve(p, r, robot.home_configuration)
+def test_contract_reachable_target(reference, arm, solvers, name) -> None:
+    p, r = first_target(reference)
+    exact = solvers["ipopt"].solve(p, r, arm.home_configuration)
     q_ref = exact.q_rad + 0.002  # a nearby reference, so even a short PSO run converges
     result = solvers[name].solve(p, r, q_ref, seed=1)
     assert isinstance(result, IKResult)
     assert result.success, result.status
     assert result.q_rad.shape == (7,)
-    assert np.all(result.q_rad >= robot.lower_limits_rad)
-    assert np.all(result.q_rad <= robot.upper_limits_rad)
-    fk_p, _ = robot.arm_fk(result.q_rad)
+    assert np.all(result.q_rad >= arm.lower_limits_rad)
+    assert np.all(result.q_rad <= arm.upper_limits_rad)
+    fk_p, _ = reference.arm_fk(result.q_rad)
     assert result.position_error_mm == pytest.approx(np.linalg.norm(fk_p - p), abs=1e-12)
     assert result.position_error_mm <= solvers[name].position_tol_mm
     assert result.solve_time_s > 0
@@ -61,46 +69,46 @@ def test_contract_reachable_target(robot, solvers, name) -> None:
         ([-3000.0, 0.0, 0.0], 100.0),  # within reach, but behind: t1 = pi is outside the limits
     ],
 )
-def test_contract_unreachable_target(robot, solvers, name, target, least_error_mm) -> None:
-    _, r = first_target(robot)
-    result = solvers[name].solve(np.array(target), r, robot.home_configuration)
+def test_contract_unreachable_target(reference, arm, solvers, name, target, least_error_mm) -> None:
+    _, r = first_target(reference)
+    result = solvers[name].solve(np.array(target), r, arm.home_configuration)
     assert not result.success
     assert result.position_error_mm > least_error_mm
-    assert np.all(result.q_rad >= robot.lower_limits_rad)
-    assert np.all(result.q_rad <= robot.upper_limits_rad)
+    assert np.all(result.q_rad >= arm.lower_limits_rad)
+    assert np.all(result.q_rad <= arm.upper_limits_rad)
 
 
 @pytest.mark.parametrize("name", sorted(SOLVERS))
-def test_contract_bad_input(robot, solvers, name) -> None:
-    p, r = first_target(robot)
+def test_contract_bad_input(reference, arm, solvers, name) -> None:
+    p, r = first_target(reference)
     with pytest.raises(InvalidInputError):
-        solvers[name].solve(p, 2 * r, robot.home_configuration)
+        solvers[name].solve(p, 2 * r, arm.home_configuration)
     with pytest.raises(InvalidInputError):
-        solvers[name].solve([np.nan, 0, 0], r, robot.home_configuration)
+        solvers[name].solve([np.nan, 0, 0], r, arm.home_configuration)
     with pytest.raises(InvalidInputError):
         solvers[name].solve(p, r, np.zeros(6))
 
 
-def test_unknown_solver_lists_available(robot) -> None:
+def test_unknown_solver_lists_available(arm) -> None:
     with pytest.raises(UnknownNameError, match="available: ipopt, pso, qp"):
-        make_solver("newton", robot)
+        make_solver("newton", arm)
 
 
 @pytest.mark.parametrize("name", ["ipopt", "qp"])
 @pytest.mark.parametrize("traj", ["z0", "z1000"])
-def test_exact_solvers_reach_the_pose(robot, exact_paper_results, name, traj) -> None:
+def test_exact_solvers_reach_the_pose(reference, paper, exact_paper_results, name, traj) -> None:
     result = exact_paper_results[(name, traj)]
     assert result.all_success
     t = result.trajectory
-    target_p, target_r = robot.tool_targets(t.centres_mm, t.rotations)
+    target_p, target_r = reference.tool_targets(t.centres_mm, t.rotations)
     for arm in range(2):
-        p, r = robot.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
+        p, r = reference.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
         assert np.abs(p - target_p[:, arm]).max() <= 1e-9  # mm
         # Independent orientation check: the angle from the trace of R_t^T R.
         cos = (np.einsum("nij,nij->n", target_r[:, arm], r) - 1) / 2
         assert np.sqrt(2 * (1 - np.clip(cos, -1, 1))).max() <= 1e-10  # rad (chord ~ angle)
         assert result.orientation_error_rad.max() <= 1e-10
-        lower, upper = robot.lower_limits_rad, robot.upper_limits_rad
+        lower, upper = paper.limbs[arm].lower_limits, paper.limbs[arm].upper_limits
         assert np.all((result.q_rad[:, 7 * arm : 7 * arm + 7] >= lower) &
                       (result.q_rad[:, 7 * arm : 7 * arm + 7] <= upper))
 
@@ -122,21 +130,21 @@ def family_member(robot: DualArmRobot, t2: np.ndarray, p: np.ndarray, r: np.ndar
                             np.full(n, t5), np.full(n, t6), np.full(n, t7)])
 
 
-def test_ipopt_is_nearest_on_the_redundancy_family(robot, solvers) -> None:
+def test_ipopt_is_nearest_on_the_redundancy_family(reference, arm, solvers) -> None:
     traj = paper_trajectory("z1000")
-    p_all, r_all = robot.tool_targets(traj.centres_mm, traj.rotations)
+    p_all, r_all = reference.tool_targets(traj.centres_mm, traj.rotations)
     rng = np.random.default_rng(7)
     for k in (0, 45, 90):
         p, r = p_all[k, 0], r_all[k, 0]
-        exact = solvers["ipopt"].solve(p, r, robot.home_configuration)
+        exact = solvers["ipopt"].solve(p, r, arm.home_configuration)
         q_ref = np.clip(exact.q_rad + rng.normal(0, 0.05, 7),
-                        robot.lower_limits_rad, robot.upper_limits_rad)
+                        arm.lower_limits_rad, arm.upper_limits_rad)
         result = solvers["ipopt"].solve(p, r, q_ref)
         grid = np.linspace(1e-6, 2 * np.pi / 3 - 1e-6, 400001)
-        family = family_member(robot, grid, p, r)
-        inside = np.all((family >= robot.lower_limits_rad) & (family <= robot.upper_limits_rad), 1)
+        family = family_member(reference, grid, p, r)
+        inside = np.all((family >= arm.lower_limits_rad) & (family <= arm.upper_limits_rad), 1)
         family = family[inside]
-        fk_p, _ = robot.arm_fk_many(family[::5000])
+        fk_p, _ = reference.arm_fk_many(family[::5000])
         assert np.abs(fk_p - p).max() < 1e-6  # the scan really is on the solution family
         cost = np.sum((family - q_ref) ** 2, axis=1)
         best = family[np.argmin(cost)]
@@ -144,30 +152,30 @@ def test_ipopt_is_nearest_on_the_redundancy_family(robot, solvers) -> None:
         np.testing.assert_allclose(result.q_rad, best, atol=1e-4)
 
 
-def test_pso_is_reproducible_and_leaves_global_state(robot, solvers) -> None:
-    p, r = first_target(robot)
+def test_pso_is_reproducible_and_leaves_global_state(reference, arm, solvers) -> None:
+    p, r = first_target(reference)
     np.random.seed(1234)
     expected_next = np.random.random_sample(3)
     np.random.seed(1234)
-    a = solvers["pso"].solve(p, r, robot.home_configuration, seed=5)
+    a = solvers["pso"].solve(p, r, arm.home_configuration, seed=5)
     after = np.random.random_sample(3)
     np.testing.assert_array_equal(after, expected_next)
-    b = solvers["pso"].solve(p, r, robot.home_configuration, seed=5)
-    c = solvers["pso"].solve(p, r, robot.home_configuration, seed=6)
+    b = solvers["pso"].solve(p, r, arm.home_configuration, seed=5)
+    c = solvers["pso"].solve(p, r, arm.home_configuration, seed=6)
     np.testing.assert_array_equal(a.q_rad, b.q_rad)
     assert not np.array_equal(a.q_rad, c.q_rad)
 
 
-def test_pso_swarm_objective_is_eq_12(robot, solvers) -> None:
+def test_pso_swarm_objective_is_eq_12(reference, arm, solvers) -> None:
     """The vectorised CasADi objective equals eq. (12) computed by hand for a swarm."""
     pso = solvers["pso"]
-    p, r = first_target(robot)
+    p, r = first_target(reference)
     rng = np.random.default_rng(0)
-    swarm = rng.uniform(robot.lower_limits_rad, robot.upper_limits_rad, (pso.n_particles, 7))
-    q_ref = robot.home_configuration
+    swarm = rng.uniform(arm.lower_limits_rad, arm.upper_limits_rad, (pso.n_particles, 7))
+    q_ref = arm.home_configuration
     entries = [4, 7, 8]
     got = pso._cost(swarm, p, r.ravel()[entries], q_ref)
-    fk_p, fk_r = robot.arm_fk_many(swarm)
+    fk_p, fk_r = reference.arm_fk_many(swarm)
     want = (np.linalg.norm(fk_p - p, axis=1)
             + 1e3 * np.linalg.norm(fk_r.reshape(-1, 9)[:, entries] - r.ravel()[entries], axis=1)
             + 1e3 * np.linalg.norm(swarm - q_ref, axis=1))
@@ -181,35 +189,36 @@ def reach_exceeded(robot: DualArmRobot, points: np.ndarray) -> np.ndarray:
     return np.hypot(radial, tool_p[..., 2]) > 3 * robot.parameters.l1_mm
 
 
-def test_unreachable_point_is_named(robot, solvers) -> None:
+def test_unreachable_point_is_named(reference, arm, limb_solvers) -> None:
     path = line([3000.0, 400.0, 0.0], [3800.0, 400.0, 0.0], n_points=41)
-    beyond = reach_exceeded(robot, path.centres_mm)
-    index, arm = (int(v) for v in np.argwhere(beyond)[0])
+    beyond = reach_exceeded(reference, path.centres_mm)
+    index, limb = (int(v) for v in np.argwhere(beyond)[0])
     assert 0 < index < 40
-    with pytest.raises(IKFailedError, match=f"point {index} \\(arm {arm + 1}\\)") as info:
-        solve_trajectory(solvers["ipopt"], path)
-    assert (info.value.point_index, info.value.arm) == (index, arm + 1)
+    message = f"point {index} \\(limb {limb + 1} 'arm{limb + 1}'\\)"
+    with pytest.raises(IKFailedError, match=message) as info:
+        solve_trajectory(limb_solvers["ipopt"], path)
+    assert (info.value.point_index, info.value.limb) == (index, limb + 1)
     assert info.value.position_error_mm > 1.0
-    result = solve_trajectory(solvers["ipopt"], path, raise_on_failure=False)
-    assert result.first_failure == (index, arm + 1)
+    result = solve_trajectory(limb_solvers["ipopt"], path, raise_on_failure=False)
+    assert result.first_failure == (index, limb + 1)
     # Per point and arm, success is exactly "within reach".
     np.testing.assert_array_equal(result.success, ~beyond)
 
 
-def test_pso_leaves_logging_alone(robot, tmp_path, monkeypatch) -> None:
+def test_pso_leaves_logging_alone(reference, arm, tmp_path, monkeypatch) -> None:
     import logging
 
     monkeypatch.chdir(tmp_path)
     root = logging.getLogger()
     handlers, level = list(root.handlers), root.level
-    pso = make_solver("pso", robot, n_particles=10, iterations=3)
-    p, r = first_target(robot)
-    pso.solve(p, r, robot.home_configuration)
+    pso = make_solver("pso", arm, n_particles=10, iterations=3)
+    p, r = first_target(reference)
+    pso.solve(p, r, arm.home_configuration)
     assert list(root.handlers) == handlers and root.level == level
     assert not (tmp_path / "report.log").exists()
 
 
-def test_rotating_platform(robot, solvers) -> None:
+def test_rotating_platform(reference, limb_solvers) -> None:
     """A platform that turns about Z and tilts: both exact solvers still reach every pose."""
     from dualarm_opt.trajectory import from_poses
 
@@ -218,48 +227,49 @@ def test_rotating_platform(robot, solvers) -> None:
                               np.linspace(0, 300, n)])
     rotvecs = np.column_stack([np.linspace(0, 0.1, n), np.zeros(n), np.linspace(0, 0.3, n)])
     path = from_poses(points, rotvecs)
-    target_p, target_r = robot.tool_targets(path.centres_mm, path.rotations)
+    target_p, target_r = reference.tool_targets(path.centres_mm, path.rotations)
     for name in ("ipopt", "qp"):
-        result = solve_trajectory(solvers[name], path)
+        result = solve_trajectory(limb_solvers[name], path)
         for arm in range(2):
-            p, r = robot.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
+            p, r = reference.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
             assert np.abs(p - target_p[:, arm]).max() <= 1e-9
             assert np.abs(r - target_r[:, arm]).max() <= 1e-10
 
 
-def test_closure_errors_match_a_closed_form(robot) -> None:
+def test_closure_errors_match_a_closed_form(reference, paper) -> None:
     """Turning arm 2's base joint by d moves its platform centre on a circle about its base axis."""
     traj = paper_trajectory("z0")
-    exact = solve_trajectory(make_solver("ipopt", robot), traj)
+    exact = solve_trajectory(make_limb_solvers("ipopt", paper), traj)
     assert exact.closure_gap_mm.max() < 1e-9 and exact.closure_angle_rad.max() < 1e-12
     assert exact.platform_error_mm.max() < 1e-9 and exact.platform_angle_rad.max() < 1e-12
     d = 0.01
     turned = exact.q_rad.copy()
     turned[:, 7] += d
-    platform_error, platform_angle, gap, angle = closure_errors(*robot.platform_poses(turned),
+    platform_error, platform_angle, gap, angle = closure_errors(*paper.platform_poses(turned),
                                                                 traj)
-    radius = np.hypot(*(traj.centres_mm[:, :2] - robot.base_positions_mm[1, :2]).T)
+    radius = np.hypot(*(traj.centres_mm[:, :2] - reference.base_positions_mm[1, :2]).T)
     np.testing.assert_allclose(gap, 2 * radius * np.sin(d / 2), rtol=1e-9)
     np.testing.assert_allclose(angle, d, rtol=1e-9)
     np.testing.assert_allclose(platform_error[:, 1], gap, rtol=1e-9)
     assert platform_error[:, 0].max() < 1e-9 and platform_angle[:, 0].max() < 1e-12
 
 
-def test_success_means_the_pose_is_reached(robot) -> None:
+def test_success_means_the_pose_is_reached(reference, arm, paper) -> None:
     """The paper objective does not pin the orientation: such points are not called reached."""
-    p, r = first_target(robot)
-    exact = make_solver("ipopt", robot).solve(p, r, robot.home_configuration)
-    paper = make_solver("pso", robot, n_particles=100, iterations=60, position_tol_mm=5.0)
-    assert not paper.pins_orientation and make_solver("pso", robot, objective="full-pose",
-                                                      n_particles=2).pins_orientation
+    p, r = first_target(reference)
+    exact = make_solver("ipopt", arm).solve(p, r, arm.home_configuration)
+    built = make_limb_solvers("pso", paper, n_particles=100, iterations=60, position_tol_mm=5.0)
+    pso = built.solvers[0]
+    assert not pso.pins_orientation and make_solver("pso", arm, objective="full-pose",
+                                                    n_particles=2).pins_orientation
     q_ref = exact.q_rad.copy()
     q_ref[4:] += 0.3  # a wrist far from the exact one: the continuity term keeps it there
-    result = paper.solve(p, r, q_ref, seed=0)
-    assert result.position_error_mm <= paper.position_tol_mm
-    assert result.orientation_error_rad > paper.orientation_tol_rad
+    result = pso.solve(p, r, q_ref, seed=0)
+    assert result.position_error_mm <= pso.position_tol_mm
+    assert result.orientation_error_rad > pso.orientation_tol_rad
     assert not result.success
     assert "orientation not enforced by the pso objective" in result.status
     path = line([3000.0, 400.0, 0.0], [2999.0, 402.0, 0.0], n_points=4)
-    traj_result = solve_trajectory(paper, path, q_start=np.tile(q_ref, 2))  # no raise
+    traj_result = solve_trajectory(built, path, q_start=np.tile(q_ref, 2))  # no raise
     assert not traj_result.all_success and traj_result.position_reached.all()
     assert traj_result.closure_gap_mm.max() > 1.0  # the object is not held rigidly

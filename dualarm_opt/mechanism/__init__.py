@@ -12,7 +12,7 @@ from dualarm_opt.mechanism.file import load_mechanism
 from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import Mechanism
-from dualarm_opt.mechanism.paper import paper_mechanism
+from dualarm_opt.mechanism.paper import RobotParameters, paper_mechanism
 from dualarm_opt.mechanism.stewart import stewart_mechanism
 
 __all__ = [
@@ -22,6 +22,7 @@ __all__ = [
     "Limb",
     "Mechanism",
     "Mimic",
+    "RobotParameters",
     "dual_panda_mechanism",
     "get_mechanism",
     "load_mechanism",

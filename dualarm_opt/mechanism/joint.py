@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import InvalidParameterError
-from dualarm_opt.model import FloatArray
 
 #: Joint kinds the model supports (URDF's ``floating`` and ``planar`` are not).
 KINDS = ("revolute", "continuous", "prismatic", "fixed")

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.mechanism.joint import Joint
-from dualarm_opt.model import FloatArray
 
 #: Independent joints a limb needs to reach a full 6-D pose.
 MIN_INDEPENDENT = 6
@@ -114,19 +114,42 @@ class Limb:
                       if j.kind == "prismatic")
         return offsets + float(strokes)
 
-    def tip_pose(self, q: ca.SX) -> tuple[ca.SX, ca.SX]:
-        """Symbolic tip position (3,) [mm] and rotation (3, 3) in the world frame.
+    def same_chain(self, other: Limb) -> bool:
+        """Whether ``other`` has the same joints (kinds, origins, axes, limits, mimics).
+
+        Such limbs differ only in their base and grasp poses, so one IK solver
+        in the limb's base frame serves them all.
+        """
+        return len(self.joints) == len(other.joints) and all(
+            a.name == b.name and a.kind == b.kind and a.lower == b.lower and a.upper == b.upper
+            and a.mimic == b.mimic and np.array_equal(a.origin, b.origin)
+            and np.array_equal(a.axis, b.axis)
+            for a, b in zip(self.joints, other.joints, strict=True))
+
+    def frames(self, q: ca.SX, *, in_world: bool = True) -> list[ca.SX]:
+        """Symbolic poses (4, 4) [mm] of the base link and of every joint's child link.
 
         ``q`` holds the independent joints in order; a mimic joint's value is
         ``multiplier * q_master + offset``, so derivatives flow to the master
-        through the chain rule.
+        through the chain rule. The poses are in the world frame, or in the
+        limb's base frame when ``in_world`` is False.
         """
         index = {j.name: k for k, j in enumerate(self.independent_joints)}
-        transform = ca.SX(ca.DM(self.base))
+        transform = ca.SX(ca.DM(self.base)) if in_world else ca.SX.eye(4)
+        out = [transform]
         for joint in self.joints:
             if joint.mimic is not None:
                 value = joint.mimic.multiplier * q[index[joint.mimic.master]] + joint.mimic.offset
             else:
                 value = q[index[joint.name]] if joint.independent else ca.SX(0)
             transform = transform @ joint.transform(value)
-        return transform[:3, 3], transform[:3, :3]
+            out.append(transform)
+        return out
+
+    def tip_pose(self, q: ca.SX, *, in_world: bool = True) -> tuple[ca.SX, ca.SX]:
+        """Symbolic tip position (3,) [mm] and rotation (3, 3), world or base frame.
+
+        See :meth:`frames`.
+        """
+        tip = self.frames(q, in_world=in_world)[-1]
+        return tip[:3, 3], tip[:3, :3]

@@ -1,4 +1,4 @@
-"""One limb of a mechanism as the IK solvers see it: its FK and Jacobian in the world frame."""
+"""One limb of a mechanism as the IK solvers see it: its FK and Jacobian in its base frame."""
 
 from __future__ import annotations
 
@@ -6,18 +6,20 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
+from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.kinematics import angular_jacobian, rows
 from dualarm_opt.mechanism.mechanism import Mechanism
-from dualarm_opt.model import FloatArray, as_array
 
 
 class LimbModel:
     """Limb ``index`` of ``mechanism``, compiled into the functions an IK solver needs.
 
     It satisfies :class:`~dualarm_opt.solvers.base.ArmModel`: the tip pose in
-    the world frame as a CasADi function of the limb's independent joints, its
-    position and angular Jacobians, the limits and the mechanism's
-    characteristic length.
+    the limb's base frame as a CasADi function of the limb's independent
+    joints, its position and angular Jacobians, the limits and the
+    mechanism's characteristic length. Working in the base frame lets limbs
+    with the same chain (:meth:`~dualarm_opt.mechanism.limb.Limb.same_chain`,
+    the paper's two arms) share one model and one solver.
     """
 
     def __init__(self, mechanism: Mechanism, index: int) -> None:
@@ -30,8 +32,8 @@ class LimbModel:
         self.home_configuration = np.asarray(limb.home_rad, dtype=float)
         self.characteristic_length_mm = mechanism.characteristic_length_mm
         q = ca.SX.sym("q", self.arm_joints)
-        p, r = limb.tip_pose(q)
-        #: q -> tip position (3) [mm] and rotation (9, row by row), world frame.
+        p, r = limb.tip_pose(q, in_world=False)
+        #: q -> tip position (3) [mm] and rotation (9, row by row), base frame.
         self.fk_function = ca.Function(f"{limb.name}_fk", [q], [p, rows(r)], ["q"], ["p", "R"])
         #: q -> dp/dq (3 x n) [mm/rad] and the angular Jacobian (3 x n).
         self.jacobian_function = ca.Function(
@@ -39,6 +41,6 @@ class LimbModel:
             ["q"], ["Jp", "Jw"])
 
     def arm_fk(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """Tip position (3,) [mm] and rotation (3, 3) in the world frame."""
+        """Tip position (3,) [mm] and rotation (3, 3) in the limb's base frame."""
         p, r = self.fk_function(as_array(q, (self.arm_joints,), "q"))
         return np.asarray(p).ravel(), np.asarray(r).reshape(3, 3)

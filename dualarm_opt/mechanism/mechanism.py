@@ -19,11 +19,11 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
+from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.exceptions import InputFileError, InvalidParameterError, UnknownNameError
 from dualarm_opt.files import number_array, read_json
 from dualarm_opt.kinematics import MappedFunctions, angular_jacobian, rows
 from dualarm_opt.mechanism.limb import Limb
-from dualarm_opt.model import FloatArray, as_array
 
 
 class Mechanism:
@@ -140,6 +140,7 @@ class Mechanism:
         self.twists_function = ca.Function("twists", [q], [ca.horzcat(*twists)])
         #: Mapped forms of the functions, built once per size.
         self.mapped = MappedFunctions()
+        self._points_function: ca.Function | None = None
 
     # ------------------------------------------------------------ numeric
     def check_configuration(self, q: ArrayLike, name: str = "q") -> FloatArray:
@@ -187,6 +188,36 @@ class Mechanism:
         positions = c[:, None] + np.einsum("nij,kj->nki", r, grasps[:, :3, 3])
         tips = np.einsum("nij,kjl->nkil", r, grasps[:, :3, :3])
         return positions, tips
+
+    def limb_targets(
+        self, centres_mm: ArrayLike, rotations: ArrayLike
+    ) -> tuple[FloatArray, FloatArray]:
+        """Per-limb tip targets in each limb's base frame, for the IK solvers.
+
+        The targets of :meth:`tool_targets` expressed in each limb's base frame
+        (``base^-1`` times the world pose): shapes (n, k, 3) [mm] and
+        (n, k, 3, 3).
+        """
+        positions, tips = self.tool_targets(centres_mm, rotations)
+        bases = np.stack([limb.base for limb in self.limbs])
+        base_r = np.swapaxes(bases[:, :3, :3], 1, 2)  # R_b^T per limb
+        local_p = np.einsum("kij,nkj->nki", base_r, positions - bases[None, :, :3, 3])
+        local_r = np.einsum("kij,nkjl->nkil", base_r, tips)
+        return local_p, local_r
+
+    def joint_points(self, q: ArrayLike) -> list[FloatArray]:
+        """Per limb, the base link's origin and every joint's child-link origin [mm], world frame.
+
+        For drawing: limb ``i`` gives an array (joints of the limb + 1, 3);
+        consecutive points coincide where a joint has no offset.
+        """
+        if self._points_function is None:
+            sym = ca.SX.sym("q", self.n_joints)
+            origins = [ca.horzcat(*[f[:3, 3] for f in limb.frames(sym[cols])]).T
+                       for limb, cols in zip(self.limbs, self.limb_slices, strict=True)]
+            self._points_function = ca.Function("joint_points", [sym], origins)
+        out = self._points_function(self.check_configuration(q))
+        return [np.asarray(points) for points in (out if isinstance(out, tuple | list) else [out])]
 
     def platform_poses(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """The platform pose each limb implies at many configurations (tip pose times grasp^-1).

@@ -1,9 +1,9 @@
 """IK solvers behind one interface, registered by name (``pso``, ``ipopt``, ``qp``).
 
->>> from dualarm_opt import DualArmRobot
+>>> from dualarm_opt.mechanism import paper_mechanism
 >>> sorted(SOLVERS)
 ['ipopt', 'pso', 'qp']
->>> make_solver("newton", DualArmRobot())
+>>> make_limb_solvers("newton", paper_mechanism())
 Traceback (most recent call last):
 ...
 dualarm_opt.exceptions.UnknownNameError: unknown solver 'newton'; available: ipopt, pso, qp
@@ -22,10 +22,10 @@ from dualarm_opt.solvers.base import (
     ArmModel,
     IKResult,
     IKSolver,
+    LimbSolvers,
     RawSolution,
     TrajectoryIKResult,
     geodesic_angle,
-    solve_mechanism_trajectory,
     solve_trajectory,
 )
 from dualarm_opt.solvers.ipopt import IpoptSolver
@@ -37,7 +37,7 @@ SOLVERS: dict[str, type[IKSolver]] = {cls.name: cls for cls in (PsoSolver, Ipopt
 
 
 def make_solver(name: str, robot: ArmModel, **options: Any) -> IKSolver:
-    """Build the solver registered as ``name`` for ``robot`` (an arm or a limb model).
+    """Build the solver registered as ``name`` for one limb (a limb model).
 
     Raises :class:`~dualarm_opt.exceptions.UnknownNameError`, listing the
     registered names, for an unknown ``name``.
@@ -46,14 +46,19 @@ def make_solver(name: str, robot: ArmModel, **options: Any) -> IKSolver:
     return SOLVERS[name](robot, **options)
 
 
-def make_limb_solvers(name: str, mechanism: Mechanism, **options: Any) -> tuple[IKSolver, ...]:
-    """One solver registered as ``name`` per limb of ``mechanism``.
+def make_limb_solvers(name: str, mechanism: Mechanism, **options: Any) -> LimbSolvers:
+    """The solver registered as ``name`` for every limb of ``mechanism``, built once.
 
-    For :func:`~dualarm_opt.solvers.base.solve_mechanism_trajectory`.
+    Limbs with the same chain share one solver. For
+    :func:`~dualarm_opt.solvers.base.solve_trajectory`.
     """
     check_solver_options(name, options)
-    return tuple(make_solver(name, LimbModel(mechanism, i), **options)
-                 for i in range(len(mechanism.limbs)))
+    solvers: list[IKSolver] = []
+    for i, limb in enumerate(mechanism.limbs):
+        twin = next((k for k in range(i) if mechanism.limbs[k].same_chain(limb)), None)
+        solvers.append(solvers[twin] if twin is not None else
+                       make_solver(name, LimbModel(mechanism, i), **options))
+    return LimbSolvers(mechanism, tuple(solvers))
 
 
 def check_solver_options(name: str, options: Mapping[str, Any]) -> None:
@@ -85,6 +90,7 @@ __all__ = [
     "IKResult",
     "IKSolver",
     "IpoptSolver",
+    "LimbSolvers",
     "PsoSolver",
     "QpSolver",
     "RawSolution",
@@ -93,7 +99,6 @@ __all__ = [
     "geodesic_angle",
     "make_limb_solvers",
     "make_solver",
-    "solve_mechanism_trajectory",
     "solve_trajectory",
     "solver_option_names",
 ]

@@ -12,18 +12,10 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.spatial.transform import Rotation
 
+from dualarm_opt.arrays import FloatArray, as_array, as_rotations
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
-from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
-from dualarm_opt.model import (
-    JOINTS_PER_ARM,
-    N_ARMS,
-    DualArmRobot,
-    FloatArray,
-    as_array,
-    as_rotations,
-)
 from dualarm_opt.trajectory import Trajectory
 
 #: Default acceptance tolerances of the exact solvers (ipopt, qp).
@@ -38,11 +30,10 @@ def geodesic_angle(rotation_a: ArrayLike, rotation_b: ArrayLike) -> float:
 
 @runtime_checkable
 class ArmModel(Protocol):
-    """What an IK solver needs of the serial chain it solves (one arm or limb).
+    """What an IK solver needs of the serial chain it solves (one limb, in its base frame).
 
-    :class:`~dualarm_opt.model.DualArmRobot` is one (either arm, in its base
-    frame) and :class:`~dualarm_opt.mechanism.limb_model.LimbModel` another
-    (one limb of any mechanism, in the world frame).
+    :class:`~dualarm_opt.mechanism.limb_model.LimbModel` is the library's
+    (one limb of any mechanism); any object with these members will do.
     """
 
     @property
@@ -75,12 +66,13 @@ class ArmModel(Protocol):
 
 @dataclass(frozen=True)
 class IKResult:
-    """Result of one single-arm IK solve, the same for every solver.
+    """Result of one single-limb IK solve, the same for every solver.
 
     Attributes
     ----------
     q_rad
-        Joint angles (7,) [rad], always within the joint limits.
+        The limb's independent joints (n,) [rad] or [mm], always within the
+        joint limits.
     position_error_mm
         ``|p(q) - p_target|`` on the true FK [mm].
     orientation_error_rad
@@ -94,8 +86,8 @@ class IKResult:
         Solver status text; it says so when the objective does not pin the
         orientation and the orientation was not reached.
     solve_time_s
-        Wall-clock time of the solve [s]; when several arms are solved in one
-        call (:meth:`IKSolver.solve_many`), this arm's equal share of it.
+        Wall-clock time of the solve [s]; when several limbs are solved in one
+        call (:meth:`IKSolver.solve_many`), this limb's equal share of it.
     """
 
     q_rad: FloatArray
@@ -121,7 +113,7 @@ class RawSolution:
 
 
 class IKSolver(ABC):
-    """Inverse kinematics of one arm, built once per robot, solved many times.
+    """Inverse kinematics of one limb, built once per limb model, solved many times.
 
     Subclasses implement :meth:`_solve`; :meth:`solve` validates the input,
     times the call, measures the errors on the true FK and decides success.
@@ -148,7 +140,7 @@ class IKSolver(ABC):
     ) -> None:
         if not isinstance(robot, ArmModel):
             raise InvalidParameterError(
-                f"robot must be a DualArmRobot or a LimbModel, got {type(robot).__name__}"
+                f"robot must be a LimbModel (or another ArmModel), got {type(robot).__name__}"
             )
         self.robot = robot
         self.position_tol_mm = positive_float(
@@ -173,7 +165,7 @@ class IKSolver(ABC):
     def _solve(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
     ) -> RawSolution:
-        """Solve for one arm; ``q_ref`` lies within the limits."""
+        """Solve for one limb; ``q_ref`` lies within the limits."""
 
     def options(self) -> dict[str, Any]:
         """The solver's settings, for reports."""
@@ -191,10 +183,10 @@ class IKSolver(ABC):
         self, positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray,
         seeds: Sequence[int],
     ) -> tuple[list[RawSolution], float]:
-        """Solve several independent arms; return the solutions and the time [s].
+        """Solve several independent limbs; return the solutions and the time [s].
 
-        The default solves one arm after the other; a back-end may solve them in
-        one problem. The time is shared equally between the arms in the results.
+        The default solves one limb after the other; a back-end may solve them in
+        one problem. The time is shared equally between the limbs in the results.
         """
         start = time.perf_counter()
         raws = [
@@ -207,7 +199,7 @@ class IKSolver(ABC):
         self, positions_mm: ArrayLike, rotations: ArrayLike, q_refs: ArrayLike,
         *, seeds: Sequence[int] | None = None,
     ) -> list[IKResult]:
-        """Solve the IK of ``k`` arms at once, each in its own base frame.
+        """Solve the IK of ``k`` limbs of this chain at once, each in its own base frame.
 
         Parameters
         ----------
@@ -216,9 +208,9 @@ class IKSolver(ABC):
         rotations
             Target tool rotations, shape (k, 3, 3).
         q_refs
-            Reference configurations, shape (k, 7) [rad]; clipped into the limits.
+            Reference configurations, shape (k, n) [rad] or [mm]; clipped into the limits.
         seeds
-            One seed per arm for the stochastic solvers (default 0, 1, ...).
+            One seed per limb for the stochastic solvers (default 0, 1, ...).
         """
         p = as_array(positions_mm, (-1, 3), "target positions")
         k = p.shape[0]
@@ -252,16 +244,16 @@ class IKSolver(ABC):
     def solve(
         self, position_mm: ArrayLike, rotation: ArrayLike, q_ref: ArrayLike, *, seed: int = 0
     ) -> IKResult:
-        """Solve the IK of one arm for a tool target in its base frame.
+        """Solve the IK of one limb for a tip target in its base frame.
 
         Parameters
         ----------
         position_mm
-            Target grasp point (3,) [mm], arm base frame.
+            Target tip position (3,) [mm], limb base frame.
         rotation
             Target tool rotation (3, 3).
         q_ref
-            Reference configuration (7,) [rad], for example the previous point's
+            Reference configuration (n,) [rad] or [mm], for example the previous point's
             solution; clipped into the joint limits.
         seed
             Seed of the stochastic solvers (ignored by the deterministic ones),
@@ -275,7 +267,7 @@ class IKSolver(ABC):
 
 @dataclass(frozen=True)
 class TrajectoryIKResult:
-    """IK of both arms at every point of a trajectory.
+    """IK of every limb at every point of a trajectory (k limbs, n points).
 
     Attributes
     ----------
@@ -284,20 +276,21 @@ class TrajectoryIKResult:
     trajectory
         The trajectory solved.
     q_rad
-        Joint angles, shape (n, 14) [rad].
+        Every independent joint, limb after limb, shape (n, n_joints) [rad] or [mm].
     position_error_mm, orientation_error_rad
-        Per point and arm, shape (n, 2) [mm], [rad].
+        Per point and limb, shape (n, k) [mm], [rad].
     success, iterations, solve_time_s
-        Per point and arm, shape (n, 2); times in [s].
+        Per point and limb, shape (n, k); times in [s].
     status
         Per point, each limb's status text.
     platform_error_mm, platform_angle_rad
-        Per point and arm, the distance [mm] and angle [rad] between the
-        platform pose implied by that arm's FK and the planned one, shape (n, 2).
+        Per point and limb, the distance [mm] and angle [rad] between the
+        platform pose implied by that limb's FK and the planned one, shape (n, k).
     closure_gap_mm, closure_angle_rad
-        Per point, the distance [mm] between the platform centres implied by
-        arm 1 and by arm 2 and the angle [rad] between their platform
-        orientations, shape (n,): the closed chain is closed when both vanish.
+        Per point, the largest distance [mm] between the platform centre
+        implied by limb 1 and that implied by another limb, and the largest
+        angle [rad] between their platform orientations, shape (n,): the
+        closed chain is closed when both vanish.
     position_tol_mm, orientation_tol_rad
         The solver's tolerances that decide ``success`` [mm], [rad].
     pins_orientation
@@ -324,23 +317,72 @@ class TrajectoryIKResult:
 
     @property
     def all_success(self) -> bool:
-        """Whether both arms reached the pose at every point."""
+        """Whether every limb reached its pose at every point."""
         return bool(np.all(self.success))
 
     @property
     def position_reached(self) -> np.ndarray[Any, np.dtype[np.bool_]]:
-        """Per point and arm, whether the position error is within the tolerance."""
+        """Per point and limb, whether the position error is within the tolerance."""
         return np.asarray(self.position_error_mm <= self.position_tol_mm)
 
     @property
     def first_failure(self) -> tuple[int, int] | None:
-        """(0-based point index, 1-based arm) of the first failure, or None."""
+        """(0-based point index, 1-based limb) of the first failure, or None."""
         bad = np.argwhere(~self.success)
         return None if bad.size == 0 else (int(bad[0, 0]), int(bad[0, 1]) + 1)
 
 
+@dataclass(frozen=True)
+class LimbSolvers:
+    """One IK solver per limb of a mechanism, built once (see :func:`make_limb_solvers`).
+
+    Limbs with the same chain share one solver object, which solves them
+    together (in one :meth:`IKSolver.solve_many` call per point).
+
+    Attributes
+    ----------
+    mechanism
+        The mechanism.
+    solvers
+        The solver of each limb, in limb order, each built on a model of that
+        limb in its base frame.
+    """
+
+    mechanism: Mechanism
+    solvers: tuple[IKSolver, ...]
+
+    def __post_init__(self) -> None:
+        """Check one solver per limb, of one registered kind, sized for its limb."""
+        limbs = self.mechanism.limbs
+        if len(self.solvers) != len(limbs) or not all(
+                isinstance(s, IKSolver) and s.robot.arm_joints == limb.n_independent
+                for s, limb in zip(self.solvers, limbs, strict=False)):
+            raise InvalidParameterError(
+                f"solvers: one per limb of mechanism {self.mechanism.name!r}, in limb order, "
+                "each built on that limb's model"
+            )
+        if len({s.name for s in self.solvers}) != 1:
+            raise InvalidParameterError("solvers: every limb needs the same kind of solver")
+
+    @property
+    def name(self) -> str:
+        """Registry name of the solvers."""
+        return self.solvers[0].name
+
+    def options(self) -> dict[str, Any]:
+        """The first limb's solver settings, for reports (every limb's are built alike)."""
+        return self.solvers[0].options()
+
+    def groups(self) -> list[tuple[IKSolver, list[int]]]:
+        """Each distinct solver with the 0-based limbs it solves."""
+        out: dict[int, tuple[IKSolver, list[int]]] = {}
+        for limb, solver in enumerate(self.solvers):
+            out.setdefault(id(solver), (solver, []))[1].append(limb)
+        return list(out.values())
+
+
 def solve_trajectory(
-    solver: IKSolver,
+    solvers: LimbSolvers,
     trajectory: Trajectory,
     *,
     q_start: ArrayLike | None = None,
@@ -348,85 +390,39 @@ def solve_trajectory(
     raise_on_failure: bool = True,
     progress: Callable[[int], None] | None = None,
 ) -> TrajectoryIKResult:
-    """Solve both arms at every point, each warm-started from the previous point.
+    """Solve every limb at every point, each warm-started from the previous point.
 
     Parameters
     ----------
-    solver
-        A built solver.
+    solvers
+        The mechanism's limb solvers (:func:`~dualarm_opt.solvers.make_limb_solvers`).
     trajectory
         The platform trajectory.
     q_start
-        Reference for the first point: 14 angles [rad]; default the robot's
-        home configuration for both arms.
+        Reference for the first point, every independent joint [rad] or [mm];
+        default the mechanism's home configuration.
     seed
-        Base seed; point i of arm a uses a seed derived from (seed, i, a).
+        Base seed; point i of limb a uses a seed derived from (seed, i, a).
     raise_on_failure
         Raise :class:`IKFailedError` at the first failing point (default);
         otherwise return per-point success.
     progress
         Called with the index of each finished point.
     """
-    robot = solver.robot
-    if not isinstance(robot, DualArmRobot):
+    if not isinstance(solvers, LimbSolvers):
         raise InvalidParameterError(
-            "solve_trajectory needs a solver built for a DualArmRobot; for a mechanism use "
-            "solve_mechanism_trajectory"
+            "solve_trajectory needs the limb solvers of a mechanism, "
+            f"make_limb_solvers(name, mechanism); got {type(solvers).__name__}"
         )
-    start = (
-        np.tile(robot.home_configuration, N_ARMS)
-        if q_start is None
-        else as_array(q_start, (JOINTS_PER_ARM * N_ARMS,), "q_start")
-    )
-    targets_p, targets_r = robot.tool_targets(trajectory.centres_mm, trajectory.rotations)
-    tracked = _track([(solver, list(range(N_ARMS)))], targets_p, targets_r,
-                     list(start.reshape(N_ARMS, JOINTS_PER_ARM)), seed, raise_on_failure,
-                     progress)
-    return _result(solver, trajectory, tracked, *robot.platform_poses(tracked[0]))
-
-
-def solve_mechanism_trajectory(
-    solvers: Sequence[IKSolver],
-    mechanism: Mechanism,
-    trajectory: Trajectory,
-    *,
-    q_start: ArrayLike | None = None,
-    seed: int = 0,
-    raise_on_failure: bool = True,
-    progress: Callable[[int], None] | None = None,
-) -> TrajectoryIKResult:
-    """Solve every limb of ``mechanism`` at every point, each warm-started from the previous point.
-
-    Parameters
-    ----------
-    solvers
-        One solver per limb, built on that limb's
-        :class:`~dualarm_opt.mechanism.limb_model.LimbModel` (see
-        :func:`~dualarm_opt.solvers.make_limb_solvers`).
-    mechanism
-        The mechanism.
-    trajectory
-        The platform trajectory.
-    q_start
-        Reference for the first point, every independent joint; default the
-        mechanism's home configuration.
-    seed, raise_on_failure, progress
-        As for :func:`solve_trajectory`.
-    """
-    models = [s.robot for s in solvers]
-    if len(solvers) != len(mechanism.limbs) or not all(
-            isinstance(m, LimbModel) and m.index == i for i, m in enumerate(models)):
-        raise InvalidParameterError(
-            f"solvers: one per limb of mechanism {mechanism.name!r}, in limb order, each built "
-            "on that limb's LimbModel"
-        )
+    mechanism = solvers.mechanism
     start = (mechanism.home_configuration if q_start is None
              else mechanism.check_configuration(q_start, "q_start"))
-    targets_p, targets_r = mechanism.tool_targets(trajectory.centres_mm, trajectory.rotations)
-    tracked = _track([(solver, [i]) for i, solver in enumerate(solvers)], targets_p, targets_r,
+    targets_p, targets_r = mechanism.limb_targets(trajectory.centres_mm, trajectory.rotations)
+    tracked = _track(solvers.groups(), targets_p, targets_r,
                      [start[cols] for cols in mechanism.limb_slices], seed, raise_on_failure,
-                     progress)
-    return _result(solvers[0], trajectory, tracked, *mechanism.platform_poses(tracked[0]))
+                     progress, [limb.name for limb in mechanism.limbs])
+    return _result(solvers.solvers[0], trajectory, tracked,
+                   *mechanism.platform_poses(tracked[0]))
 
 
 _Tracked = tuple[FloatArray, FloatArray, FloatArray, np.ndarray[Any, np.dtype[np.bool_]],
@@ -441,11 +437,13 @@ def _track(
     seed: int,
     raise_on_failure: bool,
     progress: Callable[[int], None] | None,
+    names: Sequence[str],
 ) -> _Tracked:
     """Follow per-limb targets (n, k, ...) point by point, each limb warm-started.
 
     ``groups`` pairs each solver with the limbs it solves (together, in one
-    :meth:`IKSolver.solve_many` call per point). Returns the joints (n, sum of
+    :meth:`IKSolver.solve_many` call per point); ``names`` names the limbs in
+    errors. Returns the joints (n, sum of
     the limbs' joints) and, per point and limb, the errors, success,
     iterations, times and status texts.
     """
@@ -478,7 +476,7 @@ def _track(
                 if failed and raise_on_failure:
                     raise IKFailedError(i, limb + 1, result.position_error_mm,
                                         result.orientation_error_rad, result.status,
-                                        solver.name, seed)
+                                        solver.name, seed, names[limb])
                 ref[limb] = result.q_rad
         if progress is not None:
             progress(i)

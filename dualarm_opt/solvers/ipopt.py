@@ -21,8 +21,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
-from dualarm_opt.model import FloatArray
 from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
 
@@ -59,8 +59,7 @@ class IpoptSolver(IKSolver):
         self.tol = positive_float("tol", tol)
         self.verbose = bool(verbose)
         self._nlps: dict[int, ca.Function] = {}
-        self._nlp_for(1)
-        self._nlp_for(2)
+        self._nlp_for(1)  # problems of several limbs of this chain are built when first used
 
     def _nlp_for(self, n_arms: int) -> ca.Function:
         """The NLP of ``n_arms`` independent arms, built once and cached."""

@@ -23,9 +23,10 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import UnknownNameError
-from dualarm_opt.model import BatchEvaluator, FloatArray
+from dualarm_opt.kinematics import BatchEvaluator
 from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
 #: Entries of R in the paper's objective: R22, R32, R33 (1-based) as row-major indices.

@@ -21,9 +21,9 @@ import cvxpy as cp
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import UnknownNameError
-from dualarm_opt.model import FloatArray
 from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
 
