@@ -13,6 +13,7 @@ actuated joints.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -106,3 +107,20 @@ def scheme_index(variances: ArrayLike, scheme: InputScheme) -> float:
     if max(scheme.joints) > v.size:
         raise InvalidInputError(f"scheme {scheme} names joints beyond the {v.size} variances")
     return float(np.sum(v[list(scheme.index)]))
+
+
+def scheme_indices(variances: ArrayLike, schemes: Sequence[InputScheme]) -> list[float]:
+    """Q of eq. (15) for every scheme, vectorised when they all actuate as many joints.
+
+    Equal, bit for bit, to :func:`scheme_index` per scheme
+    (numpy sums each row as it sums one scheme's variances).
+    """
+    sizes = {len(s.joints) for s in schemes}
+    if len(sizes) != 1:
+        return [scheme_index(variances, s) for s in schemes]
+    v = as_array(variances, (-1,), "variances")
+    index = np.array([s.index for s in schemes])
+    if index.max() >= v.size:
+        bad = schemes[int(np.argmax(index.max(axis=1)))]
+        raise InvalidInputError(f"scheme {bad} names joints beyond the {v.size} variances")
+    return [float(x) for x in v[index].sum(axis=1)]

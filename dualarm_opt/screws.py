@@ -235,23 +235,50 @@ def conditioning(scaled_k: FloatArray, passive_sets: FloatArray) -> FloatArray:
     return np.asarray(smallest / largest[:, None])
 
 
+def _r_diagonal(blocks: FloatArray) -> FloatArray:
+    """``|R_kk|`` of the QR factorisation of every block (m, n, n), shape (m, n).
+
+    Modified Gram-Schmidt vectorised over the blocks, one column at a time:
+    for many small blocks it is several times faster than numpy's batched
+    ``qr``, which pays a LAPACK call per block. Its R is the exact R of a
+    matrix within a few rounding errors of the block (MGS is backward stable
+    for R), which is all the screen needs.
+    """
+    columns = np.array(np.swapaxes(blocks, 1, 2), dtype=float)  # (m, n, rows): contiguous
+    n = columns.shape[1]
+    diagonal = np.empty((columns.shape[0], n))
+    for k in range(n):
+        column = columns[:, k]
+        norm = np.sqrt(np.einsum("mi,mi->m", column, column))
+        diagonal[:, k] = norm
+        if k + 1 < n:
+            unit = column / np.where(norm > 0.0, norm, 1.0)[:, None]
+            rest = columns[:, k + 1 :]
+            rest -= np.einsum("mi,mji->mj", unit, rest)[:, :, None] * unit[:, None, :]
+    return diagonal
+
+
 def _screened_conditioning(
-    scaled_k: FloatArray, passive_sets: FloatArray, rtol: float
+    scaled_k: FloatArray, passive_sets: FloatArray, rtol: float, *, screen: bool = True
 ) -> FloatArray:
     """Conditioning of each passive block, exact wherever it exceeds ``rtol``.
 
-    A QR factorisation (no pivoting) screens the blocks first: the smallest
-    singular value of a square matrix is at most the smallest ``|R_kk|``, and a
-    rank-deficient block has a column in the span of the ones before it, so
-    ``R_kk`` vanishes there. Blocks whose bound is at most ``rtol`` are singular
-    for certain and keep that bound; only the others need an SVD.
+    A QR factorisation (no pivoting, :func:`_r_diagonal`) screens the blocks
+    first: the smallest singular value of a square matrix is at most the
+    smallest ``|R_kk|``, and a rank-deficient block has a column in the span of
+    the ones before it, so ``R_kk`` vanishes there. Blocks whose bound is at
+    most ``rtol`` are singular for certain and keep that bound; only the
+    others need an SVD. With
+    ``screen`` False every block gets its SVD: the same decisions and the same
+    values above ``rtol``, cheaper when most blocks are regular.
     """
     blocks = np.moveaxis(scaled_k[:, passive_sets], 1, 0)  # (m, rows, rows)
     largest = float(np.linalg.norm(scaled_k, ord=2))
     if largest == 0.0:  # no motion at all: every passive set is singular
         return np.zeros(passive_sets.shape[0])
-    r = np.linalg.qr(blocks, mode="r")
-    bound = np.abs(np.diagonal(r, axis1=1, axis2=2)).min(axis=1) / largest
+    if not screen:
+        return np.asarray(np.linalg.svd(blocks, compute_uv=False)[:, -1] / largest)
+    bound = _r_diagonal(blocks).min(axis=1) / largest
     maybe = bound > rtol
     if np.any(maybe):
         bound[maybe] = np.linalg.svd(blocks[maybe], compute_uv=False)[:, -1] / largest
@@ -302,6 +329,10 @@ class SchemeEnumeration:
 MAX_ALL_SUBSETS = 200_000
 #: Passive sets tested per batch (bounds the memory of the batched QR and SVD).
 CHUNK = 4096
+#: Passive sets screened first, to decide whether the screen pays.
+PILOT = 512
+#: The QR screen is kept while at most this fraction of the pilot sets are valid.
+SCREEN_PAYS_BELOW = 0.5
 
 
 def _balanced_passive_sets(limb_sizes: Sequence[int], per_limb: int) -> FloatArray:
@@ -320,12 +351,23 @@ def _balanced_passive_sets(limb_sizes: Sequence[int], per_limb: int) -> FloatArr
 def _chunked_conditioning(scaled_k: FloatArray, passive: FloatArray, rtol: float) -> FloatArray:
     """:func:`_screened_conditioning` over batches of :data:`CHUNK` passive sets.
 
-    Several batches run on threads, one per core: numpy's batched QR and SVD
-    release the GIL, and each batch's result does not depend on the others.
+    Up to one batch is screened at once. Beyond that, the first
+    :data:`PILOT` sets are screened; when more than
+    :data:`SCREEN_PAYS_BELOW` of them turn out valid (the Stewart platform's
+    93 %), the screen costs more than it saves and the other sets go straight
+    to the SVD (the results are the same either way). Their batches run on
+    threads, one per core: numpy's batched QR and SVD release the GIL, and
+    each batch's result does not depend on the others.
     """
-    chunks = [passive[a : a + CHUNK] for a in range(0, passive.shape[0], CHUNK)]
-    parts = _on_threads(lambda c: _screened_conditioning(scaled_k, c, rtol), chunks)
-    return np.concatenate(parts) if parts else np.zeros(0)
+    if passive.shape[0] <= CHUNK:
+        return _screened_conditioning(scaled_k, passive, rtol)
+    first = _screened_conditioning(scaled_k, passive[:PILOT], rtol)
+    screen = float(np.mean(first > rtol)) <= SCREEN_PAYS_BELOW
+    rest = passive[PILOT:]
+    chunks = [rest[a : a + CHUNK] for a in range(0, rest.shape[0], CHUNK)]
+    parts = _on_threads(lambda c: _screened_conditioning(scaled_k, c, rtol, screen=screen),
+                        chunks)
+    return np.concatenate([first, *parts])
 
 
 def _on_threads(

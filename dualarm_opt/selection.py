@@ -27,7 +27,7 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_int, seed_tuple
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
 from dualarm_opt.mechanism import Mechanism
-from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_index
+from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_indices
 from dualarm_opt.screws import (
     InputScheme,
     SchemePathCheck,
@@ -105,7 +105,7 @@ def rank_schemes(
     if not candidates:
         raise InvalidInputError("no candidate schemes to rank")
     _check_tie_rtol(rtol)
-    values = [scheme_index(variances, s) for s in candidates]
+    values = scheme_indices(variances, candidates)
     order = sorted(range(len(candidates)), key=lambda k: (values[k], candidates[k].table_key()))
     groups: list[list[int]] = []
     for k in order:

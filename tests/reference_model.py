@@ -72,6 +72,8 @@ class DualArmRobot:
         self.base_positions_mm = np.array([[0.0, p.l3_mm, 0.0], [0.0, -p.l3_mm, 0.0]])
         #: Grasp offsets of B_1, B_2 from the platform centre, platform frame [mm].
         self.grasp_offsets_mm = np.array([[0.0, p.l2_mm, 0.0], [0.0, -p.l2_mm, 0.0]])
+        #: No prismatic joint: all seven are revolute.
+        self.prismatic = np.zeros(JOINTS_PER_ARM, dtype=bool)
         self._build()
         #: Mapped forms of the functions, built once per size.
         self.mapped = MappedFunctions()

@@ -278,11 +278,14 @@ def test_ik_along_the_built_in_trajectories(capsys) -> None:
     stewart = get_mechanism("stewart")
     lift = get_trajectory(stewart.default_trajectory)
     result = solve_trajectory(make_limb_solvers("ipopt", stewart), lift)
-    assert result.all_success
+    # The QP tracker caps prismatic steps in mm (max_step_mm), not in rad.
+    tracked = solve_trajectory(make_limb_solvers("qp", stewart), lift)
+    assert result.all_success and tracked.all_success
     for i in (0, 10, 20):  # each 6-joint limb has one solution near home: the closed form's
         rotation = Rotation.from_matrix(lift.rotations[i]).as_matrix()
         expected = stewart_closed_configuration(stewart, lift.centres_mm[i], rotation)
         np.testing.assert_allclose(result.q_rad[i], expected, atol=1e-8)
+        np.testing.assert_allclose(tracked.q_rad[i], expected, atol=1e-8)
     code = main(["ik", "--mechanism", "dual-panda", "--json"])
     summary = json.loads(capsys.readouterr().out)
     assert code == 0 and summary["all_success"] and summary["trajectory"] == "panda-arc"

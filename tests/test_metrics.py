@@ -55,3 +55,18 @@ def test_metric_input_errors() -> None:
     t = line([0, 0, 0], [1, 0, 0], n_points=5)
     with pytest.raises(InvalidInputError, match="shape"):
         joint_motion(np.ones((4, 14)), t)
+
+
+def test_vectorised_q_equals_q_per_scheme_bit_for_bit() -> None:
+    from dualarm_opt.metrics import scheme_indices
+    from dualarm_opt.screws import InputScheme
+
+    rng = np.random.default_rng(3)
+    variances = rng.random(14) * 10.0 ** rng.uniform(-6, 6, 14)
+    schemes = [InputScheme(tuple(sorted(rng.choice(14, 8, replace=False) + 1)), 0, PAPER)
+               for _ in range(300)]
+    assert scheme_indices(variances, schemes) == [scheme_index(variances, s) for s in schemes]
+    mixed = [*schemes[:3], InputScheme((1, 2), 0, PAPER)]  # unequal sizes: one by one
+    assert scheme_indices(variances, mixed) == [scheme_index(variances, s) for s in mixed]
+    with pytest.raises(InvalidInputError, match="beyond the 7 variances"):
+        scheme_indices(variances[:7], schemes)

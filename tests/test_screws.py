@@ -149,3 +149,27 @@ def test_check_along_path(paper, random_configurations) -> None:
     assert last.worst_conditioning < 1e-12
     for q in path:
         assert both_wrists_passive not in enumerate_schemes(paper, q).conditioning
+
+
+def test_qr_screen_matches_lapack_and_skipping_it_changes_nothing(paper) -> None:
+    from dualarm_opt.screws import (
+        _passive_sets,
+        _r_diagonal,
+        _screened_conditioning,
+        mechanism_chain,
+    )
+
+    rng = np.random.default_rng(5)
+    blocks = rng.normal(size=(50, 6, 6))
+    blocks[:10, :, 5] = blocks[:10, :, :5] @ rng.normal(size=5)  # rank 5: last column dependent
+    lapack = np.abs(np.diagonal(np.linalg.qr(blocks, mode="r"), axis1=1, axis2=2))
+    np.testing.assert_allclose(_r_diagonal(blocks), lapack, rtol=1e-10, atol=1e-12)
+    assert _r_diagonal(blocks)[:10].min(axis=1).max() < 1e-12
+    chain = mechanism_chain(paper, paper.configuration("paper-initial"))
+    scaled = scale_twists(chain.loop_closure_matrix, chain.length_mm)
+    passive = _passive_sets(14, 6)
+    screened = _screened_conditioning(scaled, passive, 1e-8)
+    exact = _screened_conditioning(scaled, passive, 1e-8, screen=False)
+    np.testing.assert_array_equal(screened > 1e-8, exact > 1e-8)
+    np.testing.assert_array_equal(screened[screened > 1e-8], exact[exact > 1e-8])
+    assert (exact > 1e-8).sum() == 152

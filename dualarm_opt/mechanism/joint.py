@@ -113,9 +113,29 @@ class Joint:
 
 
 def rotation_about(axis: ca.DM, angle: ca.SX) -> ca.SX:
-    """Rodrigues' formula: the rotation by ``angle`` [rad] about the unit ``axis``."""
-    k = ca.skew(axis)
-    return ca.SX.eye(3) + ca.sin(angle) * k + (1 - ca.cos(angle)) * (k @ k)
+    """The rotation by ``angle`` [rad] about the unit ``axis``: ``c I + s [a]x + (1 - c) a a^T``.
+
+    Written entry by entry so that the numeric zeros and ones of the axis drop
+    out: about a coordinate axis it is the elementary rotation, with exact
+    ones and ``cos``/``sin`` entries and no ``1 - (1 - c)`` terms.
+    """
+    a = np.asarray(ca.DM(axis), dtype=float).ravel()
+    c, s = ca.cos(angle), ca.sin(angle)
+    cross = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    out = ca.SX.zeros(3, 3)
+    for i in range(3):
+        for j in range(3):
+            outer = a[i] * a[j]
+            if i == j and outer == 1.0:
+                out[i, j] = 1.0
+                continue
+            entry = c if i == j else ca.SX(0)
+            if cross[i, j] != 0.0:
+                entry = entry + cross[i, j] * s
+            if outer != 0.0:
+                entry = entry + outer * (1 - c)
+            out[i, j] = entry
+    return out
 
 
 def transform_from(xyz: FloatArray, rotation: FloatArray) -> FloatArray:

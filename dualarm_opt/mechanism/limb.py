@@ -9,7 +9,7 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import InvalidParameterError
-from dualarm_opt.mechanism.joint import Joint
+from dualarm_opt.mechanism.joint import Joint, rotation_about
 
 #: Independent joints a limb needs to reach a full 6-D pose.
 MIN_INDEPENDENT = 6
@@ -133,18 +133,44 @@ class Limb:
         ``multiplier * q_master + offset``, so derivatives flow to the master
         through the chain rule. The poses are in the world frame, or in the
         limb's base frame when ``in_world`` is False.
+
+        Consecutive rotations about one axis, with only a translation between
+        them, are merged: ``R(a, x) Trans(p) R(a, y) = Trans(R(a, x) p) R(a, x + y)``.
+        A parallelogram (a revolute and a mimic of it with multiplier -1) then
+        costs one translation instead of two rotations that cancel, and the
+        expressions stay about as short as a hand-written closed form.
         """
         index = {j.name: k for k, j in enumerate(self.independent_joints)}
         transform = ca.SX(ca.DM(self.base)) if in_world else ca.SX.eye(4)
         out = [transform]
+        axis: FloatArray | None = None  # a rotation about ``axis`` by ``angle`` not yet applied
+        angle: ca.SX = ca.SX(0)
         for joint in self.joints:
-            if joint.mimic is not None:
-                value = joint.mimic.multiplier * q[index[joint.mimic.master]] + joint.mimic.offset
+            value = self._value(joint, q, index)
+            turns = joint.kind in ("revolute", "continuous")
+            if (axis is not None and turns and np.array_equal(joint.axis, axis)
+                    and np.array_equal(joint.origin[:3, :3], np.eye(3))):
+                shift = rotation_about(ca.DM(axis), angle) @ ca.DM(joint.origin[:3, 3])
+                transform = transform @ _translation(shift)
+                angle = angle + value
             else:
-                value = q[index[joint.name]] if joint.independent else ca.SX(0)
-            transform = transform @ joint.transform(value)
-            out.append(transform)
+                if axis is not None:
+                    transform = transform @ _rotation(axis, angle)
+                    axis = None
+                if turns:
+                    transform = transform @ ca.SX(ca.DM(joint.origin))
+                    axis, angle = joint.axis, value
+                else:
+                    transform = transform @ joint.transform(value)
+            out.append(transform if axis is None else transform @ _rotation(axis, angle))
         return out
+
+    @staticmethod
+    def _value(joint: Joint, q: ca.SX, index: dict[str, int]) -> ca.SX:
+        """The joint's value: its own variable, its master's through the mimic, or 0."""
+        if joint.mimic is not None:
+            return joint.mimic.multiplier * q[index[joint.mimic.master]] + joint.mimic.offset
+        return q[index[joint.name]] if joint.independent else ca.SX(0)
 
     def tip_pose(self, q: ca.SX, *, in_world: bool = True) -> tuple[ca.SX, ca.SX]:
         """Symbolic tip position (3,) [mm] and rotation (3, 3), world or base frame.
@@ -153,3 +179,17 @@ class Limb:
         """
         tip = self.frames(q, in_world=in_world)[-1]
         return tip[:3, 3], tip[:3, :3]
+
+
+def _rotation(axis: FloatArray, angle: ca.SX) -> ca.SX:
+    """Symbolic homogeneous rotation (4, 4) by ``angle`` [rad] about the unit ``axis``."""
+    out = ca.SX.eye(4)
+    out[:3, :3] = rotation_about(ca.DM(axis), angle)
+    return out
+
+
+def _translation(shift: ca.SX) -> ca.SX:
+    """Symbolic homogeneous translation (4, 4) by ``shift`` [mm]."""
+    out = ca.SX.eye(4)
+    out[:3, 3] = shift
+    return out

@@ -49,6 +49,10 @@ class ArmModel(Protocol):
         """Upper limits [rad] or [mm], shape (arm_joints,)."""
 
     @property
+    def prismatic(self) -> np.ndarray[Any, np.dtype[np.bool_]]:
+        """Per joint, whether it is prismatic (its values in mm, not rad)."""
+
+    @property
     def characteristic_length_mm(self) -> float:
         """Length that scales position errors against orientation errors [mm]."""
 

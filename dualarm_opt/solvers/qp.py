@@ -3,14 +3,16 @@
 Each step solves::
 
     minimise   |J du - e|^2 + damping |du|^2
-    subject to (q_lower - q) / s <= du <= (q_upper - q) / s,  |du| <= step_cap
+    subject to (q_lower - q) / s <= du <= (q_upper - q) / s,  |du_j| <= step_cap_j / s
 
-for the normalised increment du = dq / s, where e is the pose error (position
-scaled by the characteristic length, rotation vector of R_target R^T) and
-``s = |e|``. Normalising keeps the QP data of order one however small the error
-gets, so the tracker converges to the same tolerance as IPOPT. The problem is
-a parametrised cvxpy problem (DPP), built once per robot and re-solved with
-new parameter values.
+for the normalised increment du = dq / (s d), where e is the pose error
+(position scaled by the characteristic length L, rotation vector of
+R_target R^T), ``s = |e|`` and d is 1 for a revolute joint [rad] and L for a
+prismatic one [mm], so that every column of J has the same scale.
+Normalising keeps the QP data of order one however small the error gets, so
+the tracker converges to the same tolerance as IPOPT. The problem is a
+parametrised cvxpy problem (DPP), built once per limb model and re-solved
+with new parameter values.
 """
 
 from __future__ import annotations
@@ -37,7 +39,9 @@ class QpSolver(IKSolver):
     damping
         Weight of ``|du|^2``; smaller converges faster near the target.
     max_step_rad
-        Largest joint increment per step [rad].
+        Largest increment of a revolute joint per step [rad].
+    max_step_mm
+        Largest increment of a prismatic joint per step [mm].
     max_iterations
         Step cap.
     solver
@@ -56,6 +60,7 @@ class QpSolver(IKSolver):
         *,
         damping: float = 1e-4,
         max_step_rad: float = 0.2,
+        max_step_mm: float = 50.0,
         max_iterations: int = 60,
         solver: str = "CLARABEL",
         **tolerances: float,
@@ -63,6 +68,12 @@ class QpSolver(IKSolver):
         super().__init__(robot, **tolerances)
         self.damping = positive_float("damping", damping)
         self.max_step_rad = positive_float("max_step_rad", max_step_rad)
+        self.max_step_mm = positive_float("max_step_mm", max_step_mm)
+        #: Per joint, the largest increment per step [rad] or [mm].
+        prismatic = np.asarray(robot.prismatic, dtype=bool)
+        self._step_caps = np.where(prismatic, self.max_step_mm, self.max_step_rad)
+        #: Per joint, the unit of the increment: 1 rad, or L mm for a prismatic joint.
+        self._units = np.where(prismatic, robot.characteristic_length_mm, 1.0)
         self.max_iterations = positive_int("max_iterations", max_iterations)
         if solver not in cp.installed_solvers():
             raise UnknownNameError("cvxpy QP back-end", str(solver), cp.installed_solvers())
@@ -83,7 +94,8 @@ class QpSolver(IKSolver):
     def options(self) -> dict[str, Any]:
         """Settings for reports."""
         return {**super().options(), "damping": self.damping, "max_step_rad": self.max_step_rad,
-                "max_iterations": self.max_iterations, "solver": self.solver}
+                "max_step_mm": self.max_step_mm, "max_iterations": self.max_iterations,
+                "solver": self.solver}
 
     def _pose_error(self, q: FloatArray, position_mm: FloatArray,
                     rotation: FloatArray) -> tuple[FloatArray, float, float]:
@@ -105,16 +117,18 @@ class QpSolver(IKSolver):
                 break
             jp, jw = self.robot.jacobian_function(q)
             scale = float(np.linalg.norm(error))
-            cap = min(self.max_step_rad / scale, self._normalised_cap)
-            self._jacobian.value = np.vstack([np.asarray(jp) / self._length, np.asarray(jw)])
+            units = scale * self._units
+            cap = np.minimum(self._step_caps / units, self._normalised_cap)
+            jacobian = np.vstack([np.asarray(jp) / self._length, np.asarray(jw)])
+            self._jacobian.value = jacobian * self._units
             self._error.value = error / scale
-            self._lower.value = np.maximum((lower - q) / scale, -cap)
-            self._upper.value = np.minimum((upper - q) / scale, cap)
+            self._lower.value = np.maximum((lower - q) / units, -cap)
+            self._upper.value = np.minimum((upper - q) / units, cap)
             self._problem.solve(solver=self.solver)
             solved = self._problem.status in ("optimal", "optimal_inaccurate")
             if self._du.value is None or not solved:
                 return RawSolution(q, step, f"QP {self._problem.status} at step {step}")
-            q = np.clip(q + scale * np.asarray(self._du.value), lower, upper)
+            q = np.clip(q + units * np.asarray(self._du.value), lower, upper)
         return RawSolution(
             q, self.max_iterations,
             f"no convergence in {self.max_iterations} steps "
