@@ -79,16 +79,6 @@ class DualArmRobot:
         self.mapped = MappedFunctions()
 
     @property
-    def n_joints(self) -> int:
-        """Joints of the closed chain (14)."""
-        return N_JOINTS
-
-    @property
-    def limb_slices(self) -> tuple[slice, ...]:
-        """Where each arm's joints sit in the 14-joint vector."""
-        return tuple(slice(a * JOINTS_PER_ARM, (a + 1) * JOINTS_PER_ARM) for a in range(N_ARMS))
-
-    @property
     def arm_joints(self) -> int:
         """Joints of one arm (7); the IK solvers solve either arm in its base frame."""
         return JOINTS_PER_ARM
@@ -206,12 +196,6 @@ class DualArmRobot:
         ``(0; direction)`` [mm/rad] for the parallelogram joints.
         """
         return np.asarray(self.twists_function(as_array(q, (N_JOINTS,), "q")))
-
-    def twists_many(self, q: ArrayLike) -> FloatArray:
-        """Vectorised :meth:`twists`: shape (n, 14) [rad] in, (n, 6, 14) out."""
-        qs = as_array(q, (-1, N_JOINTS), "q")
-        out = np.asarray(self.mapped(self.twists_function, qs.shape[0])(qs.T))
-        return np.ascontiguousarray(out.reshape(6, qs.shape[0], N_JOINTS).transpose(1, 0, 2))
 
     # ------------------------------------------------------------- closure
     def tool_targets(

@@ -248,19 +248,22 @@ def test_panda_urdf_against_yourdfpy() -> None:
         np.testing.assert_allclose(rotations[0], reference[:3, :3], atol=1e-12)
 
 
-def test_ipopt_on_the_paper_mechanism_follows_the_closed_form_paths(reference, paper) -> None:
-    """The chain-of-transforms arm against an IPOPT solver built on the closed-form arm."""
+def test_ipopt_on_the_paper_mechanism_follows_the_closed_form_paths(reference, paper,
+                                                                    paper_file) -> None:
+    """The chain-of-transforms arms (Python and URDF) against IPOPT on the closed-form arm."""
     from dualarm_opt import make_solver, paper_trajectory, solve_trajectory
     from dualarm_opt.solvers import LimbSolvers, make_limb_solvers
 
-    solvers = make_limb_solvers("ipopt", paper)
     closed_form = make_solver("ipopt", reference)
-    for traj in ("z0", "z1000"):
-        trajectory = paper_trajectory(traj)
-        closed = solve_trajectory(LimbSolvers(paper, (closed_form, closed_form)), trajectory)
-        limbs = solve_trajectory(solvers, trajectory)
-        np.testing.assert_allclose(limbs.q_rad, closed.q_rad, atol=1e-8)
-        assert limbs.all_success and limbs.closure_gap_mm.max() < 1e-9
+    for mechanism in (paper, paper_file):
+        solvers = make_limb_solvers("ipopt", mechanism)
+        for traj in ("z0", "z1000"):
+            trajectory = paper_trajectory(traj)
+            closed = solve_trajectory(LimbSolvers(paper, (closed_form, closed_form)),
+                                      trajectory)
+            limbs = solve_trajectory(solvers, trajectory)
+            np.testing.assert_allclose(limbs.q_rad, closed.q_rad, atol=1e-8)
+            assert limbs.all_success and limbs.closure_gap_mm.max() < 1e-9
 
 
 def test_ik_along_the_built_in_trajectories(capsys) -> None:
