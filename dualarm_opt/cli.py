@@ -46,8 +46,10 @@ from dualarm_opt.solvers import (
     SOLVERS,
     TrajectoryIKResult,
     make_limb_solvers,
+    make_solver,
     solve_trajectory,
 )
+from dualarm_opt.solvers.solve_rate import limb_index, measure_solve_rate, summary_lines
 from dualarm_opt.study import csv_text, error_rows, joint_rows, run_paper_study
 from dualarm_opt.trajectory import (
     MIN_POINTS,
@@ -351,6 +353,22 @@ def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
     return {"pso": pso} if pso else {}
 
 
+def _cmd_solve_rate(args: argparse.Namespace) -> int:
+    out = check_output_file(args.out, force=args.force) if args.out else None
+    mechanism = get_mechanism(args.mechanism)
+    limb_index(mechanism, args.limb)  # an unknown limb fails before anything is built
+    options = {"budget_ms": args.budget_ms} if args.solver == "ipopt" else {}
+    with progress_bar(args.n, f"{args.solver} solve rate") as step:
+        result = measure_solve_rate(
+            mechanism, lambda model: make_solver(args.solver, model, **options),
+            limb=args.limb, n=args.n, seed=args.seed, progress=step)
+    if out is not None:
+        write_atomic(out, csv_text(result.rows()))
+    summary = result.summary()
+    print(json.dumps(summary, indent=2) if args.json else "\n".join(summary_lines(summary)))
+    return 0
+
+
 def _cmd_select(args: argparse.Namespace) -> int:
     mechanism = get_mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, DIFFERENCES["forward"])
@@ -510,6 +528,23 @@ def build_parser() -> argparse.ArgumentParser:
                     help="add each point's pose errors and closure gap to --out")
     ik.add_argument("--force", action="store_true", help="overwrite an existing --out file")
     ik.set_defaults(func=_cmd_ik)
+
+    rate = _command(sub, "solve-rate", "Measure a solver's cold-start solve rate on random "
+                    "reachable targets of one limb.",
+                    "dualarm-opt solve-rate --mechanism dual-panda --n 1000 --json")
+    _mechanism_argument(rate)
+    rate.add_argument("--limb", help="the limb's name (default: the first limb)")
+    rate.add_argument("--solver", default="ipopt", choices=sorted(SOLVERS),
+                      help="IK solver (default ipopt)")
+    rate.add_argument("--n", type=_int_in(1), default=10_000,
+                      help="number of random targets (default 10000)")
+    rate.add_argument("--seed", type=_int_in(0), default=0, help="seed of the targets")
+    rate.add_argument("--budget-ms", type=_positive_float, default=50.0,
+                      help="ipopt's cold-start time budget per target [ms] (default 50)")
+    rate.add_argument("--json", action="store_true", help="print the summary as JSON")
+    rate.add_argument("--out", metavar="FILE.csv", help="write one row per target")
+    rate.add_argument("--force", action="store_true", help="overwrite an existing --out file")
+    rate.set_defaults(func=_cmd_solve_rate)
 
     select = _command(sub, "select", "Rank the candidate schemes by Q along a trajectory, "
                       "under each solver.", "dualarm-opt select --trajectory z1000 "

@@ -262,7 +262,7 @@ def test_ipopt_on_the_paper_mechanism_follows_the_closed_form_paths(reference, p
             closed = solve_trajectory(LimbSolvers(paper, (closed_form, closed_form)),
                                       trajectory)
             limbs = solve_trajectory(solvers, trajectory)
-            np.testing.assert_allclose(limbs.q_rad, closed.q_rad, atol=1e-8)
+            np.testing.assert_allclose(limbs.q_rad, closed.q_rad, atol=1e-10)
             assert limbs.all_success and limbs.closure_gap_mm.max() < 1e-9
 
 
@@ -333,3 +333,19 @@ def test_selection_on_a_mechanism_does_not_depend_on_the_workers() -> None:
         per_point = [enumerate_schemes(panda, q).conditioning[check.scheme]
                      for q in serial.selections["ipopt"].ik.q_rad]
         assert check.worst_conditioning == pytest.approx(min(per_point), rel=1e-9)
+
+
+def test_joint_origins_snap_rounding_noise_to_exact_zeros_and_ones() -> None:
+    from scipy.spatial.transform import Rotation
+
+    from dualarm_opt.mechanism import Joint
+    from dualarm_opt.mechanism.joint import transform_from
+
+    noisy = Rotation.from_euler("xyz", [np.pi / 2, 0.0, np.pi]).as_matrix()
+    assert 0 < np.abs(noisy[np.abs(noisy) < 0.5]).max() < 1e-15  # URDF rpy gives 6e-17, not 0
+    joint = Joint("j", "revolute", transform_from(np.array([1.0, 2.0, 3.0]), noisy),
+                  np.array([0.0, 0.0, 1.0]), -1.0, 1.0)
+    rotation = joint.origin[:3, :3]
+    assert set(np.unique(rotation).tolist()) <= {-1.0, 0.0, 1.0}
+    np.testing.assert_allclose(rotation, noisy, atol=1e-15)
+    np.testing.assert_array_equal(joint.origin[:3, 3], [1.0, 2.0, 3.0])

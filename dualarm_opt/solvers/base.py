@@ -132,6 +132,8 @@ class IKSolver(ABC):
 
     #: Registry name of the solver.
     name: ClassVar[str]
+    #: Whether a cold start searches beyond ``q_ref`` (see :meth:`solve_many`).
+    searches: ClassVar[bool] = False
     default_position_tol_mm: ClassVar[float] = EXACT_POSITION_TOL_MM
     default_orientation_tol_rad: ClassVar[float] = EXACT_ORIENTATION_TOL_RAD
 
@@ -185,12 +187,15 @@ class IKSolver(ABC):
 
     def _solve_many(
         self, positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray,
-        seeds: Sequence[int],
+        seeds: Sequence[int], *, cold: bool = False,
     ) -> tuple[list[RawSolution], float]:
         """Solve several independent limbs; return the solutions and the time [s].
 
         The default solves one limb after the other; a back-end may solve them in
         one problem. The time is shared equally between the limbs in the results.
+        ``cold`` says that ``q_refs`` are no warm starts (a single pose, or a
+        trajectory's first point): a back-end may then search further (the
+        default ignores it).
         """
         start = time.perf_counter()
         raws = [
@@ -201,7 +206,7 @@ class IKSolver(ABC):
 
     def solve_many(
         self, positions_mm: ArrayLike, rotations: ArrayLike, q_refs: ArrayLike,
-        *, seeds: Sequence[int] | None = None,
+        *, seeds: Sequence[int] | None = None, cold: bool = True,
     ) -> list[IKResult]:
         """Solve the IK of ``k`` limbs of this chain at once, each in its own base frame.
 
@@ -214,7 +219,13 @@ class IKSolver(ABC):
         q_refs
             Reference configurations, shape (k, n) [rad] or [mm]; clipped into the limits.
         seeds
-            One seed per limb for the stochastic solvers (default 0, 1, ...).
+            One seed per limb for the stochastic solvers and the restart
+            search (default 0, 1, ...).
+        cold
+            The references are no warm starts (default): a solver with a
+            restart search (``ipopt``) searches for the pose from seeded random
+            in-limit starts too. Trajectory tracking passes False after the
+            first point, where the previous point's solution is the start.
         """
         p = as_array(positions_mm, (-1, 3), "target positions")
         k = p.shape[0]
@@ -231,7 +242,7 @@ class IKSolver(ABC):
             as_array(q_refs, (k, self.robot.arm_joints), "q_ref"),
             self.robot.lower_limits_rad, self.robot.upper_limits_rad,
         )
-        raws, elapsed = self._solve_many(p, r, refs, seeds)
+        raws, elapsed = self._solve_many(p, r, refs, seeds, cold=cold)
         results = []
         for raw, p_i, r_i in zip(raws, p, r, strict=True):
             q = np.clip(raw.q_rad, self.robot.lower_limits_rad, self.robot.upper_limits_rad)
@@ -404,7 +415,10 @@ def solve_trajectory(
         The platform trajectory.
     q_start
         Reference for the first point, every independent joint [rad] or [mm];
-        default the mechanism's home configuration.
+        default the mechanism's home configuration. The first point is
+        warm-started from it; a limb that misses the pose from there is solved
+        from a cold start (the ``ipopt`` restart search), so a trajectory may
+        start anywhere the limbs can reach.
     seed
         Base seed; point i of limb a uses a seed derived from (seed, i, a).
     raise_on_failure
@@ -447,9 +461,11 @@ def _track(
 
     ``groups`` pairs each solver with the limbs it solves (together, in one
     :meth:`IKSolver.solve_many` call per point); ``names`` names the limbs in
-    errors. Returns the joints (n, sum of
-    the limbs' joints) and, per point and limb, the errors, success,
-    iterations, times and status texts.
+    errors. At the first point a limb whose warm start from ``start`` misses
+    the pose is solved again from a cold start (a solver that
+    :attr:`~IKSolver.searches`). Returns the joints (n, sum of the limbs'
+    joints) and, per point and limb, the errors, success, iterations, times
+    and status texts.
     """
     seed = positive_int("seed", seed, minimum=0)
     n, k = targets_p.shape[:2]
@@ -464,9 +480,16 @@ def _track(
     ref = [np.array(q_limb, dtype=float) for q_limb in start]
     for i in range(n):
         for solver, limbs in groups:
-            results = solver.solve_many(targets_p[i, limbs], targets_r[i, limbs],
-                                        np.array([ref[a] for a in limbs]),
-                                        seeds=seeds[i, limbs].tolist())
+            refs = np.array([ref[a] for a in limbs])
+            results = solver.solve_many(targets_p[i, limbs], targets_r[i, limbs], refs,
+                                        seeds=seeds[i, limbs].tolist(), cold=False)
+            missed = [k for k, r in enumerate(results) if not r.success]
+            if i == 0 and missed and solver.searches:  # no warm start: search from cold
+                picked = [limbs[k] for k in missed]
+                found = solver.solve_many(targets_p[i, picked], targets_r[i, picked],
+                                          refs[missed], seeds=seeds[i, picked].tolist())
+                for k, result in zip(missed, found, strict=True):
+                    results[k] = result
             for limb, result in zip(limbs, results, strict=True):
                 q[i, offsets[limb] : offsets[limb + 1]] = result.q_rad
                 pos_err[i, limb] = result.position_error_mm

@@ -6,10 +6,17 @@ The problem::
     subject to p(q) = p_target,  skew(R_target^T R(q)) = 0,  limits on q
 
 The target and ``q_ref`` are parameters of one NLP, so every solve reuses the
-same compiled problem with exact derivatives, warm-started from ``q_ref``.
-The skew-part constraint vanishes at the target and at half-turns from it;
-the true geodesic error is checked after every solve, so a half-turn is
-reported as a failure, never returned as a solution.
+same compiled problem with exact derivatives. Along a trajectory each point
+is warm-started from ``q_ref``, the previous point's solution. The skew-part
+constraint vanishes at the target and at half-turns from it, so a cold start
+(a single pose, or a trajectory's first point) first searches for a start on
+the right branch: batched damped least squares on the log-map error from
+``q_ref`` and seeded random in-limit starts
+(:class:`~dualarm_opt.solvers.restarts.RestartSearch`), within a time
+budget. The start that reached the pose nearest to ``q_ref`` is then polished
+by the NLP above from that start, which moves it along the solution set to a
+local minimiser of ``|q - q_ref|``. The true geodesic error is checked after
+every solve, so a half turn is never returned as a solution.
 """
 
 from __future__ import annotations
@@ -23,7 +30,13 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
-from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
+from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution, rotation_angles
+from dualarm_opt.solvers.restarts import RestartSearch
+
+#: A cold-start find this close to ``q_ref`` [rad] is always polished by the NLP (a few
+#: iterations from there), so that a target near the reference gets the local nearest
+#: solution, as a warm start would.
+NEAR_RAD = 0.5
 
 
 class IpoptSolver(IKSolver):
@@ -39,11 +52,21 @@ class IpoptSolver(IKSolver):
         IPOPT convergence tolerance.
     verbose
         Print IPOPT's log.
+    budget_ms
+        Time budget of a cold start [ms]: the restart search stops when it
+        runs out, and a target with no solution found fails then.
+    batch_size
+        Starts per batch of the restart search.
+    polish
+        After a cold start, always move the solution found along the solution
+        set to a local minimiser of ``|q - q_ref|`` with the NLP (about 2-3 ms
+        more); without it, only finds within :data:`NEAR_RAD` of ``q_ref`` are.
     **tolerances
         ``position_tol_mm``, ``orientation_tol_rad`` of :class:`IKSolver`.
     """
 
     name = "ipopt"
+    searches = True
 
     def __init__(
         self,
@@ -52,12 +75,18 @@ class IpoptSolver(IKSolver):
         max_iter: int = 200,
         tol: float = 1e-14,
         verbose: bool = False,
+        budget_ms: float = 50.0,
+        batch_size: int = 8,
+        polish: bool = False,
         **tolerances: float,
     ) -> None:
         super().__init__(robot, **tolerances)
         self.max_iter = positive_int("max_iter", max_iter)
         self.tol = positive_float("tol", tol)
         self.verbose = bool(verbose)
+        self.budget_ms = positive_float("budget_ms", budget_ms)
+        self.polish = bool(polish)
+        self._search = RestartSearch(robot, batch_size=positive_int("batch_size", batch_size))
         self._nlps: dict[int, ca.Function] = {}
         self._nlp_for(1)  # problems of several limbs of this chain are built when first used
 
@@ -108,7 +137,9 @@ class IpoptSolver(IKSolver):
 
     def options(self) -> dict[str, Any]:
         """Settings for reports."""
-        return {**super().options(), "max_iter": self.max_iter, "tol": self.tol}
+        return {**super().options(), "max_iter": self.max_iter, "tol": self.tol,
+                "budget_ms": self.budget_ms, "batch_size": self._search.batch_size,
+                "polish": self.polish}
 
     def _solve(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
@@ -116,34 +147,72 @@ class IpoptSolver(IKSolver):
         raws, _ = self._solve_many(position_mm[None], rotation[None], q_ref[None], [seed])
         return raws[0]
 
+    def _run(self, params: FloatArray, x0: FloatArray, k: int) -> tuple[FloatArray, Any]:
+        """One call of the NLP of ``k`` limbs from ``x0``: the joints (k, n) and the stats."""
+        nlp = self._nlp_for(k)
+        out = nlp(x0=x0.ravel(), p=params, lbx=np.tile(self.robot.lower_limits_rad, k),
+                  ubx=np.tile(self.robot.upper_limits_rad, k), lbg=0.0, ubg=0.0)
+        return np.asarray(out["x"]).reshape(k, self.robot.arm_joints), nlp.stats()
+
     def _solve_many(
         self, positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray,
-        seeds: Sequence[int],
+        seeds: Sequence[int], *, cold: bool = False,
     ) -> tuple[list[RawSolution], float]:
-        """Solve all arms in one NLP: the problems are independent, the call is shared.
+        """Solve all limbs in one NLP warm-started from ``q_refs``, or each from a cold start.
 
-        If the joint NLP fails, each arm is solved on its own, so that one arm's
-        unreachable target does not mark the other arm as failed.
+        If the joint NLP fails, each limb is solved on its own, so that one
+        limb's unreachable target does not mark the other limbs as failed.
         """
+        if cold:
+            start = time.perf_counter()
+            raws = [self._cold(p, r, q, s)
+                    for p, r, q, s in zip(positions_mm, rotations, q_refs, seeds, strict=True)]
+            return raws, time.perf_counter() - start
         k = positions_mm.shape[0]
-        nlp = self._nlp_for(k)
-        params = np.concatenate(
-            [np.concatenate([p, r.ravel(), q]) for p, r, q in
-             zip(positions_mm, rotations, q_refs, strict=True)]
-        )
+        self._nlp_for(k)  # built before the clock starts
+        params = _parameters(positions_mm, rotations, q_refs)
         start = time.perf_counter()
-        out = nlp(x0=q_refs.ravel(), p=params, lbx=np.tile(self.robot.lower_limits_rad, k),
-                  ubx=np.tile(self.robot.upper_limits_rad, k), lbg=0.0, ubg=0.0)
+        q, stats = self._run(params, q_refs, k)
         elapsed = time.perf_counter() - start
-        stats = nlp.stats()
         if k > 1 and not stats["success"]:
-            separate = [self._solve_many(p[None], r[None], q[None], [s])
-                        for p, r, q, s in zip(positions_mm, rotations, q_refs, seeds, strict=True)]
+            separate = [self._solve_many(p[None], r[None], q_ref[None], [s])
+                        for p, r, q_ref, s in zip(positions_mm, rotations, q_refs, seeds,
+                                                  strict=True)]
             return [raws[0] for raws, _ in separate], elapsed + sum(t for _, t in separate)
-        q = np.asarray(out["x"]).reshape(k, self.robot.arm_joints)
-        raw = [
-            RawSolution(q_i, int(stats.get("iter_count", 0)),
-                        str(stats["return_status"]))
-            for q_i in q
-        ]
+        raw = [RawSolution(q_i, int(stats.get("iter_count", 0)), str(stats["return_status"]))
+               for q_i in q]
         return raw, elapsed
+
+    def _cold(
+        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, seed: int
+    ) -> RawSolution:
+        """Restart search within the budget; with ``polish``, the NLP from the nearest find."""
+        deadline = time.perf_counter() + self.budget_ms / 1e3
+        found = self._search.search(position_mm, rotation, q_ref, np.random.default_rng(seed),
+                                    deadline, self.position_tol_mm, self.orientation_tol_rad)
+        if not found.solutions:
+            return RawSolution(q_ref, found.steps, "no solution within the joint limits found "
+                               f"in {self.budget_ms:g} ms ({found.starts} starts)")
+        best = found.solutions[0]
+        head = (f"restart search: {len(found.solutions)} of {found.starts} starts reached the "
+                f"pose in {found.steps} steps")
+        near = np.linalg.norm(best - q_ref) <= NEAR_RAD
+        if not (self.polish or near) or time.perf_counter() >= deadline:
+            return RawSolution(best, found.steps, head)
+        params = _parameters(position_mm[None], rotation[None], q_ref[None])
+        polished, stats = self._run(params, best, 1)
+        q = polished[0]
+        p, r = self.robot.arm_fk(q)
+        reached = (np.linalg.norm(p - position_mm) <= self.position_tol_mm and
+                   rotation_angles(r[None], rotation[None])[0] <= self.orientation_tol_rad)
+        steps = found.steps + int(stats.get("iter_count", 0))
+        if reached and np.linalg.norm(q - q_ref) < np.linalg.norm(best - q_ref):
+            return RawSolution(q, steps, f"{head}; polished ({stats['return_status']})")
+        return RawSolution(best, steps, f"{head}; polishing brought it no nearer "
+                                        f"({stats['return_status']})")
+
+
+def _parameters(positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray) -> FloatArray:
+    """The NLP's parameter vector: per limb the target position, rotation and ``q_ref``."""
+    return np.concatenate([np.concatenate([p, r.ravel(), q]) for p, r, q in
+                           zip(positions_mm, rotations, q_refs, strict=True)])

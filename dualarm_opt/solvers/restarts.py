@@ -1,0 +1,188 @@
+"""Cold-start search: damped least squares from seeded random in-limit starts, batched.
+
+In the spirit of TRAC-IK: when no good start is known, many starts are tried
+until one reaches the pose or a time budget runs out. Each batch holds the
+reference configuration (first batch only) and seeded random configurations
+drawn uniformly within the limits; all of them take damped least-squares
+(Levenberg-Marquardt) steps together, one CasADi call per step for the whole
+batch. The error is the position error over the characteristic length and
+the rotation vector (log map) of ``R_target R^T``: unlike the skew part of
+``R_target^T R``, it vanishes only at the target orientation, never at a
+half turn. The steps are damped (``lambda = 0.002 |e|^2 + 1e-6``), clipped
+to the joint limits, and a joint at a limit that the step would push out is
+held there (an active set), so that the others take over.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import casadi as ca
+import numpy as np
+
+from dualarm_opt.arrays import FloatArray
+from dualarm_opt.kinematics import BatchEvaluator
+
+if TYPE_CHECKING:
+    from dualarm_opt.solvers.base import ArmModel
+
+#: Damping ``lambda = DAMPING_SCALE |e|^2 + DAMPING_BIAS`` of the least-squares steps
+#: (e: the scaled pose error). Chosen on 300-400 random targets per built-in limb:
+#: Sugihara's 0.5 and 1e-3 damp the far steps so much that 11 % of the Panda's targets were
+#: not found in 50 ms; a bias of 1e-6 still left near-singular targets (a paper wrist at
+#: t6 = 0) converging linearly. Near a solution lambda is then about 1e-9, so the steps are
+#: Gauss-Newton steps; far from it the damping and the clipping to the limits keep them
+#: bounded.
+DAMPING_SCALE = 0.002
+DAMPING_BIAS = 1e-9
+#: Steps a batch goes on after its first start reaches the pose, so others can too.
+EXTRA_STEPS = 3
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """What a restart search found.
+
+    Attributes
+    ----------
+    solutions
+        Configurations that reach the pose within the tolerances, nearest to
+        the reference first [rad] or [mm].
+    starts
+        Starts tried.
+    batches
+        Batches run.
+    steps
+        Least-squares steps taken (each for a whole batch).
+    timed_out
+        Whether the budget ran out before a solution was found.
+    """
+
+    solutions: tuple[FloatArray, ...]
+    starts: int
+    batches: int
+    steps: int
+    timed_out: bool
+
+
+class RestartSearch:
+    """Batched damped least squares for one limb model, built once, run many times.
+
+    Parameters
+    ----------
+    robot
+        The limb model (FK and Jacobian as CasADi functions).
+    batch_size
+        Starts per batch.
+    max_steps
+        Steps per batch.
+    """
+
+    def __init__(self, robot: ArmModel, *, batch_size: int = 8, max_steps: int = 20) -> None:
+        self.robot = robot
+        self.batch_size = batch_size
+        self.max_steps = max_steps
+        self._step = BatchEvaluator(_step_function(robot), batch_size)
+
+    def search(
+        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
+        rng: np.random.Generator, deadline_s: float, position_tol_mm: float,
+        orientation_tol_rad: float,
+    ) -> SearchResult:
+        """Run batches until one reaches the pose or ``time.perf_counter()`` passes the deadline.
+
+        The batch in which the first solution appears runs :data:`EXTRA_STEPS`
+        more steps, so that the starts of it that are about to converge are
+        compared too; the solutions are returned nearest to ``q_ref`` first.
+        """
+        lower, upper = self.robot.lower_limits_rad, self.robot.upper_limits_rad
+        n = self.robot.arm_joints
+        starts = batches = steps = 0
+        while True:
+            q = rng.uniform(lower, upper, (self.batch_size, n))
+            if batches == 0:
+                q[0] = q_ref
+            batches += 1
+            starts += self.batch_size
+            reached, taken = self._run(q, position_mm, rotation, deadline_s, position_tol_mm,
+                                       orientation_tol_rad)
+            steps += taken
+            if reached.any():
+                found = q[reached]
+                order = np.argsort(np.linalg.norm(found - q_ref, axis=1), kind="stable")
+                return SearchResult(tuple(found[order]), starts, batches, steps, False)
+            if time.perf_counter() >= deadline_s:
+                return SearchResult((), starts, batches, steps, True)
+
+    def _run(
+        self, q: FloatArray, position_mm: FloatArray, rotation: FloatArray, deadline_s: float,
+        position_tol_mm: float, orientation_tol_rad: float,
+    ) -> tuple[np.ndarray, int]:
+        """Step every start of the batch; which reached the pose (their ``q`` in place), steps."""
+        n = q.shape[1]
+        state = np.concatenate([q, np.zeros_like(q)], axis=1)  # joints, then held flags
+        reached = np.zeros(q.shape[0], dtype=bool)
+        extra = -1  # steps left once the first start has reached the pose
+        target = rotation.ravel()
+        taken = 0
+        for taken in range(self.max_steps + 1):  # noqa: B007 - the count is returned
+            out = self._step(state, position_mm, target).reshape(q.shape[0], 2 * n + 2)
+            now = ((out[:, 2 * n] <= position_tol_mm)
+                   & (out[:, 2 * n + 1] <= orientation_tol_rad) & ~reached)
+            q[now] = state[now, :n]
+            reached |= now
+            if reached.any() and extra < 0:
+                extra = EXTRA_STEPS
+            if reached.all() or extra == 0 or time.perf_counter() >= deadline_s:
+                break
+            extra -= 1 if extra > 0 else 0
+            state = out[:, : 2 * n]
+        return reached, taken
+
+
+def _step_function(robot: ArmModel) -> ca.Function:
+    """(q, held), target position [mm], rotation (9, row by row) -> next (q, held), errors.
+
+    One damped least-squares step ``dq = D A^T (A A^T + lambda I)^-1 e`` (the
+    6 x 6 form, regular for a redundant limb too) with
+    ``A = [J_p / L; J_w] D H``, ``e = [(p_t - p) / L; log(R_t R^T)]``,
+    ``lambda`` (:data:`DAMPING_SCALE`, :data:`DAMPING_BIAS`), ``D`` the joint units (1, or L for a
+    prismatic joint) and ``H`` zero for the joints held at a limit (their
+    columns drop out, so their step is zero). The next q is clipped to the
+    limits, and a joint ends up held when it is at a limit and the descent
+    direction ``D J^T e`` points out of the limits. The errors are those of
+    the input q: position [mm] and angle [rad]. The angle comes from
+    ``atan2`` of the skew part's norm and ``(trace - 1) / 2``, so it is pi,
+    not 0, at a half turn.
+    """
+    n = robot.arm_joints
+    length = robot.characteristic_length_mm
+    units = ca.DM(np.where(np.asarray(robot.prismatic, dtype=bool), length, 1.0))
+    state = ca.SX.sym("state", 2 * n)  # the joints, then 1 for each joint held at its limit
+    q, held = state[:n], state[n:]
+    p_t = ca.SX.sym("p_t", 3)
+    r_t_rows = ca.SX.sym("r_t", 9)
+    r_t = ca.reshape(r_t_rows, 3, 3).T
+    p, r_rows = robot.fk_function(q)
+    jp, jw = robot.jacobian_function(q)
+    e_r = r_t @ ca.reshape(r_rows, 3, 3)  # R_t R^T: the reshape of R's rows is R^T
+    skew = ca.vertcat(e_r[2, 1] - e_r[1, 2], e_r[0, 2] - e_r[2, 0], e_r[1, 0] - e_r[0, 1]) / 2
+    sine = ca.norm_2(skew)
+    angle = ca.atan2(sine, (ca.trace(e_r) - 1) / 2)
+    rotvec = skew * angle / ca.fmax(sine, 1e-300)
+    error = ca.vertcat((p_t - p) / length, rotvec)
+    scaled = ca.vertcat(jp / length, jw) @ ca.diag(units)
+    descent = scaled.T @ error
+    jacobian = scaled @ ca.diag(1 - held)
+    damping = DAMPING_SCALE * ca.sumsqr(error) + DAMPING_BIAS
+    step = jacobian.T @ ca.solve(jacobian @ jacobian.T + damping * ca.SX.eye(6), error)
+    lower, upper = ca.DM(robot.lower_limits_rad), ca.DM(robot.upper_limits_rad)
+    q_next = ca.fmin(ca.fmax(q + units * step, lower), upper)
+    # Active set: a joint at a limit whose descent direction points out of the limits is
+    # held there at the next step, so the other joints take over its share.
+    held_next = ca.logic_or(ca.logic_and(q_next <= lower, descent < 0),
+                            ca.logic_and(q_next >= upper, descent > 0))
+    out = ca.vertcat(q_next, held_next, ca.norm_2(p_t - p), angle)
+    return ca.Function("restart_step", [state, p_t, r_t_rows], [out])

@@ -1,0 +1,136 @@
+"""IK from a cold start: solve rates on random reachable targets, hard cases, the command."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from dualarm_opt.cli import main
+from dualarm_opt.mechanism import get_mechanism
+from dualarm_opt.mechanism.limb_model import LimbModel
+from dualarm_opt.solvers import make_limb_solvers, make_solver, solve_trajectory
+from dualarm_opt.solvers.solve_rate import measure_solve_rate
+from dualarm_opt.trajectory import paper_trajectory
+
+
+def numpy_fk(limb, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The limb's tip pose in its base frame from the joints' origins and axes, in numpy only.
+
+    Independent of the library's CasADi chain: scipy's rotation vectors for the joint
+    motions, mimic joints resolved by hand.
+    """
+    values = dict(zip([j.name for j in limb.independent_joints], q, strict=True))
+    transform = np.eye(4)
+    for joint in limb.joints:
+        if joint.mimic is not None:
+            value = joint.mimic.multiplier * values[joint.mimic.master] + joint.mimic.offset
+        else:
+            value = values.get(joint.name, 0.0)
+        motion = np.eye(4)
+        if joint.kind == "prismatic":
+            motion[:3, 3] = joint.axis * value
+        elif joint.kind in ("revolute", "continuous"):
+            motion[:3, :3] = Rotation.from_rotvec(joint.axis * value).as_matrix()
+        transform = transform @ joint.origin @ motion
+    return transform[:3, 3], transform[:3, :3]
+
+
+@pytest.mark.parametrize(("mechanism", "limb"), [("paper", "arm1"), ("dual-panda", "left"),
+                                                 ("stewart", "leg1")])
+def test_solve_rate_on_random_reachable_targets(mechanism, limb) -> None:
+    built = get_mechanism(mechanism)
+    result = measure_solve_rate(built, lambda m: make_solver("ipopt", m), limb=limb, n=150,
+                                seed=11)
+    assert result.solved / result.n >= 0.99
+    chain = next(x for x in built.limbs if x.name == limb)
+    for k in np.flatnonzero(result.success):  # every reported success is a true pose
+        p, r = numpy_fk(chain, result.q[k])
+        assert np.linalg.norm(p - result.targets_mm[k]) <= 1e-9
+        target = Rotation.from_rotvec(result.target_rotvecs[k])
+        assert (Rotation.from_matrix(r) * target.inv()).magnitude() <= 1e-9
+    lower, upper = chain.lower_limits, chain.upper_limits
+    assert np.all((result.q >= lower) & (result.q <= upper))
+
+
+@pytest.fixture(scope="module")
+def arm():
+    return LimbModel(get_mechanism("paper"), 0)
+
+
+@pytest.fixture(scope="module")
+def ipopt(arm):
+    return make_solver("ipopt", arm, budget_ms=30.0)
+
+
+def test_the_half_turn_that_the_warm_start_returns_is_found_from_cold(arm, ipopt) -> None:
+    """A target where IPOPT from home ends a half turn away (its skew constraint is met there)."""
+    rng = np.random.default_rng(4)
+    for _ in range(300):
+        p, r = arm.arm_fk(rng.uniform(arm.lower_limits_rad, arm.upper_limits_rad))
+        warm = ipopt.solve_many(p[None], r[None], arm.home_configuration[None], cold=False)[0]
+        if warm.position_error_mm < 1e-6 and warm.orientation_error_rad > 3.0:
+            break
+    else:
+        pytest.fail("no half-turn case among 300 targets")
+    assert not warm.success
+    cold = ipopt.solve(p, r, arm.home_configuration)
+    assert cold.success and cold.orientation_error_rad <= 1e-10
+    assert "restart search" in cold.status
+
+
+@pytest.mark.parametrize(("joint", "value"), [(2, 0.0), (0, np.pi / 2), (5, 1e-4), (5, np.pi)])
+def test_targets_on_a_limit_and_at_the_wrist_singularity(arm, ipopt, joint, value) -> None:
+    """t3 and t1 on a limit; t6 = 1e-4 and pi: the wrist's gimbal singularity (|sin t6| < 1e-3)."""
+    q = np.clip(np.array([0.3, 0.9, -0.6, 1.0, 0.2, 1.2, -0.4]), arm.lower_limits_rad,
+                arm.upper_limits_rad)
+    q[joint] = value
+    p, r = arm.arm_fk(q)
+    result = ipopt.solve(p, r, arm.home_configuration)
+    assert result.success, result.status
+    fk_p, fk_r = numpy_fk(get_mechanism("paper").limbs[0], result.q_rad)
+    assert np.linalg.norm(fk_p - p) <= 1e-9
+    assert Rotation.from_matrix(fk_r.T @ r).magnitude() <= 1e-9
+    assert np.all(result.q_rad >= arm.lower_limits_rad) and np.all(
+        result.q_rad <= arm.upper_limits_rad)
+
+
+def test_unreachable_within_reach_but_outside_the_limits_fails_saying_so(arm, ipopt) -> None:
+    _, r = arm.arm_fk(arm.home_configuration)
+    behind = np.array([-2500.0, 100.0, 500.0])  # 2.7 m away (reach 3.8 m), but t1 = pi
+    result = ipopt.solve(behind, r, arm.home_configuration)
+    assert not result.success
+    assert "no solution within the joint limits found in 30 ms" in result.status
+
+
+def test_a_trajectory_may_start_far_from_its_reference() -> None:
+    paper = get_mechanism("paper")
+    far = paper.lower_limits_rad + 0.05  # nowhere near the first point's solution
+    solvers = make_limb_solvers("ipopt", paper)
+    warm = solvers.solvers[0].solve_many(*(a[0] for a in paper.limb_targets(
+        paper_trajectory("z0").centres_mm[:1], paper_trajectory("z0").rotations[:1])),
+        far.reshape(2, 7), cold=False)
+    assert not all(r.success for r in warm)  # the warm start alone misses
+    result = solve_trajectory(solvers, paper_trajectory("z0"), q_start=far)
+    assert result.all_success and result.closure_gap_mm.max() < 1e-9
+
+
+def test_solve_rate_command(capsys, tmp_path) -> None:
+    out = tmp_path / "rate.csv"
+    code = main(["solve-rate", "--mechanism", "stewart", "--limb", "leg2", "--n", "20",
+                 "--json", "--out", str(out)])
+    summary = json.loads(capsys.readouterr().out)
+    assert code == 0 and summary["n"] == 20 and summary["solved"] == 20
+    assert summary["solve_rate"] == 1.0
+    assert set(summary["time_ms"]) == {"p50", "p99", "max"}
+    assert summary["position_error_mm"]["max"] <= 1e-9
+    rows = list(csv.DictReader(out.open()))
+    assert len(rows) == 20
+    assert list(rows[0])[:6] == ["x_mm", "y_mm", "z_mm", "rx", "ry", "rz"]
+    assert [c for c in rows[0] if c.startswith("q")] == [f"q{j}" for j in range(1, 7)]
+    assert {"success", "position_error_mm", "orientation_error_rad", "time_ms"} <= set(rows[0])
+    code = main(["solve-rate", "--limb", "nope"])
+    assert code == 2 and "unknown limb 'nope'" in capsys.readouterr().err
