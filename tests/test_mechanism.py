@@ -349,3 +349,22 @@ def test_joint_origins_snap_rounding_noise_to_exact_zeros_and_ones() -> None:
     assert set(np.unique(rotation).tolist()) <= {-1.0, 0.0, 1.0}
     np.testing.assert_allclose(rotation, noisy, atol=1e-15)
     np.testing.assert_array_equal(joint.origin[:3, 3], [1.0, 2.0, 3.0])
+
+
+@pytest.mark.parametrize("name", ["paper", "dual-panda", "stewart"])
+def test_frame_jacobian_equals_the_derivative_of_the_tip_pose(name) -> None:
+    import casadi as ca
+
+    from dualarm_opt.kinematics import angular_jacobian
+    from dualarm_opt.mechanism.limb_model import LimbModel
+
+    mechanism = get_mechanism(name)
+    rng = np.random.default_rng(8)
+    for index, limb in enumerate(mechanism.limbs[:2]):
+        model = LimbModel(mechanism, index)
+        q = ca.SX.sym("q", model.arm_joints)
+        p, r = limb.tip_pose(q, in_world=False)
+        derived = ca.Function("derived", [q], [ca.jacobian(p, q), angular_jacobian(r, q)])
+        for x in rng.uniform(model.lower_limits_rad, model.upper_limits_rad, (10, q.numel())):
+            for ours, reference in zip(model.jacobian_function(x), derived(x), strict=True):
+                np.testing.assert_allclose(np.asarray(ours), np.asarray(reference), atol=1e-9)

@@ -172,6 +172,36 @@ class Limb:
             return joint.mimic.multiplier * q[index[joint.mimic.master]] + joint.mimic.offset
         return q[index[joint.name]] if joint.independent else ca.SX(0)
 
+    def jacobian(self, q: ca.SX, *, in_world: bool = True) -> tuple[ca.SX, ca.SX]:
+        """Symbolic tip Jacobians: dp/dq (3 x n) [mm/rad or mm/mm] and the angular one (3 x n).
+
+        Built from the joint frames instead of by differentiation (it is the
+        same matrix; the tests check it against ``ca.jacobian`` of the tip
+        pose): a revolute joint's column is ``(a x (p - o); a)`` with ``a`` its
+        axis and ``o`` its origin, a prismatic joint's ``(a; 0)``, and a mimic
+        joint adds ``multiplier`` times its own column to its master's. About
+        half the operations of the derivative of the chain.
+        """
+        frames = self.frames(q, in_world=in_world)
+        tip = frames[-1][:3, 3]
+        index = {j.name: k for k, j in enumerate(self.independent_joints)}
+        linear = [ca.SX.zeros(3, 1) for _ in index]
+        angular = [ca.SX.zeros(3, 1) for _ in index]
+        for joint, frame in zip(self.joints, frames[1:], strict=True):
+            if joint.kind == "fixed":
+                continue
+            axis = frame[:3, :3] @ ca.DM(joint.axis)
+            if joint.mimic is None:
+                column, factor = index[joint.name], 1.0
+            else:
+                column, factor = index[joint.mimic.master], joint.mimic.multiplier
+            if joint.kind == "prismatic":
+                linear[column] += factor * axis
+            else:
+                linear[column] += factor * ca.cross(axis, tip - frame[:3, 3])
+                angular[column] += factor * axis
+        return ca.horzcat(*linear), ca.horzcat(*angular)
+
     def tip_pose(self, q: ca.SX, *, in_world: bool = True) -> tuple[ca.SX, ca.SX]:
         """Symbolic tip position (3,) [mm] and rotation (3, 3), world or base frame.
 

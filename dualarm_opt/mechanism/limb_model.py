@@ -7,7 +7,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray, as_array
-from dualarm_opt.kinematics import angular_jacobian, rows
+from dualarm_opt.kinematics import rows
 from dualarm_opt.mechanism.mechanism import Mechanism
 
 
@@ -37,9 +37,10 @@ class LimbModel:
         p, r = limb.tip_pose(q, in_world=False)
         #: q -> tip position (3) [mm] and rotation (9, row by row), base frame.
         self.fk_function = ca.Function(f"{limb.name}_fk", [q], [p, rows(r)], ["q"], ["p", "R"])
-        #: q -> dp/dq (3 x n) [mm/rad] and the angular Jacobian (3 x n).
+        #: q -> dp/dq (3 x n) [mm/rad] and the angular Jacobian (3 x n), from the joint
+        #: frames (:meth:`~dualarm_opt.mechanism.limb.Limb.jacobian`).
         self.jacobian_function = ca.Function(
-            f"{limb.name}_jacobian", [q], [ca.jacobian(p, q), angular_jacobian(r, q)],
+            f"{limb.name}_jacobian", [q], list(limb.jacobian(q, in_world=False)),
             ["q"], ["Jp", "Jw"])
 
     def arm_fk(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:

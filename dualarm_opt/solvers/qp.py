@@ -17,6 +17,7 @@ with new parameter values.
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import cvxpy as cp
@@ -124,7 +125,9 @@ class QpSolver(IKSolver):
             self._error.value = error / scale
             self._lower.value = np.maximum((lower - q) / units, -cap)
             self._upper.value = np.minimum((upper - q) / units, cap)
-            self._problem.solve(solver=self.solver)
+            with warnings.catch_warnings():  # "optimal_inaccurate" is judged below, on the pose
+                warnings.filterwarnings("ignore", "Solution may be inaccurate", UserWarning)
+                self._problem.solve(solver=self.solver)
             solved = self._problem.status in ("optimal", "optimal_inaccurate")
             if self._du.value is None or not solved:
                 return RawSolution(q, step, f"QP {self._problem.status} at step {step}")
