@@ -53,7 +53,8 @@ class BatchEvaluator:
     ----------
     function
         A function whose first input is a column and whose first output is a
-        scalar per column.
+        column (a scalar, for example); the call returns the output columns
+        one after the other.
     n
         Number of columns (for example the swarm size).
     """

@@ -134,3 +134,21 @@ def test_solve_rate_command(capsys, tmp_path) -> None:
     assert {"success", "position_error_mm", "orientation_error_rad", "time_ms"} <= set(rows[0])
     code = main(["solve-rate", "--limb", "nope"])
     assert code == 2 and "unknown limb 'nope'" in capsys.readouterr().err
+
+
+def test_a_continuous_joint_is_searched_over_one_turn() -> None:
+    from dataclasses import replace
+
+    from dualarm_opt.mechanism import Joint, Mechanism, RobotParameters
+    from dualarm_opt.mechanism.paper import paper_arm_joints
+
+    joints = list(paper_arm_joints(RobotParameters()))
+    first = joints[0]
+    joints[0] = Joint(first.name, "continuous", first.origin, first.axis)  # no limits
+    limbs = [replace(limb, joints=tuple(joints), home_rad=None)
+             for limb in get_mechanism("paper").limbs]
+    mechanism = Mechanism("turning", limbs)
+    result = measure_solve_rate(mechanism, lambda m: make_solver("ipopt", m), n=40, seed=2)
+    assert np.all(np.isfinite(result.targets_mm)) and np.all(np.isfinite(result.q))
+    assert result.solved >= 39
+    assert np.ptp(result.q[:, 0]) > np.pi  # targets all around the base

@@ -74,8 +74,10 @@ class Limb:
                                             "transform")
             object.__setattr__(self, label, pose)
         lower, upper = self.lower_limits, self.upper_limits
-        home = (np.where(np.isfinite(lower + upper), (lower + upper) / 2, 0.0)
-                if self.home_rad is None else np.asarray(self.home_rad, dtype=float))
+        finite = np.isfinite(lower) & np.isfinite(upper)  # a continuous joint's home is 0
+        middle = np.zeros(n)
+        middle[finite] = (lower[finite] + upper[finite]) / 2
+        home = middle if self.home_rad is None else np.asarray(self.home_rad, dtype=float)
         if home.shape != (n,) or np.any(home < lower) or np.any(home > upper):
             raise InvalidParameterError(
                 f"limb {self.name!r}: home needs {n} values within the joint limits"

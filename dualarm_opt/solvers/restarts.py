@@ -56,15 +56,21 @@ class SearchResult:
         Batches run.
     steps
         Least-squares steps taken (each for a whole batch).
-    timed_out
-        Whether the budget ran out before a solution was found.
     """
 
     solutions: tuple[FloatArray, ...]
     starts: int
     batches: int
     steps: int
-    timed_out: bool
+
+
+def sampling_bounds(lower: FloatArray, upper: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Bounds to draw random joint values from: the limits, with -pi, pi for infinite ones.
+
+    A continuous joint has infinite limits; one turn covers all its values.
+    """
+    return (np.where(np.isfinite(lower), lower, -np.pi),
+            np.where(np.isfinite(upper), upper, np.pi))
 
 
 class RestartSearch:
@@ -97,7 +103,7 @@ class RestartSearch:
         more steps, so that the starts of it that are about to converge are
         compared too; the solutions are returned nearest to ``q_ref`` first.
         """
-        lower, upper = self.robot.lower_limits_rad, self.robot.upper_limits_rad
+        lower, upper = sampling_bounds(self.robot.lower_limits_rad, self.robot.upper_limits_rad)
         n = self.robot.arm_joints
         starts = batches = steps = 0
         while True:
@@ -112,9 +118,9 @@ class RestartSearch:
             if reached.any():
                 found = q[reached]
                 order = np.argsort(np.linalg.norm(found - q_ref, axis=1), kind="stable")
-                return SearchResult(tuple(found[order]), starts, batches, steps, False)
+                return SearchResult(tuple(found[order]), starts, batches, steps)
             if time.perf_counter() >= deadline_s:
-                return SearchResult((), starts, batches, steps, True)
+                return SearchResult((), starts, batches, steps)
 
     def _run(
         self, q: FloatArray, position_mm: FloatArray, rotation: FloatArray, deadline_s: float,

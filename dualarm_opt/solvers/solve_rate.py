@@ -1,6 +1,7 @@
 """Solve rate from a cold start: random reachable targets of one limb, as TRAC-IK measures it.
 
-``n`` configurations are drawn uniformly within the limb's limits with
+``n`` configurations are drawn uniformly within the limb's limits (one turn
+for a continuous joint) with
 ``numpy.random.default_rng(seed)``; their FK gives the targets (in the limb's
 base frame), so every target is reachable within the limits. Each is solved
 from the limb's home configuration with :meth:`IKSolver.solve`, and success is
@@ -22,6 +23,7 @@ from dualarm_opt.exceptions import UnknownNameError
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.solvers.base import IKSolver
+from dualarm_opt.solvers.restarts import sampling_bounds
 
 
 @dataclass(frozen=True)
@@ -141,7 +143,8 @@ def measure_solve_rate(
     model = LimbModel(mechanism, limb_index(mechanism, limb))
     solver = make(model)
     rng = np.random.default_rng(seed)
-    configurations = rng.uniform(model.lower_limits_rad, model.upper_limits_rad,
+    configurations = rng.uniform(*sampling_bounds(model.lower_limits_rad,
+                                                  model.upper_limits_rad),
                                  (n, model.arm_joints))
     targets = np.zeros((n, 3))
     rotations = np.zeros((n, 3, 3))
