@@ -60,6 +60,7 @@ from dualarm_opt.solvers import (
     make_solver,
     solve_trajectory,
 )
+from dualarm_opt.statics import Payload, SchemeStatics, scheme_statics
 from dualarm_opt.study import PaperStudy, run_paper_study
 from dualarm_opt.trajectory import (
     Trajectory,
@@ -93,10 +94,12 @@ __all__ = [
     "MotionProfile",
     "OutputPathError",
     "PaperStudy",
+    "Payload",
     "RobotParameters",
     "SchemeEnumeration",
     "SchemePathCheck",
     "SchemeScore",
+    "SchemeStatics",
     "SeedStudy",
     "SelectionResult",
     "SolverSelection",
@@ -127,6 +130,7 @@ __all__ = [
     "run_paper_study",
     "scheme_for",
     "scheme_index",
+    "scheme_statics",
     "select_scheme",
     "solve_trajectory",
 ]

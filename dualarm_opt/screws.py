@@ -213,7 +213,7 @@ class ClosedChain:
         return self.n_joints - int(np.linalg.matrix_rank(scaled))
 
 
-def conditioning(scaled_k: FloatArray, passive_sets: FloatArray) -> FloatArray:
+def conditioning(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]) -> FloatArray:
     """Relative smallest singular value of passive blocks, batched.
 
     Parameters

@@ -1,0 +1,254 @@
+"""Actuator loads, transmission and actuation-singularity margin of schemes along a path.
+
+For a scheme with actuated joints A and passive joints P at a configuration
+q, the loop closure ``K q_dot = 0`` gives the passive rates
+``q_dot_P = -K_P^-1 K_A q_dot_A``: ``K_P`` is square and invertible for a valid
+scheme. The **actuation Jacobian** ``G_A`` (6 x n_A, n_A the number of
+actuated joints) maps the actuated rates
+to the platform twist, through limb 1: ``t = J_1 q_dot_1``. For a wrench
+``w`` on the platform, virtual work with frictionless passive joints gives
+the unique actuator loads ``tau_A = -G_A^T w``.
+
+Units (SI for the statics): twists ``t = (omega [rad/s]; v [m/s])`` about the
+world origin, wrenches in the same order ``w = (moment about the world origin
+[N m]; force [N])`` so that the power is ``w . t`` [W]; actuator loads in
+N m (revolute) or N (prismatic), actuated rates in rad/s or m/s.
+Everything is computed for all schemes and points at once (batched
+solves and SVDs, no Python loop over points).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from dualarm_opt.arrays import FloatArray, as_array
+from dualarm_opt.checks import is_real
+from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
+from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.screws import DEFAULT_RTOL, InputScheme, conditioning, loop_closure, scale_twists
+
+#: Standard gravity [m/s^2].
+GRAVITY_M_S2 = 9.80665
+#: Millimetres per metre.
+MM_PER_M = 1000.0
+
+
+@dataclass(frozen=True)
+class Payload:
+    """What the platform carries.
+
+    Attributes
+    ----------
+    mass_kg
+        Mass of the payload [kg]; its weight acts along -Z of the world.
+    com_mm
+        Its centre of mass in the platform frame [mm].
+    wrench
+        An extra external wrench on the platform, world frame, acting at the
+        platform centre: force [N] then moment [N m] (6 values).
+    """
+
+    mass_kg: float = 0.0
+    com_mm: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    wrench: tuple[float, ...] = field(default=(0.0,) * 6)
+
+    def __post_init__(self) -> None:
+        """Check a finite non-negative mass, 3 COM coordinates and 6 wrench values."""
+        if not (is_real(self.mass_kg) and np.isfinite(self.mass_kg) and self.mass_kg >= 0):
+            raise InvalidParameterError(
+                f"mass_kg must be a finite non-negative mass [kg], got {self.mass_kg!r}")
+        for name, size in (("com_mm", 3), ("wrench", 6)):
+            values = getattr(self, name)
+            try:
+                array = as_array(values, (size,), name)
+            except InvalidInputError as exc:
+                raise InvalidParameterError(str(exc)) from exc
+            object.__setattr__(self, name, tuple(array.tolist()))
+        object.__setattr__(self, "mass_kg", float(self.mass_kg))
+
+    def wrenches(self, centres_mm: FloatArray, rotations: FloatArray) -> FloatArray:
+        """The wrench on the platform at each pose, (moment about the world origin; force), (n, 6).
+
+        ``centres_mm`` (n, 3) and ``rotations`` (n, 3, 3) are the platform poses.
+        """
+        weight = np.array([0.0, 0.0, -self.mass_kg * GRAVITY_M_S2])
+        com = (centres_mm + rotations @ np.asarray(self.com_mm)) / MM_PER_M  # [m], world
+        extra_force, extra_moment = np.asarray(self.wrench[:3]), np.asarray(self.wrench[3:])
+        force = weight + extra_force
+        moment = (np.cross(com, weight) + extra_moment
+                  + np.cross(centres_mm / MM_PER_M, extra_force))
+        return np.concatenate([moment, np.broadcast_to(force, moment.shape)], axis=1)
+
+
+@dataclass(frozen=True)
+class SchemeStatics:
+    """One scheme's statics along a path of n configurations.
+
+    Attributes
+    ----------
+    scheme
+        The scheme.
+    torques
+        Actuator loads (n, n_A), in the order of ``scheme.joints`` [N m] or
+        [N]; infinite where the scheme is singular.
+    singularity_margin
+        Per point, the smallest scaled singular value of K_P over the largest
+        of K (the enumeration's conditioning), (n,).
+    transmission
+        Per point, the smallest singular value of the scaled G_A (linear rows
+        over the characteristic length, prismatic columns times it), (n,);
+        0 where the scheme is singular.
+    transmission_condition
+        Per point, the largest over the smallest singular value of the scaled
+        G_A, (n,); infinite where singular.
+    speeds
+        The actuated rates (n, n_A) [rad/s] or [m/s], when joint rates were
+        given.
+    """
+
+    scheme: InputScheme
+    torques: FloatArray
+    singularity_margin: FloatArray
+    transmission: FloatArray
+    transmission_condition: FloatArray
+    speeds: FloatArray | None = None
+
+    @property
+    def peak_torque(self) -> float:
+        """The largest ``|tau_i|`` over actuators and points [N m] or [N]."""
+        return float(np.abs(self.torques).max())
+
+    @property
+    def peak_torque_per_actuator(self) -> FloatArray:
+        """Per actuator, the largest ``|tau_i|`` over the points (n_A,)."""
+        return np.asarray(np.abs(self.torques).max(axis=0))
+
+    @property
+    def rms_torque(self) -> float:
+        """The root mean square of the loads over actuators and points [N m] or [N]."""
+        return float(np.sqrt(np.mean(self.torques**2)))
+
+    @property
+    def peak_speed(self) -> float | None:
+        """The largest ``|q_dot_i|`` over actuators and points [rad/s] or [m/s], if given."""
+        return None if self.speeds is None else float(np.abs(self.speeds).max())
+
+    @property
+    def peak_power(self) -> float | None:
+        """The largest ``sum |tau_i q_dot_i|`` over the actuators, over the points [W], if given."""
+        if self.speeds is None:
+            return None
+        return float(np.abs(self.torques * self.speeds).sum(axis=1).max())
+
+    @property
+    def min_singularity_margin(self) -> float:
+        """The smallest margin along the path."""
+        return float(self.singularity_margin.min())
+
+    @property
+    def min_transmission(self) -> float:
+        """The smallest transmission along the path."""
+        return float(self.transmission.min())
+
+
+def scheme_statics(
+    mechanism: Mechanism,
+    schemes: Sequence[InputScheme],
+    configurations: ArrayLike,
+    platform_centres_mm: ArrayLike,
+    platform_rotations: ArrayLike,
+    payload: Payload,
+    *,
+    joint_rates: ArrayLike | None = None,
+    rtol: float = DEFAULT_RTOL,
+) -> list[SchemeStatics]:
+    """Loads, margins and transmission of every scheme at every configuration, batched.
+
+    Parameters
+    ----------
+    mechanism
+        The mechanism.
+    schemes
+        Schemes actuating ``mobility`` joints each.
+    configurations
+        Joint values along the path, shape (n, n_joints) [rad] or [mm].
+    platform_centres_mm, platform_rotations
+        The platform pose at each configuration, (n, 3) [mm] and (n, 3, 3).
+    payload
+        What the platform carries.
+    joint_rates
+        Every joint's rate at each configuration (n, n_joints) [rad/s] or
+        [mm/s], for example forward differences of the path; gives each
+        scheme's speeds and power.
+    rtol
+        A scheme whose margin is at most ``rtol`` is singular there: infinite
+        loads, transmission 0.
+    """
+    qs = as_array(configurations, (-1, mechanism.n_joints), "configurations")
+    n_points = qs.shape[0]
+    centres = as_array(platform_centres_mm, (n_points, 3), "platform_centres_mm")
+    rotations = as_array(platform_rotations, (n_points, 3, 3), "platform_rotations")
+    if not schemes:
+        return []
+    n_joints = mechanism.n_joints
+    n_passive = 6 * (len(mechanism.limbs) - 1)
+    actuated = np.array([s.index for s in schemes])
+    if actuated.shape[1] != n_joints - n_passive:
+        raise InvalidInputError(f"every scheme must actuate exactly {n_joints - n_passive} "
+                                f"of the {n_joints} joints")
+    mask = np.ones((len(schemes), n_joints), dtype=bool)
+    mask[np.arange(len(schemes))[:, None], actuated] = False
+    passive = np.nonzero(mask)[1].reshape(len(schemes), n_passive)
+
+    twists = mechanism.twists_many(qs)  # (n, 6, N), native units
+    k = loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices])
+    length = mechanism.characteristic_length_mm
+    margin = conditioning(scale_twists(k, length), passive)  # (n, m)
+    singular = margin <= rtol
+
+    k_a = np.moveaxis(k[:, :, actuated], 2, 1)  # (n, m, rows, |A|)
+    k_p = np.moveaxis(k[:, :, passive], 2, 1)  # (n, m, rows, rows)
+    k_p = np.where(singular[..., None, None], np.eye(n_passive), k_p)  # solvable; masked below
+    rates_p = -np.linalg.solve(k_p, k_a)  # (n, m, |P|, |A|): passive rates per actuated rate
+
+    limb1 = np.zeros(n_joints, dtype=bool)
+    limb1[mechanism.limb_slices[0]] = True
+    j1 = np.where(limb1, twists, 0.0)  # limb 1's twists, zero elsewhere
+    g = (np.moveaxis(j1[:, :, actuated], 2, 1)
+         + np.moveaxis(j1[:, :, passive], 2, 1) @ rates_p)  # (n, m, 6, |A|), native units
+
+    prismatic = np.concatenate([[j.kind == "prismatic" for j in limb.independent_joints]
+                                for limb in mechanism.limbs])[actuated]  # (m, |A|)
+    si_rows = np.array([1.0, 1.0, 1.0, 1 / MM_PER_M, 1 / MM_PER_M, 1 / MM_PER_M])
+    g_si = si_rows[:, None] * g * np.where(prismatic, MM_PER_M, 1.0)[None, :, None, :]
+    wrench = payload.wrenches(centres, rotations)  # (n, 6)
+    torques = -np.einsum("nmra,nr->nma", g_si, wrench)
+    scaled = (np.array([1.0, 1.0, 1.0, 1 / length, 1 / length, 1 / length])[:, None] * g
+              * np.where(prismatic, length, 1.0)[None, :, None, :])
+    sigma = np.linalg.svd(scaled, compute_uv=False)  # (n, m, min(6, |A|))
+    transmission = np.where(singular, 0.0, sigma[..., -1])
+    with np.errstate(divide="ignore"):
+        condition = np.where(singular | (sigma[..., -1] == 0), np.inf,
+                             sigma[..., 0] / sigma[..., -1])
+    torques = np.where(singular[..., None], np.inf, torques)
+    rates = (None if joint_rates is None else
+             as_array(joint_rates, (n_points, n_joints), "joint_rates"))
+    return [SchemeStatics(s, torques[:, i], margin[:, i], transmission[:, i], condition[:, i],
+                          None if rates is None else actuator_rates(s, mechanism, rates))
+            for i, s in enumerate(schemes)]
+
+
+def actuator_rates(scheme: InputScheme, mechanism: Mechanism,
+                   joint_rates: ArrayLike) -> FloatArray:
+    """The scheme's actuated rates in SI units (rad/s, or m/s for a prismatic joint), (n, n_A).
+
+    ``joint_rates`` holds every joint's rate (n, n_joints) [rad/s] or [mm/s].
+    """
+    rates = as_array(joint_rates, (-1, mechanism.n_joints), "joint_rates")[:, list(scheme.index)]
+    prismatic = np.concatenate([[j.kind == "prismatic" for j in limb.independent_joints]
+                                for limb in mechanism.limbs])[list(scheme.index)]
+    return np.asarray(np.where(prismatic, rates / MM_PER_M, rates))
