@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Iterable
+from collections.abc import Collection, Iterable, Sequence
 from typing import TypeGuard
 
 import numpy as np
 
-from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
 
 #: Largest number of seeds a study accepts (each seed is a full trajectory solve).
 MAX_SEEDS = 10_000
@@ -57,3 +57,23 @@ def seed_tuple(seeds: Iterable[object], name: str = "seeds") -> tuple[int, ...]:
         repeated = sorted({s for s in checked if checked.count(s) > 1})
         raise InvalidParameterError(f"{name}: repeated seed {repeated[0]}")
     return checked
+
+
+def registered_names(
+    kind: str, names: Sequence[str], registry: Collection[str]
+) -> tuple[str, ...]:
+    """At least one name, each in ``registry``, none twice (``kind``: "solver", "criterion").
+
+    Raises :class:`InvalidInputError` for none or a repeated name and
+    :class:`UnknownNameError`, listing the registry, for an unknown one.
+    """
+    chosen = tuple(names)
+    plural = "criteria" if kind == "criterion" else f"{kind}s"
+    if not chosen:
+        raise InvalidInputError(f"{plural}: at least one {kind} is needed")
+    for name in chosen:
+        if name not in registry:
+            raise UnknownNameError(kind, name, registry)
+    if len(set(chosen)) != len(chosen):
+        raise InvalidInputError(f"{plural}: a {kind} is named twice in {', '.join(chosen)}")
+    return chosen

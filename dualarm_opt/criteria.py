@@ -19,7 +19,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray
-from dualarm_opt.exceptions import InvalidInputError, UnknownNameError
+from dualarm_opt.checks import registered_names
+from dualarm_opt.exceptions import InvalidInputError
 
 #: Every criterion and whether it is maximised (True) or minimised (False).
 CRITERIA: dict[str, bool] = {
@@ -35,15 +36,7 @@ CRITERIA: dict[str, bool] = {
 
 def check_criteria(criteria: Sequence[str]) -> tuple[str, ...]:
     """At least one registered criterion, none twice."""
-    names = tuple(criteria)
-    if not names:
-        raise InvalidInputError("criteria: at least one criterion is needed")
-    for name in names:
-        if name not in CRITERIA:
-            raise UnknownNameError("criterion", name, CRITERIA)
-    if len(set(names)) != len(names):
-        raise InvalidInputError(f"criteria: a criterion is named twice in {', '.join(names)}")
-    return names
+    return registered_names("criterion", criteria, CRITERIA)
 
 
 def costs(values: ArrayLike, criteria: Sequence[str]) -> FloatArray:

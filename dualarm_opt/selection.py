@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 from scipy.stats import kendalltau
 
 from dualarm_opt.arrays import FloatArray
-from dualarm_opt.checks import positive_int, seed_tuple
+from dualarm_opt.checks import positive_int, registered_names, seed_tuple
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_indices
@@ -420,15 +420,7 @@ def _raise_first_failure(pending: Sequence[Any]) -> None:
 
 def check_solver_names(solvers: Sequence[str]) -> tuple[str, ...]:
     """At least one registered solver name, none twice."""
-    names = tuple(solvers)
-    if not names:
-        raise InvalidInputError("solvers: at least one solver is needed")
-    for name in names:
-        if name not in SOLVERS:
-            raise UnknownNameError("solver", name, SOLVERS)
-    if len(set(names)) != len(names):
-        raise InvalidInputError(f"solvers: a solver is named twice in {', '.join(names)}")
-    return names
+    return registered_names("solver", solvers, SOLVERS)
 
 
 def _check_candidates(
