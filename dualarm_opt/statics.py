@@ -29,12 +29,11 @@ from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism.urdf import MM_PER_M
 from dualarm_opt.screws import DEFAULT_RTOL, InputScheme, conditioning, loop_closure, scale_twists
 
 #: Standard gravity [m/s^2].
 GRAVITY_M_S2 = 9.80665
-#: Millimetres per metre.
-MM_PER_M = 1000.0
 
 
 @dataclass(frozen=True)
@@ -221,8 +220,7 @@ def scheme_statics(
     g = (np.moveaxis(j1[:, :, actuated], 2, 1)
          + np.moveaxis(j1[:, :, passive], 2, 1) @ rates_p)  # (n, m, 6, |A|), native units
 
-    prismatic = np.concatenate([[j.kind == "prismatic" for j in limb.independent_joints]
-                                for limb in mechanism.limbs])[actuated]  # (m, |A|)
+    prismatic = mechanism.prismatic[actuated]  # (m, |A|)
     si_rows = np.array([1.0, 1.0, 1.0, 1 / MM_PER_M, 1 / MM_PER_M, 1 / MM_PER_M])
     g_si = si_rows[:, None] * g * np.where(prismatic, MM_PER_M, 1.0)[None, :, None, :]
     wrench = payload.wrenches(centres, rotations)  # (n, 6)
@@ -249,6 +247,5 @@ def actuator_rates(scheme: InputScheme, mechanism: Mechanism,
     ``joint_rates`` holds every joint's rate (n, n_joints) [rad/s] or [mm/s].
     """
     rates = as_array(joint_rates, (-1, mechanism.n_joints), "joint_rates")[:, list(scheme.index)]
-    prismatic = np.concatenate([[j.kind == "prismatic" for j in limb.independent_joints]
-                                for limb in mechanism.limbs])[list(scheme.index)]
+    prismatic = mechanism.prismatic[list(scheme.index)]
     return np.asarray(np.where(prismatic, rates / MM_PER_M, rates))

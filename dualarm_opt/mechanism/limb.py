@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -107,6 +108,11 @@ class Limb:
     def upper_limits(self) -> FloatArray:
         """Upper limits of the independent joints [rad] or [mm]."""
         return np.array([j.upper for j in self.independent_joints])
+
+    @property
+    def prismatic(self) -> np.ndarray[Any, np.dtype[np.bool_]]:
+        """Per independent joint, whether it is prismatic (its values in mm, not rad)."""
+        return np.array([j.kind == "prismatic" for j in self.independent_joints], dtype=bool)
 
     @property
     def reach_mm(self) -> float:

@@ -31,7 +31,7 @@ class LimbModel:
         self.upper_limits_rad = limb.upper_limits
         self.home_configuration = np.asarray(limb.home_rad, dtype=float)
         #: Per independent joint, whether it is prismatic.
-        self.prismatic = np.array([j.kind == "prismatic" for j in limb.independent_joints])
+        self.prismatic = limb.prismatic
         self.characteristic_length_mm = mechanism.characteristic_length_mm
         q = ca.SX.sym("q", self.arm_joints)
         p, r = limb.tip_pose(q, in_world=False)

@@ -108,6 +108,11 @@ class Mechanism:
         return np.concatenate([limb.upper_limits for limb in self.limbs])
 
     @property
+    def prismatic(self) -> np.ndarray[Any, np.dtype[np.bool_]]:
+        """Per independent joint of the mechanism, whether it is prismatic."""
+        return np.concatenate([limb.prismatic for limb in self.limbs])
+
+    @property
     def home_configuration(self) -> FloatArray:
         """Every limb's home values, limb after limb [rad] or [mm]."""
         return np.concatenate([np.asarray(limb.home_rad) for limb in self.limbs])
