@@ -12,15 +12,19 @@ candidates (0 the best value, 1 the worst).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import registered_names
-from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
+from dualarm_opt.screws import InputScheme
+from dualarm_opt.statics import SchemeStatics
 
 #: Every criterion and whether it is maximised (True) or minimised (False).
 CRITERIA: dict[str, bool] = {
@@ -34,9 +38,68 @@ CRITERIA: dict[str, bool] = {
 }
 
 
+#: Criteria computed from the loads, which are zero without a payload.
+LOAD_CRITERIA = frozenset({"peak_torque", "rms_torque", "peak_power"})
+#: Units of each criterion, for tables and axis labels.
+CRITERION_UNITS: dict[str, str] = {
+    "q_paper": "rad^2/s^4",
+    "singularity_margin": "1",
+    "transmission": "1",
+    "peak_torque": "N m",
+    "rms_torque": "N m",
+    "peak_speed": "rad/s",
+    "peak_power": "W",
+}
+
+
 def check_criteria(criteria: Sequence[str]) -> tuple[str, ...]:
     """At least one registered criterion, none twice."""
     return registered_names("criterion", criteria, CRITERIA)
+
+
+def check_weights(weights: Mapping[str, float], criteria: Sequence[str]) -> FloatArray:
+    """Weights as an array in the order of ``criteria`` (missing ones 0), or an error.
+
+    Every named criterion must be one of ``criteria``; the weights must be
+    finite and non-negative, and one of them positive.
+    """
+    names = check_criteria(criteria)
+    unknown = sorted(set(weights) - set(names))
+    if unknown:
+        raise InvalidInputError(f"weights: {unknown[0]!r} is not one of the criteria "
+                                f"{', '.join(names)}")
+    try:
+        w = np.array([float(weights.get(n, 0.0)) for n in names])
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"weights must be numbers: {exc}") from exc
+    if np.any(~np.isfinite(w)) or np.any(w < 0) or not np.any(w > 0):
+        raise InvalidInputError("weights must be finite, non-negative, and one of them positive")
+    return w
+
+
+def _ties(a: float, b: float, rtol: float) -> bool:
+    """Whether two sorted costs ``a <= b`` tie: equal, or within ``rtol`` of the larger."""
+    if a == b:
+        return True
+    if not (np.isfinite(a) and np.isfinite(b)):
+        return False
+    return b - a <= rtol * max(abs(a), abs(b), 1e-300)
+
+
+def tie_groups(costs: Sequence[float], keys: Sequence[Any], rtol: float) -> list[list[int]]:
+    """Indices sorted by cost (then ``keys``), best first, grouped into ties.
+
+    Neighbours in the sorted order tie when :func:`_ties` says so; groups are
+    transitive along that order.
+    """
+    order = sorted(range(len(costs)), key=lambda k: (costs[k], keys[k]))
+    groups: list[list[int]] = []
+    for k in order:
+        if groups and _ties(costs[groups[-1][-1]], costs[k], rtol):
+            groups[-1].append(k)
+        else:
+            groups.append([k])
+    return groups
 
 
 def costs(values: ArrayLike, criteria: Sequence[str]) -> FloatArray:
@@ -110,16 +173,10 @@ def recommend(
     if weights is None:
         keep = np.arange(c.shape[0])
         for column in c.T:
-            best = column[keep].min()
-            keep = keep[column[keep] - best <= tie_rtol * max(abs(best), 1e-300)]
+            first = tie_groups(column[keep].tolist(), keep.tolist(), tie_rtol)[0]
+            keep = keep[np.sort(first)]
         return Recommendation(int(keep[0]), "lexicographic", None)
-    unknown = sorted(set(weights) - set(names))
-    if unknown:
-        raise InvalidInputError(f"weights: {unknown[0]!r} is not one of the criteria "
-                                f"{', '.join(names)}")
-    w = np.array([float(weights.get(n, 0.0)) for n in names])
-    if np.any(~np.isfinite(w)) or np.any(w < 0) or not np.any(w > 0):
-        raise InvalidInputError("weights must be finite, non-negative, and one of them positive")
+    w = check_weights(weights, names)
     lo, hi = c.min(axis=0), c.max(axis=0)
     span = np.where(hi > lo, hi - lo, 1.0)
     with np.errstate(invalid="ignore"):
@@ -127,3 +184,163 @@ def recommend(
     normalised = np.where(np.isnan(normalised), 1.0, normalised)  # infinite costs: worst
     scores = normalised @ w
     return Recommendation(int(np.argmin(scores)), "weighted", scores)
+
+
+@dataclass(frozen=True)
+class CriterionScore:
+    """One candidate's value and rank under one criterion.
+
+    Attributes
+    ----------
+    scheme
+        The input scheme.
+    value
+        The criterion's value, in the units of :data:`CRITERION_UNITS`.
+    rank
+        1-based competition rank (1 the best); tied schemes share it.
+    tie_group
+        Every scheme of this one's tie group, this one included, best first.
+    """
+
+    scheme: InputScheme
+    value: float
+    rank: int
+    tie_group: tuple[InputScheme, ...]
+
+
+def rank_criterion(values: Sequence[float], candidates: Sequence[InputScheme], criterion: str,
+                   tie_rtol: float) -> tuple[CriterionScore, ...]:
+    """Rank the candidates by one criterion, best first (its direction in :data:`CRITERIA`).
+
+    Values within ``tie_rtol`` of each other (relative to the larger) tie
+    and share a rank; equal infinite values tie too.
+    """
+    sign = -1.0 if CRITERIA[check_criteria([criterion])[0]] else 1.0
+    groups = tie_groups([sign * v for v in values], [c.table_key() for c in candidates], tie_rtol)
+    scores: list[CriterionScore] = []
+    rank = 1
+    for group in groups:
+        members = tuple(candidates[j] for j in group)
+        scores.extend(CriterionScore(candidates[k], float(values[k]), rank, members)
+                      for k in group)
+        rank += len(group)
+    return tuple(scores)
+
+
+#: How each criterion other than Q follows from a scheme's statics along the path.
+_FROM_STATICS: dict[str, Callable[[SchemeStatics], float | None]] = {
+    "singularity_margin": lambda s: s.min_singularity_margin,
+    "transmission": lambda s: s.min_transmission,
+    "peak_torque": lambda s: s.peak_torque,
+    "rms_torque": lambda s: s.rms_torque,
+    "peak_speed": lambda s: s.peak_speed,
+    "peak_power": lambda s: s.peak_power,
+}
+
+
+@dataclass(frozen=True)
+class CriteriaResult:
+    """Every candidate under several criteria: values, rankings, Pareto set, recommendation.
+
+    Attributes
+    ----------
+    criteria
+        The criteria, in the user's order (the lexicographic order).
+    candidates
+        The candidate schemes.
+    values
+        Each candidate's criteria, shape (candidates, criteria), in the units
+        of :data:`CRITERION_UNITS`.
+    rankings
+        Per criterion, every candidate best first, with ties.
+    pareto
+        The Pareto set: candidates no other candidate beats on every criterion.
+    recommendation
+        The recommended candidate and the rule that chose it.
+    statics
+        Each candidate's statics along the path (empty when only Q was asked for).
+    weights
+        The weights of the weighted rule, or None for the lexicographic rule.
+    """
+
+    criteria: tuple[str, ...]
+    candidates: tuple[InputScheme, ...]
+    values: FloatArray
+    rankings: Mapping[str, tuple[CriterionScore, ...]]
+    pareto: tuple[InputScheme, ...]
+    recommendation: Recommendation
+    statics: tuple[SchemeStatics, ...] = ()
+    weights: Mapping[str, float] | None = None
+
+    @property
+    def recommended(self) -> InputScheme:
+        """The recommended scheme."""
+        return self.candidates[self.recommendation.index]
+
+    @cached_property
+    def _rows(self) -> dict[InputScheme, int]:
+        return {s: i for i, s in enumerate(self.candidates)}
+
+    def value(self, scheme: InputScheme, criterion: str) -> float:
+        """The value of ``criterion`` for ``scheme``."""
+        if scheme not in self._rows:
+            raise InvalidInputError(f"scheme {scheme} is not a candidate")
+        if criterion not in self.criteria:
+            raise InvalidInputError(f"criterion {criterion!r} was not evaluated; the criteria "
+                                    f"are {', '.join(self.criteria)}")
+        return float(self.values[self._rows[scheme], self.criteria.index(criterion)])
+
+    def best(self, criterion: str) -> tuple[InputScheme, ...]:
+        """The scheme(s) of rank 1 under ``criterion``."""
+        if criterion not in self.rankings:
+            raise InvalidInputError(f"criterion {criterion!r} was not evaluated")
+        return tuple(s.scheme for s in self.rankings[criterion] if s.rank == 1)
+
+
+def check_payload_needed(criteria: Sequence[str], has_payload: bool) -> None:
+    """A load criterion without a payload is an error: its loads would all be zero."""
+    needing = [c for c in criteria if c in LOAD_CRITERIA]
+    if needing and not has_payload:
+        raise InvalidParameterError(
+            f"criterion {needing[0]!r} needs a payload (payload=Payload(mass_kg=...)): without "
+            "one every actuator load is zero")
+
+
+def evaluate_criteria(
+    candidates: Sequence[InputScheme],
+    criteria: Sequence[str],
+    q_values: Sequence[float],
+    statics: Sequence[SchemeStatics] = (),
+    *,
+    weights: Mapping[str, float] | None = None,
+    tie_rtol: float = 1e-6,
+) -> CriteriaResult:
+    """Every criterion of every candidate, its rankings, the Pareto set and the recommendation.
+
+    ``q_values`` are the candidates' Q (eq. 15) and ``statics`` their
+    statics along the path, both in the order of ``candidates`` (``statics``
+    may be empty when the only criterion is Q).
+    """
+    names = check_criteria(criteria)
+    schemes = tuple(candidates)
+    if len(q_values) != len(schemes) or (statics and len(statics) != len(schemes)):
+        raise InvalidInputError("q_values and statics need one entry per candidate")
+    columns = []
+    for name in names:
+        if name == "q_paper":
+            columns.append(np.asarray(q_values, dtype=float))
+            continue
+        if not statics:
+            raise InvalidInputError(f"criterion {name!r} needs the candidates' statics")
+        column = [_FROM_STATICS[name](s) for s in statics]
+        if any(v is None for v in column):
+            raise InvalidInputError(f"criterion {name!r} needs the joint rates along the path")
+        columns.append(np.array(column, dtype=float))
+    values = np.stack(columns, axis=1)
+    rankings = {n: rank_criterion(values[:, i].tolist(), schemes, n, tie_rtol)
+                for i, n in enumerate(names)}
+    front = pareto_set(values, names)
+    return CriteriaResult(names, schemes, values, rankings,
+                          tuple(schemes[i] for i in front),
+                          recommend(values, names, weights=weights, tie_rtol=tie_rtol),
+                          tuple(statics), dict(weights) if weights is not None else None)

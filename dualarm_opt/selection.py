@@ -25,6 +25,14 @@ from scipy.stats import kendalltau
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_int, registered_names, seed_tuple
+from dualarm_opt.criteria import (
+    CriteriaResult,
+    check_criteria,
+    check_payload_needed,
+    check_weights,
+    evaluate_criteria,
+    tie_groups,
+)
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_indices
@@ -42,6 +50,7 @@ from dualarm_opt.solvers import (
     make_limb_solvers,
     solve_trajectory,
 )
+from dualarm_opt.statics import Payload, path_statics
 from dualarm_opt.trajectory import Trajectory
 
 #: Default relative tolerance under which two Q values tie.
@@ -106,13 +115,7 @@ def rank_schemes(
         raise InvalidInputError("no candidate schemes to rank")
     _check_tie_rtol(rtol)
     values = scheme_indices(variances, candidates)
-    order = sorted(range(len(candidates)), key=lambda k: (values[k], candidates[k].table_key()))
-    groups: list[list[int]] = []
-    for k in order:
-        if groups and values[k] - values[groups[-1][-1]] <= rtol * max(abs(values[k]), 1e-300):
-            groups[-1].append(k)
-        else:
-            groups.append([k])
+    groups = tie_groups(values, [c.table_key() for c in candidates], rtol)
     scores: list[SchemeScore] = []
     rank = 1
     for group in groups:
@@ -147,6 +150,10 @@ class SolverSelection:
         The trajectory IK behind the ranking.
     options
         The solver's settings (:meth:`~dualarm_opt.solvers.IKSolver.options`).
+    criteria
+        Every requested criterion of every candidate along this run's path,
+        its rankings, the Pareto set and the recommended scheme (for
+        ``criteria=("q_paper",)`` the ranking of ``scores``).
     """
 
     solver: str
@@ -155,6 +162,7 @@ class SolverSelection:
     variances: FloatArray
     ik: TrajectoryIKResult
     options: Mapping[str, Any] = field(default_factory=dict)
+    criteria: CriteriaResult | None = None
 
     @property
     def best(self) -> tuple[InputScheme, ...]:
@@ -280,6 +288,8 @@ class SelectionResult:
         Each candidate's worst conditioning along the reference solution.
     tie_rtol
         The tie tolerance used.
+    payload
+        The payload of the load criteria, if one was given.
     """
 
     trajectory: Trajectory
@@ -289,6 +299,7 @@ class SelectionResult:
     kendall_tau: Mapping[tuple[str, str], float]
     path_checks: tuple[SchemePathCheck, ...]
     tie_rtol: float = field(default=DEFAULT_TIE_RTOL)
+    payload: Payload | None = None
 
     @property
     def best_agree(self) -> bool:
@@ -466,6 +477,9 @@ def select_scheme(
     solver_options: Mapping[str, Mapping[str, Any]] | None = None,
     workers: int = 1,
     progress: Callable[[int], None] | None = None,
+    criteria: Sequence[str] = ("q_paper",),
+    payload: Payload | None = None,
+    weights: Mapping[str, float] | None = None,
 ) -> SelectionResult:
     """Select the best input scheme for ``trajectory`` under each solver.
 
@@ -495,6 +509,18 @@ def select_scheme(
     progress
         Called once per solved trajectory point (with several workers, for
         all points of a run when the run ends).
+    criteria
+        Names in :data:`~dualarm_opt.criteria.CRITERIA`, evaluated for every
+        candidate along each run's path (:attr:`SolverSelection.criteria`);
+        their order is the lexicographic order of the recommendation. The
+        default, the paper's Q alone, computes no statics.
+    payload
+        What the platform carries; needed by the load criteria
+        (``peak_torque``, ``rms_torque``, ``peak_power``).
+    weights
+        Per criterion, a non-negative weight: the recommendation is then the
+        smallest weighted sum of the criteria normalised to [0, 1] instead of
+        the lexicographic order.
     """
     if not isinstance(mechanism, Mechanism):
         raise InvalidParameterError(
@@ -509,6 +535,12 @@ def select_scheme(
             f"{difference} differences needs at least {DIFFERENCES[difference]}"
         )
     _check_tie_rtol(tie_rtol)
+    criteria = check_criteria(criteria)
+    if payload is not None and not isinstance(payload, Payload):
+        raise InvalidParameterError(f"payload must be a Payload, got {type(payload).__name__}")
+    check_payload_needed(criteria, payload is not None)
+    if weights is not None:
+        check_weights(weights, criteria)
     seeds = seed_tuple(seeds)
     if candidates is None:
         candidates = default_candidates(mechanism)
@@ -528,8 +560,12 @@ def select_scheme(
     for job, (ik, settings) in zip(jobs, solved, strict=True):
         variances = joint_motion(ik.q_rad, trajectory, difference).acceleration_variance
         scores = rank_schemes(variances, candidates, tie_rtol)
+        statics = (path_statics(mechanism, candidates, ik.q_rad, trajectory, payload or Payload())
+                   if set(criteria) - {"q_paper"} else [])
+        multi = evaluate_criteria(candidates, criteria, scheme_indices(variances, candidates),
+                                  statics, weights=weights, tie_rtol=tie_rtol)
         runs.setdefault(job.solver, []).append(
-            SolverSelection(job.solver, job.seed, scores, variances, ik, settings))
+            SolverSelection(job.solver, job.seed, scores, variances, ik, settings, multi))
     selections = {name: name_runs[0] for name, name_runs in runs.items()}
     studies = {name: seed_study(runs[name], tie_rtol) for name in runs
                if name in STOCHASTIC_SOLVERS}
@@ -541,7 +577,8 @@ def select_scheme(
     reference = next((selections[n] for n in names if n not in STOCHASTIC_SOLVERS),
                      selections[names[0]])
     checks = tuple(check_schemes_along(mechanism, candidates, reference.ik.q_rad))
-    return SelectionResult(trajectory, candidates, selections, studies, taus, checks, tie_rtol)
+    return SelectionResult(trajectory, candidates, selections, studies, taus, checks, tie_rtol,
+                           payload)
 
 
 def q_table(result: SelectionResult) -> list[dict[str, Any]]:

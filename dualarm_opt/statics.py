@@ -30,7 +30,9 @@ from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.mechanism.urdf import MM_PER_M
+from dualarm_opt.metrics import joint_motion
 from dualarm_opt.screws import DEFAULT_RTOL, InputScheme, conditioning, loop_closure, scale_twists
+from dualarm_opt.trajectory import Trajectory
 
 #: Standard gravity [m/s^2].
 GRAVITY_M_S2 = 9.80665
@@ -238,6 +240,33 @@ def scheme_statics(
     return [SchemeStatics(s, torques[:, i], margin[:, i], transmission[:, i], condition[:, i],
                           None if rates is None else actuator_rates(s, mechanism, rates))
             for i, s in enumerate(schemes)]
+
+
+def path_statics(
+    mechanism: Mechanism,
+    schemes: Sequence[InputScheme],
+    q_rad: ArrayLike,
+    trajectory: Trajectory,
+    payload: Payload,
+    *,
+    rtol: float = DEFAULT_RTOL,
+) -> list[SchemeStatics]:
+    """:func:`scheme_statics` along a solved trajectory, with speeds and power.
+
+    The platform pose at each point is the one the first limb reaches (the
+    pose ``G_A`` is taken through), and every joint's rate the central
+    difference of ``q_rad`` in time (:func:`~dualarm_opt.metrics.joint_motion`
+    with ``"central"``: second order inside, one-sided at the two ends), so
+    loads and rates are known at the same n points.
+
+    ``q_rad`` holds the solved joints, shape (n points of ``trajectory``,
+    n_joints) [rad] or [mm].
+    """
+    q = as_array(q_rad, (trajectory.n_points, mechanism.n_joints), "q_rad")
+    centres, rotations = mechanism.platform_poses(q)
+    rates = joint_motion(q, trajectory, "central").velocity_rad_s
+    return scheme_statics(mechanism, schemes, q, centres[:, 0], rotations[:, 0], payload,
+                          joint_rates=rates, rtol=rtol)
 
 
 def actuator_rates(scheme: InputScheme, mechanism: Mechanism,

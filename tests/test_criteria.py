@@ -67,3 +67,84 @@ def test_bad_criteria_and_weights() -> None:
         recommend(values, NAMES, weights={"peak_power": 1.0})
     with pytest.raises(InvalidInputError, match="positive"):
         recommend(values, NAMES, weights={"q_paper": 0.0})
+
+
+PHYSICS = ("q_paper", "peak_torque", "singularity_margin", "transmission", "peak_speed",
+           "peak_power", "rms_torque")
+
+
+@pytest.fixture(scope="module")
+def physics(paper):
+    from dualarm_opt.selection import select_scheme
+    from dualarm_opt.statics import Payload
+    from dualarm_opt.trajectory import paper_trajectory
+
+    return select_scheme(paper, paper_trajectory("z0"), ("ipopt",), criteria=PHYSICS,
+                         payload=Payload(mass_kg=50.0))
+
+
+def test_selection_on_physics_matches_the_statics_point_by_point(paper, physics) -> None:
+    from dualarm_opt.statics import Payload, scheme_statics
+
+    selection = physics.selections["ipopt"]
+    result = selection.criteria
+    assert result.criteria == PHYSICS and result.candidates == physics.candidates
+    assert ([(s.scheme, s.rank) for s in result.rankings["q_paper"]]
+            == [(s.scheme, s.rank) for s in selection.scores])  # the paper's ranking, unchanged
+    q = selection.ik.q_rad
+    times = physics.trajectory.times_s
+    rates = np.gradient(q, times, axis=0)  # central differences, one-sided at the ends
+    centres, rotations = paper.platform_poses(q)
+    peak = np.zeros(len(result.candidates))
+    margin = np.full(len(result.candidates), np.inf)
+    power = np.zeros(len(result.candidates))
+    for i in range(len(q)):  # one point at a time, against the batched path
+        at = scheme_statics(paper, result.candidates, q[i:i + 1], centres[i:i + 1, 0],
+                            rotations[i:i + 1, 0], Payload(mass_kg=50.0))
+        for k, (scheme, s) in enumerate(zip(result.candidates, at, strict=True)):
+            peak[k] = max(peak[k], np.abs(s.torques).max())
+            margin[k] = min(margin[k], s.singularity_margin[0])
+            power[k] = max(power[k], np.abs(s.torques[0] * rates[i, list(scheme.index)]).sum())
+    np.testing.assert_allclose(result.values[:, 1], peak, rtol=1e-12)
+    np.testing.assert_allclose(result.values[:, 2], margin, rtol=1e-12)
+    np.testing.assert_allclose(result.values[:, 5], power, rtol=1e-9)
+    speeds = [np.abs(rates[:, list(s.index)]).max() for s in result.candidates]
+    np.testing.assert_allclose(result.values[:, 4], speeds, rtol=1e-12)
+    assert np.all(result.values[:, 1] >= result.values[:, 6])  # peak >= rms
+
+
+def test_selection_on_physics_pareto_set_and_recommendation(physics) -> None:
+    from dualarm_opt.criteria import evaluate_criteria
+
+    result = physics.selections["ipopt"].criteria
+    assert result.pareto == tuple(result.candidates[i] for i in pareto_set(result.values, PHYSICS))
+    assert result.recommendation.rule == "lexicographic"
+    assert result.recommended in result.best("q_paper") and result.recommended in result.pareto
+    for name in PHYSICS:
+        best = result.best(name)
+        column = result.values[:, PHYSICS.index(name)]
+        target = column.max() if CRITERIA[name] else column.min()
+        assert all(result.value(s, name) == pytest.approx(target, rel=1e-6) for s in best)
+    q = result.values[:, 0].tolist()
+    by_margin = evaluate_criteria(result.candidates, PHYSICS, q, result.statics,
+                                  weights={"singularity_margin": 1.0})
+    assert by_margin.recommendation.rule == "weighted"
+    assert by_margin.recommended in result.best("singularity_margin")
+
+
+def test_selection_criteria_need_what_they_use(paper) -> None:
+    from dualarm_opt.exceptions import InvalidParameterError
+    from dualarm_opt.selection import select_scheme
+    from dualarm_opt.statics import Payload
+    from dualarm_opt.trajectory import paper_trajectory
+
+    traj = paper_trajectory("z0")
+    with pytest.raises(InvalidParameterError, match="'peak_torque' needs a payload"):
+        select_scheme(paper, traj, ("ipopt",), criteria=("q_paper", "peak_torque"))
+    with pytest.raises(InvalidInputError, match="'rms_torque' is not one of the criteria"):
+        select_scheme(paper, traj, ("ipopt",), criteria=("q_paper",),
+                      weights={"rms_torque": 1.0})
+    with pytest.raises(UnknownNameError, match="criterion"):
+        select_scheme(paper, traj, ("ipopt",), criteria=("torque",), payload=Payload(1.0))
+    with pytest.raises(InvalidParameterError, match="Payload"):
+        select_scheme(paper, traj, ("ipopt",), payload=50.0)  # type: ignore[arg-type]

@@ -105,6 +105,10 @@ def test_selection_fields(selection) -> None:
     assert len(study.runs) == 2
     assert sum(study.best_counts.values()) == sum(len(r.best) for r in study.runs)
     assert ("changes between seeds" in study.verdict) == (not study.stable)
+    for run in selection.selections.values():  # the default criteria: Q alone, no statics
+        assert run.criteria.criteria == ("q_paper",) and run.criteria.statics == ()
+        assert run.criteria.best("q_paper") == run.best
+        assert run.criteria.recommended in run.best
 
 
 def test_exact_ik_ties_the_wrist_joints(selection) -> None:

@@ -101,6 +101,52 @@ def test_stewart_legs_share_the_weight_equally_as_by_hand() -> None:
     np.testing.assert_allclose(loads, loads[0], rtol=1e-9)  # equal, and of one sign
 
 
+def test_paper_robot_at_a_mirror_symmetric_pose_as_by_hand() -> None:
+    """Both arms at one configuration, facing the same way, 50 kg at the platform centre.
+
+    With l2 = l3 and R_G = Ry(-90 deg) the arms (bases at y = +-l3, grasps at
+    y = +-l2) are mirror images in the plane y = 0 when each is at t1 = t5 =
+    t7 = 0. Moving parallelogram k of *both* arms by the same rate translates
+    the platform rigidly by l1 along the link's normal, so virtual work gives
+    by hand, for every valid scheme (a passive joint carries 0):
+    tau(k, arm 1) + tau(k, arm 2) = m g l1 cos t_k, the weight's moment about
+    the shoulder axes through the link. Turning both wrists' t6 turns the
+    platform about the line through the two grasps, which holds the weight:
+    tau(6) + tau(13) = 0. A scheme and its mirror image (the arms' joint sets
+    swapped) load mirrored joints equally, with opposite signs about the
+    vertical Z axes of t1, t5 and t7.
+    """
+    from dualarm_opt.mechanism import RobotParameters, paper_mechanism
+
+    ry = ((0.0, 0.0, -1.0), (0.0, 1.0, 0.0), (1.0, 0.0, 0.0))  # Ry(-90 deg)
+    robot = paper_mechanism(RobotParameters(l2_mm=250.0, l3_mm=250.0, grasp_rotation=ry))
+    arm = np.array([0.0, np.pi / 4, -np.pi / 6, np.pi / 4, 0.0, np.pi / 2, 0.0])
+    q = np.r_[arm, arm]
+    centres, rotations = robot.platform_poses(q[None])
+    np.testing.assert_allclose(centres[0, 0], centres[0, 1], atol=1e-9)  # the loop closes
+    schemes = enumerate_schemes(robot, q).balanced
+    weight = 50.0 * GRAVITY_M_S2
+    results = scheme_statics(robot, schemes, q[None], centres[:, 0], rotations[:, 0],
+                             Payload(mass_kg=50.0))
+    loads = {}
+    for scheme, result in zip(schemes, results, strict=True):
+        tau = np.zeros(14)
+        tau[list(scheme.index)] = result.torques[0]
+        loads[scheme.joints] = tau
+        for k in (1, 2, 3):  # t2, t3, t4
+            by_hand = weight * RobotParameters().l1_mm / MM_PER_M * np.cos(arm[k])
+            assert tau[k] + tau[k + 7] == pytest.approx(by_hand, rel=1e-9)
+        assert tau[5] + tau[12] == pytest.approx(0.0, abs=1e-9 * weight)
+    signs = np.array([-1.0, 1.0, 1.0, 1.0, -1.0, 1.0, -1.0])
+    pairs = 0
+    for joints, tau in loads.items():
+        mirror = tuple(sorted(j + 7 if j <= 7 else j - 7 for j in joints))
+        if mirror in loads:  # the mirror image of the scheme: arm 2 does what arm 1 did
+            pairs += 1
+            np.testing.assert_allclose(loads[mirror][7:], signs * tau[:7], atol=1e-9 * weight)
+    assert len(schemes) == 98 and pairs == 98  # the valid set is mirror symmetric too
+
+
 def _actuation_singularity(paper, scheme_list, q_a, q_b):
     """A scheme and a point of the segment q_a -> q_b where det(K_P) changes sign, by bisection."""
     def det(scheme, s):
