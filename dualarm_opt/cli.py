@@ -25,6 +25,7 @@ from tqdm import tqdm
 from dualarm_opt import __version__
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import MAX_SEEDS
+from dualarm_opt.criteria import CRITERIA, CRITERION_UNITS, CriteriaResult, check_criteria
 from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, get_mechanism
 from dualarm_opt.metrics import DIFFERENCES
@@ -40,6 +41,7 @@ from dualarm_opt.selection import (
     SchemeScore,
     SelectionResult,
     best_labels,
+    default_candidates,
     select_scheme,
 )
 from dualarm_opt.solvers import (
@@ -50,6 +52,7 @@ from dualarm_opt.solvers import (
     solve_trajectory,
 )
 from dualarm_opt.solvers.solve_rate import limb_index, measure_solve_rate, summary_lines
+from dualarm_opt.statics import Payload, SchemeStatics, closed_platform_pose, scheme_statics
 from dualarm_opt.study import csv_text, error_rows, joint_rows, run_paper_study
 from dualarm_opt.trajectory import (
     MIN_POINTS,
@@ -260,6 +263,47 @@ def _solver_list(text: str) -> tuple[str, ...]:
     return names
 
 
+def _name_list(text: str, option: str) -> tuple[str, ...]:
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    if not names:
+        raise CliError(f"{option} needs at least one name")
+    return check_criteria(names)
+
+
+def _numbers(text: str, option: str, count: int | None = None) -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        raise CliError(f"{option} needs comma-separated numbers, got {text!r}") from None
+    if count is not None and len(values) != count:
+        raise CliError(f"{option} needs {count} comma-separated numbers, got {text!r}")
+    if not all(np.isfinite(values)):
+        raise CliError(f"{option} needs finite numbers, got {text!r}")
+    return values
+
+
+def _payload(args: argparse.Namespace) -> Payload | None:
+    """The payload of ``--payload-kg`` and ``--payload-com-mm``, or None without a mass."""
+    if args.payload_kg is None:
+        if args.payload_com_mm is not None:
+            raise CliError("--payload-com-mm needs --payload-kg")
+        return None
+    x, y, z = (_numbers(args.payload_com_mm, "--payload-com-mm", 3) if args.payload_com_mm
+               else (0.0, 0.0, 0.0))
+    return Payload(mass_kg=args.payload_kg, com_mm=(x, y, z))
+
+
+def _weights(text: str) -> dict[str, float]:
+    """``name=weight,name=weight`` as a mapping."""
+    weights: dict[str, float] = {}
+    for item in (i.strip() for i in text.split(",") if i.strip()):
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise CliError(f"--weights needs NAME=WEIGHT items, got {item!r}")
+        weights[name.strip()] = _numbers(value, f"--weights {name.strip()}", 1)[0]
+    return weights
+
+
 def _runs(solvers: Sequence[str], seeds: int) -> int:
     return sum(seeds if name in STOCHASTIC_SOLVERS else 1 for name in solvers)
 
@@ -303,7 +347,55 @@ def selection_json(result: SelectionResult, mechanism: Mechanism) -> dict[str, A
                                       for r in st.runs]}
                   for name, st in result.seed_studies.items()},
         "singular_candidates": [js(s) for s in result.singular_candidates],
+        "criteria": {name: criteria_json(sel.criteria, mechanism)
+                     for name, sel in result.selections.items() if sel.criteria is not None},
     }
+
+
+def json_number(value: float) -> float | None:
+    """A float for JSON: None where it is infinite (a singular scheme) or NaN."""
+    return float(value) if np.isfinite(value) else None
+
+
+def criteria_json(result: CriteriaResult, mechanism: Mechanism) -> dict[str, Any]:
+    """JSON form of a multi-criteria result: values, ranks, Pareto set, recommendation."""
+    ranks = {name: {s.scheme: s.rank for s in scores} for name, scores in result.rankings.items()}
+    return {
+        "criteria": list(result.criteria),
+        "units": {name: CRITERION_UNITS[name] for name in result.criteria},
+        "maximised": {name: CRITERIA[name] for name in result.criteria},
+        "candidates": [
+            {"joints": list(scheme.joints),
+             "values": {n: json_number(v) for n, v in zip(result.criteria, row, strict=True)},
+             "ranks": {n: ranks[n][scheme] for n in result.criteria},
+             "pareto": scheme in result.pareto}
+            for scheme, row in zip(result.candidates, result.values, strict=True)],
+        "best": {n: [list(s.joints) for s in result.best(n)] for n in result.criteria},
+        "pareto": [list(s.joints) for s in result.pareto],
+        "recommended": scheme_json(result.recommended, mechanism),
+        "rule": result.recommendation.rule,
+        "weights": result.weights,
+    }
+
+
+def criteria_text(result: CriteriaResult, solver: str) -> str:
+    """Table of every candidate's criteria (* marks the Pareto set), then the recommendation."""
+    ranks = {name: {s.scheme: s.rank for s in scores} for name, scores in result.rankings.items()}
+    extra = {f"{n} [{CRITERION_UNITS[n]}]": [f"{v:.4g} ({ranks[n][s]})" for s, v in
+                                               zip(result.candidates, result.values[:, i],
+                                                   strict=True)]
+             for i, n in enumerate(result.criteria)}
+    extra["Pareto"] = ["*" if s in result.pareto else "" for s in result.candidates]
+    rule = ("weighted sum of the criteria normalised to [0, 1], weights "
+            + ", ".join(f"{k} {v:g}" for k, v in (result.weights or {}).items())
+            if result.recommendation.rule == "weighted"
+            else "lexicographic in the order " + ", ".join(result.criteria))
+    return "\n".join([
+        f"Criteria under {solver} along the path (rank in brackets; margins and transmission "
+        "maximised, the rest minimised):", "", scheme_table(result.candidates, extra), "",
+        f"Pareto set under {solver}: {len(result.pareto)} of {len(result.candidates)} schemes",
+        f"recommended under {solver} ({rule}): {result.recommended.label}",
+    ])
 
 
 def selection_text(result: SelectionResult) -> str:
@@ -339,6 +431,9 @@ def selection_text(result: SelectionResult) -> str:
         lines.append(f"Kendall tau {a} vs {b}: {tau:.3f}")
     lines += [st.verdict for st in result.seed_studies.values()]
     lines.append(f"candidates singular on the path: {len(result.singular_candidates)}")
+    for name, selection in result.selections.items():
+        if selection.criteria is not None and selection.criteria.criteria != ("q_paper",):
+            lines += ["", criteria_text(selection.criteria, name)]
     return "\n".join(lines)
 
 
@@ -375,12 +470,82 @@ def _cmd_select(args: argparse.Namespace) -> int:
     solvers = _solver_list(args.solvers)
     seeds = tuple(range(args.seed, args.seed + args.seeds))
     total = _runs(solvers, args.seeds) * trajectory.n_points
+    criteria = _name_list(args.criteria, "--criteria")
+    payload = _payload(args)
+    weights = _weights(args.weights) if args.weights else None
     with progress_bar(total, f"select {trajectory.name}") as step:
         result = select_scheme(mechanism, trajectory, solvers, seeds=seeds,
                                solver_options=_pso_options(args), workers=args.workers,
-                               progress=step)
+                               progress=step, criteria=criteria, payload=payload,
+                               weights=weights)
     print(json.dumps(selection_json(result, mechanism), indent=2) if args.json
           else selection_text(result))
+    return 0
+
+
+def _statics_configuration(mechanism: Mechanism, spec: str | None) -> tuple[FloatArray, str]:
+    """The configuration for ``statics``: the one named, else a closed one, and its description.
+
+    Without ``--configuration``: ``home`` if it closes the loop, else the
+    exact solution (ipopt) at the first point of the mechanism's default
+    trajectory (the paper robot's named configurations do not close it).
+    """
+    if spec is not None:
+        return _configuration(mechanism, spec), spec
+    home = mechanism.configuration("home")
+    try:
+        closed_platform_pose(mechanism, home)
+        return home, "home"
+    except DualArmOptError:
+        trajectory = _mechanism_trajectory(mechanism, None, MIN_POINTS)
+        ik = solve_trajectory(make_limb_solvers("ipopt", mechanism), trajectory)
+        return ik.q_rad[0], f"start of trajectory {trajectory.name} (solved by ipopt)"
+
+
+def statics_json(mechanism: Mechanism, statics: Sequence[SchemeStatics]) -> list[dict[str, Any]]:
+    """Each scheme's loads and margins at one configuration, for ``statics --json``.
+
+    A scheme singular there has ``"singular": true`` and null torques (infinite).
+    """
+    return [
+        {**scheme_json(s.scheme, mechanism),
+         "torques": [json_number(t) for t in s.torques[0]],
+         "torque_units": ["N" if p else "N m" for p in mechanism.prismatic[list(s.scheme.index)]],
+         "singularity_margin": float(s.singularity_margin[0]),
+         "transmission": float(s.transmission[0]),
+         "transmission_condition": json_number(s.transmission_condition[0]),
+         "singular": bool(np.isinf(s.torques[0]).any())}
+        for s in statics]
+
+
+def _cmd_statics(args: argparse.Namespace) -> int:
+    mechanism = get_mechanism(args.mechanism)
+    payload = _payload(args)
+    if payload is None:
+        raise CliError("statics needs --payload-kg")
+    q, where = _statics_configuration(mechanism, args.configuration)
+    centre, rotation = closed_platform_pose(mechanism, q)
+    schemes = default_candidates(mechanism)
+    statics = scheme_statics(mechanism, schemes, q[None], centre[None], rotation[None], payload)
+    if args.json:
+        print(json.dumps({"mechanism": mechanism.name, "configuration": where,
+                          "configuration_rad": q.tolist(), "platform_centre_mm": centre.tolist(),
+                          "payload": {"mass_kg": payload.mass_kg, "com_mm": list(payload.com_mm)},
+                          "schemes": statics_json(mechanism, statics)}, indent=2))
+        return 0
+    extra = {"margin": [f"{s.singularity_margin[0]:.3e}" for s in statics],
+             "transmission": [f"{s.transmission[0]:.3e}" for s in statics],
+             "peak |load|": [f"{np.abs(s.torques[0]).max():.4g}" for s in statics]}
+    print(f"{mechanism.name} at {where}: platform centre "
+          f"({', '.join(f'{c:.1f}' for c in centre)}) mm, payload {payload.mass_kg:g} kg at "
+          f"({', '.join(f'{c:g}' for c in payload.com_mm)}) mm in the platform frame")
+    if not statics:
+        print("The mechanism has no candidate scheme at its reference configuration.")
+        return 0
+    print(scheme_table(schemes, extra))
+    print("\nActuator loads [N m, N for prismatic joints], in the order of each scheme's joints:")
+    for k, s in enumerate(statics):
+        print(f"{k + 1:>3}  " + "  ".join(f"{t:9.2f}" for t in s.torques[0]))
     return 0
 
 
@@ -445,6 +610,23 @@ def _pso_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=_int_in(1), default=DEFAULT_WORKERS,
                         help="processes for the trajectory solves; results do not depend on "
                              f"it (default {DEFAULT_WORKERS})")
+
+
+def _non_negative_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not (np.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be finite and >= 0, got {text}")
+    return value
+
+
+def _payload_arguments(parser: argparse.ArgumentParser, required: bool) -> None:
+    parser.add_argument("--payload-kg", type=_non_negative_float, required=required,
+                        help="mass the platform carries [kg]; its weight acts along -Z")
+    parser.add_argument("--payload-com-mm", metavar="X,Y,Z",
+                        help="its centre of mass in the platform frame [mm] (default 0,0,0)")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -554,8 +736,29 @@ def build_parser() -> argparse.ArgumentParser:
     select.add_argument("--solvers", default="pso,ipopt",
                         help="comma-separated solvers (default pso,ipopt)")
     _pso_arguments(select)
+    select.add_argument("--criteria", default="q_paper",
+                        help=f"comma-separated criteria, in lexicographic order: "
+                             f"{', '.join(CRITERIA)} (default q_paper)")
+    _payload_arguments(select, required=False)
+    select.add_argument("--weights", metavar="NAME=W,...",
+                        help="recommend by the weighted sum of the criteria normalised to [0, 1] "
+                             "instead of their lexicographic order")
     select.add_argument("--json", action="store_true", help="print one JSON object")
     select.set_defaults(func=_cmd_select)
+
+    statics = _command(sub, "statics", "Actuator loads, singularity margin and transmission of "
+                       "the candidate schemes (those select compares) at one configuration "
+                       "under a payload.",
+                       "dualarm-opt statics --payload-kg 50 --json")
+    _mechanism_argument(statics)
+    statics.add_argument(
+        "--configuration",
+        help="a named configuration or a JSON file {\"q\": [...]} that closes the loop "
+             "(default: home if it closes the loop, else the solved start of the mechanism's "
+             "trajectory)")
+    _payload_arguments(statics, required=True)
+    statics.add_argument("--json", action="store_true", help="print one JSON object")
+    statics.set_defaults(func=_cmd_statics)
 
     paper = _command(sub, "paper", "Reproduce the paper's whole study: tables, figures and a "
                      "report.", "dualarm-opt paper --out paper-results --seeds 3")

@@ -302,8 +302,8 @@ def check_payload_needed(criteria: Sequence[str], has_payload: bool) -> None:
     needing = [c for c in criteria if c in LOAD_CRITERIA]
     if needing and not has_payload:
         raise InvalidParameterError(
-            f"criterion {needing[0]!r} needs a payload (payload=Payload(mass_kg=...)): without "
-            "one every actuator load is zero")
+            f"criterion {needing[0]!r} needs a payload (Payload(mass_kg=...), --payload-kg on "
+            "the command line): without one every actuator load is zero")
 
 
 def evaluate_criteria(

@@ -32,10 +32,15 @@ from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.mechanism.urdf import MM_PER_M
 from dualarm_opt.metrics import joint_motion
 from dualarm_opt.screws import DEFAULT_RTOL, InputScheme, conditioning, loop_closure, scale_twists
+from dualarm_opt.solvers.base import rotation_angles
 from dualarm_opt.trajectory import Trajectory
 
 #: Standard gravity [m/s^2].
 GRAVITY_M_S2 = 9.80665
+#: Largest gap [mm] and angle [rad] between the platform poses the limbs imply
+#: at a configuration that counts as closing the loop.
+CLOSURE_TOL_MM = 1e-3
+CLOSURE_TOL_RAD = 1e-6
 
 
 @dataclass(frozen=True)
@@ -240,6 +245,28 @@ def scheme_statics(
     return [SchemeStatics(s, torques[:, i], margin[:, i], transmission[:, i], condition[:, i],
                           None if rates is None else actuator_rates(s, mechanism, rates))
             for i, s in enumerate(schemes)]
+
+
+def closed_platform_pose(mechanism: Mechanism, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """The platform pose (centre [mm], rotation) at a configuration that closes the loop.
+
+    Every limb must imply the same platform pose to within
+    :data:`CLOSURE_TOL_MM` and :data:`CLOSURE_TOL_RAD`; otherwise the loads
+    would be those of a mechanism that does not exist, and
+    :class:`~dualarm_opt.exceptions.InvalidInputError` names the limb that
+    misses and by how much.
+    """
+    qs = mechanism.check_configuration(q)[None]
+    centres, rotations = mechanism.platform_poses(qs)
+    for k in range(1, len(mechanism.limbs)):
+        gap = float(np.linalg.norm(centres[0, k] - centres[0, 0]))
+        angle = float(rotation_angles(rotations[:, 0], rotations[:, k])[0])
+        if gap > CLOSURE_TOL_MM or angle > CLOSURE_TOL_RAD:
+            raise InvalidInputError(
+                f"the configuration does not close the loop: limb {mechanism.limbs[k].name!r} "
+                f"puts the platform {gap:.4g} mm and {angle:.3g} rad from where limb "
+                f"{mechanism.limbs[0].name!r} does")
+    return centres[0, 0], rotations[0, 0]
 
 
 def path_statics(

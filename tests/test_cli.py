@@ -126,6 +126,89 @@ def test_select_table_and_bad_solver(capsys) -> None:
     assert code == 2 and "unknown solver 'simplex'" in err
 
 
+def test_select_on_physics_json_and_table(capsys) -> None:
+    code, out, _ = run(capsys, "select", "--solvers", "ipopt", "--criteria",
+                       "q_paper,peak_torque,singularity_margin", "--payload-kg", "50",
+                       "--payload-com-mm", "0,0,100", "--json")
+    assert code == 0
+    multi = json.loads(out)["criteria"]["ipopt"]
+    assert multi["criteria"] == ["q_paper", "peak_torque", "singularity_margin"]
+    assert multi["maximised"] == {"q_paper": False, "peak_torque": False,
+                                  "singularity_margin": True}
+    pareto = [c["joints"] for c in multi["candidates"] if c["pareto"]]
+    assert pareto == multi["pareto"] and multi["recommended"]["joints"] in pareto
+    assert multi["recommended"]["joints"] in multi["best"]["q_paper"]  # lexicographic
+    torques = [c["values"]["peak_torque"] for c in multi["candidates"]]
+    assert all(t > 0 for t in torques)
+    code, out, _ = run(capsys, "select", "--solvers", "ipopt", "--criteria",
+                       "q_paper,peak_torque", "--payload-kg", "50", "--weights", "peak_torque=1")
+    assert code == 0 and "recommended under ipopt (weighted" in out and "Pareto set" in out
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--criteria", "q_paper,peak_torque"], "'peak_torque' needs a payload"),
+    (["--criteria", "q_paper,torque"], "unknown criterion 'torque'"),
+    (["--weights", "peak_power=1"], "'peak_power' is not one of the criteria"),
+    (["--weights", "q_paper"], "NAME=WEIGHT"),
+    (["--payload-com-mm", "1,2,3"], "--payload-com-mm needs --payload-kg"),
+    (["--payload-kg", "-3"], "must be finite and >= 0"),
+])
+def test_select_criteria_bad_input_is_one_line(capsys, argv, message) -> None:
+    try:
+        code, _, err = run(capsys, "select", "--solvers", "ipopt", *argv)
+    except SystemExit as exit_:  # argparse's own errors
+        code, err = exit_.code, capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
+def test_statics_json_matches_the_library(capsys) -> None:
+    from dualarm_opt.mechanism import get_mechanism
+    from dualarm_opt.screws import enumerate_schemes
+    from dualarm_opt.statics import Payload, scheme_statics
+
+    code, out, _ = run(capsys, "statics", "--mechanism", "stewart", "--payload-kg", "50",
+                       "--payload-com-mm", "10,0,0", "--json")
+    assert code == 0
+    data = json.loads(out)
+    stewart = get_mechanism("stewart")
+    q = stewart.configuration("home")
+    schemes = enumerate_schemes(stewart, q).candidates
+    centres, rotations = stewart.platform_poses(q[None])
+    expected = scheme_statics(stewart, schemes, q[None], centres[:, 0], rotations[:, 0],
+                              Payload(mass_kg=50.0, com_mm=(10.0, 0.0, 0.0)))
+    assert [s["joints"] for s in data["schemes"]] == [list(s.joints) for s in schemes]
+    for row, result in zip(data["schemes"], expected, strict=True):
+        np.testing.assert_allclose(row["torques"], result.torques[0], rtol=1e-12)
+        assert row["singularity_margin"] == pytest.approx(result.singularity_margin[0])
+        assert row["transmission"] == pytest.approx(result.transmission[0])
+        assert len(row["torques"]) == len(row["joints"])
+
+
+def test_statics_of_the_paper_robot_at_the_start_of_its_trajectory(capsys) -> None:
+    code, out, _ = run(capsys, "statics", "--payload-kg", "50", "--json")
+    assert code == 0
+    data = json.loads(out)
+    np.testing.assert_allclose(data["platform_centre_mm"], [3000.0, 400.0, 0.0], atol=1e-6)
+    assert len(data["schemes"]) == 26
+    code, out, _ = run(capsys, "statics", "--payload-kg", "50")
+    assert code == 0 and "start of trajectory z0" in out and "Actuator loads" in out
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--payload-kg", "50", "--configuration", "home"], "does not close the loop"),
+    (["--payload-kg", "50", "--payload-com-mm", "1,x,3"], "comma-separated numbers"),
+    (["--payload-kg", "50", "--mechanism", "hexapod"], "unknown mechanism 'hexapod'"),
+    (["--payload-kg", "nan"], "must be finite"),
+    ([], "--payload-kg"),
+])
+def test_statics_bad_input_is_one_line(capsys, argv, message) -> None:
+    try:
+        code, _, err = run(capsys, "statics", *argv)
+    except SystemExit as exit_:  # argparse's own errors
+        code, err = exit_.code, capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
 PAPER_FILES = [
     "table1.csv", "table2.csv", "candidates.csv", "report.md",
     *[f"{t}_{kind}" for t in ("z0", "z1000") for kind in (
@@ -155,7 +238,7 @@ def test_paper_writes_every_file_deterministically(capsys, tmp_path) -> None:
         assert csv_file.read_bytes() == (outputs[1] / csv_file.name).read_bytes(), csv_file.name
 
 
-@pytest.mark.parametrize("command", ["schemes", "ik", "select", "paper"])
+@pytest.mark.parametrize("command", ["schemes", "ik", "select", "statics", "paper"])
 def test_help_starts_with_a_sentence_and_shows_an_example(capsys, command) -> None:
     with pytest.raises(SystemExit) as info:
         main([command, "--help"])
