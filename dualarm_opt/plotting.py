@@ -15,6 +15,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from dualarm_opt.criteria import CRITERIA, CRITERION_UNITS, CriteriaResult, pareto_set
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.metrics import MotionProfile
 from dualarm_opt.screws import InputScheme, joint_label
@@ -229,3 +230,51 @@ def plot_robot(
     ax.set_aspect("equal")
     ax.legend(fontsize="small", loc="upper left")
     return fig
+
+
+def plot_pareto(
+    result: CriteriaResult,
+    panels: Sequence[tuple[str, str]],
+    marked: Mapping[str, InputScheme] | None = None,
+    title: str = "",
+) -> Figure:
+    """Trade-offs between criteria: one panel per pair, every candidate a point.
+
+    Filled red: the Pareto set over *all* the result's criteria; a black
+    line joins each panel's own two-criterion Pareto front. ``marked``
+    names schemes to ring and caption (for example the paper's Table 1);
+    the recommended scheme is starred. Axes carry each criterion's unit and
+    direction (maximised or minimised).
+    """
+    fig = Figure(figsize=(5.2 * len(panels), 4.8), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(panels)))
+    member = np.array([s in result.pareto for s in result.candidates])
+    for ax, (a, b) in zip(axes, panels, strict=True):
+        x = result.values[:, result.criteria.index(a)]
+        y = result.values[:, result.criteria.index(b)]
+        ax.plot(x[~member], y[~member], "o", color="0.6", ms=5, label="dominated")
+        ax.plot(x[member], y[member], "o", color="C3", ms=6,
+                label=f"Pareto set ({', '.join(result.criteria)})")
+        front = pareto_set(np.stack([x, y], axis=1), (a, b))
+        order = front[np.argsort(x[front])]
+        ax.plot(x[order], y[order], "-", color="k", lw=0.8, label="the panel's own front")
+        i = result.recommendation.index
+        ax.plot(x[i], y[i], "*", color="gold", mec="k", ms=16, label="recommended")
+        for j, (caption, scheme) in enumerate((marked or {}).items()):
+            if scheme in result.candidates:
+                k = result.candidates.index(scheme)
+                ax.plot(x[k], y[k], "o", mfc="none", mec="C0", ms=13, mew=1.8)
+                ax.annotate(f"{caption}: {scheme.label}", (x[k], y[k]),
+                            xytext=(8, 8 + 10 * j), textcoords="offset points",
+                            fontsize="xx-small", color="C0")
+        ax.set_xlabel(_criterion_label(a))
+        ax.set_ylabel(_criterion_label(b))
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize="x-small", loc="best")
+    fig.suptitle(title or "Trade-offs between the criteria (blue rings: the paper's schemes)")
+    return fig
+
+
+def _criterion_label(name: str) -> str:
+    direction = "larger is better" if CRITERIA[name] else "smaller is better"
+    return f"{name} [{CRITERION_UNITS[name]}] ({direction})"

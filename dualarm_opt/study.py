@@ -24,6 +24,14 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from dualarm_opt.beyond import (
+    BEYOND_CRITERIA,
+    PAPER_PAYLOAD,
+    PARETO_PANELS,
+    physics_criteria,
+    physics_rows,
+)
+from dualarm_opt.beyond import report_lines as beyond_lines
 from dualarm_opt.checks import positive_int, seed_tuple
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.mechanism import Mechanism, paper_mechanism
@@ -40,6 +48,7 @@ from dualarm_opt.paper import (
 )
 from dualarm_opt.plotting import (
     plot_joint_motion,
+    plot_pareto,
     plot_planned_vs_solved,
     plot_robot,
     plot_scheme_indices,
@@ -107,7 +116,8 @@ def paper_file_names(solvers: Sequence[str]) -> tuple[str, ...]:
     names = ["table2.csv", "candidates.csv", "table1.csv", "report.md"]
     for traj in PAPER_TRAJECTORIES:
         names += [f"{traj}_fig4_planned_vs_solved.png", f"{traj}_selection.csv",
-                  f"{traj}_q_per_scheme.png", f"{traj}_robot.png"]
+                  f"{traj}_q_per_scheme.png", f"{traj}_robot.png", f"{traj}_physics.csv",
+                  f"{traj}_pareto.png"]
         for name in solvers:
             names += [f"{traj}_joints_{name}.csv", f"{traj}_errors_{name}.csv",
                       *(f"{traj}_motion_{name}_arm{arm}.png" for arm in (1, 2))]
@@ -377,6 +387,7 @@ def _report(enumeration: SchemeEnumeration, selections: Mapping[str, SelectionRe
         *_report_schemes(enumeration),
         *_report_ik(selections),
         *_report_table1(selections),
+        *beyond_lines(selections),
         "## Deviations from the paper", "",
         *[f"- {d}" for d in DEVIATIONS],
         "", "## Run", "",
@@ -433,6 +444,12 @@ def _write_trajectory(folder: ResultFolder, mechanism: Mechanism, traj: str,
             folder.path(f"{traj}_seeds_{name}.csv").write_text(csv_text(_seed_rows(study.runs)))
     folder.path(f"{traj}_selection.csv").write_text(csv_text(q_table(result)))
     _save(plot_scheme_indices(result, PAPER_MARKS), folder.path(f"{traj}_q_per_scheme.png"))
+    folder.path(f"{traj}_physics.csv").write_text(csv_text(physics_rows(result)))
+    solver, criteria = physics_criteria(result)
+    title = (f"Trajectory {traj}, {solver}, {PAPER_PAYLOAD.mass_kg:g} kg at the platform "
+             "centre (blue rings: the paper's schemes)")
+    _save(plot_pareto(criteria, PARETO_PANELS, PAPER_MARKS, title),
+          folder.path(f"{traj}_pareto.png"))
 
 
 def run_paper_study(
@@ -481,7 +498,7 @@ def run_paper_study(
     selections = {
         traj: select_scheme(mechanism, paper_trajectory(traj), solvers, enumeration.candidates,
                             seeds=seeds, solver_options=solver_options, workers=workers,
-                            progress=progress)
+                            progress=progress, criteria=BEYOND_CRITERIA, payload=PAPER_PAYLOAD)
         for traj in PAPER_TRAJECTORIES
     }
     with folder:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import subprocess
 import sys
@@ -10,6 +12,7 @@ import numpy as np
 import pytest
 
 from dualarm_opt.cli import main
+from dualarm_opt.criteria import pareto_set
 
 
 def run(capsys, *argv: str) -> tuple[int, str, str]:
@@ -213,6 +216,7 @@ PAPER_FILES = [
     "table1.csv", "table2.csv", "candidates.csv", "report.md",
     *[f"{t}_{kind}" for t in ("z0", "z1000") for kind in (
         "fig4_planned_vs_solved.png", "selection.csv", "q_per_scheme.png", "seeds_pso.csv",
+        "physics.csv", "pareto.png",
         *[f"{what}_{s}.csv" for what in ("joints", "errors") for s in ("pso", "ipopt")],
         *[f"motion_{s}_arm{a}.png" for s in ("pso", "ipopt") for a in (1, 2)],
     )],
@@ -234,6 +238,17 @@ def test_paper_writes_every_file_deterministically(capsys, tmp_path) -> None:
         assert word in report
     table2 = (outputs[0] / "table2.csv").read_text().splitlines()
     assert len(table2) == 59
+    assert "## Beyond the paper: actuator loads and singularity margin" in report
+    physics = list(csv.DictReader(io.StringIO((outputs[0] / "z0_physics.csv").read_text())))
+    assert len(physics) == 26 and all(row["solver"] == "ipopt" for row in physics)
+    values = np.array([[float(row[c]) for c in ("q_paper_rad2_s4", "peak_torque_N_m",
+                                                "singularity_margin_1")] for row in physics])
+    front = pareto_set(values, ("q_paper", "peak_torque", "singularity_margin"))
+    assert [row["pareto"] == "True" for row in physics] == [i in front for i in range(26)]
+    assert sum(row["recommended"] == "True" for row in physics) == 1
+    per_actuator = [max(float(row[f"peak_torque_actuator{k}_N_m"]) for k in range(1, 9))
+                    for row in physics]
+    np.testing.assert_allclose(per_actuator, values[:, 1], rtol=1e-15)
     for csv_file in sorted(outputs[0].glob("*.csv")):
         assert csv_file.read_bytes() == (outputs[1] / csv_file.name).read_bytes(), csv_file.name
 

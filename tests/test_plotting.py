@@ -12,6 +12,7 @@ from dualarm_opt.paper import PAPER_TABLE1
 from dualarm_opt.plotting import (
     numbered_label,
     plot_joint_motion,
+    plot_pareto,
     plot_planned_vs_solved,
     plot_robot,
     plot_scheme_indices,
@@ -94,3 +95,27 @@ def test_joint_points_run_from_the_base_to_the_grasp_point(paper, reference,
             links = np.linalg.norm(np.diff(points, axis=0), axis=1)
             links = links[links > 1e-9]  # joints without an offset add no link
             np.testing.assert_allclose(links, [1200.0] * 3 + [200.0], atol=1e-9)
+
+
+def test_pareto_figure_marks_the_set_the_paper_schemes_and_the_recommendation(paper) -> None:
+    from dualarm_opt.statics import Payload
+
+    short = from_poses(paper_trajectory("z0").centres_mm[:12])
+    criteria = ("q_paper", "peak_torque", "singularity_margin")
+    result = select_scheme(paper, short, ("ipopt",), criteria=criteria,
+                           payload=Payload(mass_kg=20.0)).selections["ipopt"].criteria
+    panels = (("q_paper", "peak_torque"), ("peak_torque", "singularity_margin"))
+    marks = {f"paper {t}": s for t, s in PAPER_TABLE1.items()}
+    fig = plot_pareto(result, panels, marks)
+    assert len(fig.axes) == 2
+    assert "N m" in fig.axes[0].get_ylabel() and "smaller is better" in fig.axes[0].get_ylabel()
+    assert "larger is better" in fig.axes[1].get_ylabel()
+    for ax, (a, b) in zip(fig.axes, panels, strict=True):
+        red = next(line for line in ax.lines if line.get_color() == "C3")
+        points = sorted(zip(red.get_xdata(), red.get_ydata(), strict=True))
+        expected = sorted((result.value(s, a), result.value(s, b)) for s in result.pareto)
+        np.testing.assert_allclose(points, expected)
+        star = next(line for line in ax.lines if line.get_marker() == "*")
+        assert star.get_xdata()[0] == result.value(result.recommended, a)
+        captions = [t.get_text() for t in ax.texts]
+        assert sum(c.startswith("paper ") for c in captions) == 2
