@@ -1,9 +1,12 @@
 """Benchmark of the statics criteria: 26 candidates along a 91-point paper path, after IK.
 
-Prints the median time of :func:`~dualarm_opt.statics.scheme_statics` (loads under a
-50 kg payload, singularity margin, transmission, speeds and power) for the
-paper's 26 candidates along the IPOPT solution of trajectory z0. Target
-(2-core machine): <= 50 ms.
+Prints the median time of what :func:`~dualarm_opt.selection.select_scheme`
+does after IK for the physical criteria: :func:`~dualarm_opt.statics.path_statics`
+(platform poses, central-difference rates, loads under a 50 kg payload,
+singularity margin, transmission, speeds and power) and
+:func:`~dualarm_opt.criteria.evaluate_criteria` (every criterion, rankings,
+Pareto set, recommendation) for the paper's 26 candidates along the IPOPT
+solution of trajectory z0 (91 points). Target (2-core machine): <= 50 ms.
 
 Usage: ``python benchmarks/bench_statics.py [--repeat N]``
 """
@@ -16,11 +19,12 @@ import statistics
 import time
 from datetime import date
 
+from dualarm_opt.criteria import CRITERIA, evaluate_criteria
 from dualarm_opt.mechanism import paper_mechanism
-from dualarm_opt.metrics import joint_motion
+from dualarm_opt.metrics import joint_motion, scheme_indices
 from dualarm_opt.screws import enumerate_schemes
 from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
-from dualarm_opt.statics import Payload, scheme_statics
+from dualarm_opt.statics import Payload, path_statics
 from dualarm_opt.trajectory import paper_trajectory
 
 
@@ -32,17 +36,16 @@ def main() -> None:
     paper = paper_mechanism()
     path = paper_trajectory("z0")
     ik = solve_trajectory(make_limb_solvers("ipopt", paper), path)
-    velocity = joint_motion(ik.q_rad, path).velocity_rad_s
     candidates = enumerate_schemes(paper, paper.configuration("paper-initial")).candidates
-    q = ik.q_rad[:-1]
-    centres, rotations = paper.platform_poses(q)
+    q_values = scheme_indices(joint_motion(ik.q_rad, path).acceleration_variance, candidates)
     times = []
     for _ in range(args.repeat):
         start = time.perf_counter()
-        scheme_statics(paper, candidates, q, centres[:, 0], rotations[:, 0],
-                       Payload(mass_kg=50.0), joint_rates=velocity)
+        statics = path_statics(paper, candidates, ik.q_rad, path, Payload(mass_kg=50.0))
+        evaluate_criteria(candidates, tuple(CRITERIA), q_values, statics)
         times.append(time.perf_counter() - start)
-    print(f"{len(candidates)} candidates x {q.shape[0]} points: median "
+    print(f"all {len(CRITERIA)} criteria, {len(candidates)} candidates x {path.n_points} points: "
+          "median "
           f"{statistics.median(times) * 1e3:.1f} ms over {args.repeat} runs (target <= 50 ms)")
 
 

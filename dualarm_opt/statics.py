@@ -234,17 +234,43 @@ def scheme_statics(
     torques = -np.einsum("nmra,nr->nma", g_si, wrench)
     scaled = (np.array([1.0, 1.0, 1.0, 1 / length, 1 / length, 1 / length])[:, None] * g
               * np.where(prismatic, length, 1.0)[None, :, None, :])
-    sigma = np.linalg.svd(scaled, compute_uv=False)  # (n, m, min(6, |A|))
-    transmission = np.where(singular, 0.0, sigma[..., -1])
+    smallest, largest = singular_value_extremes(scaled)
+    transmission = np.where(singular, 0.0, smallest)
     with np.errstate(divide="ignore"):
-        condition = np.where(singular | (sigma[..., -1] == 0), np.inf,
-                             sigma[..., 0] / sigma[..., -1])
+        condition = np.where(singular | (smallest == 0), np.inf, largest / smallest)
     torques = np.where(singular[..., None], np.inf, torques)
     rates = (None if joint_rates is None else
              as_array(joint_rates, (n_points, n_joints), "joint_rates"))
     return [SchemeStatics(s, torques[:, i], margin[:, i], transmission[:, i], condition[:, i],
                           None if rates is None else actuator_rates(s, mechanism, rates))
             for i, s in enumerate(schemes)]
+
+
+#: Below this ratio of the Gram matrix's extreme eigenvalues (a singular-value
+#: ratio of 1e-4) :func:`singular_value_extremes` takes the exact SVD.
+GRAM_RTOL = 1e-8
+
+
+def singular_value_extremes(matrices: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The smallest and largest singular value of each matrix of a stack (..., r, c).
+
+    From the eigenvalues of the smaller Gram matrix (``M M^T`` or ``M^T M``),
+    about twice as fast as a batched SVD; where their ratio is at most
+    :data:`GRAM_RTOL` the squared condition would cost accuracy, so those
+    matrices take the exact SVD. Elsewhere the relative error of the
+    smallest value is below ``1e-16 / GRAM_RTOL = 1e-8``.
+    """
+    rows, cols = matrices.shape[-2:]
+    swapped = np.swapaxes(matrices, -1, -2)
+    gram = matrices @ swapped if rows <= cols else swapped @ matrices
+    eigenvalues = np.linalg.eigvalsh(gram)
+    smallest = np.sqrt(np.clip(eigenvalues[..., 0], 0.0, None))
+    largest = np.sqrt(eigenvalues[..., -1])
+    unsure = eigenvalues[..., 0] <= GRAM_RTOL * eigenvalues[..., -1]
+    if np.any(unsure):
+        exact = np.linalg.svd(matrices[unsure], compute_uv=False)
+        smallest[unsure], largest[unsure] = exact[..., -1], exact[..., 0]
+    return smallest, largest
 
 
 def closed_platform_pose(mechanism: Mechanism, q: ArrayLike) -> tuple[FloatArray, FloatArray]:

@@ -224,3 +224,23 @@ def test_speeds_and_power_along_a_solved_path() -> None:
     no_rates = scheme_statics(paper, schemes[:1], ik.q_rad[:1], centres[:1, 0],
                               rotations[:1, 0], Payload(mass_kg=50.0))[0]
     assert no_rates.peak_speed is None and no_rates.peak_power is None
+
+
+@pytest.mark.parametrize("shape", [(6, 8), (6, 6), (6, 4)])
+def test_singular_value_extremes_match_the_svd_even_near_rank_loss(shape) -> None:
+    from dualarm_opt.statics import singular_value_extremes
+
+    rng = np.random.default_rng(11)
+    u, _ = np.linalg.qr(rng.normal(size=(40, shape[0], shape[0])))
+    v, _ = np.linalg.qr(rng.normal(size=(40, shape[1], shape[1])))
+    k = min(shape)
+    sigma = np.sort(rng.uniform(0.1, 3.0, size=(40, k)))[:, ::-1]
+    sigma[:10, -1] = 10.0 ** -rng.uniform(2, 14, size=10)  # near rank loss: the exact path
+    sigma[10, -1] = 0.0
+    middle = np.zeros((40, *shape))
+    middle[:, np.arange(k), np.arange(k)] = sigma
+    matrices = u @ middle @ v
+    smallest, largest = singular_value_extremes(matrices)
+    exact = np.linalg.svd(matrices, compute_uv=False)
+    np.testing.assert_allclose(largest, exact[:, 0], rtol=1e-12)
+    np.testing.assert_allclose(smallest, exact[:, -1], rtol=1e-7, atol=1e-15)
