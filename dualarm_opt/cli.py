@@ -549,6 +549,36 @@ def _cmd_statics(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from dualarm_opt.sweep import run_sweep
+
+    bar: dict[str, Any] = {}
+    failures = 0
+
+    def start(n_tasks: int, n_todo: int) -> None:
+        bar["bar"] = tqdm(total=n_tasks, initial=n_tasks - n_todo, desc="sweep", unit="task",
+                          file=sys.stderr, disable=None)
+
+    def step(result: Any) -> None:
+        nonlocal failures
+        failures += result.status != "ok"
+        bar["bar"].set_postfix(failed=failures, refresh=False)
+        bar["bar"].update(1)
+
+    try:
+        result = run_sweep(args.spec, args.out, scheduler=args.scheduler, workers=args.workers,
+                           resume=args.resume, progress=step, on_start=start)
+    finally:
+        if "bar" in bar:
+            bar["bar"].close()
+    ok = result.n_tasks - result.n_failed
+    print(f"{result.n_tasks} tasks: {ok} ok, {result.n_failed} failed; {result.n_run} run now, "
+          f"{result.n_skipped} found done; {result.time_s:.1f} s")
+    print(f"results: {result.out_dir / 'results.parquet'}, summary: "
+          f"{result.out_dir / 'summary.csv'}, {len(result.files) - 2} maps")
+    return 0
+
+
 def _cmd_paper(args: argparse.Namespace) -> int:
     solvers = ("pso", "ipopt")
     seeds = tuple(range(args.seed, args.seed + args.seeds))
@@ -759,6 +789,19 @@ def build_parser() -> argparse.ArgumentParser:
     _payload_arguments(statics, required=True)
     statics.add_argument("--json", action="store_true", help="print one JSON object")
     statics.set_defaults(func=_cmd_statics)
+
+    sweep = _command(sub, "sweep", "Run a design sweep (a TOML spec) on Dask: a local cluster, "
+                     "or any cluster by address; resumable.",
+                     "dualarm-opt sweep design.toml --out sweep-results --workers 2")
+    sweep.add_argument("spec", metavar="SPEC.toml", help="the sweep specification")
+    sweep.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    sweep.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                       help="a running Dask scheduler (default: start a local cluster)")
+    sweep.add_argument("--workers", type=_int_in(1),
+                       help="worker processes of the local cluster (default: the cores)")
+    sweep.add_argument("--resume", action="store_true",
+                       help="skip the tasks whose results DIR already holds")
+    sweep.set_defaults(func=_cmd_sweep)
 
     paper = _command(sub, "paper", "Reproduce the paper's whole study: tables, figures and a "
                      "report.", "dualarm-opt paper --out paper-results --seeds 3")

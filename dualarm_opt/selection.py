@@ -376,14 +376,16 @@ def _solve_jobs(
     jobs: Sequence[_Job],
     workers: int,
     progress: Callable[[int], None] | None,
+    prebuilt: Mapping[str, LimbSolvers] | None = None,
 ) -> list[tuple[TrajectoryIKResult, dict[str, Any]]]:
     """Solve every job, in this process or spread over ``workers`` processes.
 
     Either way the first failing job in job order is the one reported, so the
     error does not depend on the number of workers or on which finishes first.
+    ``prebuilt`` solvers are used in this process instead of building new ones.
     """
     if workers <= 1 or len(jobs) == 1:
-        built: dict[str, LimbSolvers] = {}
+        built: dict[str, LimbSolvers] = dict(prebuilt or {})
         out = []
         for job in jobs:
             if job.solver not in built:
@@ -480,6 +482,7 @@ def select_scheme(
     criteria: Sequence[str] = ("q_paper",),
     payload: Payload | None = None,
     weights: Mapping[str, float] | None = None,
+    limb_solvers: Mapping[str, LimbSolvers] | None = None,
 ) -> SelectionResult:
     """Select the best input scheme for ``trajectory`` under each solver.
 
@@ -521,6 +524,11 @@ def select_scheme(
         Per criterion, a non-negative weight: the recommendation is then the
         smallest weighted sum of the criteria normalised to [0, 1] instead of
         the lexicographic order.
+    limb_solvers
+        Solvers already built for ``mechanism`` with the same options, by
+        solver name (:func:`~dualarm_opt.solvers.make_limb_solvers`), reused
+        instead of building new ones when the solves run in this process (a
+        sweep worker keeps them across its tasks).
     """
     if not isinstance(mechanism, Mechanism):
         raise InvalidParameterError(
@@ -555,7 +563,7 @@ def select_scheme(
         for name in solvers
         for seed in (seeds if name in STOCHASTIC_SOLVERS else seeds[:1])
     ]
-    solved = _solve_jobs(mechanism, trajectory, jobs, workers, progress)
+    solved = _solve_jobs(mechanism, trajectory, jobs, workers, progress, limb_solvers)
     runs: dict[str, list[SolverSelection]] = {}
     for job, (ik, settings) in zip(jobs, solved, strict=True):
         variances = joint_motion(ik.q_rad, trajectory, difference).acceleration_variance

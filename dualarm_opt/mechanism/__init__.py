@@ -3,7 +3,8 @@
 A :class:`Mechanism` is built from :class:`Limb` objects (each a chain of
 :class:`Joint` objects, URDF-like, with mimic joints), from a mechanism file
 (:func:`load_mechanism`, TOML with URDF limbs) or by name
-(:func:`get_mechanism`: ``"paper"`` is the paper's robot).
+(:func:`get_mechanism`: ``"paper"`` is the paper's robot), with numeric
+parameters changed (:func:`build_mechanism`, :func:`mechanism_parameters`).
 """
 
 from dualarm_opt.mechanism.builtins import BUILTIN_MECHANISMS, get_mechanism
@@ -13,6 +14,7 @@ from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.mechanism.paper import RobotParameters, paper_mechanism
+from dualarm_opt.mechanism.parameters import build_mechanism, mechanism_parameters
 from dualarm_opt.mechanism.stewart import stewart_mechanism
 
 __all__ = [
@@ -23,9 +25,11 @@ __all__ = [
     "Mechanism",
     "Mimic",
     "RobotParameters",
+    "build_mechanism",
     "dual_panda_mechanism",
     "get_mechanism",
     "load_mechanism",
+    "mechanism_parameters",
     "paper_mechanism",
     "stewart_mechanism",
 ]

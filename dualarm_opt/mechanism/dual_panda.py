@@ -8,7 +8,10 @@ side faces. The home configuration holds the box at :data:`HOME_PLATFORM_MM`.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from contextlib import AbstractContextManager
 from importlib import resources
+from pathlib import Path
 
 import numpy as np
 
@@ -19,9 +22,18 @@ from dualarm_opt.mechanism.mechanism import Mechanism
 HOME_PLATFORM_MM = np.array([500.0, 0.0, 400.0])
 
 
-def dual_panda_mechanism() -> Mechanism:
-    """The dual-Panda mechanism (14 joints, mobility 8), read from its shipped file."""
-    with resources.as_file(resources.files("dualarm_opt") / "data" / "dual_panda.toml") as path:
-        mechanism = load_mechanism(path)
+def dual_panda_file() -> AbstractContextManager[Path]:
+    """The shipped mechanism file, as a context giving its path."""
+    return resources.as_file(resources.files("dualarm_opt") / "data" / "dual_panda.toml")
+
+
+def dual_panda_mechanism(overrides: Mapping[str, float] | None = None) -> Mechanism:
+    """The dual-Panda mechanism (14 joints, mobility 8), read from its shipped file.
+
+    ``overrides`` moves limb bases or grasps (see
+    :func:`~dualarm_opt.mechanism.file.file_parameters`).
+    """
+    with dual_panda_file() as path:
+        mechanism = load_mechanism(path, overrides)
     mechanism.default_trajectory = "panda-arc"
     return mechanism

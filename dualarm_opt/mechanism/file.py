@@ -25,13 +25,14 @@ in mm and rad. The format (every key; see the documentation for an example)::
 from __future__ import annotations
 
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError
+from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError, UnknownNameError
 from dualarm_opt.files import read_text
 from dualarm_opt.mechanism.joint import transform_from
 from dualarm_opt.mechanism.limb import Limb
@@ -90,15 +91,14 @@ def _limb(table: Any, folder: Path, where: str) -> Limb:
         raise MechanismFileError(f"{where}: {exc}") from None
 
 
-def load_mechanism(path: str | Path) -> Mechanism:
-    """Read a mechanism file (TOML, see the module docstring).
+#: The positions a mechanism-file parameter may override, per limb [mm].
+POSITION_PARAMETERS = {f"{pose}_{axis}_mm": (f"{pose}_xyz", k)
+                       for pose in ("base", "grasp") for k, axis in enumerate("xyz")}
 
-    Raises :class:`~dualarm_opt.exceptions.MechanismFileError` with one line
-    naming the file and the key or URDF element at fault.
-    """
-    file = Path(path)
+
+def _read(file: Path) -> dict[str, Any]:
     try:
-        data = tomllib.loads(read_text(file, "mechanism"))
+        data: dict[str, Any] = tomllib.loads(read_text(file, "mechanism"))
     except tomllib.TOMLDecodeError as exc:
         raise MechanismFileError(f"{file} is not valid TOML: {exc}") from None
     unknown = sorted(set(data) - {"name", "limbs", "selection"})
@@ -110,7 +110,56 @@ def load_mechanism(path: str | Path) -> Mechanism:
     limbs = data.get("limbs")
     if not isinstance(limbs, list) or len(limbs) < 2:
         raise MechanismFileError(f"{file}: [[limbs]] needs at least two limb tables")
-    built = [_limb(t, file.parent, f"{file}: limbs[{k}]") for k, t in enumerate(limbs)]
+    return data
+
+
+def file_parameters(path: str | Path) -> dict[str, float]:
+    """The numeric parameters of a mechanism file and their values in it [mm].
+
+    For each limb ``NAME``: ``NAME.base_x_mm``, ``NAME.base_y_mm``,
+    ``NAME.base_z_mm`` (its base position in the world) and ``NAME.grasp_x_mm``
+    ... (its grasp position in the platform frame).
+    """
+    file = Path(path)
+    values: dict[str, float] = {}
+    for k, limb in enumerate(_read(file)["limbs"]):
+        if not isinstance(limb, dict) or not isinstance(limb.get("name"), str):
+            raise MechanismFileError(f"{file}: limbs[{k}].name is missing (a string is needed)")
+        for name, (key, axis) in POSITION_PARAMETERS.items():
+            xyz = _numbers(limb.get(key, [0.0, 0.0, 0.0]), f"{file}: limbs[{k}].{key}", 3)
+            values[f"{limb['name']}.{name}"] = float(xyz[axis] * MM_PER_M)
+    return values
+
+
+def _override(data: dict[str, Any], overrides: Mapping[str, float], file: Path) -> None:
+    """Set the positions named in ``overrides`` (see :func:`file_parameters`) in ``data``."""
+    known = file_parameters(file)
+    by_name = {limb["name"]: limb for limb in data["limbs"]}
+    for name, value in overrides.items():
+        if name not in known:
+            raise UnknownNameError(f"parameter of mechanism file {file}", name, known)
+        limb_name, _, parameter = name.rpartition(".")
+        key, axis = POSITION_PARAMETERS[parameter]
+        limb = by_name[limb_name]
+        xyz = list(limb.get(key, [0.0, 0.0, 0.0]))
+        xyz[axis] = float(value) / MM_PER_M
+        limb[key] = xyz
+
+
+def load_mechanism(path: str | Path, overrides: Mapping[str, float] | None = None) -> Mechanism:
+    """Read a mechanism file (TOML, see the module docstring).
+
+    ``overrides`` sets limb positions by parameter name (see
+    :func:`file_parameters`), for example ``{"left.base_y_mm": 400.0}``.
+
+    Raises :class:`~dualarm_opt.exceptions.MechanismFileError` with one line
+    naming the file and the key or URDF element at fault.
+    """
+    file = Path(path)
+    data = _read(file)
+    if overrides:
+        _override(data, overrides, file)
+    built = [_limb(t, file.parent, f"{file}: limbs[{k}]") for k, t in enumerate(data["limbs"])]
     selection = data.get("selection", {})
     if not isinstance(selection, dict) or set(selection) - SELECTION_KEYS:
         raise MechanismFileError(f"{file}: [selection] takes only per_limb and min_score")

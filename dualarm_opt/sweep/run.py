@@ -1,0 +1,214 @@
+"""Running a sweep on Dask: an embedded local cluster, or any cluster by its address.
+
+Without a client or scheduler address, :func:`run_sweep` starts a
+``distributed.LocalCluster`` of process workers (one thread each) and stops
+it at the end. With ``scheduler="tcp://HOST:PORT"`` it connects to that
+cluster (``dask scheduler`` / ``dask worker``, dask-jobqueue on SLURM or PBS,
+Kubernetes) and only closes its own connection. Dask does the scheduling:
+tasks of a lost worker are run again elsewhere. Each result is stored the
+moment it arrives (:class:`~dualarm_opt.sweep.store.SweepStore`).
+"""
+
+from __future__ import annotations
+
+import io
+import logging
+import os
+import time
+import uuid
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from dualarm_opt.checks import positive_int
+from dualarm_opt.exceptions import DualArmOptError, InvalidParameterError
+from dualarm_opt.outputs import write_atomic
+from dualarm_opt.sweep.maps import map_figures
+from dualarm_opt.sweep.spec import SweepSpec, Task, load_sweep_spec
+from dualarm_opt.sweep.store import RESULTS, SUMMARY, SweepStore
+from dualarm_opt.sweep.task import TaskResult, run_task
+
+#: How long to wait for a scheduler given by address [s].
+CONNECT_TIMEOUT_S = 5
+
+
+class SchedulerError(DualArmOptError):
+    """The Dask scheduler cannot be reached, or no cluster could be started."""
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """What :func:`run_sweep` did.
+
+    Attributes
+    ----------
+    out_dir
+        The output folder.
+    n_tasks
+        Tasks in the spec.
+    n_run
+        Tasks run now (the others were stored by an earlier run and skipped).
+    n_failed
+        Tasks whose status is ``failed``, of all ``n_tasks``.
+    summary
+        The rows of ``summary.csv``.
+    files
+        Every file written: results, summary and maps.
+    time_s
+        Wall-clock time [s], cluster start included.
+    """
+
+    out_dir: Path
+    n_tasks: int
+    n_run: int
+    n_failed: int
+    summary: tuple[dict[str, Any], ...]
+    files: tuple[Path, ...]
+    time_s: float
+
+    @property
+    def n_skipped(self) -> int:
+        """Tasks found stored and not run again."""
+        return self.n_tasks - self.n_run
+
+
+@contextmanager
+def connect(client: Any = None, scheduler: str | None = None,
+            workers: int | None = None) -> Iterator[Any]:
+    """A Dask client: the one given, one connected to ``scheduler``, or a local cluster's.
+
+    Only what this function started is stopped at the end: a local cluster is
+    shut down, a cluster given by address is left running.
+    """
+    if (client is not None or scheduler is not None) and workers is not None:
+        raise InvalidParameterError("workers sets the local cluster's size; a cluster given by "
+                                    "client or scheduler address has its own workers")
+    if client is not None:
+        yield client
+        return
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            connected = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except Exception as exc:
+            raise SchedulerError(f"cannot reach the Dask scheduler at {scheduler}: "
+                                 f"{type(exc).__name__}: {exc}") from None
+        try:
+            yield connected
+        finally:
+            connected.close()
+        return
+    n = positive_int("workers", workers if workers is not None else os.cpu_count() or 1)
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=":0", silence_logs=logging.ERROR)
+    local = Client(cluster)
+    try:
+        yield local
+    finally:
+        local.close()
+        cluster.close()
+
+
+def _lost(task: Task, exc: BaseException) -> TaskResult:
+    """A task the cluster could not finish (for example its workers kept dying)."""
+    return TaskResult(task, "failed", f"{type(exc).__name__}: {exc}", 0.0, (), persistent=False)
+
+
+def run_sweep(
+    spec: SweepSpec | str | Path,
+    out_dir: str | Path,
+    client: Any = None,
+    *,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    resume: bool = False,
+    progress: Callable[[TaskResult], None] | None = None,
+    on_start: Callable[[int, int], None] | None = None,
+) -> SweepResult:
+    """Run every task of a sweep on Dask and write its results into ``out_dir``.
+
+    Parameters
+    ----------
+    spec
+        A :class:`SweepSpec` or the path of a spec file (TOML).
+    out_dir
+        Output folder (see :mod:`dualarm_opt.sweep.store` for its layout).
+    client
+        A ``distributed.Client`` to use (left open).
+    scheduler
+        Else the address of a running scheduler, ``tcp://HOST:PORT``.
+    workers
+        Else the local cluster's worker processes (default: the cores).
+    resume
+        Skip the tasks whose results ``out_dir`` already holds.
+    progress
+        Called with each task's result as it arrives.
+    on_start
+        Called once with the number of tasks and of those to run, before any runs.
+    """
+    start = time.perf_counter()
+    spec = spec if isinstance(spec, SweepSpec) else load_sweep_spec(spec)
+    tasks = spec.tasks()
+    store = SweepStore(out_dir, spec, resume=resume)
+    done = store.done()
+    todo = [t for t in tasks if t.key not in done]
+    if on_start is not None:
+        on_start(len(tasks), len(todo))
+    lost: list[TaskResult] = []
+    if todo:
+        with connect(client, scheduler, workers) as dask_client:
+            store.create()
+            lost = _run(dask_client, todo, store, progress)
+    store.create()
+    summary = store.finish(tasks, lost)
+    files = [store.out / RESULTS, store.out / SUMMARY, *_write_maps(spec, summary, store.out)]
+    failed = sum(1 for t in {r["task"]: r["status"] for r in summary}.values() if t != "ok")
+    return SweepResult(store.out, len(tasks), len(todo), failed, tuple(summary), tuple(files),
+                       time.perf_counter() - start)
+
+
+def _run(client: Any, todo: list[Task], store: SweepStore,
+         progress: Callable[[TaskResult], None] | None) -> list[TaskResult]:
+    """Submit every task, store each result as it arrives; return the cluster's failures."""
+    from distributed import as_completed
+
+    token = uuid.uuid4().hex[:8]
+    futures = {client.submit(run_task, task, key=f"dualarm-opt-{task.key}-{token}",
+                             pure=False): task for task in todo}
+    lost = []
+    try:
+        for future in as_completed(futures):
+            task = futures[future]
+            try:
+                result = future.result()
+            except Exception as exc:
+                result = _lost(task, exc)
+                lost.append(result)
+            future.release()
+            store.add(result)
+            if progress is not None:
+                progress(result)
+    finally:
+        client.cancel([f for f in futures if not f.done()])
+    return lost
+
+
+def _write_maps(spec: SweepSpec, summary: list[dict[str, Any]], out: Path) -> list[Path]:
+    paths = []
+    for name, figure in map_figures(spec, summary, store_labels(out)).items():
+        buffer = io.BytesIO()
+        figure.savefig(buffer, format="png", dpi=100)
+        paths.append(write_atomic(out / name, buffer.getvalue()))
+    return paths
+
+
+def store_labels(out: Path) -> dict[str, str]:
+    """Scheme labels by joints text, from the results file."""
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(out / RESULTS, columns=["joints", "labels"])
+    return {j: lab for j, lab in zip(table["joints"].to_pylist(), table["labels"].to_pylist(),
+                                     strict=True) if j is not None}

@@ -1,0 +1,199 @@
+"""A sweep's output folder, written task by task so that an interruption loses little.
+
+Layout of ``DIR``:
+
+- ``tasks/<key>.parquet``: one file per finished task, written atomically the
+  moment its result arrives (the rows of ``results.parquet`` for that task).
+  ``--resume`` skips the tasks whose file exists.
+- ``summary.csv``: one row per task and criterion, appended as results
+  arrive, then rewritten in task order at the end.
+- ``results.parquet``: one row per task and candidate (a failed task: one
+  row with empty candidate columns), gathered from ``tasks/`` at the end.
+- ``spec.toml``: a copy of the spec, when it came from a file.
+
+Columns of ``results.parquet``: ``task`` (key), ``index``, one per axis (named
+as in the spec), ``trajectory``, ``solver``, ``seed``, ``status`` (``ok`` or
+``failed``), ``error``, ``time_s``, then per candidate ``joints`` (1-based,
+space-separated), ``labels``, ``score``, for each criterion its value
+(named as the criterion, in the units of
+:data:`~dualarm_opt.criteria.CRITERION_UNITS`) and ``rank_<criterion>``,
+``pareto`` and ``recommended``.
+
+Columns of ``summary.csv``: one per axis, ``trajectory``, ``solver``,
+``seed``, ``criterion``, ``best_joints`` (the rank-1 schemes, ties joined by
+``|``), ``best_value``, ``status``, ``error``, then ``recommended_joints``,
+``pareto_joints`` (joined by ``|``), ``task`` and ``time_s``.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import shutil
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from dualarm_opt.exceptions import OutputPathError
+from dualarm_opt.outputs import write_atomic
+from dualarm_opt.sweep.spec import SweepSpec, Task
+from dualarm_opt.sweep.task import TaskResult, best_by_criterion
+
+TASKS = "tasks"
+SUMMARY = "summary.csv"
+RESULTS = "results.parquet"
+
+
+def results_schema(spec: SweepSpec) -> pa.Schema:
+    """The Parquet schema of a spec's results (see the module docstring)."""
+    fields = [pa.field("task", pa.string()), pa.field("index", pa.int64()),
+              *(pa.field(name, pa.float64()) for name in spec.axis_names),
+              pa.field("trajectory", pa.string()), pa.field("solver", pa.string()),
+              pa.field("seed", pa.int64()), pa.field("status", pa.string()),
+              pa.field("error", pa.string()), pa.field("time_s", pa.float64()),
+              pa.field("joints", pa.string()), pa.field("labels", pa.string()),
+              pa.field("score", pa.int64())]
+    for name in spec.criteria:
+        fields += [pa.field(name, pa.float64()), pa.field(f"rank_{name}", pa.int64())]
+    fields += [pa.field("pareto", pa.bool_()), pa.field("recommended", pa.bool_())]
+    return pa.schema(fields)
+
+
+def summary_columns(spec: SweepSpec) -> list[str]:
+    """The columns of ``summary.csv``."""
+    return [*spec.axis_names, "trajectory", "solver", "seed", "criterion", "best_joints",
+            "best_value", "status", "error", "recommended_joints", "pareto_joints", "task",
+            "time_s"]
+
+
+def _task_fields(task: Task) -> dict[str, Any]:
+    return {**dict(task.design), "trajectory": task.trajectory.name, "solver": task.solver,
+            "seed": task.seed}
+
+
+def result_rows(result: TaskResult) -> list[dict[str, Any]]:
+    """The Parquet rows of one task."""
+    head = {"task": result.task.key, "index": result.task.index, **_task_fields(result.task),
+            "status": result.status, "error": result.error, "time_s": result.time_s}
+    return [{**head, **row} for row in result.rows] or [head]
+
+
+def summary_rows(rows: Sequence[dict[str, Any]], spec: SweepSpec) -> list[dict[str, Any]]:
+    """The summary rows (one per criterion) of one task's Parquet rows."""
+    head = rows[0]
+    ok = head["status"] == "ok"
+    fields = {k: head[k] for k in (*spec.axis_names, "trajectory", "solver", "seed")}
+    out = []
+    for name in spec.criteria:
+        best, value = best_by_criterion(rows, name) if ok else ("", None)
+        out.append({
+            **fields, "criterion": name, "best_joints": best, "best_value": value,
+            "status": head["status"], "error": head["error"],
+            "recommended_joints": next((r["joints"] for r in rows if r.get("recommended")), ""),
+            "pareto_joints": "|".join(r["joints"] for r in rows if r.get("pareto")),
+            "task": head["task"], "time_s": head["time_s"]})
+    return out
+
+
+def _csv(rows: Iterable[dict[str, Any]], columns: Sequence[str], header: bool) -> str:
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(columns), lineterminator="\n")
+    if header:
+        writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (f"{v:.17g}" if isinstance(v, float) else v) for k, v in row.items()})
+    return buffer.getvalue()
+
+
+class SweepStore:
+    """The output folder of one sweep (see the module docstring).
+
+    Raises :class:`~dualarm_opt.exceptions.OutputPathError`, before any task
+    runs, when ``out`` holds files that are not a sweep's, or holds a sweep
+    and ``resume`` is False.
+    """
+
+    def __init__(self, out: str | Path, spec: SweepSpec, *, resume: bool) -> None:
+        self.out = Path(out)
+        self.spec = spec
+        self.schema = results_schema(spec)
+        self.columns = summary_columns(spec)
+        if self.out.exists() and not self.out.is_dir():
+            raise OutputPathError(f"cannot write the sweep into {self.out}: it is a file")
+        present = set(p.name for p in self.out.iterdir()) if self.out.is_dir() else set()
+        ours = {TASKS, SUMMARY, RESULTS, "spec.toml"}
+        if present - ours and not (present & ours):
+            raise OutputPathError(f"{self.out} holds other files; choose an empty or new "
+                                  "folder for the sweep")
+        if TASKS in present and not resume:
+            raise OutputPathError(f"{self.out} already holds a sweep; pass --resume "
+                                  "(resume=True) to continue it, or choose another folder")
+        existing = next(p for p in (self.out, *self.out.parents) if p.exists())
+        if not os.access(existing, os.W_OK):
+            raise OutputPathError(f"cannot write the sweep into {self.out}: {existing} is not "
+                                  "writable")
+
+    def create(self) -> None:
+        """Create the folder, copy the spec and start the summary (if not there yet)."""
+        spec = self.spec
+        try:
+            (self.out / TASKS).mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise OutputPathError(f"cannot create {self.out / TASKS}: {exc.strerror}") from None
+        if spec.source and not (self.out / "spec.toml").exists():
+            shutil.copyfile(spec.source, self.out / "spec.toml")
+        summary = self.out / SUMMARY
+        header = _csv([], self.columns, header=True)
+        if not summary.exists() or not summary.read_text(encoding="utf-8").startswith(header):
+            write_atomic(summary, header)  # rebuilt from tasks/ at the end
+
+    def done(self) -> set[str]:
+        """Keys of the tasks whose results are stored."""
+        folder = self.out / TASKS
+        return {p.stem for p in folder.glob("*.parquet")} if folder.is_dir() else set()
+
+    def add(self, result: TaskResult) -> list[dict[str, Any]]:
+        """Store one task's result (its Parquet file, then its summary lines); return its rows."""
+        rows = result_rows(result)
+        if result.persistent:
+            sink = pa.BufferOutputStream()
+            pq.write_table(pa.Table.from_pylist(rows, schema=self.schema), sink)
+            write_atomic(self.out / TASKS / f"{result.task.key}.parquet",
+                         sink.getvalue().to_pybytes())
+        with open(self.out / SUMMARY, "a", encoding="utf-8") as f:
+            f.write(_csv(summary_rows(rows, self.spec), self.columns, header=False))
+            f.flush()
+        return rows
+
+    def finish(self, tasks: Sequence[Task],
+               unstored: Sequence[TaskResult]) -> list[dict[str, Any]]:
+        """Gather every task's rows in task order into ``results.parquet`` and ``summary.csv``.
+
+        ``unstored`` are this run's cluster failures, which have no file.
+        Returns the summary rows.
+        """
+        lost = {r.task.key: r for r in unstored}
+        tables = []
+        for task in tasks:
+            part = self.out / TASKS / f"{task.key}.parquet"
+            if part.exists():
+                tables.append(pq.read_table(part, schema=self.schema))
+            elif task.key in lost:
+                tables.append(pa.Table.from_pylist(result_rows(lost[task.key]),
+                                                   schema=self.schema))
+        table = pa.concat_tables(tables) if tables else self.schema.empty_table()
+        sink = pa.BufferOutputStream()
+        pq.write_table(table, sink)
+        write_atomic(self.out / RESULTS, sink.getvalue().to_pybytes())
+        rows = table.to_pylist()
+        by_task: dict[str, list[dict[str, Any]]] = {}
+        for row in rows:
+            by_task.setdefault(row["task"], []).append(row)
+        summary = [line for task_rows in by_task.values()
+                   for line in summary_rows(task_rows, self.spec)]
+        write_atomic(self.out / SUMMARY, _csv(summary, self.columns, header=True))
+        return summary

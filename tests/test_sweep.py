@@ -1,0 +1,243 @@
+"""Design sweeps on Dask: equal to direct studies, on a local and a separate cluster,
+through a lost worker, resumable, and bad specs refused before any task runs."""
+
+from __future__ import annotations
+
+import csv
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from dualarm_opt.cli import main
+from dualarm_opt.mechanism import build_mechanism
+from dualarm_opt.selection import select_scheme
+from dualarm_opt.statics import Payload
+from dualarm_opt.sweep import load_sweep_spec, run_sweep
+from dualarm_opt.trajectory import paper_trajectory
+
+SPEC = """\
+mechanism = "paper"
+trajectories = ["z0"]
+solvers = ["ipopt"]
+seeds = [0]
+criteria = ["q_paper", "peak_torque"]
+payload_kg = 20.0
+
+[axes]
+l3_mm = [200.0, 300.0]
+l2_mm = { start = 150.0, stop = 200.0, num = 2 }
+"""
+CRITERIA = ("q_paper", "peak_torque")
+
+
+@pytest.fixture(scope="module")
+def spec_file(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("spec") / "design.toml"
+    path.write_text(SPEC)
+    return path
+
+
+@pytest.fixture(scope="module")
+def direct() -> dict[tuple[float, float], dict[str, tuple[str, float]]]:
+    """Each design's best scheme and value per criterion, from select_scheme in this process."""
+    out = {}
+    for l3 in (200.0, 300.0):
+        for l2 in (150.0, 200.0):
+            mechanism = build_mechanism("paper", {"l3_mm": l3, "l2_mm": l2})
+            result = select_scheme(mechanism, paper_trajectory("z0"), ("ipopt",),
+                                   criteria=CRITERIA, payload=Payload(mass_kg=20.0))
+            multi = result.selections["ipopt"].criteria
+            out[(l3, l2)] = {name: ("|".join(" ".join(map(str, s.joints))
+                                             for s in multi.candidates if s in multi.best(name)),
+                                    min(multi.value(s, name) for s in multi.best(name)))
+                             for name in CRITERIA}
+    return out
+
+
+def _by_design(summary) -> dict[tuple[float, float], dict[str, tuple[str, float]]]:
+    out: dict[tuple[float, float], dict[str, tuple[str, float]]] = {}
+    for row in summary:
+        assert row["status"] == "ok", row["error"]
+        out.setdefault((row["l3_mm"], row["l2_mm"]), {})[row["criterion"]] = (
+            row["best_joints"], row["best_value"])
+    return out
+
+
+def _stable(summary):
+    return [{k: v for k, v in row.items() if k != "time_s"} for row in summary]
+
+
+@pytest.fixture(scope="module")
+def local_sweep(spec_file, tmp_path_factory):
+    out = tmp_path_factory.mktemp("local") / "sweep"
+    return run_sweep(spec_file, out, workers=2)
+
+
+def test_local_cluster_sweep_equals_the_direct_studies(local_sweep, direct) -> None:
+    assert local_sweep.n_tasks == 4 and local_sweep.n_failed == 0 and local_sweep.n_run == 4
+    assert _by_design(local_sweep.summary) == direct
+    out = local_sweep.out_dir
+    with open(out / "summary.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 8  # 4 tasks x 2 criteria
+    for column in ("l3_mm", "l2_mm", "trajectory", "solver", "seed", "criterion", "best_joints",
+                   "best_value", "status", "error"):
+        assert column in rows[0]
+    assert {row["status"] for row in rows} == {"ok"}
+    table = pq.read_table(out / "results.parquet")
+    assert table.num_rows == 4 * 26  # one row per task and candidate
+    assert set(table.column("l3_mm").to_pylist()) == {200.0, 300.0}
+    ranks = np.array(table.column("rank_peak_torque").to_pylist()).reshape(4, 26)
+    assert np.all(ranks.min(axis=1) == 1)
+    assert sorted(p.name for p in out.glob("map_*.png")) == [
+        "map_l3_mm_l2_mm_peak_torque_z0_ipopt.png", "map_l3_mm_l2_mm_q_paper_z0_ipopt.png"]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A real Dask cluster on 127.0.0.1: a scheduler and two workers, as separate processes."""
+    from distributed import Client
+
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    dask = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    processes = [subprocess.Popen([*dask, "--host", "127.0.0.1", "--port", str(port),
+                                   "--no-dashboard"], stderr=subprocess.DEVNULL)]
+    worker = [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
+              "--no-dashboard"]
+    processes += [subprocess.Popen(worker, stderr=subprocess.DEVNULL) for _ in range(2)]
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                with Client(address, timeout=5) as client:
+                    client.wait_for_workers(2, timeout=60)
+                break
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.5)
+        yield address
+    finally:
+        for p in processes:
+            p.terminate()
+        for p in processes:
+            p.wait(timeout=30)
+
+
+def test_sweep_on_a_separate_cluster_is_identical_and_leaves_it_running(
+        cluster, spec_file, local_sweep, tmp_path) -> None:
+    from distributed import Client
+
+    result = run_sweep(spec_file, tmp_path / "sweep", scheduler=cluster)
+    assert _stable(result.summary) == _stable(local_sweep.summary)
+    with Client(cluster, timeout=5) as client:  # still there, with its two workers
+        assert len(client.scheduler_info()["workers"]) == 2
+
+
+def test_a_killed_worker_loses_no_task(cluster, spec_file, local_sweep, tmp_path) -> None:
+    from distributed import Client
+
+    with Client(cluster, timeout=5) as client:
+        client.wait_for_workers(2, timeout=60)
+        pids = list(client.run(os.getpid).values())
+    killed = []
+
+    def kill_one(result) -> None:
+        if not killed:  # after the first result, while the other tasks run
+            os.kill(pids[0], signal.SIGKILL)
+            killed.append(pids[0])
+
+    result = run_sweep(spec_file, tmp_path / "sweep", scheduler=cluster, progress=kill_one)
+    assert killed and result.n_failed == 0 and result.n_tasks == 4
+    assert _stable(result.summary) == _stable(local_sweep.summary)
+
+
+def test_an_interrupted_sweep_resumes_with_only_the_missing_tasks(
+        spec_file, local_sweep, tmp_path) -> None:
+    from distributed import Client, LocalCluster
+
+    out = tmp_path / "sweep"
+    arrived = []
+
+    def interrupt(result) -> None:
+        arrived.append(result.task.key)
+        if len(arrived) == 2:
+            raise KeyboardInterrupt
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                      dashboard_address=":0") as lc, Client(lc) as client:
+        with pytest.raises(KeyboardInterrupt):
+            run_sweep(spec_file, out, client, progress=interrupt)
+        assert {p.stem for p in (out / "tasks").glob("*.parquet")} == set(arrived)
+        ran = []
+        resumed = run_sweep(spec_file, out, client, resume=True,
+                            progress=lambda r: ran.append(r.task.key))
+    assert resumed.n_run == 2 and resumed.n_skipped == 2 and not set(ran) & set(arrived)
+    assert _stable(resumed.summary) == _stable(local_sweep.summary)
+    first = pq.read_table(local_sweep.out_dir / "results.parquet").drop_columns(["time_s"])
+    again = pq.read_table(out / "results.parquet").drop_columns(["time_s"])
+    assert first.equals(again)
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("colour = 1\n" + SPEC, "unknown key 'colour'"),
+    (SPEC.replace("l3_mm = [200.0, 300.0]", "l3_mm = []"), "axes.l3_mm"),
+    (SPEC.replace("l3_mm =", "l9_mm ="), "unknown parameter of mechanism 'paper' 'l9_mm'"),
+    (SPEC.replace('criteria = ["q_paper", "peak_torque"]', 'criteria = ["cost"]'),
+     "unknown criterion 'cost'"),
+    (SPEC.replace("payload_kg = 20.0\n", ""), "'peak_torque' needs a payload"),
+    (SPEC.replace('trajectories = ["z0"]', 'trajectories = ["z5"]'), "unknown trajectory"),
+    (SPEC.replace("num = 2", "num = 0"), "num must be a positive integer"),
+])
+def test_bad_specs_are_one_line_before_any_task(capsys, tmp_path, text, message) -> None:
+    spec = tmp_path / "bad.toml"
+    spec.write_text(text)
+    code = main(["sweep", str(spec), "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "out").exists()
+
+
+def test_unreachable_scheduler_is_one_line(capsys, spec_file, tmp_path) -> None:
+    code = main(["sweep", str(spec_file), "--out", str(tmp_path / "out"), "--scheduler",
+                 f"tcp://127.0.0.1:{_free_port()}"])
+    err = capsys.readouterr().err
+    assert code == 2 and "cannot reach the Dask scheduler" in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
+
+
+def test_tasks_have_stable_keys(spec_file) -> None:
+    keys = [t.key for t in load_sweep_spec(spec_file).tasks()]
+    assert keys == [t.key for t in load_sweep_spec(spec_file).tasks()] and len(set(keys)) == 4
+    changed = load_sweep_spec(spec_file).tasks()
+    other = spec_file.parent / "other.toml"
+    other.write_text(SPEC.replace("payload_kg = 20.0", "payload_kg = 21.0"))
+    assert not {t.key for t in load_sweep_spec(other).tasks()} & {t.key for t in changed}
+
+
+def test_a_failing_task_is_recorded_and_the_sweep_goes_on(cluster, tmp_path) -> None:
+    spec = tmp_path / "reach.toml"
+    spec.write_text(SPEC.replace("[axes]\nl3_mm = [200.0, 300.0]\n"
+                                 "l2_mm = { start = 150.0, stop = 200.0, num = 2 }",
+                                 "[axes]\nl1_mm = [1200.0, 300.0]"))  # 3 x 300 + 200 mm < reach
+    result = run_sweep(spec, tmp_path / "sweep", scheduler=cluster)
+    status = {row["l1_mm"]: (row["status"], row["error"]) for row in result.summary}
+    assert result.n_failed == 1 and status[1200.0] == ("ok", "")
+    assert status[300.0][0] == "failed" and "IKFailedError" in status[300.0][1]
+    table = pq.read_table(tmp_path / "sweep" / "results.parquet")
+    assert table.num_rows == 26 + 1  # the failed task: one row without a candidate
