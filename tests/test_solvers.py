@@ -273,3 +273,22 @@ def test_success_means_the_pose_is_reached(reference, arm, paper) -> None:
     traj_result = solve_trajectory(built, path, q_start=np.tile(q_ref, 2))  # no raise
     assert not traj_result.all_success and traj_result.position_reached.all()
     assert traj_result.closure_gap_mm.max() > 1.0  # the object is not held rigidly
+
+
+def test_solver_pool_shares_solvers_across_designs_of_one_chain() -> None:
+    from dualarm_opt.mechanism import build_mechanism
+    from dualarm_opt.solvers import SolverPool, make_limb_solvers, solve_trajectory
+    from dualarm_opt.trajectory import from_poses, paper_trajectory
+
+    pool = SolverPool()
+    narrow = build_mechanism("paper", {"l3_mm": 200.0, "l2_mm": 150.0})
+    wide = build_mechanism("paper", {"l3_mm": 300.0, "l2_mm": 200.0})
+    longer = build_mechanism("paper", {"l1_mm": 1250.0})
+    a, b, c = (pool.limb_solvers("ipopt", m) for m in (narrow, wide, longer))
+    assert a.solvers[0] is a.solvers[1] is b.solvers[0]  # bases and grasps moved: one chain
+    assert c.solvers[0] is not a.solvers[0]  # a longer link is another chain
+    assert pool.limb_solvers("ipopt", wide, budget_ms=20.0).solvers[0] is not b.solvers[0]
+    path = from_poses(paper_trajectory("z0").centres_mm[:12])
+    shared = solve_trajectory(b, path)
+    fresh = solve_trajectory(make_limb_solvers("ipopt", wide), path)
+    np.testing.assert_array_equal(shared.q_rad, fresh.q_rad)  # a shared solver keeps no state

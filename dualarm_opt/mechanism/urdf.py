@@ -25,13 +25,19 @@ def _load(path: Path) -> Any:
 
     if not path.is_file():
         raise MechanismFileError(f"URDF file not found: {path}")
-    logging.getLogger("yourdfpy").setLevel(logging.ERROR)
+    # yourdfpy logs its parse errors too; the one error raised below names the problem,
+    # so its logger is quiet while it loads (and restored after).
+    logger = logging.getLogger("yourdfpy")
+    level = logger.level
+    logger.setLevel(logging.CRITICAL + 1)
     try:
         return URDF.load(str(path), build_scene_graph=False, build_collision_scene_graph=False,
                          load_meshes=False, load_collision_meshes=False)
     except Exception as exc:  # yourdfpy and lxml raise many kinds; each is a bad file
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise MechanismFileError(f"{path}: not a readable URDF file ({message})") from None
+    finally:
+        logger.setLevel(level)
 
 
 def _chain(robot: Any, path: Path, base_link: str, tip_link: str) -> list[Any]:

@@ -16,6 +16,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
+from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.solvers.base import (
@@ -52,13 +53,42 @@ def make_limb_solvers(name: str, mechanism: Mechanism, **options: Any) -> LimbSo
     Limbs with the same chain share one solver. For
     :func:`~dualarm_opt.solvers.base.solve_trajectory`.
     """
-    check_solver_options(name, options)
-    solvers: list[IKSolver] = []
-    for i, limb in enumerate(mechanism.limbs):
-        twin = next((k for k in range(i) if mechanism.limbs[k].same_chain(limb)), None)
-        solvers.append(solvers[twin] if twin is not None else
-                       make_solver(name, LimbModel(mechanism, i), **options))
-    return LimbSolvers(mechanism, tuple(solvers))
+    return SolverPool().limb_solvers(name, mechanism, **options)
+
+
+class SolverPool:
+    """IK solvers built once and shared by every limb of the same chain, across mechanisms.
+
+    A solver works in its limb's base frame, so it serves any limb with the
+    same joints (:meth:`~dualarm_opt.mechanism.limb.Limb.same_chain`) and
+    characteristic length, whatever the limb's base and grasp poses and home
+    (which the solvers do not use: a trajectory starts where its caller says):
+    the two arms of one robot, or the same arms in every design of a sweep
+    over base spacing and grasp width. The solvers keep no state
+    between solves, so a shared solver gives the results of a new one. At
+    most ``max_solvers`` are kept, the oldest dropped first.
+    """
+
+    def __init__(self, max_solvers: int = 32) -> None:
+        self.max_solvers = max_solvers
+        self._built: list[tuple[str, tuple[tuple[str, Any], ...], Limb, float, IKSolver]] = []
+
+    def limb_solvers(self, name: str, mechanism: Mechanism, **options: Any) -> LimbSolvers:
+        """The solver registered as ``name`` for every limb of ``mechanism``."""
+        check_solver_options(name, options)
+        key = tuple(sorted(options.items()))
+        length = mechanism.characteristic_length_mm
+        solvers = []
+        for i, limb in enumerate(mechanism.limbs):
+            solver = next((s for n, k, other, reach, s in self._built
+                           if n == name and k == key and reach == length
+                           and other.same_chain(limb)), None)
+            if solver is None:
+                solver = make_solver(name, LimbModel(mechanism, i), **options)
+                self._built.append((name, key, limb, length, solver))
+                del self._built[:-self.max_solvers]
+            solvers.append(solver)
+        return LimbSolvers(mechanism, tuple(solvers))
 
 
 def check_solver_options(name: str, options: Mapping[str, Any]) -> None:
@@ -94,6 +124,7 @@ __all__ = [
     "PsoSolver",
     "QpSolver",
     "RawSolution",
+    "SolverPool",
     "TrajectoryIKResult",
     "check_solver_options",
     "geodesic_angle",

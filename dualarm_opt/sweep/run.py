@@ -32,6 +32,20 @@ from dualarm_opt.sweep.task import TaskResult, run_task
 
 #: How long to wait for a scheduler given by address [s].
 CONNECT_TIMEOUT_S = 5
+#: Dask settings of the local cluster. Its workers keep Dask's environment (one
+#: thread for OpenMP, MKL and OpenBLAS) without ``MALLOC_TRIM_THRESHOLD_=65536``,
+#: which returns freed memory to the system eagerly and made the CasADi builds
+#: and solves of a task 12 % slower here (a task's memory is small and
+#: short-lived). The statistical profiler and the 0.5 s system monitor feed
+#: only the dashboard, which is not served (no bokeh); both took CPU from the
+#: tasks on a machine whose cores all run workers (the overhead per task at 2
+#: workers on 2 cores fell from 12 % to 9 %, ``benchmarks/bench_sweep.py``).
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.nanny.pre-spawn-environ": {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1,
+                                            "OPENBLAS_NUM_THREADS": 1},
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.interval": "5s",
+}
 
 
 class SchedulerError(DualArmOptError):
@@ -88,6 +102,7 @@ def connect(client: Any = None, scheduler: str | None = None,
     if client is not None:
         yield client
         return
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
@@ -102,8 +117,9 @@ def connect(client: Any = None, scheduler: str | None = None,
             connected.close()
         return
     n = positive_int("workers", workers if workers is not None else os.cpu_count() or 1)
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=":0", silence_logs=logging.ERROR)
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
     local = Client(cluster)
     try:
         yield local

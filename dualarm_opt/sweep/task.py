@@ -1,9 +1,10 @@
 """One sweep task, run on a Dask worker: enumeration, IK and selection, as table rows.
 
-A worker keeps the mechanisms and solvers it has built (:data:`_CACHE`,
-keyed by the task's mechanism recipe and solver settings, least recently
-used dropped beyond :data:`CACHE_SIZE` mechanisms), so tasks of one design
-on one worker build their CasADi functions and solvers once.
+A worker keeps what it builds for the tasks it runs: the last
+:data:`CACHE_SIZE` mechanisms (by recipe), with their CasADi functions, and
+one :class:`~dualarm_opt.solvers.SolverPool`, which shares the IK solvers of
+equal limb chains across designs (a sweep over base spacing or grasp width
+builds them once per worker).
 """
 
 from __future__ import annotations
@@ -18,35 +19,23 @@ from dualarm_opt.criteria import CRITERIA, CriteriaResult
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.screws import InputScheme
 from dualarm_opt.selection import select_scheme
-from dualarm_opt.solvers import LimbSolvers, make_limb_solvers
+from dualarm_opt.solvers import LimbSolvers, SolverPool
 from dualarm_opt.sweep.spec import MechanismRecipe, Task
 
-#: Mechanisms a worker keeps built, with their solvers.
+#: Mechanisms a worker keeps built.
 CACHE_SIZE = 8
 
-
-@dataclass
-class _Built:
-    mechanism: Mechanism
-    solvers: dict[tuple[Any, ...], LimbSolvers]
-
-
-_CACHE: OrderedDict[MechanismRecipe, _Built] = OrderedDict()
+_MECHANISMS: OrderedDict[MechanismRecipe, Mechanism] = OrderedDict()
+_SOLVERS = SolverPool()
 
 
 def _built(task: Task) -> tuple[Mechanism, LimbSolvers]:
-    """The task's mechanism and solvers, from this worker's cache or built now."""
-    entry = _CACHE.pop(task.mechanism, None)
-    if entry is None:
-        entry = _Built(task.mechanism.build(), {})
-    _CACHE[task.mechanism] = entry  # most recently used last
-    while len(_CACHE) > CACHE_SIZE:
-        _CACHE.popitem(last=False)
-    key = (task.solver, task.solver_options)
-    if key not in entry.solvers:
-        entry.solvers[key] = make_limb_solvers(task.solver, entry.mechanism,
-                                               **dict(task.solver_options))
-    return entry.mechanism, entry.solvers[key]
+    """The task's mechanism and solvers, from this worker's caches or built now."""
+    mechanism = _MECHANISMS.pop(task.mechanism, None) or task.mechanism.build()
+    _MECHANISMS[task.mechanism] = mechanism  # most recently used last
+    while len(_MECHANISMS) > CACHE_SIZE:
+        _MECHANISMS.popitem(last=False)
+    return mechanism, _SOLVERS.limb_solvers(task.solver, mechanism, **dict(task.solver_options))
 
 
 @dataclass(frozen=True)
