@@ -8,6 +8,9 @@ along trajectories (PSO, IPOPT, QP), and picks the scheme whose actuated
 joints move most smoothly, as the paper does for its dual-arm robot.
 """
 
+import importlib
+from typing import Any
+
 from dualarm_opt.exceptions import (
     DualArmOptError,
     IKFailedError,
@@ -61,7 +64,6 @@ from dualarm_opt.solvers import (
     solve_trajectory,
 )
 from dualarm_opt.statics import Payload, SchemeStatics, scheme_statics
-from dualarm_opt.study import PaperStudy, run_paper_study
 from dualarm_opt.trajectory import (
     Trajectory,
     arc,
@@ -73,6 +75,17 @@ from dualarm_opt.trajectory import (
 )
 
 __version__ = "0.1.0"
+
+#: Names imported on first use: the paper study draws figures, and matplotlib
+#: alone would double the time of ``import dualarm_opt``.
+_LAZY = {"PaperStudy": "dualarm_opt.study", "run_paper_study": "dualarm_opt.study"}
+
+
+def __getattr__(name: str) -> Any:
+    """Import the paper study's names when they are first used (PEP 562)."""
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'dualarm_opt' has no attribute {name!r}")
 
 __all__ = [
     "BUILTIN_MECHANISMS",

@@ -53,7 +53,6 @@ from dualarm_opt.solvers import (
 )
 from dualarm_opt.solvers.solve_rate import limb_index, measure_solve_rate, summary_lines
 from dualarm_opt.statics import Payload, SchemeStatics, closed_platform_pose, scheme_statics
-from dualarm_opt.study import csv_text, error_rows, joint_rows, run_paper_study
 from dualarm_opt.trajectory import (
     MIN_POINTS,
     PAPER_POINTS,
@@ -231,6 +230,8 @@ def _mechanism_trajectory(mechanism: Mechanism, spec: str | None, min_points: in
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
+    from dualarm_opt.study import csv_text, error_rows, joint_rows
+
     out = check_output_file(args.out, force=args.force) if args.out else None
     mechanism = get_mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, MIN_POINTS)
@@ -449,6 +450,8 @@ def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
 
 
 def _cmd_solve_rate(args: argparse.Namespace) -> int:
+    from dualarm_opt.study import csv_text
+
     out = check_output_file(args.out, force=args.force) if args.out else None
     mechanism = get_mechanism(args.mechanism)
     limb_index(mechanism, args.limb)  # an unknown limb fails before anything is built
@@ -580,6 +583,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
+    from dualarm_opt.study import run_paper_study  # matplotlib: only for the commands that draw
+
     solvers = ("pso", "ipopt")
     seeds = tuple(range(args.seed, args.seed + args.seeds))
     total = len(PAPER_TRAJECTORIES) * _runs(solvers, args.seeds) * PAPER_POINTS

@@ -21,7 +21,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.stats import kendalltau
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_int, registered_names, seed_tuple
@@ -320,6 +319,8 @@ def kendall_tau(a: SolverSelection, b: SolverSelection) -> float:
     rank_b = [b.score_of(s).rank for s in schemes]
     if len(set(rank_a)) == 1 or len(set(rank_b)) == 1:
         return float("nan")
+    from scipy.stats import kendalltau  # 0.3 s to import: only when two solvers are compared
+
     return float(kendalltau(rank_a, rank_b).statistic)
 
 

@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.spatial.transform import Rotation
 
 from dualarm_opt.arrays import FloatArray, as_array, as_rotations
 from dualarm_opt.exceptions import (
@@ -22,6 +21,7 @@ from dualarm_opt.exceptions import (
     UnknownNameError,
 )
 from dualarm_opt.files import number_array, read_csv_rows, read_json
+from dualarm_opt.rotations import matrices_from_rotvecs
 
 #: Default path speed of the paper, v = 0.1 m/s [mm/s].
 DEFAULT_SPEED_MM_S = 100.0
@@ -173,7 +173,7 @@ def from_poses(
         rotations = _constant_rotations(points.shape[0], None)
     else:
         rotvecs = as_array(rotvecs_rad, (points.shape[0], 3), "rotation vectors")
-        rotations = Rotation.from_rotvec(rotvecs).as_matrix()
+        rotations = matrices_from_rotvecs(rotvecs)
     return Trajectory(name, points, rotations, speed_mm_s)
 
 

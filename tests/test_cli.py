@@ -311,3 +311,16 @@ def test_closed_pipe_is_quiet() -> None:
     err = proc.stderr.read().decode()
     proc.wait(timeout=60)
     assert err == "" and proc.returncode == 141
+
+
+def test_importing_the_package_leaves_the_heavy_libraries_unloaded() -> None:
+    """Plots, statistics, QP, PSO, rotations and Dask load only where they are used."""
+    code = ("import sys, dualarm_opt; heavy = ('matplotlib', 'scipy', 'cvxpy', 'pyswarms', "
+            "'distributed', 'pyarrow', 'yourdfpy'); "
+            "print(sorted({m.split('.')[0] for m in sys.modules} & set(heavy)))")
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True).stdout.strip()
+    assert loaded == "[]"
+    from dualarm_opt import run_paper_study  # the lazy name still imports
+
+    assert run_paper_study.__module__ == "dualarm_opt.study"

@@ -30,7 +30,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError, UnknownNameError
 from dualarm_opt.files import read_text
@@ -38,6 +37,7 @@ from dualarm_opt.mechanism.joint import transform_from
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.mechanism.urdf import MM_PER_M, limb_joints
+from dualarm_opt.rotations import matrix_from_rpy
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -62,7 +62,7 @@ def _numbers(value: Any, where: str, n: int | None) -> np.ndarray:
 def _pose(table: dict[str, Any], prefix: str, where: str) -> np.ndarray:
     xyz = _numbers(table.get(f"{prefix}_xyz", [0.0, 0.0, 0.0]), f"{where}.{prefix}_xyz", 3)
     rpy = _numbers(table.get(f"{prefix}_rpy", [0.0, 0.0, 0.0]), f"{where}.{prefix}_rpy", 3)
-    return transform_from(xyz * MM_PER_M, Rotation.from_euler("xyz", rpy).as_matrix())
+    return transform_from(xyz * MM_PER_M, matrix_from_rpy(rpy))
 
 
 def _limb(table: Any, folder: Path, where: str) -> Limb:

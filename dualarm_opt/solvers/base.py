@@ -10,12 +10,12 @@ from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.spatial.transform import Rotation
 
 from dualarm_opt.arrays import FloatArray, as_array, as_rotations
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.rotations import rotation_magnitudes
 from dualarm_opt.trajectory import Trajectory
 
 #: Default acceptance tolerances of the exact solvers (ipopt, qp).
@@ -548,4 +548,4 @@ def closure_errors(
 def rotation_angles(rotations_a: FloatArray, rotations_b: FloatArray) -> FloatArray:
     """Geodesic angles between two stacks of rotation matrices (n, 3, 3) [rad], in [0, pi]."""
     relative = np.swapaxes(rotations_a, 1, 2) @ rotations_b
-    return np.asarray(Rotation.from_matrix(relative).magnitude(), dtype=float)
+    return rotation_magnitudes(relative)

@@ -17,6 +17,7 @@ import logging
 import os
 from collections.abc import Iterator
 from contextlib import contextmanager
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -57,10 +58,14 @@ def _pyswarms_logging_untouched() -> Iterator[None]:
             os.environ["LOG_CFG"] = saved
 
 
-with _pyswarms_logging_untouched():
-    from pyswarms.single import GlobalBestPSO
-# pyswarms logs every optimiser start at INFO; keep it to warnings.
-logging.getLogger("pyswarms").setLevel(logging.WARNING)
+@cache
+def _global_best_pso() -> Any:
+    """The pyswarms optimiser class, imported on first use (with scipy.spatial, 0.5 s)."""
+    with _pyswarms_logging_untouched():
+        from pyswarms.single import GlobalBestPSO
+    # pyswarms logs every optimiser start at INFO; keep it to warnings.
+    logging.getLogger("pyswarms").setLevel(logging.WARNING)
+    return GlobalBestPSO
 
 
 @contextmanager
@@ -196,7 +201,7 @@ class PsoSolver(IKSolver):
         # pyswarms draws from the global state when it builds the swarm and at
         # every step: both happen inside the isolated block.
         with isolated_global_seed(seed), _pyswarms_logging_untouched():
-            optimizer = GlobalBestPSO(
+            optimizer = _global_best_pso()(
                 n_particles=self.n_particles,
                 dimensions=self.robot.arm_joints,
                 options=dict(self.coefficients),

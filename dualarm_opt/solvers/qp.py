@@ -20,13 +20,12 @@ from __future__ import annotations
 import warnings
 from typing import Any
 
-import cvxpy as cp
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import UnknownNameError
+from dualarm_opt.rotations import rotvecs_from_matrices
 from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
 
@@ -76,6 +75,8 @@ class QpSolver(IKSolver):
         #: Per joint, the unit of the increment: 1 rad, or L mm for a prismatic joint.
         self._units = np.where(prismatic, robot.characteristic_length_mm, 1.0)
         self.max_iterations = positive_int("max_iterations", max_iterations)
+        import cvxpy as cp  # 0.2 s to import: only when a QP solver is built
+
         if solver not in cp.installed_solvers():
             raise UnknownNameError("cvxpy QP back-end", str(solver), cp.installed_solvers())
         self.solver = solver
@@ -101,7 +102,7 @@ class QpSolver(IKSolver):
     def _pose_error(self, q: FloatArray, position_mm: FloatArray,
                     rotation: FloatArray) -> tuple[FloatArray, float, float]:
         p, r = self.robot.arm_fk(q)
-        rotvec = Rotation.from_matrix(rotation @ r.T).as_rotvec()
+        rotvec = rotvecs_from_matrices(rotation @ r.T)
         error = np.concatenate([(position_mm - p) / self._length, rotvec])
         return error, float(np.linalg.norm(position_mm - p)), float(np.linalg.norm(rotvec))
 

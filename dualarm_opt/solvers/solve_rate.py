@@ -15,13 +15,13 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_int
 from dualarm_opt.exceptions import UnknownNameError
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.rotations import rotvecs_from_matrices
 from dualarm_opt.solvers.base import IKSolver
 from dualarm_opt.solvers.restarts import sampling_bounds
 
@@ -155,7 +155,7 @@ def measure_solve_rate(
         if progress is not None:
             progress(k)
     return SolveRate(
-        model.name, solver.name, targets, Rotation.from_matrix(rotations).as_rotvec(),
+        model.name, solver.name, targets, rotvecs_from_matrices(rotations),
         np.array([r.q_rad for r in results]), np.array([r.success for r in results]),
         np.array([r.position_error_mm for r in results]),
         np.array([r.orientation_error_rad for r in results]),

@@ -1,0 +1,42 @@
+"""Conversions between rotation matrices, rotation vectors and angles (scipy's ``Rotation``).
+
+``scipy.spatial`` takes about 0.4 s to import, longer than the rest of the
+library, and most uses of :mod:`dualarm_opt` (an enumeration, a statics
+table) never convert a rotation; so it is imported on first use here, the
+one place that calls it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from dualarm_opt.arrays import FloatArray
+
+
+def _rotation() -> Any:
+    from scipy.spatial.transform import Rotation
+
+    return Rotation
+
+
+def rotvecs_from_matrices(matrices: ArrayLike) -> FloatArray:
+    """Rotation vectors (..., 3) [rad] of rotation matrices (..., 3, 3)."""
+    return np.asarray(_rotation().from_matrix(matrices).as_rotvec(), dtype=float)
+
+
+def matrices_from_rotvecs(rotvecs: ArrayLike) -> FloatArray:
+    """Rotation matrices (..., 3, 3) of rotation vectors (..., 3) [rad]."""
+    return np.asarray(_rotation().from_rotvec(rotvecs).as_matrix(), dtype=float)
+
+
+def matrix_from_rpy(rpy_rad: ArrayLike) -> FloatArray:
+    """The rotation of URDF roll, pitch, yaw [rad]: about fixed X, then Y, then Z."""
+    return np.asarray(_rotation().from_euler("xyz", rpy_rad).as_matrix(), dtype=float)
+
+
+def rotation_magnitudes(matrices: ArrayLike) -> FloatArray:
+    """Angles [rad] in [0, pi] of rotation matrices (..., 3, 3)."""
+    return np.asarray(_rotation().from_matrix(matrices).magnitude(), dtype=float)
