@@ -52,6 +52,7 @@ from dualarm_opt.selection import (
     SolverSelection,
     rank_schemes,
     select_scheme,
+    select_schemes,
 )
 from dualarm_opt.solvers import (
     SOLVERS,
@@ -145,5 +146,6 @@ __all__ = [
     "scheme_index",
     "scheme_statics",
     "select_scheme",
+    "select_schemes",
     "solve_trajectory",
 ]

@@ -326,8 +326,9 @@ def kendall_tau(a: SolverSelection, b: SolverSelection) -> float:
 
 @dataclass(frozen=True)
 class _Job:
-    """One trajectory solve: a solver name, its options and a seed."""
+    """One trajectory solve: a trajectory, a solver name, its options and a seed."""
 
+    trajectory: Trajectory
     solver: str
     options: Mapping[str, Any]
     seed: int
@@ -348,17 +349,14 @@ def _init_worker(progress_queue: Any) -> None:
 
 
 def _solve_job(
-    built: LimbSolvers, trajectory: Trajectory, job: _Job,
-    progress: Callable[[int], None] | None,
+    built: LimbSolvers, job: _Job, progress: Callable[[int], None] | None,
 ) -> tuple[TrajectoryIKResult, dict[str, Any]]:
     """Solve one job (a failure names the job's solver and seed)."""
-    result = solve_trajectory(built, trajectory, seed=job.seed, progress=progress)
+    result = solve_trajectory(built, job.trajectory, seed=job.seed, progress=progress)
     return result, built.options()
 
 
-def _worker_solve(
-    mechanism: Mechanism, trajectory: Trajectory, job: _Job
-) -> tuple[TrajectoryIKResult, dict[str, Any]]:
+def _worker_solve(mechanism: Mechanism, job: _Job) -> tuple[TrajectoryIKResult, dict[str, Any]]:
     """Solve one job in a worker process, building its solvers once per process.
 
     The mechanism arrives pickled as data; its CasADi functions are rebuilt here.
@@ -367,13 +365,11 @@ def _worker_solve(
     if key not in _WORKER_SOLVERS:
         _WORKER_SOLVERS[key] = make_limb_solvers(job.solver, mechanism, **job.options)
     queue = _WORKER_PROGRESS
-    return _solve_job(_WORKER_SOLVERS[key], trajectory, job,
-                      None if queue is None else queue.put)
+    return _solve_job(_WORKER_SOLVERS[key], job, None if queue is None else queue.put)
 
 
 def _solve_jobs(
     mechanism: Mechanism,
-    trajectory: Trajectory,
     jobs: Sequence[_Job],
     workers: int,
     progress: Callable[[int], None] | None,
@@ -384,6 +380,8 @@ def _solve_jobs(
     Either way the first failing job in job order is the one reported, so the
     error does not depend on the number of workers or on which finishes first.
     ``prebuilt`` solvers are used in this process instead of building new ones.
+    One pool serves every job, the stochastic (long) ones submitted first so
+    that the short ones fill the gaps at the end.
     """
     if workers <= 1 or len(jobs) == 1:
         built: dict[str, LimbSolvers] = dict(prebuilt or {})
@@ -391,14 +389,18 @@ def _solve_jobs(
         for job in jobs:
             if job.solver not in built:
                 built[job.solver] = make_limb_solvers(job.solver, mechanism, **job.options)
-            out.append(_solve_job(built[job.solver], trajectory, job, progress))
+            out.append(_solve_job(built[job.solver], job, progress))
         return out
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
     queue = context.Queue()
     pool = context.Pool(min(workers, len(jobs)), _init_worker, (queue,))
     try:
-        pending = [pool.apply_async(_worker_solve, (mechanism, trajectory, job)) for job in jobs]
+        longest_first = sorted(range(len(jobs)),
+                               key=lambda k: jobs[k].solver not in STOCHASTIC_SOLVERS)
+        submitted = {k: pool.apply_async(_worker_solve, (mechanism, jobs[k]))
+                     for k in longest_first}
+        pending = [submitted[k] for k in range(len(jobs))]  # job order, for the errors
         while not all(p.ready() for p in pending):
             _drain(queue, progress, timeout_s=0.05)
             _raise_first_failure(pending)
@@ -531,6 +533,36 @@ def select_scheme(
         instead of building new ones when the solves run in this process (a
         sweep worker keeps them across its tasks).
     """
+    return select_schemes(
+        mechanism, [trajectory], solvers, candidates, seeds=seeds, difference=difference,
+        tie_rtol=tie_rtol, solver_options=solver_options, workers=workers, progress=progress,
+        criteria=criteria, payload=payload, weights=weights, limb_solvers=limb_solvers,
+    )[trajectory.name]
+
+
+def select_schemes(
+    mechanism: Mechanism,
+    trajectories: Sequence[Trajectory],
+    solvers: Sequence[str] = ("pso", "ipopt"),
+    candidates: Sequence[InputScheme] | None = None,
+    *,
+    seeds: Sequence[int] = (0,),
+    difference: str = "forward",
+    tie_rtol: float = DEFAULT_TIE_RTOL,
+    solver_options: Mapping[str, Mapping[str, Any]] | None = None,
+    workers: int = 1,
+    progress: Callable[[int], None] | None = None,
+    criteria: Sequence[str] = ("q_paper",),
+    payload: Payload | None = None,
+    weights: Mapping[str, float] | None = None,
+    limb_solvers: Mapping[str, LimbSolvers] | None = None,
+) -> dict[str, SelectionResult]:
+    """:func:`select_scheme` on several trajectories, by trajectory name.
+
+    Every solve of every trajectory (one per solver and seed) shares one pool
+    of ``workers`` processes, the long stochastic ones first, so no worker
+    idles between trajectories; the results equal separate calls.
+    """
     if not isinstance(mechanism, Mechanism):
         raise InvalidParameterError(
             f"mechanism must be a Mechanism, got {type(mechanism).__name__}")
@@ -538,11 +570,16 @@ def select_scheme(
     solvers = check_solver_names(solvers)
     if difference not in DIFFERENCES:
         raise UnknownNameError("difference method", difference, DIFFERENCES)
-    if trajectory.n_points < DIFFERENCES[difference]:
-        raise InvalidInputError(
-            f"trajectory {trajectory.name!r} has {trajectory.n_points} points; selection with "
-            f"{difference} differences needs at least {DIFFERENCES[difference]}"
-        )
+    trajectories = tuple(trajectories)
+    names = [t.name for t in trajectories]
+    if not trajectories or len(set(names)) != len(names):
+        raise InvalidInputError("trajectories: at least one, with distinct names")
+    for trajectory in trajectories:
+        if trajectory.n_points < DIFFERENCES[difference]:
+            raise InvalidInputError(
+                f"trajectory {trajectory.name!r} has {trajectory.n_points} points; selection "
+                f"with {difference} differences needs at least {DIFFERENCES[difference]}"
+            )
     _check_tie_rtol(tie_rtol)
     criteria = check_criteria(criteria)
     if payload is not None and not isinstance(payload, Payload):
@@ -560,21 +597,50 @@ def select_scheme(
     for name in solvers:
         check_solver_options(name, options.get(name, {}))
     jobs = [
-        _Job(name, dict(options.get(name, {})), seed)
+        _Job(trajectory, name, dict(options.get(name, {})), seed)
+        for trajectory in trajectories
         for name in solvers
         for seed in (seeds if name in STOCHASTIC_SOLVERS else seeds[:1])
     ]
-    solved = _solve_jobs(mechanism, trajectory, jobs, workers, progress, limb_solvers)
+    solved = _solve_jobs(mechanism, jobs, workers, progress, limb_solvers)
+    settings = _Settings(candidates, criteria, payload, weights, tie_rtol, difference)
+    return {t.name: _selection(mechanism, t, [(job, out) for job, out in zip(jobs, solved,
+                                                                           strict=True)
+                                              if job.trajectory is t], settings)
+            for t in trajectories}
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """What turns solved paths into a selection."""
+
+    candidates: tuple[InputScheme, ...]
+    criteria: tuple[str, ...]
+    payload: Payload | None
+    weights: Mapping[str, float] | None
+    tie_rtol: float
+    difference: str
+
+
+def _selection(
+    mechanism: Mechanism, trajectory: Trajectory,
+    solved: Sequence[tuple[_Job, tuple[TrajectoryIKResult, dict[str, Any]]]],
+    settings: _Settings,
+) -> SelectionResult:
+    """One trajectory's selection from its solved jobs."""
+    candidates, tie_rtol = settings.candidates, settings.tie_rtol
     runs: dict[str, list[SolverSelection]] = {}
-    for job, (ik, settings) in zip(jobs, solved, strict=True):
-        variances = joint_motion(ik.q_rad, trajectory, difference).acceleration_variance
+    for job, (ik, options) in solved:
+        variances = joint_motion(ik.q_rad, trajectory, settings.difference).acceleration_variance
         scores = rank_schemes(variances, candidates, tie_rtol)
-        statics = (path_statics(mechanism, candidates, ik.q_rad, trajectory, payload or Payload())
-                   if set(criteria) - {"q_paper"} else [])
-        multi = evaluate_criteria(candidates, criteria, scheme_indices(variances, candidates),
-                                  statics, weights=weights, tie_rtol=tie_rtol)
+        statics = (path_statics(mechanism, candidates, ik.q_rad, trajectory,
+                                settings.payload or Payload())
+                   if set(settings.criteria) - {"q_paper"} else [])
+        multi = evaluate_criteria(candidates, settings.criteria,
+                                  scheme_indices(variances, candidates), statics,
+                                  weights=settings.weights, tie_rtol=tie_rtol)
         runs.setdefault(job.solver, []).append(
-            SolverSelection(job.solver, job.seed, scores, variances, ik, settings, multi))
+            SolverSelection(job.solver, job.seed, scores, variances, ik, options, multi))
     selections = {name: name_runs[0] for name, name_runs in runs.items()}
     studies = {name: seed_study(runs[name], tie_rtol) for name in runs
                if name in STOCHASTIC_SOLVERS}
@@ -587,7 +653,7 @@ def select_scheme(
                      selections[names[0]])
     checks = tuple(check_schemes_along(mechanism, candidates, reference.ik.q_rad))
     return SelectionResult(trajectory, candidates, selections, studies, taus, checks, tie_rtol,
-                           payload)
+                           settings.payload)
 
 
 def q_table(result: SelectionResult) -> list[dict[str, Any]]:

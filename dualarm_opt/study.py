@@ -61,7 +61,7 @@ from dualarm_opt.selection import (
     best_labels,
     check_solver_names,
     q_table,
-    select_scheme,
+    select_schemes,
 )
 from dualarm_opt.solvers import TrajectoryIKResult, check_solver_options
 from dualarm_opt.trajectory import PAPER_TRAJECTORIES, paper_trajectory
@@ -495,12 +495,10 @@ def run_paper_study(
                                                          solver_options)
     folder = ResultFolder(out_dir, paper_file_names(solvers))
     enumeration = enumerate_schemes(mechanism, mechanism.configuration("paper-initial"))
-    selections = {
-        traj: select_scheme(mechanism, paper_trajectory(traj), solvers, enumeration.candidates,
-                            seeds=seeds, solver_options=solver_options, workers=workers,
-                            progress=progress, criteria=BEYOND_CRITERIA, payload=PAPER_PAYLOAD)
-        for traj in PAPER_TRAJECTORIES
-    }
+    selections = select_schemes(
+        mechanism, [paper_trajectory(traj) for traj in PAPER_TRAJECTORIES], solvers,
+        enumeration.candidates, seeds=seeds, solver_options=solver_options, workers=workers,
+        progress=progress, criteria=BEYOND_CRITERIA, payload=PAPER_PAYLOAD)
     with folder:
         folder.path("table2.csv").write_text(
             csv_text(_scheme_rows(enumeration, enumeration.balanced)))
