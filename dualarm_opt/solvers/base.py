@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
@@ -14,6 +14,7 @@ from numpy.typing import ArrayLike
 from dualarm_opt.arrays import FloatArray, as_array, as_rotations
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
+from dualarm_opt.kinematics import MappedFunctions
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.rotations import rotation_magnitudes
 from dualarm_opt.trajectory import Trajectory
@@ -149,6 +150,7 @@ class IKSolver(ABC):
                 f"robot must be a LimbModel (or another ArmModel), got {type(robot).__name__}"
             )
         self.robot = robot
+        self._mapped = MappedFunctions()
         self.position_tol_mm = positive_float(
             "position_tol_mm",
             self.default_position_tol_mm if position_tol_mm is None else position_tol_mm,
@@ -243,18 +245,46 @@ class IKSolver(ABC):
             self.robot.lower_limits_rad, self.robot.upper_limits_rad,
         )
         raws, elapsed = self._solve_many(p, r, refs, seeds, cold=cold)
-        results = []
-        for raw, p_i, r_i in zip(raws, p, r, strict=True):
-            q = np.clip(raw.q_rad, self.robot.lower_limits_rad, self.robot.upper_limits_rad)
-            pos_err, rot_err = self._pose_errors(q, p_i, r_i)
-            orientation_ok = rot_err <= self.orientation_tol_rad
-            status = raw.status
-            if not (orientation_ok or self.pins_orientation):
-                status += (f"; orientation not enforced by the {self.name} objective "
-                           f"(error {rot_err:.3g} rad)")
-            ok = pos_err <= self.position_tol_mm and orientation_ok
-            results.append(IKResult(q, pos_err, rot_err, ok, raw.iterations, status, elapsed / k))
-        return results
+        qs = [self.clip(raw.q_rad) for raw in raws]
+        errors = [self._pose_errors(q, p_i, r_i) for q, p_i, r_i in zip(qs, p, r, strict=True)]
+        return [self.result(q, raw, errs, elapsed / k)
+                for q, raw, errs in zip(qs, raws, errors, strict=True)]
+
+    def clip(self, q: FloatArray) -> FloatArray:
+        """``q`` clipped into the joint limits."""
+        return np.clip(q, self.robot.lower_limits_rad, self.robot.upper_limits_rad)
+
+    def result(self, q: FloatArray, raw: RawSolution, errors: tuple[float, float],
+               time_s: float) -> IKResult:
+        """The checked result of a back-end's solution ``q`` (clipped) with its pose errors.
+
+        Success means the pose is reached: both errors within the tolerances.
+        """
+        pos_err, rot_err = errors
+        orientation_ok = rot_err <= self.orientation_tol_rad
+        status = raw.status
+        if not (orientation_ok or self.pins_orientation):
+            status += (f"; orientation not enforced by the {self.name} objective "
+                       f"(error {rot_err:.3g} rad)")
+        ok = pos_err <= self.position_tol_mm and orientation_ok
+        return IKResult(q, pos_err, rot_err, ok, raw.iterations, status, time_s)
+
+    def pose_errors_many(self, q: FloatArray, positions_mm: FloatArray,
+                         rotations: FloatArray) -> list[tuple[float, float]]:
+        """:meth:`_pose_errors` of many solutions (m, n) at once: one mapped FK call.
+
+        The same numbers as one call per solution (the FK is the same CasADi
+        function, mapped; each norm and angle is taken alone).
+        """
+        m = q.shape[0]
+        if m == 0:
+            return []
+        p, r = self._mapped(self.robot.fk_function, m)(q.T)
+        tips = np.asarray(p).T
+        tip_rotations = np.asarray(r).T.reshape(-1, 3, 3)
+        angles = rotation_angles(tip_rotations, rotations)
+        return [(float(np.linalg.norm(tips[j] - positions_mm[j])), float(angles[j]))
+                for j in range(m)]
 
     def solve(
         self, position_mm: ArrayLike, rotation: ArrayLike, q_ref: ArrayLike, *, seed: int = 0
@@ -463,52 +493,107 @@ def _track(
     :meth:`IKSolver.solve_many` call per point); ``names`` names the limbs in
     errors. At the first point a limb whose warm start from ``start`` misses
     the pose is solved again from a cold start (a solver that
-    :attr:`~IKSolver.searches`). Returns the joints (n, sum of the limbs'
-    joints) and, per point and limb, the errors, success, iterations, times
-    and status texts.
+    :attr:`~IKSolver.searches`). The points after the first are solved by
+    the back-ends alone and checked together at the end, in one mapped FK call
+    per limb (the same numbers as checking each point); a failure is raised
+    for the first failing point, as soon as it is known. Returns the joints
+    (n, sum of the limbs' joints) and, per point and limb, the errors,
+    success, iterations, times and status texts.
     """
     seed = positive_int("seed", seed, minimum=0)
     n, k = targets_p.shape[:2]
     sizes = [len(q) for q in start]
     offsets = np.cumsum((0, *sizes))
-    q = np.zeros((n, int(offsets[-1])))
-    pos_err, rot_err, times = np.zeros((n, k)), np.zeros((n, k)), np.zeros((n, k))
-    success = np.zeros((n, k), dtype=bool)
-    iterations = np.zeros((n, k), dtype=np.int64)
-    status = [["" for _ in range(k)] for _ in range(n)]
     seeds = np.random.SeedSequence(seed).generate_state(n * k).reshape(n, k)
     ref = [np.array(q_limb, dtype=float) for q_limb in start]
+    solved: list[list[tuple[FloatArray, RawSolution, float]]] = [[] for _ in range(k)]
+    first: dict[int, IKResult] = {}
     for i in range(n):
         for solver, limbs in groups:
             refs = np.array([ref[a] for a in limbs])
-            results = solver.solve_many(targets_p[i, limbs], targets_r[i, limbs], refs,
-                                        seeds=seeds[i, limbs].tolist(), cold=False)
-            missed = [k for k, r in enumerate(results) if not r.success]
-            if i == 0 and missed and solver.searches:  # no warm start: search from cold
-                picked = [limbs[k] for k in missed]
-                found = solver.solve_many(targets_p[i, picked], targets_r[i, picked],
-                                          refs[missed], seeds=seeds[i, picked].tolist())
-                for k, result in zip(missed, found, strict=True):
-                    results[k] = result
-            for limb, result in zip(limbs, results, strict=True):
-                q[i, offsets[limb] : offsets[limb + 1]] = result.q_rad
-                pos_err[i, limb] = result.position_error_mm
-                rot_err[i, limb] = result.orientation_error_rad
-                success[i, limb] = result.success
-                iterations[i, limb] = result.iterations
-                times[i, limb] = result.solve_time_s
-                status[i][limb] = result.status
-                failed = result.position_error_mm > solver.position_tol_mm or (
-                    solver.pins_orientation and not result.success)
-                if failed and raise_on_failure:
-                    raise IKFailedError(i, limb + 1, result.position_error_mm,
-                                        result.orientation_error_rad, result.status,
-                                        solver.name, seed, names[limb])
-                ref[limb] = result.q_rad
+            if i == 0:  # checked at once: a limb that misses may need a cold search
+                for limb, result in zip(limbs, _first_point(solver, targets_p[0, limbs],
+                                                            targets_r[0, limbs], refs,
+                                                            seeds[0, limbs]), strict=True):
+                    if raise_on_failure and _failed(solver, result):  # no start: stop now
+                        raise IKFailedError(0, limb + 1, result.position_error_mm,
+                                            result.orientation_error_rad, result.status,
+                                            solver.name, seed, names[limb])
+                    first[limb] = result
+                    ref[limb] = result.q_rad
+                continue
+            raws, elapsed = solver._solve_many(targets_p[i, limbs], targets_r[i, limbs],
+                                               np.array([solver.clip(r) for r in refs]),
+                                               seeds[i, limbs].tolist(), cold=False)
+            for limb, raw in zip(limbs, raws, strict=True):
+                q_limb = solver.clip(raw.q_rad)
+                solved[limb].append((q_limb, raw, elapsed / len(limbs)))
+                ref[limb] = q_limb
         if progress is not None:
             progress(i)
-    return (q, pos_err, rot_err, success, iterations, times,
-            tuple(tuple(row) for row in status))
+    results = _checked(groups, solved, first, targets_p, targets_r)
+    failure = next(((i, limb, solver) for i in range(n) for solver, limbs in groups
+                    for limb in limbs if _failed(solver, results[limb][i])), None)
+    if failure is not None and raise_on_failure:
+        i, limb, solver = failure
+        result = results[limb][i]
+        raise IKFailedError(i, limb + 1, result.position_error_mm, result.orientation_error_rad,
+                            result.status, solver.name, seed, names[limb])
+    q = np.zeros((n, int(offsets[-1])))
+    for limb in range(k):
+        q[:, offsets[limb] : offsets[limb + 1]] = [r.q_rad for r in results[limb]]
+    pos_err = np.array([[results[a][i].position_error_mm for a in range(k)] for i in range(n)])
+    rot_err = np.array([[results[a][i].orientation_error_rad for a in range(k)]
+                        for i in range(n)])
+    success = np.array([[results[a][i].success for a in range(k)] for i in range(n)],
+                       dtype=bool)
+    iterations = np.array([[results[a][i].iterations for a in range(k)] for i in range(n)],
+                          dtype=np.int64)
+    times = np.array([[results[a][i].solve_time_s for a in range(k)] for i in range(n)])
+    status = tuple(tuple(results[a][i].status for a in range(k)) for i in range(n))
+    return q, pos_err, rot_err, success, iterations, times, status
+
+
+def _first_point(solver: IKSolver, positions: FloatArray, rotations: FloatArray,
+                 refs: FloatArray, seeds: np.ndarray[Any, Any]) -> list[IKResult]:
+    """The first point: warm from the start, then a cold search for the limbs that missed."""
+    results = solver.solve_many(positions, rotations, refs, seeds=seeds.tolist(), cold=False)
+    missed = [j for j, r in enumerate(results) if not r.success]
+    if missed and solver.searches:  # no warm start: search from cold
+        found = solver.solve_many(positions[missed], rotations[missed], refs[missed],
+                                  seeds=seeds[missed].tolist())
+        for j, result in zip(missed, found, strict=True):
+            results[j] = result
+    return results
+
+
+def _checked(
+    groups: Sequence[tuple[IKSolver, list[int]]],
+    solved: Sequence[Sequence[tuple[FloatArray, RawSolution, float]]],
+    first: Mapping[int, IKResult],
+    targets_p: FloatArray,
+    targets_r: FloatArray,
+) -> list[list[IKResult]]:
+    """Every point's result per limb, the points after the first checked in one batch."""
+    results: list[list[IKResult]] = [[] for _ in solved]
+    for solver, limbs in groups:
+        for limb in limbs:
+            rest = solved[limb]
+            q = np.array([s[0] for s in rest]).reshape(len(rest), -1)
+            errors = solver.pose_errors_many(q, targets_p[1:, limb], targets_r[1:, limb])
+            results[limb] = [first[limb]] + [
+                solver.result(q_i, raw, errs, time_s)
+                for (q_i, raw, time_s), errs in zip(rest, errors, strict=True)]
+    return results
+
+
+def _failed(solver: IKSolver, result: IKResult) -> bool:
+    """A trajectory fails on the position, and on the orientation where the solver pins it."""
+    return result.position_error_mm > solver.position_tol_mm or (
+        solver.pins_orientation and not result.success)
+
+
+
 
 
 def _result(
