@@ -258,30 +258,58 @@ def _r_diagonal(blocks: FloatArray) -> FloatArray:
     return diagonal
 
 
+def _pair_bounds(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]) -> FloatArray:
+    """An upper bound on the smallest singular value of each passive block, from column pairs.
+
+    For unit ``x``, ``sigma_min(B) <= |B x|``: with ``x = e_i`` that is a
+    column's norm, with ``x = (e_i -+ e_j) / sqrt(2)`` the distance between
+    two columns (or their sum) over sqrt(2). Coinciding twists (the paper
+    robot's parallelograms at its initial configuration) make most blocks
+    singular, and this bound proves it for them at the cost of a table
+    look-up, before any factorisation.
+    """
+    columns = scaled_k.T  # (n_joints, rows)
+    difference = np.linalg.norm(columns[:, None] - columns[None], axis=2)
+    total = np.linalg.norm(columns[:, None] + columns[None], axis=2)
+    pair = np.minimum(difference, total) / np.sqrt(2.0)
+    np.fill_diagonal(pair, np.linalg.norm(columns, axis=1))
+    a, b = np.triu_indices(passive_sets.shape[1])  # every pair, and each column alone
+    return np.asarray(pair[passive_sets[:, a], passive_sets[:, b]].min(axis=1))
+
+
 def _screened_conditioning(
     scaled_k: FloatArray, passive_sets: FloatArray, rtol: float, *, screen: bool = True
 ) -> FloatArray:
     """Conditioning of each passive block, exact wherever it exceeds ``rtol``.
 
-    A QR factorisation (no pivoting, :func:`_r_diagonal`) screens the blocks
-    first: the smallest singular value of a square matrix is at most the
-    smallest ``|R_kk|``, and a rank-deficient block has a column in the span of
-    the ones before it, so ``R_kk`` vanishes there. Blocks whose bound is at
-    most ``rtol`` are singular for certain and keep that bound; only the
-    others need an SVD. With
+    Two bounds screen the blocks first: :func:`_pair_bounds`, then a QR
+    factorisation (no pivoting, :func:`_r_diagonal`) of the blocks it leaves:
+    the smallest singular value of a square matrix is at most the smallest
+    ``|R_kk|``, and a rank-deficient block has a column in the span of the
+    ones before it, so ``R_kk`` vanishes there. Blocks whose bound is at most
+    ``rtol`` are singular for certain and keep that bound; only the others
+    need an SVD. With
     ``screen`` False every block gets its SVD: the same decisions and the same
     values above ``rtol``, cheaper when most blocks are regular.
     """
-    blocks = np.moveaxis(scaled_k[:, passive_sets], 1, 0)  # (m, rows, rows)
     largest = float(np.linalg.norm(scaled_k, ord=2))
     if largest == 0.0:  # no motion at all: every passive set is singular
         return np.zeros(passive_sets.shape[0])
+
+    def blocks(sets: np.ndarray[Any, Any]) -> FloatArray:
+        return np.moveaxis(scaled_k[:, sets], 1, 0)  # (m, rows, rows)
+
     if not screen:
-        return np.asarray(np.linalg.svd(blocks, compute_uv=False)[:, -1] / largest)
-    bound = _r_diagonal(blocks).min(axis=1) / largest
-    maybe = bound > rtol
-    if np.any(maybe):
-        bound[maybe] = np.linalg.svd(blocks[maybe], compute_uv=False)[:, -1] / largest
+        return np.asarray(np.linalg.svd(blocks(passive_sets), compute_uv=False)[:, -1] / largest)
+    bound = _pair_bounds(scaled_k, passive_sets) / largest
+    open_ = np.flatnonzero(bound > rtol)
+    if open_.size:
+        bound[open_] = np.minimum(
+            bound[open_], _r_diagonal(blocks(passive_sets[open_])).min(axis=1) / largest)
+    maybe = np.flatnonzero(bound > rtol)
+    if maybe.size:
+        bound[maybe] = (np.linalg.svd(blocks(passive_sets[maybe]), compute_uv=False)[:, -1]
+                        / largest)
     return np.asarray(bound)
 
 
