@@ -15,6 +15,7 @@ import sys
 import time
 
 import numpy as np
+from figures import record
 
 from dualarm_opt.mechanism import Mechanism, paper_mechanism
 from dualarm_opt.solvers import SOLVERS, make_limb_solvers, solve_trajectory
@@ -42,6 +43,9 @@ def bench(name: str, robot: Mechanism) -> None:
             print(f"  {name} {traj}: pose not reached in {failed} of {result.success.size} "
                   "solves")
     times, p, r = np.concatenate(per_solve), np.concatenate(pos), np.concatenate(rot)
+    if name == "ipopt":
+        record("ipopt per arm-point through solve_trajectory", total / times.size * 1e3, "ms",
+               0.25)
     print(f"{name:>13}: build {build * 1e3:7.1f} ms | per point median "
           f"{np.median(times) * 1e3:7.3f} ms | study (364 solves) {total:7.3f} s | "
           f"position error max {p.max():.2e} mm, "

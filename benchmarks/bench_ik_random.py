@@ -21,6 +21,7 @@ import time
 from datetime import date
 
 import numpy as np
+from figures import record
 
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, get_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
@@ -64,7 +65,12 @@ def main() -> None:
             result = measure_solve_rate(
                 mechanism, lambda m: make_solver("ipopt", m, budget_ms=args.budget_ms),
                 limb=limb.name, n=args.n)
-            print(f"[{name}] " + " | ".join(summary_lines(result.summary())))
+            summary = result.summary()
+            record(f"ipopt cold-start solve rate, {name} {limb.name}",
+                   100 * summary["solve_rate"], "%", 99.5, larger_is_better=True)
+            record(f"ipopt cold-start median time, {name} {limb.name}",
+                   summary["time_ms"]["p50"], "ms", 2.0)
+            print(f"[{name}] " + " | ".join(summary_lines(summary)))
     for objective in ("paper", "full-pose"):
         result = measure_solve_rate(
             get_mechanism("paper"), lambda m, o=objective: make_solver("pso", m, objective=o),

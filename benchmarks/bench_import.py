@@ -18,6 +18,8 @@ import sys
 import time
 from datetime import date
 
+from figures import record
+
 
 def wall_s(code: str) -> float:
     """Wall time of ``python -c code`` [s]."""
@@ -34,6 +36,7 @@ def main() -> None:
     wall_s("import dualarm_opt")  # warm the file cache
     package = statistics.median(wall_s("import dualarm_opt") for _ in range(args.repeat))
     bare = statistics.median(wall_s("pass") for _ in range(args.repeat))
+    record("import dualarm_opt", package, "s", 0.4)
     print(f"python -c 'import dualarm_opt': median {package:.3f} s over {args.repeat} runs "
           f"(target <= 0.4 s); the interpreter alone {bare:.3f} s")
 

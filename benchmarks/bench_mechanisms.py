@@ -17,6 +17,8 @@ import statistics
 import time
 from datetime import date
 
+from figures import record
+
 from dualarm_opt.mechanism import dual_panda_mechanism, paper_mechanism, stewart_mechanism
 from dualarm_opt.screws import enumerate_schemes
 
@@ -42,12 +44,14 @@ def main() -> None:
     panda = dual_panda_mechanism()
     home = panda.home_configuration
     t = median_time(lambda: enumerate_schemes(panda, home), 4 * args.repeat)
+    record("enumeration, dual Panda", t * 1e3, "ms", 50.0)
     print(f"dual Panda, all 3003 passive sets: median {t * 1e3:.2f} ms (target <= 50 ms)")
     stewart = stewart_mechanism()
     home = stewart.home_configuration
     t = median_time(lambda: enumerate_schemes(stewart, home), args.repeat)
     print(f"Stewart platform, 46,656 balanced passive sets: median {t:.2f} s (target <= 2 s)")
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    record("enumeration, peak memory", peak_mib, "MiB", 1024.0)
     print(f"peak resident memory: {peak_mib:.0f} MiB (target <= 1024 MiB)")
 
 

@@ -19,6 +19,8 @@ import tempfile
 import time
 from datetime import date
 
+from figures import record
+
 from dualarm_opt.study import run_paper_study
 
 
@@ -36,8 +38,10 @@ def main() -> None:
                 run_paper_study(f"{out}/results", workers=workers)
                 times.append(time.perf_counter() - start)
         runs = ", ".join(f"{t:.1f}" for t in times)
+        record(f"dualarm-opt paper, {workers} worker(s)", statistics.median(times), "s",
+               15.0 if workers == 2 else None)
         print(f"paper study, {workers} worker(s): median {statistics.median(times):.1f} s "
-              f"over {len(times)} runs ({runs} s); target <= 60 s")
+              f"over {len(times)} runs ({runs} s); target <= 15 s with 2 workers")
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"peak resident memory of the main process: {peak_mib:.0f} MiB")
 

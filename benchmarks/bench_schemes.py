@@ -12,6 +12,7 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from figures import record
 
 from dualarm_opt.mechanism import paper_mechanism
 from dualarm_opt.screws import check_schemes_along, enumerate_schemes
@@ -37,7 +38,9 @@ def main() -> None:
     paper = median_ms(lambda: enumerate_schemes(robot, initial))
     general = median_ms(lambda: enumerate_schemes(robot, path[0]))
     along = median_ms(lambda: check_schemes_along(robot, candidates, path))
-    print(f"enumeration, paper initial configuration: {paper:.2f} ms (target <= 10 ms)")
+    record("enumeration, paper initial configuration", paper, "ms", 1.5)
+    record("check of the candidates along a path", along, "ms", 1000.0)
+    print(f"enumeration, paper initial configuration: {paper:.2f} ms (target <= 1.5 ms)")
     print(f"enumeration, random configuration:        {general:.2f} ms")
     print(f"check of {len(candidates)} candidates along {len(path)} configurations: "
           f"{along:.2f} ms (target <= 1000 ms)")

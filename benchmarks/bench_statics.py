@@ -19,6 +19,8 @@ import statistics
 import time
 from datetime import date
 
+from figures import record
+
 from dualarm_opt.criteria import CRITERIA, evaluate_criteria
 from dualarm_opt.mechanism import paper_mechanism
 from dualarm_opt.metrics import joint_motion, scheme_indices
@@ -44,6 +46,8 @@ def main() -> None:
         statics = path_statics(paper, candidates, ik.q_rad, path, Payload(mass_kg=50.0))
         evaluate_criteria(candidates, tuple(CRITERIA), q_values, statics)
         times.append(time.perf_counter() - start)
+    record("statics criteria, 26 candidates x 91 points", statistics.median(times) * 1e3, "ms",
+           50.0)
     print(f"all {len(CRITERIA)} criteria, {len(candidates)} candidates x {path.n_points} points: "
           "median "
           f"{statistics.median(times) * 1e3:.1f} ms over {args.repeat} runs (target <= 50 ms)")

@@ -28,6 +28,8 @@ import time
 from datetime import date
 from pathlib import Path
 
+from figures import record
+
 from dualarm_opt.mechanism import build_mechanism
 from dualarm_opt.selection import select_scheme
 from dualarm_opt.sweep import run_sweep, sweep_spec
@@ -87,6 +89,8 @@ def main() -> None:
         startup, tasks, end, task_s = (statistics.median(r[k] for r in runs) for k in range(4))
         overhead = (tasks * workers - direct) / direct
         target = " (target <= 10 %)" if workers == 2 else ""
+        record(f"sweep overhead per task, {workers} worker(s)", 100 * overhead, "%",
+               10.0 if workers == 2 else None)
         print(f"{workers} worker(s): tasks {tasks:.2f} s, {n / tasks:.2f} tasks/s, overhead per "
               f"task {100 * overhead:+.1f} %{target}; a task takes {task_s:.3f} s on its worker; "
               f"fixed: cluster start-up {startup:.1f} s, "
