@@ -19,7 +19,7 @@ from figures import record
 
 from dualarm_opt.mechanism import Mechanism, paper_mechanism
 from dualarm_opt.solvers import SOLVERS, make_limb_solvers, solve_trajectory
-from dualarm_opt.trajectory import PAPER_TRAJECTORIES, paper_trajectory
+from dualarm_opt.trajectory import PAPER_TRAJECTORIES, from_poses, paper_trajectory
 
 VARIANTS = {"pso-full-pose": ("pso", {"objective": "full-pose"})}
 
@@ -29,6 +29,10 @@ def bench(name: str, robot: Mechanism) -> None:
     registered, options = VARIANTS.get(name, (name, {}))
     solver = make_limb_solvers(registered, robot, **options)
     build = time.perf_counter() - start
+    # One untimed solve first: the libraries imported on first use (scipy for the
+    # rotation checks) and the mapped checks are paid once per process, not per study.
+    solve_trajectory(solver, from_poses(paper_trajectory("z0").centres_mm[:4]),
+                     raise_on_failure=False)
     per_solve, pos, rot, gaps, total = [], [], [], [], 0.0
     for traj in PAPER_TRAJECTORIES:
         start = time.perf_counter()

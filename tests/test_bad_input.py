@@ -110,7 +110,7 @@ def test_cli_bad_input_is_one_line_exit_2(capsys, tmp_path, monkeypatch, files, 
     def no_solving(*args, **kwargs):
         raise AssertionError("solved before checking the input")
 
-    monkeypatch.setattr(dualarm_opt.study, "select_scheme", no_solving)
+    monkeypatch.setattr(dualarm_opt.study, "select_schemes", no_solving)
     code, out, err = cli(capsys, [a.replace("{tmp}", str(tmp_path)) for a in argv])
     assert code == 2, err
     assert err.count("\n") == 1, err

@@ -159,7 +159,7 @@ def test_bad_arguments_fail_before_solving(paper) -> None:
     from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
 
     traj = paper_trajectory("z0")
-    with pytest.raises(UnknownNameError, match="available: ipopt, pso, qp"):
+    with pytest.raises(UnknownNameError, match="available: analytic, ipopt, pso, qp"):
         select_scheme(paper, traj, ("ipopt", "lbfgs"))
     with pytest.raises(UnknownNameError, match="difference method"):
         select_scheme(paper, traj, ("ipopt",), difference="spline")

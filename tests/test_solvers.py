@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 from reference_model import DualArmRobot
 
-from dualarm_opt.exceptions import IKFailedError, InvalidInputError, UnknownNameError
+from dualarm_opt.exceptions import (
+    IKFailedError,
+    InvalidInputError,
+    InvalidParameterError,
+    UnknownNameError,
+)
+from dualarm_opt.mechanism import get_mechanism
 from dualarm_opt.solvers import SOLVERS, IKResult, make_limb_solvers, make_solver, solve_trajectory
 from dualarm_opt.solvers.base import closure_errors
 from dualarm_opt.trajectory import line, paper_trajectory
@@ -90,7 +96,7 @@ def test_contract_bad_input(reference, arm, solvers, name) -> None:
 
 
 def test_unknown_solver_lists_available(arm) -> None:
-    with pytest.raises(UnknownNameError, match="available: ipopt, pso, qp"):
+    with pytest.raises(UnknownNameError, match="available: analytic, ipopt, pso, qp"):
         make_solver("newton", arm)
 
 
@@ -292,3 +298,45 @@ def test_solver_pool_shares_solvers_across_designs_of_one_chain() -> None:
     shared = solve_trajectory(b, path)
     fresh = solve_trajectory(make_limb_solvers("ipopt", wide), path)
     np.testing.assert_array_equal(shared.q_rad, fresh.q_rad)  # a shared solver keeps no state
+
+
+def test_analytic_solver_equals_ipopt_on_the_paper_trajectories(paper) -> None:
+    from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
+    from dualarm_opt.trajectory import paper_trajectory
+
+    closed, exact = make_limb_solvers("analytic", paper), make_limb_solvers("ipopt", paper)
+    for name in ("z0", "z1000"):
+        path = paper_trajectory(name)
+        a, b = solve_trajectory(closed, path), solve_trajectory(exact, path)
+        assert a.success.all()
+        np.testing.assert_allclose(a.q_rad, b.q_rad, rtol=0, atol=1e-8)
+
+
+def test_analytic_solver_on_random_warm_started_targets_is_never_farther_than_ipopt(
+        arm) -> None:
+    from dualarm_opt.solvers import make_solver
+
+    closed, exact = make_solver("analytic", arm), make_solver("ipopt", arm)
+    rng = np.random.default_rng(1)
+    lower, upper = arm.lower_limits_rad, arm.upper_limits_rad
+    agree = 0
+    for _ in range(100):
+        q = rng.uniform(lower, upper)
+        p, r = arm.arm_fk(q)
+        ref = np.clip(q + rng.normal(0.0, 0.05, 7), lower, upper)
+        a = closed.solve_many(p[None], r[None], ref[None], cold=False)[0]
+        b = exact.solve_many(p[None], r[None], ref[None], cold=False)[0]
+        assert a.success and a.position_error_mm < 1e-9 and a.orientation_error_rad < 1e-12
+        agree += bool(np.abs(a.q_rad - b.q_rad).max() <= 1e-8)
+        # Where IPOPT stops at another local solution, the closed form is the nearer one.
+        assert np.sum((a.q_rad - ref) ** 2) <= np.sum((b.q_rad - ref) ** 2) + 1e-12
+    assert agree >= 98
+
+
+def test_analytic_solver_is_for_the_paper_arm_only() -> None:
+    from dualarm_opt.mechanism.limb_model import LimbModel
+    from dualarm_opt.solvers import make_solver
+
+    panda = LimbModel(get_mechanism("dual-panda"), 0)
+    with pytest.raises(InvalidParameterError, match="paper robot's arm"):
+        make_solver("analytic", panda)

@@ -1,12 +1,15 @@
-"""IK solvers behind one interface, registered by name (``pso``, ``ipopt``, ``qp``).
+"""IK solvers behind one interface, registered by name (``pso``, ``ipopt``, ``qp``, ``analytic``).
+
+``analytic`` is the paper robot's closed form; the others work on any chain.
 
 >>> from dualarm_opt.mechanism import paper_mechanism
 >>> sorted(SOLVERS)
-['ipopt', 'pso', 'qp']
->>> make_limb_solvers("newton", paper_mechanism())
-Traceback (most recent call last):
-...
-dualarm_opt.exceptions.UnknownNameError: unknown solver 'newton'; available: ipopt, pso, qp
+['analytic', 'ipopt', 'pso', 'qp']
+>>> try:
+...     make_limb_solvers("newton", paper_mechanism())
+... except UnknownNameError as exc:
+...     print(exc)
+unknown solver 'newton'; available: analytic, ipopt, pso, qp
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.solvers.analytic import AnalyticSolver
 from dualarm_opt.solvers.base import (
     ArmModel,
     IKResult,
@@ -34,7 +38,8 @@ from dualarm_opt.solvers.pso import PsoSolver
 from dualarm_opt.solvers.qp import QpSolver
 
 #: Registered solver classes by name.
-SOLVERS: dict[str, type[IKSolver]] = {cls.name: cls for cls in (PsoSolver, IpoptSolver, QpSolver)}
+SOLVERS: dict[str, type[IKSolver]] = {
+    cls.name: cls for cls in (PsoSolver, IpoptSolver, QpSolver, AnalyticSolver)}
 
 
 def make_solver(name: str, robot: ArmModel, **options: Any) -> IKSolver:
@@ -116,6 +121,7 @@ def solver_option_names(name: str) -> tuple[str, ...]:
 
 __all__ = [
     "SOLVERS",
+    "AnalyticSolver",
     "ArmModel",
     "IKResult",
     "IKSolver",
