@@ -135,7 +135,7 @@ def _lost(task: Task, exc: BaseException) -> TaskResult:
 
 def run_sweep(
     spec: SweepSpec | str | Path,
-    out_dir: str | Path,
+    out_dir: str | Path = "sweep-results",
     client: Any = None,
     *,
     scheduler: str | None = None,
@@ -151,7 +151,8 @@ def run_sweep(
     spec
         A :class:`SweepSpec` or the path of a spec file (TOML).
     out_dir
-        Output folder (see :mod:`dualarm_opt.sweep.store` for its layout).
+        Output folder (see :mod:`dualarm_opt.sweep.store` for its layout);
+        default ``sweep-results`` in the working folder.
     client
         A ``distributed.Client`` to use (left open).
     scheduler
