@@ -29,7 +29,7 @@ from dualarm_opt.criteria import CRITERIA, CRITERION_UNITS, CriteriaResult, chec
 from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, get_mechanism
 from dualarm_opt.metrics import DIFFERENCES
-from dualarm_opt.outputs import check_output_file, write_atomic
+from dualarm_opt.outputs import check_output_file, csv_text, write_atomic
 from dualarm_opt.screws import (
     InputScheme,
     SchemeEnumeration,
@@ -41,6 +41,7 @@ from dualarm_opt.selection import (
     SchemeScore,
     SelectionResult,
     best_labels,
+    check_solver_names,
     default_candidates,
     select_scheme,
 )
@@ -230,7 +231,7 @@ def _mechanism_trajectory(mechanism: Mechanism, spec: str | None, min_points: in
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
-    from dualarm_opt.study import csv_text, error_rows, joint_rows
+    from dualarm_opt.study import error_rows, joint_rows
 
     out = check_output_file(args.out, force=args.force) if args.out else None
     mechanism = get_mechanism(args.mechanism)
@@ -254,21 +255,12 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     return 0
 
 
-def _solver_list(text: str) -> tuple[str, ...]:
-    names = tuple(n.strip() for n in text.split(",") if n.strip())
-    for name in names:
-        if name not in SOLVERS:
-            raise UnknownNameError("solver", name, SOLVERS)
-    if not names:
-        raise CliError("--solvers needs at least one solver name")
-    return names
-
-
 def _name_list(text: str, option: str) -> tuple[str, ...]:
+    """The comma-separated names of ``option``, at least one."""
     names = tuple(n.strip() for n in text.split(",") if n.strip())
     if not names:
         raise CliError(f"{option} needs at least one name")
-    return check_criteria(names)
+    return names
 
 
 def _numbers(text: str, option: str, count: int | None = None) -> list[float]:
@@ -450,8 +442,6 @@ def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
 
 
 def _cmd_solve_rate(args: argparse.Namespace) -> int:
-    from dualarm_opt.study import csv_text
-
     out = check_output_file(args.out, force=args.force) if args.out else None
     mechanism = get_mechanism(args.mechanism)
     limb_index(mechanism, args.limb)  # an unknown limb fails before anything is built
@@ -470,10 +460,10 @@ def _cmd_solve_rate(args: argparse.Namespace) -> int:
 def _cmd_select(args: argparse.Namespace) -> int:
     mechanism = get_mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, DIFFERENCES["forward"])
-    solvers = _solver_list(args.solvers)
+    solvers = check_solver_names(_name_list(args.solvers, "--solvers"))
     seeds = tuple(range(args.seed, args.seed + args.seeds))
     total = _runs(solvers, args.seeds) * trajectory.n_points
-    criteria = _name_list(args.criteria, "--criteria")
+    criteria = check_criteria(_name_list(args.criteria, "--criteria"))
     payload = _payload(args)
     weights = _weights(args.weights) if args.weights else None
     with progress_bar(total, f"select {trajectory.name}") as step:

@@ -186,6 +186,22 @@ def recommend(
     return Recommendation(int(np.argmin(scores)), "weighted", scores)
 
 
+def ranked(costs: Sequence[float], candidates: Sequence[InputScheme],
+           rtol: float) -> list[tuple[int, int, tuple[InputScheme, ...]]]:
+    """Competition ranking, best (smallest cost) first: each candidate's index, rank, tie group.
+
+    Tied candidates (:func:`tie_groups`, ordered by Table 2 order within a
+    tie) share the rank and one tuple of the group's schemes.
+    """
+    out: list[tuple[int, int, tuple[InputScheme, ...]]] = []
+    rank = 1
+    for group in tie_groups(costs, [c.table_key() for c in candidates], rtol):
+        members = tuple(candidates[j] for j in group)
+        out.extend((k, rank, members) for k in group)
+        rank += len(group)
+    return out
+
+
 @dataclass(frozen=True)
 class CriterionScore:
     """One candidate's value and rank under one criterion.
@@ -216,15 +232,8 @@ def rank_criterion(values: Sequence[float], candidates: Sequence[InputScheme], c
     and share a rank; equal infinite values tie too.
     """
     sign = -1.0 if CRITERIA[check_criteria([criterion])[0]] else 1.0
-    groups = tie_groups([sign * v for v in values], [c.table_key() for c in candidates], tie_rtol)
-    scores: list[CriterionScore] = []
-    rank = 1
-    for group in groups:
-        members = tuple(candidates[j] for j in group)
-        scores.extend(CriterionScore(candidates[k], float(values[k]), rank, members)
-                      for k in group)
-        rank += len(group)
-    return tuple(scores)
+    return tuple(CriterionScore(candidates[k], float(values[k]), rank, group)
+                 for k, rank, group in ranked([sign * v for v in values], candidates, tie_rtol))
 
 
 #: How each criterion other than Q follows from a scheme's statics along the path.

@@ -12,12 +12,15 @@ any work starts.
 
 from __future__ import annotations
 
+import csv
+import io
 import os
 import shutil
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
 from dualarm_opt.exceptions import OutputPathError
 
@@ -51,6 +54,24 @@ def check_output_file(path: str | Path, *, force: bool = False) -> Path:
     if file.exists() and not force:
         raise OutputPathError(f"{file} exists; pass --force to overwrite it")
     return file
+
+
+def csv_text(rows: Iterable[Mapping[str, Any]], columns: Sequence[str] | None = None, *,
+             header: bool = True) -> str:
+    """CSV text of rows; floats written with 17 significant digits (they read back exactly).
+
+    ``columns`` default to the first row's keys; ``header=False`` leaves the
+    header line out (for appending to a file that has one).
+    """
+    rows = list(rows)
+    buffer = io.StringIO()
+    fields = list(columns) if columns is not None else list(rows[0])
+    writer = csv.DictWriter(buffer, fieldnames=fields, lineterminator="\n")
+    if header:
+        writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (f"{v:.17g}" if isinstance(v, float) else v) for k, v in row.items()})
+    return buffer.getvalue()
 
 
 def write_atomic(path: str | Path, data: str | bytes) -> Path:

@@ -30,7 +30,7 @@ from dualarm_opt.criteria import (
     check_payload_needed,
     check_weights,
     evaluate_criteria,
-    tie_groups,
+    ranked,
 )
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
 from dualarm_opt.mechanism import Mechanism
@@ -114,14 +114,8 @@ def rank_schemes(
         raise InvalidInputError("no candidate schemes to rank")
     _check_tie_rtol(rtol)
     values = scheme_indices(variances, candidates)
-    groups = tie_groups(values, [c.table_key() for c in candidates], rtol)
-    scores: list[SchemeScore] = []
-    rank = 1
-    for group in groups:
-        members = tuple(candidates[j] for j in group)
-        scores.extend(SchemeScore(candidates[k], values[k], rank, members) for k in group)
-        rank += len(group)
-    return tuple(scores)
+    return tuple(SchemeScore(candidates[k], values[k], rank, group)
+                 for k, rank, group in ranked(values, candidates, rtol))
 
 
 def score_in(index: Mapping[InputScheme, SchemeScore], scheme: InputScheme) -> SchemeScore:
@@ -633,11 +627,12 @@ def _selection(
     for job, (ik, options) in solved:
         variances = joint_motion(ik.q_rad, trajectory, settings.difference).acceleration_variance
         scores = rank_schemes(variances, candidates, tie_rtol)
+        q_index = {s.scheme: s.q_index for s in scores}
         statics = (path_statics(mechanism, candidates, ik.q_rad, trajectory,
                                 settings.payload or Payload())
                    if set(settings.criteria) - {"q_paper"} else [])
         multi = evaluate_criteria(candidates, settings.criteria,
-                                  scheme_indices(variances, candidates), statics,
+                                  [q_index[c] for c in candidates], statics,
                                   weights=settings.weights, tie_rtol=tie_rtol)
         runs.setdefault(job.solver, []).append(
             SolverSelection(job.solver, job.seed, scores, variances, ik, options, multi))

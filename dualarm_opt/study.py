@@ -11,11 +11,9 @@ the settings and seeds, not on the number of worker processes.
 
 from __future__ import annotations
 
-import csv
-import io
 import platform
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
@@ -36,7 +34,7 @@ from dualarm_opt.checks import positive_int, seed_tuple
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.mechanism import Mechanism, paper_mechanism
 from dualarm_opt.metrics import joint_motion
-from dualarm_opt.outputs import ResultFolder
+from dualarm_opt.outputs import ResultFolder, csv_text
 from dualarm_opt.paper import (
     DEVIATIONS,
     PAPER_BALANCED_COUNT,
@@ -124,17 +122,6 @@ def paper_file_names(solvers: Sequence[str]) -> tuple[str, ...]:
             if name in STOCHASTIC_SOLVERS:
                 names.append(f"{traj}_seeds_{name}.csv")
     return tuple(names)
-
-
-def csv_text(rows: Iterable[Mapping[str, Any]]) -> str:
-    """CSV text of rows with equal keys; floats written with 17 significant digits."""
-    rows = list(rows)
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: (f"{v:.17g}" if isinstance(v, float) else v) for k, v in row.items()})
-    return buffer.getvalue()
 
 
 def _scheme_rows(enumeration: SchemeEnumeration,

@@ -121,8 +121,13 @@ def file_parameters(path: str | Path) -> dict[str, float]:
     ... (its grasp position in the platform frame).
     """
     file = Path(path)
+    return _parameters(_read(file), file)
+
+
+def _parameters(data: dict[str, Any], file: Path) -> dict[str, float]:
+    """:func:`file_parameters` of a file's parsed ``data``."""
     values: dict[str, float] = {}
-    for k, limb in enumerate(_read(file)["limbs"]):
+    for k, limb in enumerate(data["limbs"]):
         if not isinstance(limb, dict) or not isinstance(limb.get("name"), str):
             raise MechanismFileError(f"{file}: limbs[{k}].name is missing (a string is needed)")
         for name, (key, axis) in POSITION_PARAMETERS.items():
@@ -133,7 +138,7 @@ def file_parameters(path: str | Path) -> dict[str, float]:
 
 def _override(data: dict[str, Any], overrides: Mapping[str, float], file: Path) -> None:
     """Set the positions named in ``overrides`` (see :func:`file_parameters`) in ``data``."""
-    known = file_parameters(file)
+    known = _parameters(data, file)
     by_name = {limb["name"]: limb for limb in data["limbs"]}
     for name, value in overrides.items():
         if name not in known:

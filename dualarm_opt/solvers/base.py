@@ -180,13 +180,6 @@ class IKSolver(ABC):
         return {"position_tol_mm": self.position_tol_mm,
                 "orientation_tol_rad": self.orientation_tol_rad}
 
-    def _pose_errors(
-        self, q: FloatArray, position_mm: FloatArray, rotation: FloatArray
-    ) -> tuple[float, float]:
-        """Position error [mm] and geodesic orientation error [rad] of ``q`` on the true FK."""
-        p, r = self.robot.arm_fk(q)
-        return float(np.linalg.norm(p - position_mm)), geodesic_angle(r, rotation)
-
     def _solve_many(
         self, positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray,
         seeds: Sequence[int], *, cold: bool = False,
@@ -246,7 +239,7 @@ class IKSolver(ABC):
         )
         raws, elapsed = self._solve_many(p, r, refs, seeds, cold=cold)
         qs = [self.clip(raw.q_rad) for raw in raws]
-        errors = [self._pose_errors(q, p_i, r_i) for q, p_i, r_i in zip(qs, p, r, strict=True)]
+        errors = self.pose_errors(np.array(qs), p, r)
         return [self.result(q, raw, errs, elapsed / k)
                 for q, raw, errs in zip(qs, raws, errors, strict=True)]
 
@@ -269,12 +262,12 @@ class IKSolver(ABC):
         ok = pos_err <= self.position_tol_mm and orientation_ok
         return IKResult(q, pos_err, rot_err, ok, raw.iterations, status, time_s)
 
-    def pose_errors_many(self, q: FloatArray, positions_mm: FloatArray,
-                         rotations: FloatArray) -> list[tuple[float, float]]:
-        """:meth:`_pose_errors` of many solutions (m, n) at once: one mapped FK call.
+    def pose_errors(self, q: FloatArray, positions_mm: FloatArray,
+                    rotations: FloatArray) -> list[tuple[float, float]]:
+        """Position error [mm] and geodesic orientation error [rad] of solutions (m, n).
 
-        The same numbers as one call per solution (the FK is the same CasADi
-        function, mapped; each norm and angle is taken alone).
+        Measured on the true FK, all in one mapped call; each norm and angle is
+        taken alone, so the numbers do not depend on how many are checked.
         """
         m = q.shape[0]
         if m == 0:
@@ -580,7 +573,7 @@ def _checked(
         for limb in limbs:
             rest = solved[limb]
             q = np.array([s[0] for s in rest]).reshape(len(rest), -1)
-            errors = solver.pose_errors_many(q, targets_p[1:, limb], targets_r[1:, limb])
+            errors = solver.pose_errors(q, targets_p[1:, limb], targets_r[1:, limb])
             results[limb] = [first[limb]] + [
                 solver.result(q_i, raw, errs, time_s)
                 for (q_i, raw, time_s), errs in zip(rest, errors, strict=True)]

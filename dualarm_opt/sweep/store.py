@@ -27,11 +27,9 @@ Columns of ``summary.csv``: one per axis, ``trajectory``, ``solver``,
 
 from __future__ import annotations
 
-import csv
-import io
 import os
 import shutil
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +37,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from dualarm_opt.exceptions import OutputPathError
-from dualarm_opt.outputs import write_atomic
+from dualarm_opt.outputs import csv_text, write_atomic
 from dualarm_opt.sweep.spec import SweepSpec, Task
 from dualarm_opt.sweep.task import TaskResult, best_by_criterion
 
@@ -99,16 +97,6 @@ def summary_rows(rows: Sequence[dict[str, Any]], spec: SweepSpec) -> list[dict[s
     return out
 
 
-def _csv(rows: Iterable[dict[str, Any]], columns: Sequence[str], header: bool) -> str:
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(columns), lineterminator="\n")
-    if header:
-        writer.writeheader()
-    for row in rows:
-        writer.writerow({k: (f"{v:.17g}" if isinstance(v, float) else v) for k, v in row.items()})
-    return buffer.getvalue()
-
-
 class SweepStore:
     """The output folder of one sweep (see the module docstring).
 
@@ -147,7 +135,7 @@ class SweepStore:
         if spec.source and not (self.out / "spec.toml").exists():
             shutil.copyfile(spec.source, self.out / "spec.toml")
         summary = self.out / SUMMARY
-        header = _csv([], self.columns, header=True)
+        header = csv_text([], self.columns)
         if not summary.exists() or not summary.read_text(encoding="utf-8").startswith(header):
             write_atomic(summary, header)  # rebuilt from tasks/ at the end
 
@@ -165,7 +153,7 @@ class SweepStore:
             write_atomic(self.out / TASKS / f"{result.task.key}.parquet",
                          sink.getvalue().to_pybytes())
         with open(self.out / SUMMARY, "a", encoding="utf-8") as f:
-            f.write(_csv(summary_rows(rows, self.spec), self.columns, header=False))
+            f.write(csv_text(summary_rows(rows, self.spec), self.columns, header=False))
             f.flush()
         return rows
 
@@ -195,5 +183,5 @@ class SweepStore:
             by_task.setdefault(row["task"], []).append(row)
         summary = [line for task_rows in by_task.values()
                    for line in summary_rows(task_rows, self.spec)]
-        write_atomic(self.out / SUMMARY, _csv(summary, self.columns, header=True))
+        write_atomic(self.out / SUMMARY, csv_text(summary, self.columns))
         return summary
