@@ -10,6 +10,7 @@ import casadi as ca
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
+from dualarm_opt.compiled import compiled
 
 
 def rows(matrix: ca.SX) -> ca.SX:
@@ -57,11 +58,19 @@ class BatchEvaluator:
         one after the other.
     n
         Number of columns (for example the swarm size).
+    compile
+        Evaluate the mapped function as compiled C when a C compiler is
+        present (:func:`dualarm_opt.compiled.compiled`; the same bits, faster).
+        :attr:`compiled` tells whether it is.
     """
 
-    def __init__(self, function: ca.Function, n: int) -> None:
+    def __init__(self, function: ca.Function, n: int, *, compile: bool = False) -> None:
         shared = list(range(1, function.n_in()))
-        self._mapped = function.map(f"{function.name()}_batch", "serial", n, shared, [])
+        mapped = function.map(f"{function.name()}_batch", "serial", n, shared, [])
+        machine_code = compiled(mapped) if compile else None
+        #: Whether the evaluation runs compiled C rather than CasADi's interpreter.
+        self.compiled = machine_code is not None
+        self._mapped = mapped if machine_code is None else machine_code
         self._inputs = [np.zeros(self._mapped.nnz_in(i)) for i in range(function.n_in())]
         self._output = np.zeros(self._mapped.nnz_out(0))
         self._buffer, self._evaluate = self._mapped.buffer()

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from reference_model import DualArmRobot
 
+from dualarm_opt.compiled import c_compiler
 from dualarm_opt.exceptions import (
     IKFailedError,
     InvalidInputError,
@@ -340,3 +341,42 @@ def test_analytic_solver_is_for_the_paper_arm_only() -> None:
     panda = LimbModel(get_mechanism("dual-panda"), 0)
     with pytest.raises(InvalidParameterError, match="paper robot's arm"):
         make_solver("analytic", panda)
+
+
+def test_a_reset_pyswarms_optimiser_follows_a_new_ones_path() -> None:
+    """What the PSO solver relies on: two resets under a seed replay a construction under it."""
+    from dualarm_opt.solvers.pso import _global_best_pso, isolated_global_seed
+
+    def sphere(x: np.ndarray) -> np.ndarray:
+        return np.sum((x - 0.3) ** 2, axis=1)
+
+    rng = np.random.default_rng(0)
+    first, second = rng.uniform(-1.0, 1.0, (2, 40, 3))
+    settings = {"n_particles": 40, "dimensions": 3, "options": {"w": 0.7, "c1": 1.5, "c2": 1.5},
+                "bounds": (-np.ones(3), np.ones(3)), "bh_strategy": "nearest",
+                "velocity_clamp": (-0.5, 0.5)}
+    with isolated_global_seed(11):
+        new = _global_best_pso()(**settings, init_pos=second)
+        want = new.optimize(sphere, iters=25, verbose=False)
+    reused = _global_best_pso()(**settings, init_pos=first)
+    reused.optimize(sphere, iters=25, verbose=False)
+    reused.init_pos = second
+    with isolated_global_seed(11):
+        reused.reset()
+        reused.reset()
+        got = reused.optimize(sphere, iters=25, verbose=False)
+    assert got[0] == want[0]
+    np.testing.assert_array_equal(got[1], want[1])
+    np.testing.assert_array_equal(reused.cost_history, new.cost_history)
+
+
+def test_pso_results_do_not_depend_on_earlier_solves(reference, arm) -> None:
+    p, r = first_target(reference)
+    used = make_solver("pso", arm, n_particles=40, iterations=15)
+    used.solve(p + 30.0, r, arm.home_configuration, seed=9)
+    fresh = make_solver("pso", arm, n_particles=40, iterations=15, compile=False)
+    a = used.solve(p, r, arm.home_configuration, seed=2)
+    b = fresh.solve(p, r, arm.home_configuration, seed=2)
+    np.testing.assert_array_equal(a.q_rad, b.q_rad)
+    assert used.options()["compiled"] == (c_compiler() is not None)
+    assert fresh.options()["compiled"] is False

@@ -4,11 +4,17 @@ The objective of eq. (12), per arm and point, is::
 
     |p - p_t| + alpha |(R22, R32, R33) - (r22, r32, r33)| + alpha |q - q_ref|
 
-with alpha = 1e3 and the joint limits as bounds. It is compiled once as a
+with alpha = 1e3 and the joint limits as bounds. It is built once as a
 CasADi function and mapped over the swarm, so one call evaluates every
-particle. ``objective="full-pose"`` replaces the three entries of R by all
-nine. pyswarms draws from numpy's global random state; the solver seeds it
-for the solve and restores the caller's state afterwards.
+particle; when a C compiler is present the mapped function runs as compiled
+C, with the same bits (:mod:`dualarm_opt.compiled`). ``objective="full-pose"``
+replaces the three entries of R by all nine.
+
+pyswarms draws from numpy's global random state; the solver seeds it for the
+solve and restores the caller's state afterwards. One pyswarms optimiser is
+built per solver and reset for every solve: building one parses pyswarms'
+logging configuration six times (about 1.5 ms), while a reset draws the same
+random numbers as a construction, so the swarm's path is the same.
 """
 
 from __future__ import annotations
@@ -105,6 +111,10 @@ class PsoSolver(IKSolver):
         Standard deviation of the initial swarm around ``q_ref`` [rad]; None
         spreads it uniformly over the joint limits. ``q_ref`` itself is always
         one particle.
+    compile
+        Evaluate the objective as compiled C when a C compiler is present
+        (same results, about 4.5 times faster); False keeps CasADi's
+        interpreter. ``options()["compiled"]`` tells which one runs.
     **tolerances
         ``position_tol_mm`` (default 1 mm) and ``orientation_tol_rad``
         (default 0.01 rad) of :class:`IKSolver`. They decide whether the pose
@@ -132,6 +142,7 @@ class PsoSolver(IKSolver):
         c2: float = 1.49618,
         velocity_clamp_rad: float = 0.5,
         init_spread_rad: float | None = 0.05,
+        compile: bool = True,
         **tolerances: float,
     ) -> None:
         if objective not in OBJECTIVES:
@@ -150,7 +161,9 @@ class PsoSolver(IKSolver):
         self.init_spread_rad = (None if init_spread_rad is None else
                                 positive_float("init_spread_rad", init_spread_rad,
                                                allow_zero=True))
-        self._cost = BatchEvaluator(self._build_cost(OBJECTIVES[objective]), n_particles)
+        self._cost = BatchEvaluator(self._build_cost(OBJECTIVES[objective]), n_particles,
+                                    compile=compile)
+        self._optimizer: Any = None
 
     def _build_cost(self, entries: tuple[int, ...]) -> ca.Function:
         n = self.robot.arm_joints
@@ -179,7 +192,30 @@ class PsoSolver(IKSolver):
             "n_particles": self.n_particles, "iterations": self.iterations,
             "ftol": self.ftol, "ftol_iter": self.ftol_iter, **self.coefficients,
             "velocity_clamp_rad": self.velocity_clamp_rad, "init_spread_rad": self.init_spread_rad,
+            "compiled": self._cost.compiled,
         }
+
+    def _swarm_optimizer(self, init: FloatArray) -> Any:
+        """The solver's pyswarms optimiser, built on first use, with ``init`` as its swarm.
+
+        Building draws numbers from the global random state; it happens under
+        a fixed seed so that the caller's state is left alone.
+        """
+        if self._optimizer is None:
+            with isolated_global_seed(0), _pyswarms_logging_untouched():
+                self._optimizer = _global_best_pso()(
+                    n_particles=self.n_particles,
+                    dimensions=self.robot.arm_joints,
+                    options=dict(self.coefficients),
+                    bounds=(self.robot.lower_limits_rad, self.robot.upper_limits_rad),
+                    bh_strategy="nearest",
+                    velocity_clamp=(-self.velocity_clamp_rad, self.velocity_clamp_rad),
+                    ftol=self.ftol,
+                    ftol_iter=self.ftol_iter,
+                    init_pos=init,
+                )
+        self._optimizer.init_pos = init
+        return self._optimizer
 
     def _solve(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
@@ -198,20 +234,15 @@ class PsoSolver(IKSolver):
                                       (self.n_particles, self.robot.arm_joints))
             init = np.clip(init, lower, upper)
         init[0] = q_ref  # the previous point's solution is one of the particles
+        optimizer = self._swarm_optimizer(init)
         # pyswarms draws from the global state when it builds the swarm and at
-        # every step: both happen inside the isolated block.
-        with isolated_global_seed(seed), _pyswarms_logging_untouched():
-            optimizer = _global_best_pso()(
-                n_particles=self.n_particles,
-                dimensions=self.robot.arm_joints,
-                options=dict(self.coefficients),
-                bounds=(lower, upper),
-                bh_strategy="nearest",
-                velocity_clamp=(-self.velocity_clamp_rad, self.velocity_clamp_rad),
-                ftol=self.ftol,
-                ftol_iter=self.ftol_iter,
-                init_pos=init,
-            )
+        # every step: both happen inside the isolated block. A new optimiser
+        # builds its swarm twice (SwarmOptimizer.__init__ and
+        # GlobalBestPSO.__init__ both reset it), drawing the initial velocities
+        # twice; two resets draw the same numbers.
+        with isolated_global_seed(seed):
+            optimizer.reset()
+            optimizer.reset()
             best_cost, best_pos = optimizer.optimize(
                 swarm_cost, iters=self.iterations, verbose=False
             )
