@@ -15,12 +15,12 @@ import platform
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import partial
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from dualarm_opt.beyond import (
     BEYOND_CRITERIA,
@@ -32,6 +32,7 @@ from dualarm_opt.beyond import (
 from dualarm_opt.beyond import report_lines as beyond_lines
 from dualarm_opt.checks import positive_int, seed_tuple
 from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.figure_pool import FigureJob, save_figures
 from dualarm_opt.mechanism import Mechanism, paper_mechanism
 from dualarm_opt.metrics import joint_motion
 from dualarm_opt.outputs import ResultFolder, csv_text
@@ -404,39 +405,47 @@ def _check_arguments(
             positive_int("workers", workers))
 
 
-def _save(fig: Figure, path: Path) -> None:
-    fig.savefig(path, dpi=110)
-
-
-def _write_trajectory(folder: ResultFolder, mechanism: Mechanism, traj: str,
-                      result: SelectionResult) -> None:
-    iks = {name: s.ik for name, s in result.selections.items()}
-    _save(plot_planned_vs_solved(mechanism, iks), folder.path(f"{traj}_fig4_planned_vs_solved.png"))
-    reference = next((s for n, s in result.selections.items() if n not in STOCHASTIC_SOLVERS),
-                     next(iter(result.selections.values())))
-    _save(plot_robot(mechanism, reference.ik), folder.path(f"{traj}_robot.png"))
+def _write_tables(folder: ResultFolder, traj: str, result: SelectionResult) -> None:
+    """Write one trajectory's CSV files."""
     for name, selection in result.selections.items():
         (folder.path(f"{traj}_joints_{name}.csv")
          .write_text(csv_text(joint_rows(selection.ik.q_rad))))
         folder.path(f"{traj}_errors_{name}.csv").write_text(csv_text(error_rows(selection.ik)))
+        study = result.seed_studies.get(name)
+        if study is not None:
+            folder.path(f"{traj}_seeds_{name}.csv").write_text(csv_text(_seed_rows(study.runs)))
+    folder.path(f"{traj}_selection.csv").write_text(csv_text(q_table(result)))
+    folder.path(f"{traj}_physics.csv").write_text(csv_text(physics_rows(result)))
+
+
+def _figures(folder: ResultFolder, mechanism: Mechanism, traj: str,
+             result: SelectionResult) -> list[FigureJob]:
+    """One trajectory's figures, to be drawn by :func:`save_figures`."""
+    iks = {name: s.ik for name, s in result.selections.items()}
+    reference = next((s for n, s in result.selections.items() if n not in STOCHASTIC_SOLVERS),
+                     next(iter(result.selections.values())))
+    jobs = [FigureJob(partial(plot_planned_vs_solved, mechanism, iks),
+                      folder.path(f"{traj}_fig4_planned_vs_solved.png")),
+            FigureJob(partial(plot_robot, mechanism, reference.ik),
+                      folder.path(f"{traj}_robot.png"))]
+    for name, selection in result.selections.items():
         profile = joint_motion(selection.ik.q_rad, result.trajectory)
         study = result.seed_studies.get(name)
         chosen = (study.mean_best if study else selection.best)[0]
         for arm in (1, 2):
             title = (f"Arm {arm}, trajectory {traj}, solver {name} (seed {selection.seed}); "
                      f"bold: the best scheme {chosen.label}")
-            _save(plot_joint_motion(profile, mechanism, arm, title, chosen),
-                  folder.path(f"{traj}_motion_{name}_arm{arm}.png"))
-        if study is not None:
-            folder.path(f"{traj}_seeds_{name}.csv").write_text(csv_text(_seed_rows(study.runs)))
-    folder.path(f"{traj}_selection.csv").write_text(csv_text(q_table(result)))
-    _save(plot_scheme_indices(result, PAPER_MARKS), folder.path(f"{traj}_q_per_scheme.png"))
-    folder.path(f"{traj}_physics.csv").write_text(csv_text(physics_rows(result)))
+            jobs.append(FigureJob(partial(plot_joint_motion, profile, mechanism, arm, title,
+                                          chosen),
+                                  folder.path(f"{traj}_motion_{name}_arm{arm}.png")))
+    jobs.append(FigureJob(partial(plot_scheme_indices, result, PAPER_MARKS),
+                          folder.path(f"{traj}_q_per_scheme.png")))
     solver, criteria = physics_criteria(result)
     title = (f"Trajectory {traj}, {solver}, {PAPER_PAYLOAD.mass_kg:g} kg at the platform "
              "centre (blue rings: the paper's schemes)")
-    _save(plot_pareto(criteria, PARETO_PANELS, PAPER_MARKS, title),
-          folder.path(f"{traj}_pareto.png"))
+    jobs.append(FigureJob(partial(plot_pareto, criteria, PARETO_PANELS, PAPER_MARKS, title),
+                          folder.path(f"{traj}_pareto.png")))
+    return jobs
 
 
 def run_paper_study(
@@ -468,7 +477,8 @@ def run_paper_study(
         with the parameters of ``docs/model.md``; pass ``paper_mechanism(p)``
         for other :class:`~dualarm_opt.mechanism.paper.RobotParameters`).
     workers
-        Processes for the trajectory solves (see :func:`select_scheme`).
+        Processes for the trajectory solves (see :func:`select_scheme`) and
+        then for drawing the figures.
     progress
         Called once per solved trajectory point.
 
@@ -492,7 +502,9 @@ def run_paper_study(
         folder.path("candidates.csv").write_text(
             csv_text(_scheme_rows(enumeration, enumeration.candidates)))
         for traj, result in selections.items():
-            _write_trajectory(folder, mechanism, traj, result)
+            _write_tables(folder, traj, result)
+        save_figures([job for traj, result in selections.items()
+                      for job in _figures(folder, mechanism, traj, result)], workers)
         folder.path("table1.csv").write_text(csv_text(_table1_rows(selections)))
         run_time = time.perf_counter() - start
         folder.path("report.md").write_text(

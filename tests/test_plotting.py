@@ -119,3 +119,27 @@ def test_pareto_figure_marks_the_set_the_paper_schemes_and_the_recommendation(pa
         assert star.get_xdata()[0] == result.value(result.recommended, a)
         captions = [t.get_text() for t in ax.texts]
         assert sum(c.startswith("paper ") for c in captions) == 2
+
+
+def _failing_figure():
+    raise RuntimeError("figure 2 cannot be drawn")
+
+
+def test_figures_drawn_in_processes_equal_those_drawn_here(selection, paper, tmp_path) -> None:
+    from functools import partial
+
+    from dualarm_opt.figure_pool import FigureJob, save_figures
+
+    iks = {name: s.ik for name, s in selection.selections.items()}
+    draws = [partial(plot_planned_vs_solved, paper, iks), partial(plot_robot, paper, iks["ipopt"]),
+             partial(plot_scheme_indices, selection, {})]
+    for workers in (1, 2):
+        (tmp_path / str(workers)).mkdir()
+        save_figures([FigureJob(d, tmp_path / str(workers) / f"{k}.png")
+                      for k, d in enumerate(draws)], workers)
+    for k in range(len(draws)):
+        name = f"{k}.png"
+        assert (tmp_path / "2" / name).read_bytes() == (tmp_path / "1" / name).read_bytes()
+    with pytest.raises(RuntimeError, match="figure 2 cannot be drawn"):
+        save_figures([FigureJob(draws[1], tmp_path / "a.png"),
+                      FigureJob(_failing_figure, tmp_path / "b.png")], 2)
