@@ -380,3 +380,20 @@ def test_pso_results_do_not_depend_on_earlier_solves(reference, arm) -> None:
     np.testing.assert_array_equal(a.q_rad, b.q_rad)
     assert used.options()["compiled"] == (c_compiler() is not None)
     assert fresh.options()["compiled"] is False
+
+
+def test_a_back_end_following_the_points_alone_equals_the_point_by_point_driver(
+        paper, monkeypatch) -> None:
+    """The analytic solver tracks each limb itself; going point by point gives the same path."""
+    from dualarm_opt.solvers.analytic import AnalyticSolver
+
+    path = paper_trajectory("z1000")
+    alone = solve_trajectory(make_limb_solvers("analytic", paper), path)
+    points: list[int] = []
+    monkeypatch.setattr(AnalyticSolver, "_solve_sequence", lambda self, *args: None)
+    pointwise = solve_trajectory(make_limb_solvers("analytic", paper), path,
+                                 progress=points.append)
+    np.testing.assert_array_equal(alone.q_rad, pointwise.q_rad)
+    np.testing.assert_array_equal(alone.position_error_mm, pointwise.position_error_mm)
+    assert alone.status == pointwise.status
+    assert points == list(range(path.n_points))

@@ -16,22 +16,44 @@ optimality conditions of the planar problem started at ``q_ref``; where that
 minimiser leaves the joint limits, the link at its bound and the other two
 in closed form (the two-link solution nearest ``q_ref``). It applies only to
 a chain with the paper arm's kinematics, which it checks when built.
+
+The whole solution is one CasADi function (every branch computed, the
+nearest valid one selected; 30 Newton steps, which reach machine precision
+from any reference in the limits), compiled to C when a C compiler is
+present (:mod:`dualarm_opt.compiled`): about 13 us per target. Along a
+trajectory the solver follows the points itself
+(:meth:`AnalyticSolver._solve_sequence`), each from the previous solution.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+import time
+from collections.abc import Sequence
+from typing import Any
 
+import casadi as ca
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.kinematics import BatchEvaluator
 from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
-#: Newton iterations of the planar problem, and its tolerance on the step [rad].
-MAX_NEWTON = 30
+#: Most Newton steps of the planar problem, and the step that ends them [rad]: from a
+#: reference in the limits 30 always sufficed (20 left 5 of 1500 random references short).
+NEWTON_STEPS = 30
 NEWTON_TOL_RAD = 1e-15
+#: Tolerances of the closed form: a vanishing curvature or wrist sine, the link residual.
+SINGULAR_TOL = 1e-12
+RESIDUAL_TOL = 1e-12
+
+_TWO_PI = 2 * math.pi
+_INF = math.inf
+_SOLVED = "closed form"
+_UNSOLVED = "no solution within the joint limits"
+
+Symbolic = Any  # a CasADi SX or MX expression
 
 
 def _rz(angle: float) -> FloatArray:
@@ -44,9 +66,172 @@ def _ry(angle: float) -> FloatArray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def _nearest(angle: float, reference: float) -> float:
+def _nearest(angle: Symbolic, reference: Symbolic) -> Symbolic:
     """``angle`` plus the multiple of a turn that brings it nearest ``reference``."""
-    return float(angle + 2 * math.pi * round((reference - angle) / (2 * math.pi)))
+    return angle + _TWO_PI * ca.floor((reference - angle) / _TWO_PI + 0.5)
+
+
+def _all(flags: Sequence[Symbolic]) -> Symbolic:
+    out = flags[0]
+    for flag in flags[1:]:
+        out = ca.logic_and(out, flag)
+    return out
+
+
+def _any(flags: Sequence[Symbolic]) -> Symbolic:
+    out = flags[0]
+    for flag in flags[1:]:
+        out = ca.logic_or(out, flag)
+    return out
+
+
+def _within(values: Sequence[Symbolic], lower: Sequence[float], upper: Sequence[float],
+            slack: float = 0.0) -> Symbolic:
+    return _all([ca.logic_and(v >= lo - slack, v <= hi + slack)
+                 for v, lo, hi in zip(values, lower, upper, strict=True)])
+
+
+def _pick(take: Symbolic, candidate: Symbolic, cost: Symbolic, best: Symbolic,
+          best_cost: Symbolic) -> tuple[Symbolic, Symbolic]:
+    """The candidate and its cost where ``take``, else the best so far."""
+    return ca.if_else(take, candidate, best), ca.if_else(take, cost, best_cost)
+
+
+def _newton_step() -> ca.Function:
+    """One Newton step on the optimality conditions of the planar problem.
+
+    ``t - t_ref + J^T lam = 0`` and ``(sum cos t, sum sin t) = (a, b)``: the
+    Hessian of the Lagrangian is diagonal, ``h_j = 1 - lam_1 cos t_j -
+    lam_2 sin t_j``, so the step solves a 2 x 2 system for the multipliers in
+    closed form. The state is ``(t (3), lam (2), ok, done)``: ``ok`` turns
+    false where a curvature or that system is singular, ``done`` true once a
+    step is below :data:`NEWTON_TOL_RAD` (or ``ok`` is false). The function's
+    first input is ``done``: when it is set, the state is returned as it is.
+    """
+    state, ab, ref_in = ca.SX.sym("state", 7), ca.SX.sym("ab", 2), ca.SX.sym("ref", 3)
+    t, lam, ref = [state[j] for j in range(3)], state[3:5], [ref_in[j] for j in range(3)]
+    c, s = [ca.cos(v) for v in t], [ca.sin(v) for v in t]
+    h = [1.0 - lam[0] * c[j] - lam[1] * s[j] for j in range(3)]
+    small = [ca.fabs(v) < SINGULAR_TOL for v in h]
+    h = [ca.if_else(small[j], 1.0, h[j]) for j in range(3)]
+    g = [t[j] - ref[j] - lam[0] * s[j] + lam[1] * c[j] for j in range(3)]
+    e1, e2 = c[0] + c[1] + c[2] - ab[0], s[0] + s[1] + s[2] - ab[1]
+    # J = [[-s], [c]]; M = J H^-1 J^T; rhs = e - J H^-1 g
+    m11 = sum(s[j] * s[j] / h[j] for j in range(3))
+    m12 = -sum(s[j] * c[j] / h[j] for j in range(3))
+    m22 = sum(c[j] * c[j] / h[j] for j in range(3))
+    r1 = e1 - sum(-s[j] * g[j] / h[j] for j in range(3))
+    r2 = e2 - sum(c[j] * g[j] / h[j] for j in range(3))
+    det = m11 * m22 - m12 * m12
+    ok = ca.logic_and(state[5], ca.logic_not(_any([*small, det == 0.0])))
+    det = ca.if_else(det == 0.0, 1.0, det)
+    d1, d2 = (m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det
+    step = [(-g[j] - (-s[j] * d1 + c[j] * d2)) / h[j] for j in range(3)]
+    done = ca.logic_or(ca.logic_not(ok), ca.mmax(ca.fabs(ca.vertcat(*step))) < NEWTON_TOL_RAD)
+    stepped = ca.Function("planar_newton_step", [state, ab, ref_in],
+                          [ca.vertcat(*[t[j] + step[j] for j in range(3)], lam[0] + d1,
+                                      lam[1] + d2, ok, done)])
+    kept = ca.Function("planar_newton_done", [state, ab, ref_in], [state])
+    return ca.Function.conditional("planar_newton", [stepped], kept)
+
+
+def _links_in_limits(lower: Sequence[float], upper: Sequence[float]) -> ca.Function:
+    """The Newton solution if it is within the limits, else the nearest with one link at a bound.
+
+    With link ``j`` at a bound it crossed, the other two reach the rest of
+    the target in closed form (two branches); the nearest to the reference of
+    those in the limits is taken. ``ok`` also checks the Newton residual.
+    """
+    t_in, ab, ref_in, ok_in = (ca.SX.sym("t", 3), ca.SX.sym("ab", 2), ca.SX.sym("ref", 3),
+                               ca.SX.sym("ok"))
+    t, ref, (a, b) = [t_in[j] for j in range(3)], [ref_in[j] for j in range(3)], (ab[0], ab[1])
+    ok = _all([ok_in, ca.fabs(sum(ca.cos(v) for v in t) - a) <= RESIDUAL_TOL,
+               ca.fabs(sum(ca.sin(v) for v in t) - b) <= RESIDUAL_TOL])
+    free_in = _within(t, lower, upper)
+    best, best_cost = ca.vertcat(*t), ca.SX(_INF)
+    for j in range(3):
+        i, k = (n for n in range(3) if n != j)
+        crossed = ca.logic_not(ca.logic_and(t[j] >= lower[j], t[j] <= upper[j]))
+        for bound in (lower[j], upper[j]):
+            vx, vy = a - math.cos(bound), b - math.sin(bound)
+            d = ca.hypot(vx, vy)
+            valid = _all([crossed, d <= 2.0, d != 0.0])
+            phi, delta = ca.atan2(vy, vx), ca.acos(ca.fmin(d / 2, 1.0))
+            for first, second in ((phi + delta, phi - delta), (phi - delta, phi + delta)):
+                candidate: list[Symbolic] = [ca.SX(bound)] * 3
+                candidate[i], candidate[k] = _nearest(first, ref[i]), _nearest(second, ref[k])
+                cost = sum((candidate[n] - ref[n]) ** 2 for n in range(3))
+                take = _all([valid, _within(candidate, lower, upper), cost < best_cost])
+                best, best_cost = _pick(take, ca.vertcat(*candidate), cost, best, best_cost)
+    links = ca.if_else(free_in, ca.vertcat(*t), best)
+    return ca.Function("links_in_limits", [t_in, ab, ref_in, ok_in],
+                       [links, ca.logic_and(ok, ca.logic_or(free_in, best_cost < _INF))])
+
+
+def _wrists(lower: Sequence[float], upper: Sequence[float]) -> ca.Function:
+    """Both wrists ``(t5, t6, t7)`` with ``Rz(t5) Ry(-t6) Rz(t7) = Rz(-t1) R``, each with a flag.
+
+    The flag tells whether the wrist lies within the limits (which it is clipped to).
+
+    At a Y turn of 0 or pi only ``t5 + t7`` (or ``t5 - t7``) is fixed; it is
+    shared between them so that they stay nearest the reference.
+    """
+    r, t1, ref = ca.SX.sym("r", 9), ca.SX.sym("t1"), ca.SX.sym("ref", 3)
+    c1, s1 = ca.cos(t1), ca.sin(t1)
+    row0 = [c1 * r[n] + s1 * r[3 + n] for n in range(3)]  # rows of Rz(-t1) R
+    row1 = [-s1 * r[n] + c1 * r[3 + n] for n in range(3)]
+    row2 = [r[6 + n] for n in range(3)]
+    cos_b = ca.fmin(1.0, ca.fmax(-1.0, row2[2]))
+    outputs = []
+    for sign in (1.0, -1.0):
+        sin_b = sign * ca.sqrt(ca.fmax(0.0, 1.0 - cos_b * cos_b))
+        b = ca.atan2(sin_b, cos_b)
+        degenerate = ca.fabs(sin_b) < SINGULAR_TOL
+        sign_c = ca.if_else(cos_b > 0, 1.0, -1.0)
+        mean = ref[0] + sign_c * ref[2]
+        shift = _nearest(ca.atan2(sign_c * row1[0], sign_c * row0[0]), mean) - mean
+        safe = ca.if_else(degenerate, 1.0, sin_b)
+        a = ca.if_else(degenerate, ref[0] + shift / 2, ca.atan2(row1[2] / safe, row0[2] / safe))
+        c = ca.if_else(degenerate, ref[2] + sign_c * shift / 2,
+                       ca.atan2(row2[1] / safe, -row2[0] / safe))
+        wrist = [_nearest(a, ref[0]), _nearest(-b, ref[1]), _nearest(c, ref[2])]
+        outputs += [ca.vertcat(*[ca.fmin(ca.fmax(w, lo), hi)
+                                 for w, lo, hi in zip(wrist, lower, upper, strict=True)]),
+                    _within(wrist, lower, upper, SINGULAR_TOL)]
+    return ca.Function("wrists", [r, t1, ref], outputs)
+
+
+def closed_form_ik(l1_mm: float, m_mm: float, lower: FloatArray, upper: FloatArray) -> ca.Function:
+    """The arm's IK nearest ``q_ref``: ``(q_ref (7), p (3) [mm], R (9, row-major)) -> (q, found)``.
+
+    The output is one column of 8: ``q`` [rad], then ``found`` (1, or 0 with
+    ``q = q_ref`` where no solution lies within the limits).
+    """
+    q_ref, p, r = ca.MX.sym("q_ref", 7), ca.MX.sym("p", 3), ca.MX.sym("r", 9)
+    lo, hi = [float(v) for v in lower], [float(v) for v in upper]
+    step, links_in_limits, wrists = _newton_step(), _links_in_limits(lo[1:4], hi[1:4]), _wrists(
+        lo[4:], hi[4:])
+    rho = ca.hypot(p[0], p[1])
+    on_axis = rho == 0.0  # any azimuth: the reference's is nearest
+    theta = ca.atan2(p[1], p[0])
+    best, best_cost = q_ref, ca.MX(_INF)
+    for azimuth, radius, exists in ((theta, rho, ca.MX(1)),
+                                    (theta + math.pi, -rho, ca.logic_not(on_axis))):
+        t1 = ca.if_else(on_axis, q_ref[0], _nearest(azimuth, q_ref[0]))
+        ab = ca.vertcat((radius - m_mm) / l1_mm, p[2] / l1_mm)
+        reachable = ca.hypot(ab[0], ab[1]) <= 3.0
+        state = ca.vertcat(ca.fmin(ca.fmax(q_ref[1:4], lo[1:4]), hi[1:4]), 0.0, 0.0,
+                           reachable, ca.logic_not(reachable))
+        for _ in range(NEWTON_STEPS):  # done: the step is skipped, the state kept
+            state = step(state[6], state, ab, q_ref[1:4])
+        links, links_ok = links_in_limits(state[:3], ab, q_ref[1:4], state[5])
+        wrist_a, wrist_a_ok, wrist_b, wrist_b_ok = wrists(r, t1, q_ref[4:])
+        for wrist, wrist_ok in ((wrist_a, wrist_a_ok), (wrist_b, wrist_b_ok)):
+            q = ca.vertcat(t1, links, wrist)
+            cost = ca.sumsqr(q - q_ref)
+            take = _all([exists, t1 >= lo[0], t1 <= hi[0], links_ok, wrist_ok, cost < best_cost])
+            best, best_cost = _pick(take, q, cost, best, best_cost)
+    return ca.Function("paper_arm_ik", [q_ref, p, r], [ca.vertcat(best, best_cost < _INF)])
 
 
 class AnalyticSolver(IKSolver):
@@ -76,6 +261,8 @@ class AnalyticSolver(IKSolver):
                     and np.allclose(r, r_model, atol=1e-12)):
                 raise InvalidParameterError(
                     "the analytic solver needs the paper robot's arm; this chain's FK differs")
+        self._ik = BatchEvaluator(closed_form_ik(self.l1_mm, self.m_mm, robot.lower_limits_rad,
+                                                 robot.upper_limits_rad), 1, compile=True)
 
     def fk(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The closed-form FK: tip position [mm] and rotation."""
@@ -84,134 +271,25 @@ class AnalyticSolver(IKSolver):
         rotation = _rz(q[0] + q[4]) @ _ry(-q[5]) @ _rz(q[6])
         return np.array([r * np.cos(q[0]), r * np.sin(q[0]), h]), rotation
 
+    def _closed_form(self, position_mm: FloatArray, rotation: FloatArray,
+                     q_ref: FloatArray) -> RawSolution:
+        out = self._ik(q_ref, position_mm, rotation)
+        if out[7] == 0.0:
+            return RawSolution(q_ref.copy(), 0, _UNSOLVED)
+        return RawSolution(out[:7], 1, _SOLVED)
+
     def _solve(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
     ) -> RawSolution:
-        lower, upper = self.robot.lower_limits_rad, self.robot.upper_limits_rad
-        best: tuple[float, FloatArray] | None = None
-        for t1, radius in self._azimuths(position_mm, q_ref[0]):
-            if not lower[0] <= t1 <= upper[0]:
-                continue
-            links = self._links((radius - self.m_mm) / self.l1_mm,
-                                position_mm[2] / self.l1_mm, q_ref[1:4], lower[1:4], upper[1:4])
-            if links is None:
-                continue
-            for wrist in self._wrists(rotation, t1, q_ref[4:], lower[4:], upper[4:]):
-                q = np.concatenate([[t1], links, wrist])
-                cost = float(np.sum((q - q_ref) ** 2))
-                if best is None or cost < best[0]:
-                    best = (cost, q)
-        if best is None:
-            return RawSolution(q_ref.copy(), 0, "no solution within the joint limits")
-        return RawSolution(best[1], 1, "closed form")
+        return self._closed_form(position_mm, rotation, q_ref)
 
-    @staticmethod
-    def _azimuths(position_mm: FloatArray, reference: float) -> Iterator[tuple[float, float]]:
-        """Each azimuth ``t1`` with its signed radius ``r`` [mm]."""
-        x, y = float(position_mm[0]), float(position_mm[1])
-        rho = math.hypot(x, y)
-        if rho == 0.0:  # on the axis: any azimuth; the reference's is nearest
-            yield reference, 0.0
-            return
-        theta = math.atan2(y, x)
-        yield _nearest(theta, reference), rho
-        yield _nearest(theta + np.pi, reference), -rho
-
-    @staticmethod
-    def _wrists(rotation: FloatArray, t1: float, reference: FloatArray, lower: FloatArray,
-                upper: FloatArray) -> Iterator[FloatArray]:
-        """``(t5, t6, t7)`` with ``Rz(t5) Ry(-t6) Rz(t7) = Rz(-t1) R``, both branches, in limits."""
-        c1, s1 = math.cos(t1), math.sin(t1)
-        row0 = c1 * rotation[0] + s1 * rotation[1]  # rows of Rz(-t1) R
-        row1 = -s1 * rotation[0] + c1 * rotation[1]
-        row2 = rotation[2]
-        cos_b = min(1.0, max(-1.0, float(row2[2])))
-        for sign in (1.0, -1.0):
-            sin_b = sign * math.sqrt(max(0.0, 1.0 - cos_b * cos_b))
-            b = math.atan2(sin_b, cos_b)
-            if abs(sin_b) < 1e-12:  # Y turn of 0 or pi: only t5 + t7 (or t5 - t7) is fixed
-                sign_c = 1.0 if cos_b > 0 else -1.0
-                total = math.atan2(sign_c * float(row1[0]), sign_c * float(row0[0]))
-                mean = reference[0] + sign_c * reference[2]
-                shift = _nearest(total, mean) - mean
-                a, c = reference[0] + shift / 2, reference[2] + sign_c * shift / 2
-            else:
-                a = math.atan2(float(row1[2]) / sin_b, float(row0[2]) / sin_b)
-                c = math.atan2(float(row2[1]) / sin_b, -float(row2[0]) / sin_b)
-            wrist = np.array([_nearest(a, reference[0]), _nearest(-b, reference[1]),
-                              _nearest(c, reference[2])])
-            if np.all(wrist >= lower - 1e-12) and np.all(wrist <= upper + 1e-12):
-                yield np.clip(wrist, lower, upper)
-
-    @staticmethod
-    def _links(a: float, b: float, reference: FloatArray, lower: FloatArray,
-               upper: FloatArray) -> FloatArray | None:
-        """``t2, t3, t4`` with ``sum(cos) = a``, ``sum(sin) = b``, nearest ``reference``.
-
-        Newton's method on the optimality conditions ``t - t_ref + J^T lam = 0``,
-        ``(sum cos t, sum sin t) = (a, b)``. The Hessian of the Lagrangian is
-        diagonal, ``h_j = 1 - lam_1 cos t_j - lam_2 sin t_j``, so each step
-        solves a 2 x 2 system for the multipliers in closed form.
-        """
-        if math.hypot(a, b) > 3.0:
-            return None
-        ref = [float(v) for v in reference]
-        t = [min(max(ref[j], float(lower[j])), float(upper[j])) for j in range(3)]
-        l1 = l2 = 0.0
-        for _ in range(MAX_NEWTON):
-            c = [math.cos(v) for v in t]
-            s = [math.sin(v) for v in t]
-            h = [1.0 - l1 * c[j] - l2 * s[j] for j in range(3)]
-            if min(abs(v) for v in h) < 1e-12:
-                return None
-            # residuals: stationarity g_j and feasibility e
-            g = [t[j] - ref[j] - l1 * s[j] + l2 * c[j] for j in range(3)]
-            e1, e2 = sum(c) - a, sum(s) - b
-            # J = [[-s], [c]]; M = J H^-1 J^T; rhs = e - J H^-1 g
-            m11 = sum(s[j] * s[j] / h[j] for j in range(3))
-            m12 = -sum(s[j] * c[j] / h[j] for j in range(3))
-            m22 = sum(c[j] * c[j] / h[j] for j in range(3))
-            r1 = e1 - sum(-s[j] * g[j] / h[j] for j in range(3))
-            r2 = e2 - sum(c[j] * g[j] / h[j] for j in range(3))
-            det = m11 * m22 - m12 * m12
-            if det == 0.0:
-                return None
-            d1 = (m22 * r1 - m12 * r2) / det
-            d2 = (m11 * r2 - m12 * r1) / det
-            step = [(-g[j] - (-s[j] * d1 + c[j] * d2)) / h[j] for j in range(3)]
-            t = [t[j] + step[j] for j in range(3)]
-            l1, l2 = l1 + d1, l2 + d2
-            if max(abs(v) for v in step) < NEWTON_TOL_RAD:
-                break
-        if abs(sum(math.cos(v) for v in t) - a) > 1e-12 or abs(
-                sum(math.sin(v) for v in t) - b) > 1e-12:
-            return None
-        links = np.array(t)
-        if np.all(links >= lower) and np.all(links <= upper):
-            return links
-        return AnalyticSolver._links_at_bound(a, b, links, reference, lower, upper)
-
-    @staticmethod
-    def _links_at_bound(a: float, b: float, free: FloatArray, reference: FloatArray,
-                        lower: FloatArray, upper: FloatArray) -> FloatArray | None:
-        """The links with one at a bound it crossed, the other two in closed form."""
-        best: tuple[float, FloatArray] | None = None
-        for j in range(3):
-            for bound in (lower[j], upper[j]):
-                if lower[j] <= free[j] <= upper[j]:
-                    continue
-                i, k = [n for n in range(3) if n != j]
-                vx, vy = a - np.cos(bound), b - np.sin(bound)
-                d = float(np.hypot(vx, vy))
-                if d > 2.0 or d == 0.0:
-                    continue
-                phi, delta = float(np.arctan2(vy, vx)), float(np.arccos(d / 2))
-                for first, second in ((phi + delta, phi - delta), (phi - delta, phi + delta)):
-                    t = np.empty(3)
-                    t[j] = bound
-                    t[i], t[k] = _nearest(first, reference[i]), _nearest(second, reference[k])
-                    if np.all(t >= lower) and np.all(t <= upper):
-                        cost = float(np.sum((t - reference) ** 2))
-                        if best is None or cost < best[0]:
-                            best = (cost, t)
-        return None if best is None else best[1]
+    def _solve_sequence(self, positions_mm: FloatArray, rotations: FloatArray,
+                        q_start: FloatArray) -> tuple[list[RawSolution], float]:
+        """Each target nearest the previous solution, the first nearest ``q_start``."""
+        start = time.perf_counter()
+        raws, q_ref = [], q_start
+        for position, rotation in zip(positions_mm, rotations, strict=True):
+            raw = self._closed_form(position, rotation, q_ref)
+            raws.append(raw)
+            q_ref = raw.q_rad
+        return raws, time.perf_counter() - start

@@ -199,6 +199,17 @@ class IKSolver(ABC):
         ]
         return raws, time.perf_counter() - start
 
+    def _solve_sequence(self, positions_mm: FloatArray, rotations: FloatArray,
+                        q_start: FloatArray) -> tuple[list[RawSolution], float] | None:
+        """Solve one limb's targets (m, ...) in order, each warm-started from the previous one.
+
+        A back-end that can follow a sequence faster than the point-by-point
+        driver (a closed form) returns the solutions and the time [s]; the
+        default None leaves the points to :func:`solve_trajectory`'s loop.
+        ``q_start`` is the reference of the first target.
+        """
+        return None
+
     def solve_many(
         self, positions_mm: ArrayLike, rotations: ArrayLike, q_refs: ArrayLike,
         *, seeds: Sequence[int] | None = None, cold: bool = True,
@@ -276,8 +287,8 @@ class IKSolver(ABC):
         tips = np.asarray(p).T
         tip_rotations = np.asarray(r).T.reshape(-1, 3, 3)
         angles = rotation_angles(tip_rotations, rotations)
-        return [(float(np.linalg.norm(tips[j] - positions_mm[j])), float(angles[j]))
-                for j in range(m)]
+        distances = np.sqrt(np.sum((tips - positions_mm) ** 2, axis=1))
+        return list(zip(distances.tolist(), angles.tolist(), strict=True))
 
     def solve(
         self, position_mm: ArrayLike, rotation: ArrayLike, q_ref: ArrayLike, *, seed: int = 0
@@ -501,20 +512,24 @@ def _track(
     ref = [np.array(q_limb, dtype=float) for q_limb in start]
     solved: list[list[tuple[FloatArray, RawSolution, float]]] = [[] for _ in range(k)]
     first: dict[int, IKResult] = {}
-    for i in range(n):
-        for solver, limbs in groups:
+    for solver, limbs in groups:  # checked at once: a limb that misses may need a cold search
+        refs = np.array([ref[a] for a in limbs])
+        for limb, result in zip(limbs, _first_point(solver, targets_p[0, limbs],
+                                                    targets_r[0, limbs], refs, seeds[0, limbs]),
+                                strict=True):
+            if raise_on_failure and _failed(solver, result):  # no start: stop now
+                raise IKFailedError(0, limb + 1, result.position_error_mm,
+                                    result.orientation_error_rad, result.status,
+                                    solver.name, seed, names[limb])
+            first[limb] = result
+            ref[limb] = result.q_rad
+    pointwise = [(solver, limbs) for solver, limbs in groups
+                 if not _follow_alone(solver, limbs, targets_p, targets_r, ref, solved)]
+    if progress is not None:
+        progress(0)
+    for i in range(1, n):
+        for solver, limbs in pointwise:
             refs = np.array([ref[a] for a in limbs])
-            if i == 0:  # checked at once: a limb that misses may need a cold search
-                for limb, result in zip(limbs, _first_point(solver, targets_p[0, limbs],
-                                                            targets_r[0, limbs], refs,
-                                                            seeds[0, limbs]), strict=True):
-                    if raise_on_failure and _failed(solver, result):  # no start: stop now
-                        raise IKFailedError(0, limb + 1, result.position_error_mm,
-                                            result.orientation_error_rad, result.status,
-                                            solver.name, seed, names[limb])
-                    first[limb] = result
-                    ref[limb] = result.q_rad
-                continue
             raws, elapsed = solver._solve_many(targets_p[i, limbs], targets_r[i, limbs],
                                                np.array([solver.clip(r) for r in refs]),
                                                seeds[i, limbs].tolist(), cold=False)
@@ -545,6 +560,26 @@ def _track(
     times = np.array([[results[a][i].solve_time_s for a in range(k)] for i in range(n)])
     status = tuple(tuple(results[a][i].status for a in range(k)) for i in range(n))
     return q, pos_err, rot_err, success, iterations, times, status
+
+
+def _follow_alone(
+    solver: IKSolver, limbs: Sequence[int], targets_p: FloatArray, targets_r: FloatArray,
+    ref: Sequence[FloatArray], solved: list[list[tuple[FloatArray, RawSolution, float]]],
+) -> bool:
+    """Solve the limbs' points after the first by the back-end's own sequence solver.
+
+    Fills ``solved`` and returns True, or returns False at once when the
+    back-end has none (:meth:`IKSolver._solve_sequence`).
+    """
+    for limb in limbs:
+        sequence = solver._solve_sequence(targets_p[1:, limb], targets_r[1:, limb], ref[limb])
+        if sequence is None:
+            return False
+        raws, elapsed = sequence
+        qs = solver.clip(np.array([raw.q_rad for raw in raws]).reshape(len(raws), -1))
+        solved[limb] = [(q, raw, elapsed / max(len(raws), 1))
+                        for q, raw in zip(qs, raws, strict=True)]
+    return True
 
 
 def _first_point(solver: IKSolver, positions: FloatArray, rotations: FloatArray,
