@@ -345,7 +345,11 @@ def test_analytic_solver_is_for_the_paper_arm_only() -> None:
 
 def test_a_reset_pyswarms_optimiser_follows_a_new_ones_path() -> None:
     """What the PSO solver relies on: two resets under a seed replay a construction under it."""
-    from dualarm_opt.solvers.pso import _global_best_pso, isolated_global_seed
+    from dualarm_opt.solvers.pso import (
+        _global_best_pso,
+        _pyswarms_logging_untouched,
+        isolated_global_seed,
+    )
 
     def sphere(x: np.ndarray) -> np.ndarray:
         return np.sum((x - 0.3) ** 2, axis=1)
@@ -355,10 +359,11 @@ def test_a_reset_pyswarms_optimiser_follows_a_new_ones_path() -> None:
     settings = {"n_particles": 40, "dimensions": 3, "options": {"w": 0.7, "c1": 1.5, "c2": 1.5},
                 "bounds": (-np.ones(3), np.ones(3)), "bh_strategy": "nearest",
                 "velocity_clamp": (-0.5, 0.5)}
-    with isolated_global_seed(11):
+    with isolated_global_seed(11), _pyswarms_logging_untouched():
         new = _global_best_pso()(**settings, init_pos=second)
         want = new.optimize(sphere, iters=25, verbose=False)
-    reused = _global_best_pso()(**settings, init_pos=first)
+    with _pyswarms_logging_untouched():
+        reused = _global_best_pso()(**settings, init_pos=first)
     reused.optimize(sphere, iters=25, verbose=False)
     reused.init_pos = second
     with isolated_global_seed(11):
