@@ -274,7 +274,8 @@ def _pair_bounds(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]) -> Fl
     pair = np.minimum(difference, total) / np.sqrt(2.0)
     np.fill_diagonal(pair, np.linalg.norm(columns, axis=1))
     a, b = np.triu_indices(passive_sets.shape[1])  # every pair, and each column alone
-    return np.asarray(pair[passive_sets[:, a], passive_sets[:, b]].min(axis=1))
+    flat = passive_sets[:, a] * pair.shape[0] + passive_sets[:, b]  # one 1-D gather
+    return np.asarray(pair.ravel()[flat].min(axis=1))
 
 
 def _screened_conditioning(
