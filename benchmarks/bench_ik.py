@@ -2,9 +2,10 @@
 
 For each solver: build time, per-point median solve time (one arm, one point)
 and the total of the paper study, 2 trajectories x 91 points x 2 arms = 364
-solves, with the accuracy reached and the closure gap between the two arms'
-platforms. Targets (2-core machine): ipopt <= 1 ms
-median per point and <= 0.5 s for the study; pso (paper settings) <= 30 s.
+solves (the median of 5 runs, one run for pso), with the accuracy reached and
+the closure gap between the two arms' platforms. Targets (2-core machine),
+per arm-point through ``solve_trajectory`` with every check: ipopt <= 0.25 ms,
+analytic <= 0.05 ms.
 
 Usage: ``python benchmarks/bench_ik.py [solver ...]``
 """
@@ -22,6 +23,8 @@ from dualarm_opt.solvers import SOLVERS, make_limb_solvers, solve_trajectory
 from dualarm_opt.trajectory import PAPER_TRAJECTORIES, from_poses, paper_trajectory
 
 VARIANTS = {"pso-full-pose": ("pso", {"objective": "full-pose"})}
+#: Targets per arm-point through solve_trajectory [ms].
+TARGETS_MS = {"ipopt": 0.25, "analytic": 0.05}
 
 
 def bench(name: str, robot: Mechanism) -> None:
@@ -33,11 +36,16 @@ def bench(name: str, robot: Mechanism) -> None:
     # rotation checks) and the mapped checks are paid once per process, not per study.
     solve_trajectory(solver, from_poses(paper_trajectory("z0").centres_mm[:4]),
                      raise_on_failure=False)
-    per_solve, pos, rot, gaps, total = [], [], [], [], 0.0
+    per_solve, pos, rot, gaps, totals = [], [], [], [], []
+    for _ in range(1 if registered == "pso" else 5):
+        totals.append(0.0)
+        for traj in PAPER_TRAJECTORIES:
+            start = time.perf_counter()
+            solve_trajectory(solver, paper_trajectory(traj), raise_on_failure=False)
+            totals[-1] += time.perf_counter() - start
+    total = float(np.median(totals))
     for traj in PAPER_TRAJECTORIES:
-        start = time.perf_counter()
         result = solve_trajectory(solver, paper_trajectory(traj), raise_on_failure=False)
-        total += time.perf_counter() - start
         per_solve.append(result.solve_time_s.ravel())
         pos.append(result.position_error_mm.ravel())
         rot.append(result.orientation_error_rad.ravel())
@@ -47,9 +55,9 @@ def bench(name: str, robot: Mechanism) -> None:
             print(f"  {name} {traj}: pose not reached in {failed} of {result.success.size} "
                   "solves")
     times, p, r = np.concatenate(per_solve), np.concatenate(pos), np.concatenate(rot)
-    if name == "ipopt":
-        record("ipopt per arm-point through solve_trajectory", total / times.size * 1e3, "ms",
-               0.25)
+    if name in TARGETS_MS:
+        record(f"{name} per arm-point through solve_trajectory", total / times.size * 1e3, "ms",
+               TARGETS_MS[name])
     print(f"{name:>13}: build {build * 1e3:7.1f} ms | per point median "
           f"{np.median(times) * 1e3:7.3f} ms | study (364 solves) {total:7.3f} s | "
           f"position error max {p.max():.2e} mm, "

@@ -20,9 +20,10 @@ a chain with the paper arm's kinematics, which it checks when built.
 The whole solution is one CasADi function (every branch computed, the
 nearest valid one selected; 30 Newton steps, which reach machine precision
 from any reference in the limits), compiled to C when a C compiler is
-present (:mod:`dualarm_opt.compiled`): about 13 us per target. Along a
-trajectory the solver follows the points itself
-(:meth:`AnalyticSolver._solve_sequence`), each from the previous solution.
+present (:mod:`dualarm_opt.compiled`). Along a trajectory the solver
+follows the points itself (:meth:`AnalyticSolver._solve_sequence`): one call
+of the function accumulated over the points (``mapaccum``), each solved
+from the previous solution.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ import casadi as ca
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
+from dualarm_opt.compiled import compiled
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.kinematics import BatchEvaluator
 from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
@@ -140,14 +142,15 @@ def _links_in_limits(lower: Sequence[float], upper: Sequence[float]) -> ca.Funct
 
     With link ``j`` at a bound it crossed, the other two reach the rest of
     the target in closed form (two branches); the nearest to the reference of
-    those in the limits is taken. ``ok`` also checks the Newton residual.
+    those in the limits is taken. ``ok`` also checks the Newton residual. The
+    function's first input says whether the Newton solution is within the
+    limits; then the bound candidates are skipped.
     """
     t_in, ab, ref_in, ok_in = (ca.SX.sym("t", 3), ca.SX.sym("ab", 2), ca.SX.sym("ref", 3),
                                ca.SX.sym("ok"))
     t, ref, (a, b) = [t_in[j] for j in range(3)], [ref_in[j] for j in range(3)], (ab[0], ab[1])
     ok = _all([ok_in, ca.fabs(sum(ca.cos(v) for v in t) - a) <= RESIDUAL_TOL,
                ca.fabs(sum(ca.sin(v) for v in t) - b) <= RESIDUAL_TOL])
-    free_in = _within(t, lower, upper)
     best, best_cost = ca.vertcat(*t), ca.SX(_INF)
     for j in range(3):
         i, k = (n for n in range(3) if n != j)
@@ -163,9 +166,10 @@ def _links_in_limits(lower: Sequence[float], upper: Sequence[float]) -> ca.Funct
                 cost = sum((candidate[n] - ref[n]) ** 2 for n in range(3))
                 take = _all([valid, _within(candidate, lower, upper), cost < best_cost])
                 best, best_cost = _pick(take, ca.vertcat(*candidate), cost, best, best_cost)
-    links = ca.if_else(free_in, ca.vertcat(*t), best)
-    return ca.Function("links_in_limits", [t_in, ab, ref_in, ok_in],
-                       [links, ca.logic_and(ok, ca.logic_or(free_in, best_cost < _INF))])
+    inputs = [t_in, ab, ref_in, ok_in]
+    at_bound = ca.Function("links_at_bound", inputs, [best, ca.logic_and(ok, best_cost < _INF)])
+    free = ca.Function("links_free", inputs, [t_in, ok])
+    return ca.Function.conditional("links_in_limits", [at_bound], free)
 
 
 def _wrists(lower: Sequence[float], upper: Sequence[float]) -> ca.Function:
@@ -224,7 +228,8 @@ def closed_form_ik(l1_mm: float, m_mm: float, lower: FloatArray, upper: FloatArr
                            reachable, ca.logic_not(reachable))
         for _ in range(NEWTON_STEPS):  # done: the step is skipped, the state kept
             state = step(state[6], state, ab, q_ref[1:4])
-        links, links_ok = links_in_limits(state[:3], ab, q_ref[1:4], state[5])
+        free_in = _within([state[j] for j in range(3)], lo[1:4], hi[1:4])
+        links, links_ok = links_in_limits(free_in, state[:3], ab, q_ref[1:4], state[5])
         wrist_a, wrist_a_ok, wrist_b, wrist_b_ok = wrists(r, t1, q_ref[4:])
         for wrist, wrist_ok in ((wrist_a, wrist_a_ok), (wrist_b, wrist_b_ok)):
             q = ca.vertcat(t1, links, wrist)
@@ -261,8 +266,11 @@ class AnalyticSolver(IKSolver):
                     and np.allclose(r, r_model, atol=1e-12)):
                 raise InvalidParameterError(
                     "the analytic solver needs the paper robot's arm; this chain's FK differs")
-        self._ik = BatchEvaluator(closed_form_ik(self.l1_mm, self.m_mm, robot.lower_limits_rad,
-                                                 robot.upper_limits_rad), 1, compile=True)
+        kernel = closed_form_ik(self.l1_mm, self.m_mm, robot.lower_limits_rad,
+                                robot.upper_limits_rad)
+        self._kernel = compiled(kernel) or kernel
+        self._ik = BatchEvaluator(self._kernel, 1)
+        self._trackers: dict[int, ca.Function] = {}
 
     def fk(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The closed-form FK: tip position [mm] and rotation."""
@@ -283,13 +291,28 @@ class AnalyticSolver(IKSolver):
     ) -> RawSolution:
         return self._closed_form(position_mm, rotation, q_ref)
 
+    def _tracker(self, m: int) -> ca.Function:
+        """``(q_start, p (3, m), R (9, m)) -> (q (7, m), found (1, m))``, built once per ``m``."""
+        if m not in self._trackers:
+            q_ref, p, r = ca.MX.sym("q_ref", 7), ca.MX.sym("p", 3), ca.MX.sym("r", 9)
+            out = self._kernel(q_ref, p, r)
+            step = ca.Function("paper_arm_ik_step", [q_ref, p, r], [out[:7], out[7]])
+            self._trackers[m] = step.mapaccum(f"paper_arm_ik_track_{m}", m)
+        return self._trackers[m]
+
     def _solve_sequence(self, positions_mm: FloatArray, rotations: FloatArray,
                         q_start: FloatArray) -> tuple[list[RawSolution], float]:
-        """Each target nearest the previous solution, the first nearest ``q_start``."""
+        """Each target nearest the previous solution, the first nearest ``q_start``.
+
+        Where no solution lies within the limits, the previous solution is
+        kept, and the next target starts from it.
+        """
+        m = positions_mm.shape[0]
+        if m == 0:
+            return [], 0.0
         start = time.perf_counter()
-        raws, q_ref = [], q_start
-        for position, rotation in zip(positions_mm, rotations, strict=True):
-            raw = self._closed_form(position, rotation, q_ref)
-            raws.append(raw)
-            q_ref = raw.q_rad
-        return raws, time.perf_counter() - start
+        q, found = self._tracker(m)(q_start, positions_mm.T, rotations.reshape(m, 9).T)
+        elapsed = time.perf_counter() - start
+        qs, solved = np.asarray(q).T, np.asarray(found).ravel() != 0.0
+        return [RawSolution(q_i, 1, _SOLVED) if ok else RawSolution(q_i, 0, _UNSOLVED)
+                for q_i, ok in zip(qs, solved, strict=True)], elapsed
