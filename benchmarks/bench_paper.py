@@ -3,7 +3,7 @@
 Runs ``run_paper_study`` (PSO with the paper's settings over 3 seeds, and
 IPOPT, on both trajectories, with all figures and tables) ``--repeat`` times
 for each number of worker processes and prints every run and the median,
-then the peak memory of this process. Target (2-core machine): <= 60 s.
+then the peak memory of this process. Target (2-core machine): <= 15 s with 2 workers.
 
 Usage: ``python benchmarks/bench_paper.py [--repeat N] [workers ...]``
 (default: 3 repeats, workers 2 and 1)
