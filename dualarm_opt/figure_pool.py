@@ -42,8 +42,9 @@ def _save(index: int) -> None:
 
 
 def _init_process() -> None:
-    """Ctrl-C is the main process's to handle."""
+    """Ctrl-C is the main process's to handle; SIGTERM ends the process (as the solve workers)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def save_figures(jobs: Sequence[FigureJob], workers: int = 1) -> None:

@@ -392,13 +392,19 @@ def test_a_back_end_following_the_points_alone_equals_the_point_by_point_driver(
     """The analytic solver tracks each limb itself; going point by point gives the same path."""
     from dualarm_opt.solvers.analytic import AnalyticSolver
 
-    path = paper_trajectory("z1000")
-    alone = solve_trajectory(make_limb_solvers("analytic", paper), path)
+    paths = [paper_trajectory("z1000"),  # and one that leaves the reach half way
+             line([3000.0, 400.0, 0.0], [3800.0, 400.0, 0.0], n_points=41)]
+    alone = [solve_trajectory(make_limb_solvers("analytic", paper), path,
+                              raise_on_failure=False) for path in paths]
     points: list[int] = []
     monkeypatch.setattr(AnalyticSolver, "_solve_sequence", lambda self, *args: None)
-    pointwise = solve_trajectory(make_limb_solvers("analytic", paper), path,
-                                 progress=points.append)
-    np.testing.assert_array_equal(alone.q_rad, pointwise.q_rad)
-    np.testing.assert_array_equal(alone.position_error_mm, pointwise.position_error_mm)
-    assert alone.status == pointwise.status
-    assert points == list(range(path.n_points))
+    pointwise = [solve_trajectory(make_limb_solvers("analytic", paper), path,
+                                  raise_on_failure=False, progress=points.append)
+                 for path in paths]
+    for a, b in zip(alone, pointwise, strict=True):
+        np.testing.assert_array_equal(a.q_rad, b.q_rad)
+        np.testing.assert_array_equal(a.position_error_mm, b.position_error_mm)
+        np.testing.assert_array_equal(a.success, b.success)
+        assert a.status == b.status
+    assert alone[0].success.all() and not alone[1].success.all()
+    assert points == [*range(paths[0].n_points), *range(paths[1].n_points)]

@@ -18,8 +18,7 @@ in closed form (the two-link solution nearest ``q_ref``). It applies only to
 a chain with the paper arm's kinematics, which it checks when built.
 
 The whole solution is one CasADi function (every branch computed, the
-nearest valid one selected; 30 Newton steps, which reach machine precision
-from any reference in the limits), compiled to C when a C compiler is
+nearest valid one selected; at most 30 Newton steps), compiled to C when a C compiler is
 present (:mod:`dualarm_opt.compiled`). Along a trajectory the solver
 follows the points itself (:meth:`AnalyticSolver._solve_sequence`): one call
 of the function accumulated over the points (``mapaccum``), each solved
@@ -42,13 +41,15 @@ from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.kinematics import BatchEvaluator
 from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 
-#: Most Newton steps of the planar problem, and the step that ends them [rad]: from a
-#: reference in the limits 30 always sufficed (20 left 5 of 1500 random references short).
+#: Most Newton steps of the planar problem, and the step that ends them [rad] (with 20
+#: steps, 5 of 1500 random references 0.05-3 rad from a solution ended elsewhere).
 NEWTON_STEPS = 30
 NEWTON_TOL_RAD = 1e-15
-#: Tolerances of the closed form: a vanishing curvature or wrist sine, the link residual.
+#: Tolerances of the closed form: a vanishing curvature or wrist sine, the link residual,
+#: and how far outside its limits [rad] a wrist angle may fall before it is clipped.
 SINGULAR_TOL = 1e-12
 RESIDUAL_TOL = 1e-12
+LIMIT_SLACK_RAD = 1e-12
 
 _TWO_PI = 2 * math.pi
 _INF = math.inf
@@ -201,7 +202,7 @@ def _wrists(lower: Sequence[float], upper: Sequence[float]) -> ca.Function:
         wrist = [_nearest(a, ref[0]), _nearest(-b, ref[1]), _nearest(c, ref[2])]
         outputs += [ca.vertcat(*[ca.fmin(ca.fmax(w, lo), hi)
                                  for w, lo, hi in zip(wrist, lower, upper, strict=True)]),
-                    _within(wrist, lower, upper, SINGULAR_TOL)]
+                    _within(wrist, lower, upper, LIMIT_SLACK_RAD)]
     return ca.Function("wrists", [r, t1, ref], outputs)
 
 
@@ -279,17 +280,13 @@ class AnalyticSolver(IKSolver):
         rotation = _rz(q[0] + q[4]) @ _ry(-q[5]) @ _rz(q[6])
         return np.array([r * np.cos(q[0]), r * np.sin(q[0]), h]), rotation
 
-    def _closed_form(self, position_mm: FloatArray, rotation: FloatArray,
-                     q_ref: FloatArray) -> RawSolution:
+    def _solve(
+        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
+    ) -> RawSolution:
         out = self._ik(q_ref, position_mm, rotation)
         if out[7] == 0.0:
             return RawSolution(q_ref.copy(), 0, _UNSOLVED)
         return RawSolution(out[:7], 1, _SOLVED)
-
-    def _solve(
-        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
-    ) -> RawSolution:
-        return self._closed_form(position_mm, rotation, q_ref)
 
     def _tracker(self, m: int) -> ca.Function:
         """``(q_start, p (3, m), R (9, m)) -> (q (7, m), found (1, m))``, built once per ``m``."""
