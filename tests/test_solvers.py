@@ -408,3 +408,22 @@ def test_a_back_end_following_the_points_alone_equals_the_point_by_point_driver(
         assert a.status == b.status
     assert alone[0].success.all() and not alone[1].success.all()
     assert points == [*range(paths[0].n_points), *range(paths[1].n_points)]
+
+
+def test_analytic_solver_restarts_newton_where_it_diverges_from_the_reference(arm) -> None:
+    """From a reference far from the solutions Newton's method diverges; the restart solves it."""
+    from dualarm_opt.solvers.analytic import _converged, _newton, _newton_step
+
+    solver = make_solver("analytic", arm)
+    q = np.array([0.077, 0.674, -1.988, 0.255, 0.53, -0.639, 0.126])
+    ref = np.array([1.497, 2.094, -2.094, 2.094, -1.047, -1.093, 1.047])  # corners of the limits
+    p, r = arm.arm_fk(q)
+    radius = np.hypot(p[0], p[1])
+    ab = np.array([(radius - solver.m_mm) / solver.l1_mm, p[2] / solver.l1_mm])
+    state = _newton(_newton_step())(np.clip(ref[1:4], arm.lower_limits_rad[1:4],
+                                            arm.upper_limits_rad[1:4]), ab, ref[1:4])
+    assert not bool(_converged(state, ab))  # the first Newton run fails here
+    result = solver.solve_many(p[None], r[None], ref[None], cold=False)[0]
+    assert result.success and result.position_error_mm < 1e-9
+    assert np.all(result.q_rad >= arm.lower_limits_rad)
+    assert np.all(result.q_rad <= arm.upper_limits_rad)

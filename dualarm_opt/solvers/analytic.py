@@ -138,6 +138,52 @@ def _newton_step() -> ca.Function:
     return ca.Function.conditional("planar_newton", [stepped], kept)
 
 
+def _converged(state: Symbolic, ab: Symbolic) -> Symbolic:
+    """Whether a Newton state is regular and its links reach ``(a, b)`` (residual tolerance)."""
+    t = [state[j] for j in range(3)]
+    return _all([state[5], ca.fabs(sum(ca.cos(v) for v in t) - ab[0]) <= RESIDUAL_TOL,
+                 ca.fabs(sum(ca.sin(v) for v in t) - ab[1]) <= RESIDUAL_TOL])
+
+
+def _newton(step: ca.Function) -> ca.Function:
+    """Newton's method on the planar problem from ``t0``: ``(t0, ab, ref) -> state``."""
+    t0, ab, ref = ca.MX.sym("t0", 3), ca.MX.sym("ab", 2), ca.MX.sym("ref", 3)
+    reachable = ca.hypot(ab[0], ab[1]) <= 3.0
+    state = ca.vertcat(t0, 0.0, 0.0, reachable, ca.logic_not(reachable))
+    for _ in range(NEWTON_STEPS):  # done: the step is skipped, the state kept
+        state = step(state[6], state, ab, ref)
+    return ca.Function("planar_newton", [t0, ab, ref], [state])
+
+
+def _retry(newton: ca.Function) -> ca.Function:
+    """Newton's method again from the two starts that reach the target, where it failed.
+
+    From a reference far from every solution Newton's method can diverge.
+    The first link pointing at the target, ``t2 = atan2(b, a)``, leaves the
+    other two a reachable remainder, so both two-link closures of it are
+    solutions; Newton's method from each (nearest the reference in turns)
+    moves along the solution set to a stationary point, and the nearer
+    regular one is kept. A converged state is returned as it is (the first
+    input says whether it converged).
+    """
+    state, ab, ref = ca.MX.sym("state", 7), ca.MX.sym("ab", 2), ca.MX.sym("ref", 3)
+    t2 = ca.atan2(ab[1], ab[0])
+    vx, vy = ab[0] - ca.cos(t2), ab[1] - ca.sin(t2)
+    phi = ca.atan2(vy, vx)
+    delta = ca.acos(ca.fmin(ca.hypot(vx, vy) / 2, 1.0))
+    best, best_cost = state, ca.MX(_INF)
+    for first, second in ((phi + delta, phi - delta), (phi - delta, phi + delta)):
+        start = ca.vertcat(_nearest(t2, ref[0]), _nearest(first, ref[1]),
+                           _nearest(second, ref[2]))
+        solved = newton(start, ab, ref)
+        cost = ca.sumsqr(solved[:3] - ref)
+        best, best_cost = _pick(ca.logic_and(_converged(solved, ab), cost < best_cost), solved,
+                                cost, best, best_cost)
+    retried = ca.Function("planar_newton_retried", [state, ab, ref], [best])
+    kept = ca.Function("planar_newton_converged", [state, ab, ref], [state])
+    return ca.Function.conditional("planar_newton_retry", [retried], kept)
+
+
 def _links_in_limits(lower: Sequence[float], upper: Sequence[float]) -> ca.Function:
     """The Newton solution if it is within the limits, else the nearest with one link at a bound.
 
@@ -150,8 +196,7 @@ def _links_in_limits(lower: Sequence[float], upper: Sequence[float]) -> ca.Funct
     t_in, ab, ref_in, ok_in = (ca.SX.sym("t", 3), ca.SX.sym("ab", 2), ca.SX.sym("ref", 3),
                                ca.SX.sym("ok"))
     t, ref, (a, b) = [t_in[j] for j in range(3)], [ref_in[j] for j in range(3)], (ab[0], ab[1])
-    ok = _all([ok_in, ca.fabs(sum(ca.cos(v) for v in t) - a) <= RESIDUAL_TOL,
-               ca.fabs(sum(ca.sin(v) for v in t) - b) <= RESIDUAL_TOL])
+    ok = _converged(ca.vertcat(t_in, 0.0, 0.0, ok_in), ab)
     best, best_cost = ca.vertcat(*t), ca.SX(_INF)
     for j in range(3):
         i, k = (n for n in range(3) if n != j)
@@ -214,7 +259,8 @@ def closed_form_ik(l1_mm: float, m_mm: float, lower: FloatArray, upper: FloatArr
     """
     q_ref, p, r = ca.MX.sym("q_ref", 7), ca.MX.sym("p", 3), ca.MX.sym("r", 9)
     lo, hi = [float(v) for v in lower], [float(v) for v in upper]
-    step, links_in_limits, wrists = _newton_step(), _links_in_limits(lo[1:4], hi[1:4]), _wrists(
+    newton = _newton(_newton_step())
+    retry, links_in_limits, wrists = _retry(newton), _links_in_limits(lo[1:4], hi[1:4]), _wrists(
         lo[4:], hi[4:])
     rho = ca.hypot(p[0], p[1])
     on_axis = rho == 0.0  # any azimuth: the reference's is nearest
@@ -224,11 +270,10 @@ def closed_form_ik(l1_mm: float, m_mm: float, lower: FloatArray, upper: FloatArr
                                     (theta + math.pi, -rho, ca.logic_not(on_axis))):
         t1 = ca.if_else(on_axis, q_ref[0], _nearest(azimuth, q_ref[0]))
         ab = ca.vertcat((radius - m_mm) / l1_mm, p[2] / l1_mm)
+        state = newton(ca.fmin(ca.fmax(q_ref[1:4], lo[1:4]), hi[1:4]), ab, q_ref[1:4])
         reachable = ca.hypot(ab[0], ab[1]) <= 3.0
-        state = ca.vertcat(ca.fmin(ca.fmax(q_ref[1:4], lo[1:4]), hi[1:4]), 0.0, 0.0,
-                           reachable, ca.logic_not(reachable))
-        for _ in range(NEWTON_STEPS):  # done: the step is skipped, the state kept
-            state = step(state[6], state, ab, q_ref[1:4])
+        state = retry(ca.logic_or(_converged(state, ab), ca.logic_not(reachable)), state, ab,
+                      q_ref[1:4])
         free_in = _within([state[j] for j in range(3)], lo[1:4], hi[1:4])
         links, links_ok = links_in_limits(free_in, state[:3], ab, q_ref[1:4], state[5])
         wrist_a, wrist_a_ok, wrist_b, wrist_b_ok = wrists(r, t1, q_ref[4:])
