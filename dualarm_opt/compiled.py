@@ -52,8 +52,11 @@ def compiled(function: ca.Function) -> ca.Function | None:
     with tempfile.TemporaryDirectory(prefix="dualarm_opt-", ignore_cleanup_errors=True) as folder:
         source = Path(folder) / f"{name}.c"
         generator = ca.CodeGenerator(source.name, {"with_header": False})
-        generator.add(function)
-        generator.generate(f"{folder}{os.sep}")
+        try:
+            generator.add(function)
+            generator.generate(f"{folder}{os.sep}")
+        except RuntimeError:  # a function CasADi cannot write as C (an external one, say)
+            return None
         code = source.read_text(encoding="utf-8")
         key = hashlib.sha256(code.encode()).hexdigest()
         if key not in _LOADED:

@@ -54,3 +54,13 @@ def test_batch_evaluator_compiled_equals_interpreted() -> None:
     rng = np.random.default_rng(4)
     columns, shared = rng.uniform(-2.0, 2.0, (50, 4)), rng.uniform(-1.0, 1.0, 2)
     np.testing.assert_array_equal(fast(columns, shared), slow(columns, shared))
+
+
+@needs_compiler
+def test_a_function_casadi_cannot_write_as_c_keeps_the_interpreter(monkeypatch) -> None:
+    def refuse(self: ca.CodeGenerator, function: ca.Function) -> None:
+        raise RuntimeError(f"cannot generate code for {function.name()}")
+
+    monkeypatch.setattr(ca.CodeGenerator, "add", refuse)
+    v = ca.SX.sym("v")
+    assert compiled(ca.Function("probe_refused", [v], [ca.cos(v)])) is None
