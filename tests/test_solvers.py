@@ -427,3 +427,15 @@ def test_analytic_solver_restarts_newton_where_it_diverges_from_the_reference(ar
     assert result.success and result.position_error_mm < 1e-9
     assert np.all(result.q_rad >= arm.lower_limits_rad)
     assert np.all(result.q_rad <= arm.upper_limits_rad)
+
+
+def test_analytic_solver_takes_the_turn_of_t6_within_its_limits(arm) -> None:
+    """t6 spans a full turn: its turn nearest the reference can leave the limits, another not."""
+    solver = make_solver("analytic", arm)
+    q = np.array([0.2, 0.9, -0.8, 0.7, 0.3, 3.0, -0.4])
+    ref = q.copy()
+    ref[5] = -3.0  # nearest turn of 3.0 to -3.0 is 3.0 - 2 pi, outside [-pi, pi]
+    p, r = arm.arm_fk(q)
+    result = solver.solve_many(p[None], r[None], ref[None], cold=False)[0]
+    assert result.success
+    np.testing.assert_allclose(result.q_rad, q, atol=1e-9)

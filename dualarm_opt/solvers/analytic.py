@@ -50,6 +50,8 @@ NEWTON_TOL_RAD = 1e-15
 SINGULAR_TOL = 1e-12
 RESIDUAL_TOL = 1e-12
 LIMIT_SLACK_RAD = 1e-12
+#: Samples of the first link's range when the links find no solution otherwise.
+SAMPLES = 16
 
 _TWO_PI = 2 * math.pi
 _INF = math.inf
@@ -72,6 +74,28 @@ def _ry(angle: float) -> FloatArray:
 def _nearest(angle: Symbolic, reference: Symbolic) -> Symbolic:
     """``angle`` plus the multiple of a turn that brings it nearest ``reference``."""
     return angle + _TWO_PI * ca.floor((reference - angle) / _TWO_PI + 0.5)
+
+
+def _nearest_within(angle: Symbolic, reference: Symbolic, lower: float,
+                    upper: float) -> Symbolic:
+    """The turn of ``angle`` nearest ``reference`` within the limits, if one is.
+
+    That is the nearest turn, or, where it leaves the limits, a turn more or
+    less: a joint whose range spans more than a half turn (the paper wrist's
+    t6) can hold the angle on the reference's far side.
+    """
+    nearest = _nearest(angle, reference)
+    if upper - lower < math.pi:  # a turn within the limits is then the nearest one
+        return nearest
+
+    def inside(value: Symbolic) -> Symbolic:
+        return ca.logic_and(value >= lower - LIMIT_SLACK_RAD, value <= upper + LIMIT_SLACK_RAD)
+
+    chosen, found = nearest, inside(nearest)
+    for other in (nearest + _TWO_PI, nearest - _TWO_PI):
+        take = ca.logic_and(inside(other), ca.logic_not(found))
+        chosen, found = ca.if_else(take, other, chosen), ca.logic_or(found, take)
+    return chosen
 
 
 def _all(flags: Sequence[Symbolic]) -> Symbolic:
@@ -218,6 +242,47 @@ def _links_in_limits(lower: Sequence[float], upper: Sequence[float]) -> ca.Funct
     return ca.Function.conditional("links_in_limits", [at_bound], free)
 
 
+def _sampled_links(lower: Sequence[float], upper: Sequence[float],
+                   newton: ca.Function) -> ca.Function:
+    """Where the links found no solution in the limits: the nearest of a sampled solution set.
+
+    The solution set is one-dimensional: for each of :data:`SAMPLES` values
+    of the first link across its limits, the other two close the loop in
+    closed form (two branches). The nearest sample within the limits is then
+    polished by Newton's method, kept if that stays within the limits and
+    comes nearer. The first input says whether a solution was found already
+    (then the links and the last input, their flag, are returned as they are).
+    """
+    t2, ab_s, ref_s = ca.SX.sym("t2"), ca.SX.sym("ab", 2), ca.SX.sym("ref", 3)
+    vx, vy = ab_s[0] - ca.cos(t2), ab_s[1] - ca.sin(t2)
+    d = ca.hypot(vx, vy)
+    phi, delta = ca.atan2(vy, vx), ca.acos(ca.fmin(d / 2, 1.0))
+    closures = []
+    for first, second in ((phi + delta, phi - delta), (phi - delta, phi + delta)):
+        candidate = ca.vertcat(t2, _nearest(first, ref_s[1]), _nearest(second, ref_s[2]))
+        valid = _all([d <= 2.0, d != 0.0, _within([candidate[1], candidate[2]], lower[1:],
+                                                  upper[1:])])
+        closures += [candidate, ca.if_else(valid, ca.sumsqr(candidate - ref_s), _INF)]
+    closure = ca.Function("links_closures", [t2, ab_s, ref_s], closures)
+    grid = np.linspace(lower[0], upper[0], SAMPLES)[None, :]
+    links, ab, ref, ok = (ca.MX.sym("links", 3), ca.MX.sym("ab", 2), ca.MX.sym("ref", 3),
+                          ca.MX.sym("ok"))
+    outputs = closure.map(SAMPLES)(grid, ca.repmat(ab, 1, SAMPLES), ca.repmat(ref, 1, SAMPLES))
+    best, best_cost = links, ca.MX(_INF)
+    for k in range(SAMPLES):
+        for closed, closed_cost in ((outputs[0], outputs[1]), (outputs[2], outputs[3])):
+            best, best_cost = _pick(closed_cost[k] < best_cost, closed[:, k], closed_cost[k],
+                                    best, best_cost)
+    polished = newton(best, ab, ref)
+    nearer = _all([_converged(polished, ab), _within([polished[j] for j in range(3)], lower, upper),
+                   ca.sumsqr(polished[:3] - ref) < best_cost])
+    best = ca.if_else(nearer, polished[:3], best)
+    inputs = [links, ab, ref, ok]
+    sampled = ca.Function("links_sampled", inputs, [best, best_cost < _INF])
+    kept = ca.Function("links_found", inputs, [links, ok])
+    return ca.Function.conditional("links_or_sampled", [sampled], kept)
+
+
 def _wrists(lower: Sequence[float], upper: Sequence[float]) -> ca.Function:
     """Both wrists ``(t5, t6, t7)`` with ``Rz(t5) Ry(-t6) Rz(t7) = Rz(-t1) R``, each with a flag.
 
@@ -244,11 +309,38 @@ def _wrists(lower: Sequence[float], upper: Sequence[float]) -> ca.Function:
         a = ca.if_else(degenerate, ref[0] + shift / 2, ca.atan2(row1[2] / safe, row0[2] / safe))
         c = ca.if_else(degenerate, ref[2] + sign_c * shift / 2,
                        ca.atan2(row2[1] / safe, -row2[0] / safe))
-        wrist = [_nearest(a, ref[0]), _nearest(-b, ref[1]), _nearest(c, ref[2])]
+        wrist = [_nearest_within(angle, ref[j], lower[j], upper[j])
+                 for j, angle in enumerate((a, -b, c))]
         outputs += [ca.vertcat(*[ca.fmin(ca.fmax(w, lo), hi)
                                  for w, lo, hi in zip(wrist, lower, upper, strict=True)]),
                     _within(wrist, lower, upper, LIMIT_SLACK_RAD)]
     return ca.Function("wrists", [r, t1, ref], outputs)
+
+
+def _links(lower: Sequence[float], upper: Sequence[float]) -> ca.Function:
+    """The three parallelogram links nearest the reference: ``(ab, ref) -> (links, found)``.
+
+    Newton's method from the reference (clipped into the limits), restarted
+    where it fails (:func:`_retry`), the limits applied
+    (:func:`_links_in_limits`), and a sampled search where none of that
+    found a solution (:func:`_sampled_links`). The function's first input
+    says whether the azimuth is in its limits at all; where it is not, the
+    links are not solved (``found`` 0).
+    """
+    ab, ref = ca.MX.sym("ab", 2), ca.MX.sym("ref", 3)
+    newton = _newton(_newton_step())
+    retry, links_in_limits = _retry(newton), _links_in_limits(lower, upper)
+    sampled = _sampled_links(lower, upper, newton)
+    state = newton(ca.fmin(ca.fmax(ref, lower), upper), ab, ref)
+    reachable = ca.hypot(ab[0], ab[1]) <= 3.0
+    state = retry(ca.logic_or(_converged(state, ab), ca.logic_not(reachable)), state, ab, ref)
+    free_in = _within([state[j] for j in range(3)], lower, upper)
+    links, links_ok = links_in_limits(free_in, state[:3], ab, ref, state[5])
+    links, links_ok = sampled(ca.logic_or(links_ok, ca.logic_not(reachable)), links, ab, ref,
+                              links_ok)
+    solved = ca.Function("links_solved", [ab, ref], [links, links_ok])
+    skipped = ca.Function("links_skipped", [ab, ref], [ref, 0])
+    return ca.Function.conditional("links", [skipped], solved)
 
 
 def closed_form_ik(l1_mm: float, m_mm: float, lower: FloatArray, upper: FloatArray) -> ca.Function:
@@ -259,9 +351,7 @@ def closed_form_ik(l1_mm: float, m_mm: float, lower: FloatArray, upper: FloatArr
     """
     q_ref, p, r = ca.MX.sym("q_ref", 7), ca.MX.sym("p", 3), ca.MX.sym("r", 9)
     lo, hi = [float(v) for v in lower], [float(v) for v in upper]
-    newton = _newton(_newton_step())
-    retry, links_in_limits, wrists = _retry(newton), _links_in_limits(lo[1:4], hi[1:4]), _wrists(
-        lo[4:], hi[4:])
+    links_for, wrists = _links(lo[1:4], hi[1:4]), _wrists(lo[4:], hi[4:])
     rho = ca.hypot(p[0], p[1])
     on_axis = rho == 0.0  # any azimuth: the reference's is nearest
     theta = ca.atan2(p[1], p[0])
@@ -269,18 +359,14 @@ def closed_form_ik(l1_mm: float, m_mm: float, lower: FloatArray, upper: FloatArr
     for azimuth, radius, exists in ((theta, rho, ca.MX(1)),
                                     (theta + math.pi, -rho, ca.logic_not(on_axis))):
         t1 = ca.if_else(on_axis, q_ref[0], _nearest(azimuth, q_ref[0]))
+        azimuth_ok = _all([exists, t1 >= lo[0], t1 <= hi[0]])
         ab = ca.vertcat((radius - m_mm) / l1_mm, p[2] / l1_mm)
-        state = newton(ca.fmin(ca.fmax(q_ref[1:4], lo[1:4]), hi[1:4]), ab, q_ref[1:4])
-        reachable = ca.hypot(ab[0], ab[1]) <= 3.0
-        state = retry(ca.logic_or(_converged(state, ab), ca.logic_not(reachable)), state, ab,
-                      q_ref[1:4])
-        free_in = _within([state[j] for j in range(3)], lo[1:4], hi[1:4])
-        links, links_ok = links_in_limits(free_in, state[:3], ab, q_ref[1:4], state[5])
+        links, links_ok = links_for(azimuth_ok, ab, q_ref[1:4])
         wrist_a, wrist_a_ok, wrist_b, wrist_b_ok = wrists(r, t1, q_ref[4:])
         for wrist, wrist_ok in ((wrist_a, wrist_a_ok), (wrist_b, wrist_b_ok)):
             q = ca.vertcat(t1, links, wrist)
             cost = ca.sumsqr(q - q_ref)
-            take = _all([exists, t1 >= lo[0], t1 <= hi[0], links_ok, wrist_ok, cost < best_cost])
+            take = _all([azimuth_ok, links_ok, wrist_ok, cost < best_cost])
             best, best_cost = _pick(take, q, cost, best, best_cost)
     return ca.Function("paper_arm_ik", [q_ref, p, r], [ca.vertcat(best, best_cost < _INF)])
 
