@@ -14,12 +14,16 @@ the solution nearest to ``q_ref`` (smallest ``|q - q_ref|^2``): over the
 azimuth and wrist branches, and for the links by Newton's method on the
 optimality conditions of the planar problem started at ``q_ref``; where that
 minimiser leaves the joint limits, the link at its bound and the other two
-in closed form (the two-link solution nearest ``q_ref``). It applies only to
-a chain with the paper arm's kinematics, which it checks when built.
+in closed form (the two-link solution nearest ``q_ref``). Where Newton's
+method diverges (a reference far from every solution) it restarts from two
+configurations that reach the target, and where that fails too, a sampled
+search of the solution set is polished. It applies only to a chain with the
+paper arm's kinematics, which it checks when built.
 
 The whole solution is one CasADi function (every branch computed, the
-nearest valid one selected; at most 30 Newton steps), compiled to C when a C compiler is
-present (:mod:`dualarm_opt.compiled`). Along a trajectory the solver
+nearest valid one selected; at most 30 Newton steps; the fallbacks are
+conditionals, computed only where needed), compiled to C when a C compiler
+is present (:mod:`dualarm_opt.compiled`). Along a trajectory the solver
 follows the points itself (:meth:`AnalyticSolver._solve_sequence`): one call
 of the function accumulated over the points (``mapaccum``), each solved
 from the previous solution.
