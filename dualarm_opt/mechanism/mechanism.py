@@ -11,6 +11,7 @@ after limb; schemes number them from 1 across the whole mechanism.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from functools import cached_property
 from itertools import pairwise
 from pathlib import Path
 from typing import Any
@@ -122,7 +123,7 @@ class Mechanism:
         """Base-proximity score of every independent joint."""
         return tuple(s for limb in self.limbs for s in (limb.scores or ()))
 
-    @property
+    @cached_property
     def characteristic_length_mm(self) -> float:
         """Length that scales linear twist parts for rank tests: the longest limb's reach [mm]."""
         return max(limb.reach_mm for limb in self.limbs)
