@@ -341,6 +341,8 @@ def test_analytic_solver_is_for_the_paper_arm_only() -> None:
     panda = LimbModel(get_mechanism("dual-panda"), 0)
     with pytest.raises(InvalidParameterError, match="paper robot's arm"):
         make_solver("analytic", panda)
+    paper_arm = LimbModel(get_mechanism("paper"), 0)
+    assert make_solver("analytic", paper_arm).options()["compiled"] == (c_compiler() is not None)
 
 
 def test_a_reset_pyswarms_optimiser_follows_a_new_ones_path() -> None:

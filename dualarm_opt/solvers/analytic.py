@@ -128,6 +128,17 @@ def _pick(take: Symbolic, candidate: Symbolic, cost: Symbolic, best: Symbolic,
     return ca.if_else(take, candidate, best), ca.if_else(take, cost, best_cost)
 
 
+def _closures(vx: Symbolic, vy: Symbolic) -> tuple[Symbolic, list[tuple[Symbolic, Symbolic]]]:
+    """Two unit links from the origin to ``(vx, vy)``: the distance and both angle pairs.
+
+    The pairs (one elbow, then the other) are angles, not yet nearest any
+    reference; they exist where ``0 < d <= 2``.
+    """
+    d = ca.hypot(vx, vy)
+    phi, delta = ca.atan2(vy, vx), ca.acos(ca.fmin(d / 2, 1.0))
+    return d, [(phi + delta, phi - delta), (phi - delta, phi + delta)]
+
+
 def _newton_step() -> ca.Function:
     """One Newton step on the optimality conditions of the planar problem.
 
@@ -196,11 +207,9 @@ def _retry(newton: ca.Function) -> ca.Function:
     """
     state, ab, ref = ca.MX.sym("state", 7), ca.MX.sym("ab", 2), ca.MX.sym("ref", 3)
     t2 = ca.atan2(ab[1], ab[0])
-    vx, vy = ab[0] - ca.cos(t2), ab[1] - ca.sin(t2)
-    phi = ca.atan2(vy, vx)
-    delta = ca.acos(ca.fmin(ca.hypot(vx, vy) / 2, 1.0))
+    _, pairs = _closures(ab[0] - ca.cos(t2), ab[1] - ca.sin(t2))
     best, best_cost = state, ca.MX(_INF)
-    for first, second in ((phi + delta, phi - delta), (phi - delta, phi + delta)):
+    for first, second in pairs:
         start = ca.vertcat(_nearest(t2, ref[0]), _nearest(first, ref[1]),
                            _nearest(second, ref[2]))
         solved = newton(start, ab, ref)
@@ -230,11 +239,9 @@ def _links_in_limits(lower: Sequence[float], upper: Sequence[float]) -> ca.Funct
         i, k = (n for n in range(3) if n != j)
         crossed = ca.logic_not(ca.logic_and(t[j] >= lower[j], t[j] <= upper[j]))
         for bound in (lower[j], upper[j]):
-            vx, vy = a - math.cos(bound), b - math.sin(bound)
-            d = ca.hypot(vx, vy)
+            d, pairs = _closures(a - math.cos(bound), b - math.sin(bound))
             valid = _all([crossed, d <= 2.0, d != 0.0])
-            phi, delta = ca.atan2(vy, vx), ca.acos(ca.fmin(d / 2, 1.0))
-            for first, second in ((phi + delta, phi - delta), (phi - delta, phi + delta)):
+            for first, second in pairs:
                 candidate: list[Symbolic] = [ca.SX(bound)] * 3
                 candidate[i], candidate[k] = _nearest(first, ref[i]), _nearest(second, ref[k])
                 cost = sum((candidate[n] - ref[n]) ** 2 for n in range(3))
@@ -258,11 +265,9 @@ def _sampled_links(lower: Sequence[float], upper: Sequence[float],
     (then the links and the last input, their flag, are returned as they are).
     """
     t2, ab_s, ref_s = ca.SX.sym("t2"), ca.SX.sym("ab", 2), ca.SX.sym("ref", 3)
-    vx, vy = ab_s[0] - ca.cos(t2), ab_s[1] - ca.sin(t2)
-    d = ca.hypot(vx, vy)
-    phi, delta = ca.atan2(vy, vx), ca.acos(ca.fmin(d / 2, 1.0))
+    d, pairs = _closures(ab_s[0] - ca.cos(t2), ab_s[1] - ca.sin(t2))
     closures = []
-    for first, second in ((phi + delta, phi - delta), (phi - delta, phi + delta)):
+    for first, second in pairs:
         candidate = ca.vertcat(t2, _nearest(first, ref_s[1]), _nearest(second, ref_s[2]))
         valid = _all([d <= 2.0, d != 0.0, _within([candidate[1], candidate[2]], lower[1:],
                                                   upper[1:])])
@@ -404,9 +409,16 @@ class AnalyticSolver(IKSolver):
                     "the analytic solver needs the paper robot's arm; this chain's FK differs")
         kernel = closed_form_ik(self.l1_mm, self.m_mm, robot.lower_limits_rad,
                                 robot.upper_limits_rad)
-        self._kernel = compiled(kernel) or kernel
+        machine_code = compiled(kernel)
+        #: Whether the kernel runs compiled C rather than CasADi's interpreter.
+        self.compiled = machine_code is not None
+        self._kernel = kernel if machine_code is None else machine_code
         self._ik = BatchEvaluator(self._kernel, 1)
         self._trackers: dict[int, ca.Function] = {}
+
+    def options(self) -> dict[str, Any]:
+        """Settings for reports."""
+        return {**super().options(), "compiled": self.compiled}
 
     def fk(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The closed-form FK: tip position [mm] and rotation."""
