@@ -3,7 +3,8 @@
 Every criterion is a number per candidate scheme; some are minimised (the
 paper's Q, loads, speeds, power) and some maximised (the singularity margin
 and the transmission). A scheme is in the **Pareto set** when no other scheme
-is at least as good on every criterion and better on one. The recommended
+is at least as good on every criterion and better on one (values within
+the tie tolerance count as equal). The recommended
 scheme follows a documented rule: lexicographic (the first criterion decides,
 ties within a relative tolerance go to the next) or, with weights, the
 smallest weighted sum of the criteria normalised to [0, 1] over the
@@ -114,25 +115,29 @@ def costs(values: ArrayLike, criteria: Sequence[str]) -> FloatArray:
     return np.asarray(v * signs, dtype=float)
 
 
-def pareto_set(values: ArrayLike, criteria: Sequence[str]) -> np.ndarray:
+def _strictly_less(a: FloatArray, b: FloatArray, rtol: float) -> np.ndarray:
+    """Elementwise ``a < b`` beyond a tie: :func:`_ties` does not hold (broadcasting)."""
+    with np.errstate(invalid="ignore"):
+        tie = (a == b) | (np.isfinite(a) & np.isfinite(b)
+                          & (b - a <= rtol * np.maximum(np.abs(a), np.abs(b))))
+    return np.asarray((a < b) & ~tie, dtype=bool)
+
+
+def pareto_set(values: ArrayLike, criteria: Sequence[str], tie_rtol: float = 1e-6) -> np.ndarray:
     """Indices (ascending) of the schemes no other scheme dominates.
 
     ``values`` holds each scheme's criteria (m, k) in the order of
     ``criteria``. Scheme ``j`` dominates ``i`` when it is at least as good on
-    every criterion and strictly better on one; equal schemes do not
-    dominate each other, so both stay.
+    every criterion and strictly better on one. Two values within
+    ``tie_rtol`` times the larger magnitude tie, as in the rankings: a
+    round-off difference (two schemes sharing a load, say) never decides
+    dominance. Equal or tied schemes do not dominate each other, so both stay.
     """
     c = costs(values, criteria)
-    order = np.lexsort(c.T[::-1])  # by the first criterion, then the next ones
-    front: list[int] = []
-    for i in order:
-        if front:
-            members = c[front]
-            dominated = np.all(members <= c[i], axis=1) & np.any(members < c[i], axis=1)
-            if dominated.any():
-                continue
-        front.append(int(i))
-    return np.sort(np.array(front, dtype=int))
+    better = _strictly_less(c[:, None, :], c[None, :, :], tie_rtol)  # [j, i, criterion]
+    worse = better.transpose(1, 0, 2)  # worse[j, i]: j is worse than i beyond a tie
+    dominated = (better.any(axis=2) & ~worse.any(axis=2)).any(axis=0)
+    return np.flatnonzero(~dominated)
 
 
 @dataclass(frozen=True)
@@ -348,7 +353,7 @@ def evaluate_criteria(
     values = np.stack(columns, axis=1)
     rankings = {n: rank_criterion(values[:, i].tolist(), schemes, n, tie_rtol)
                 for i, n in enumerate(names)}
-    front = pareto_set(values, names)
+    front = pareto_set(values, names, tie_rtol)
     return CriteriaResult(names, schemes, values, rankings,
                           tuple(schemes[i] for i in front),
                           recommend(values, names, weights=weights, tie_rtol=tie_rtol),

@@ -148,3 +148,16 @@ def test_selection_criteria_need_what_they_use(paper) -> None:
         select_scheme(paper, traj, ("ipopt",), criteria=("torque",), payload=Payload(1.0))
     with pytest.raises(InvalidParameterError, match="Payload"):
         select_scheme(paper, traj, ("ipopt",), payload=50.0)  # type: ignore[arg-type]
+
+
+def test_a_round_off_difference_never_decides_dominance() -> None:
+    base = np.array([1.0, 500.0, 0.02])
+    noise = base * np.array([1 + 1e-13, 1 - 1e-13, 1 + 1e-13])
+    # two schemes equal up to round-off: neither dominates, both stay
+    np.testing.assert_array_equal(pareto_set(np.stack([base, noise]), NAMES), [0, 1])
+    # tied on two criteria and clearly better on the third: that one dominates
+    better = noise * np.array([1.0, 0.9, 1.0])
+    np.testing.assert_array_equal(pareto_set(np.stack([base, better]), NAMES), [1])
+    # a larger tolerance turns a real 1 % difference into a tie
+    np.testing.assert_array_equal(pareto_set(np.stack([base, base * [1, 0.99, 1]]), NAMES,
+                                             tie_rtol=0.02), [0, 1])
