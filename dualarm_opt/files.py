@@ -26,6 +26,8 @@ ENCODING = "utf-8-sig"
 def read_text(path: str | Path, what: str) -> str:
     """The text of a UTF-8 file, or :class:`InputFileError` naming ``what``."""
     file = Path(path)
+    if file.is_dir():
+        raise InputFileError(f"{what} file {file} is a folder; give the path of a file")
     if not file.is_file():
         raise InputFileError(f"{what} file not found: {file}")
     try:

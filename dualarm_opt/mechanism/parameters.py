@@ -55,8 +55,17 @@ def mechanism_parameters(spec: str | Path) -> dict[str, float]:
     raise UnknownNameError("mechanism", name, [*BUILTIN_MECHANISMS, "FILE.toml"])
 
 
+#: Largest magnitude of a length or position parameter (``*_mm``): 1 km. A larger
+#: value is a unit mistake and would overflow the kinematics.
+MAX_LENGTH_MM = 1e6
+
+
 def check_parameters(spec: str | Path, parameters: Mapping[str, float]) -> dict[str, float]:
-    """``parameters`` as floats, each a parameter of ``spec`` and a finite number."""
+    """``parameters`` as floats, each a parameter of ``spec`` and a finite number.
+
+    Lengths and positions (names ending in ``_mm``) lie within
+    :data:`MAX_LENGTH_MM` of zero.
+    """
     known = mechanism_parameters(spec)
     values: dict[str, float] = {}
     for name, value in parameters.items():
@@ -65,6 +74,9 @@ def check_parameters(spec: str | Path, parameters: Mapping[str, float]) -> dict[
         if not (is_real(value) and np.isfinite(value)):
             raise InvalidParameterError(f"mechanism parameter {name} must be a finite number, "
                                         f"got {value!r}")
+        if name.endswith("_mm") and abs(value) > MAX_LENGTH_MM:
+            raise InvalidParameterError(f"mechanism parameter {name} must lie within "
+                                        f"{MAX_LENGTH_MM:g} mm of 0, got {value!r}")
         values[name] = float(value)
     return values
 
