@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
 from collections.abc import Collection, Iterable, Sequence
 from typing import TypeGuard
 
@@ -29,11 +30,33 @@ def is_real(value: object) -> TypeGuard[float]:
     return isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
 
 
-def positive_int(name: str, value: object, minimum: int = 1) -> int:
-    """``value`` as an int >= ``minimum``, or :class:`InvalidParameterError`."""
+def positive_int(name: str, value: object, minimum: int = 1,
+                 maximum: int | None = None) -> int:
+    """``value`` as an int in [``minimum``, ``maximum``], or :class:`InvalidParameterError`."""
     if not (is_integer(value) and int(value) >= minimum):
         raise InvalidParameterError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if maximum is not None and int(value) > maximum:
+        raise InvalidParameterError(f"{name} must be at most {maximum:,}, got {value!r}")
     return int(value)
+
+
+def max_workers() -> int:
+    """Most worker processes a local pool or cluster may start: the usable cores, at least 2.
+
+    CPU-bound workers beyond the cores only compete for them (and thousands
+    of processes exhaust the open-file limit); 2 are always allowed so that a
+    study runs the same way on a 1-core machine.
+    """
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        cores = os.cpu_count() or 1
+    return max(2, cores)
+
+
+def worker_count(value: object, name: str = "workers") -> int:
+    """``value`` as a number of worker processes in [1, :func:`max_workers`]."""
+    return positive_int(name, value, maximum=max_workers())
 
 
 def positive_float(name: str, value: object, *, allow_zero: bool = False) -> float:

@@ -14,6 +14,7 @@ import os
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from types import FrameType
@@ -52,8 +53,19 @@ from dualarm_opt.solvers import (
     make_solver,
     solve_trajectory,
 )
-from dualarm_opt.solvers.solve_rate import limb_index, measure_solve_rate, summary_lines
-from dualarm_opt.statics import Payload, SchemeStatics, closed_platform_pose, scheme_statics
+from dualarm_opt.solvers.solve_rate import (
+    MAX_TARGETS,
+    limb_index,
+    measure_solve_rate,
+    summary_lines,
+)
+from dualarm_opt.statics import (
+    MAX_PAYLOAD_KG,
+    Payload,
+    SchemeStatics,
+    closed_platform_pose,
+    scheme_statics,
+)
 from dualarm_opt.trajectory import (
     MIN_POINTS,
     PAPER_POINTS,
@@ -637,18 +649,19 @@ def _pso_arguments(parser: argparse.ArgumentParser) -> None:
                              f"it (default {DEFAULT_WORKERS})")
 
 
-def _non_negative_float(text: str) -> float:
+def _payload_mass(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not (np.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"must be finite and >= 0, got {text}")
+    if not 0 <= value <= MAX_PAYLOAD_KG:
+        raise argparse.ArgumentTypeError(f"must be a mass from 0 to {MAX_PAYLOAD_KG:g} kg, "
+                                         f"got {text}")
     return value
 
 
 def _payload_arguments(parser: argparse.ArgumentParser, required: bool) -> None:
-    parser.add_argument("--payload-kg", type=_non_negative_float, required=required,
+    parser.add_argument("--payload-kg", type=_payload_mass, required=required,
                         help="mass the platform carries [kg]; its weight acts along -Z")
     parser.add_argument("--payload-com-mm", metavar="X,Y,Z",
                         help="its centre of mass in the platform frame [mm] (default 0,0,0)")
@@ -743,8 +756,8 @@ def build_parser() -> argparse.ArgumentParser:
     rate.add_argument("--limb", help="the limb's name (default: the first limb)")
     rate.add_argument("--solver", default="ipopt", choices=sorted(SOLVERS),
                       help="IK solver (default ipopt)")
-    rate.add_argument("--n", type=_int_in(1), default=10_000,
-                      help="number of random targets (default 10000)")
+    rate.add_argument("--n", type=_int_in(1, MAX_TARGETS), default=10_000,
+                      help=f"number of random targets (default 10000, at most {MAX_TARGETS:,})")
     rate.add_argument("--seed", type=_int_in(0), default=0, help="seed of the targets")
     rate.add_argument("--budget-ms", type=_positive_float, default=50.0,
                       help="ipopt's cold-start time budget per target [ms] (default 50)")
@@ -812,13 +825,21 @@ def _on_sigterm(signum: int, frame: FrameType | None) -> None:
     raise Terminated
 
 
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: Any = None, line: str | None = None) -> None:
+    """A warning as one line on stderr, like the errors (``warnings.showwarning``)."""
+    print(f"{PROG}: warning: {message}", file=sys.stderr)
+
+
 def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
     args = parser.parse_args(argv)
     if args.command is None:
         parser.print_help()
         return 0
     try:
-        return int(args.func(args))
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return int(args.func(args))
     except IKFailedError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 1

@@ -316,8 +316,9 @@ def check_payload_needed(criteria: Sequence[str], has_payload: bool) -> None:
     needing = [c for c in criteria if c in LOAD_CRITERIA]
     if needing and not has_payload:
         raise InvalidParameterError(
-            f"criterion {needing[0]!r} needs a payload (Payload(mass_kg=...), --payload-kg on "
-            "the command line): without one every actuator load is zero")
+            f"criterion {needing[0]!r} needs a payload that loads the platform (a positive "
+            "Payload(mass_kg=...), --payload-kg on the command line): without one every "
+            "actuator load is zero and every scheme ties")
 
 
 def evaluate_criteria(

@@ -74,11 +74,23 @@ def csv_text(rows: Iterable[Mapping[str, Any]], columns: Sequence[str] | None = 
     return buffer.getvalue()
 
 
+def _umask() -> int:
+    """The process's umask (read by setting it and setting it back)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
 def write_atomic(path: str | Path, data: str | bytes) -> Path:
-    """Write ``data`` to ``path`` through a temporary file and a rename."""
+    """Write ``data`` to ``path`` through a temporary file and a rename.
+
+    The file gets the mode the umask gives any new file (0644 under the
+    usual 022), not the private 0600 of a temporary file.
+    """
     file = Path(path)
     fd, temp = tempfile.mkstemp(dir=file.parent, prefix=f".{file.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~_umask())
         with os.fdopen(fd, "wb") as f:
             f.write(data.encode() if isinstance(data, str) else data)
         os.replace(temp, file)
@@ -138,9 +150,7 @@ class ResultFolder:
 
     def __enter__(self) -> ResultFolder:
         temp = Path(tempfile.mkdtemp(dir=self.out.parent, prefix=f".{self.out.name}.incomplete-"))
-        umask = os.umask(0)
-        os.umask(umask)
-        temp.chmod(0o777 & ~umask)  # mkdtemp makes it private; results are ordinary files
+        temp.chmod(0o777 & ~_umask())  # mkdtemp makes it private; results are ordinary files
         (temp / INCOMPLETE).write_text(
             f"This folder is incomplete: a run writing {self.out} was stopped before it ended.\n"
         )

@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray
-from dualarm_opt.checks import positive_int, registered_names, seed_tuple
+from dualarm_opt.checks import registered_names, seed_tuple, worker_count
 from dualarm_opt.criteria import (
     CriteriaResult,
     check_criteria,
@@ -527,6 +527,9 @@ def select_scheme(
         instead of building new ones when the solves run in this process (a
         sweep worker keeps them across its tasks).
     """
+    if not isinstance(trajectory, Trajectory):
+        raise InvalidParameterError(
+            f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
     return select_schemes(
         mechanism, [trajectory], solvers, candidates, seeds=seeds, difference=difference,
         tie_rtol=tie_rtol, solver_options=solver_options, workers=workers, progress=progress,
@@ -560,11 +563,15 @@ def select_schemes(
     if not isinstance(mechanism, Mechanism):
         raise InvalidParameterError(
             f"mechanism must be a Mechanism, got {type(mechanism).__name__}")
-    workers = positive_int("workers", workers)
+    workers = worker_count(workers)
     solvers = check_solver_names(solvers)
     if difference not in DIFFERENCES:
         raise UnknownNameError("difference method", difference, DIFFERENCES)
     trajectories = tuple(trajectories)
+    for trajectory in trajectories:
+        if not isinstance(trajectory, Trajectory):
+            raise InvalidParameterError(
+                f"trajectories must be Trajectory objects, got {type(trajectory).__name__}")
     names = [t.name for t in trajectories]
     if not trajectories or len(set(names)) != len(names):
         raise InvalidInputError("trajectories: at least one, with distinct names")
@@ -578,7 +585,7 @@ def select_schemes(
     criteria = check_criteria(criteria)
     if payload is not None and not isinstance(payload, Payload):
         raise InvalidParameterError(f"payload must be a Payload, got {type(payload).__name__}")
-    check_payload_needed(criteria, payload is not None)
+    check_payload_needed(criteria, payload is not None and not payload.is_zero)
     if weights is not None:
         check_weights(weights, criteria)
     seeds = seed_tuple(seeds)

@@ -43,6 +43,14 @@ CLOSURE_TOL_MM = 1e-3
 CLOSURE_TOL_RAD = 1e-6
 
 
+#: Bounds of a payload: 1,000 t, its centre of mass within 1 km of the platform
+#: centre, an extra wrench within 1e10 N and N m. Beyond them the loads overflow
+#: (1e308 kg gave NaN loads); such values are unit mistakes.
+MAX_PAYLOAD_KG = 1e6
+MAX_PAYLOAD_COM_MM = 1e6
+MAX_PAYLOAD_WRENCH = 1e10
+
+
 @dataclass(frozen=True)
 class Payload:
     """What the platform carries.
@@ -63,18 +71,27 @@ class Payload:
     wrench: tuple[float, ...] = field(default=(0.0,) * 6)
 
     def __post_init__(self) -> None:
-        """Check a finite non-negative mass, 3 COM coordinates and 6 wrench values."""
-        if not (is_real(self.mass_kg) and np.isfinite(self.mass_kg) and self.mass_kg >= 0):
+        """Check a mass in [0, :data:`MAX_PAYLOAD_KG`], 3 COM coordinates and 6 wrench values."""
+        if not (is_real(self.mass_kg) and 0 <= self.mass_kg <= MAX_PAYLOAD_KG):
             raise InvalidParameterError(
-                f"mass_kg must be a finite non-negative mass [kg], got {self.mass_kg!r}")
-        for name, size in (("com_mm", 3), ("wrench", 6)):
+                f"mass_kg must be a mass from 0 to {MAX_PAYLOAD_KG:g} kg, got {self.mass_kg!r}")
+        for name, size, bound, unit in (("com_mm", 3, MAX_PAYLOAD_COM_MM, "mm"),
+                                        ("wrench", 6, MAX_PAYLOAD_WRENCH, "N or N m")):
             values = getattr(self, name)
             try:
                 array = as_array(values, (size,), name)
             except InvalidInputError as exc:
                 raise InvalidParameterError(str(exc)) from exc
+            if np.abs(array).max() > bound:
+                raise InvalidParameterError(f"{name} values must lie within {bound:g} {unit} "
+                                            f"of 0, got {values!r}")
             object.__setattr__(self, name, tuple(array.tolist()))
         object.__setattr__(self, "mass_kg", float(self.mass_kg))
+
+    @property
+    def is_zero(self) -> bool:
+        """Whether the payload loads nothing: no mass and no extra wrench."""
+        return self.mass_kg == 0 and not any(self.wrench)
 
     def wrenches(self, centres_mm: FloatArray, rotations: FloatArray) -> FloatArray:
         """The wrench on the platform at each pose, (moment about the world origin; force), (n, 6).

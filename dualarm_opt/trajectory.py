@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray, as_array, as_rotations
+from dualarm_opt.checks import is_integer, is_real
 from dualarm_opt.exceptions import (
     InputFileError,
     InvalidInputError,
@@ -29,6 +30,9 @@ DEFAULT_SPEED_MM_S = 100.0
 PAPER_POINTS = 91
 #: Fewest points of any trajectory: two forward differences give one acceleration.
 MIN_POINTS = 3
+#: Most points of any trajectory: 100,000 poses (about 2 minutes of exact IK per
+#: limb; the paper's trajectories have 91). More is refused before any array is made.
+MAX_POINTS = 100_000
 
 
 @dataclass(frozen=True)
@@ -56,8 +60,10 @@ class Trajectory:
         """Validate shapes, rotations, speed and distinct consecutive points."""
         c = as_array(self.centres_mm, (-1, 3), "trajectory points")
         _check_min_points(c.shape[0], MIN_POINTS, f"trajectory {self.name!r}")
+        _check_point_count(c.shape[0], f"trajectory {self.name!r}")
         r = as_rotations(self.rotations, c.shape[0], "trajectory rotation")
-        if not (np.isfinite(self.speed_mm_s) and self.speed_mm_s > 0):
+        if not (is_real(self.speed_mm_s) and np.isfinite(self.speed_mm_s)
+                and self.speed_mm_s > 0):
             raise InvalidParameterError(
                 f"path speed must be finite and positive [mm/s], got {self.speed_mm_s}"
             )
@@ -95,6 +101,28 @@ class Trajectory:
         return Trajectory(self.name, self.centres_mm, self.rotations, speed_mm_s)
 
 
+def _builder_points(n_points: object) -> int:
+    """A builder's ``n_points``: an integer in [:data:`MIN_POINTS`, :data:`MAX_POINTS`]."""
+    if not is_integer(n_points):
+        raise InvalidParameterError(f"n_points must be an integer, got {n_points!r}")
+    _check_point_count(int(n_points), "n_points")
+    if n_points < MIN_POINTS:
+        raise InvalidParameterError(f"n_points must be >= {MIN_POINTS}, got {n_points}")
+    return int(n_points)
+
+
+def _check_point_count(n: int, what: str) -> None:
+    if n > MAX_POINTS:
+        raise InvalidParameterError(f"{what}: {n} points; at most {MAX_POINTS:,} are accepted")
+
+
+def _finite(name: str, value: object, unit: str) -> float:
+    """``value`` as a finite float [``unit``], or an error naming ``name``."""
+    if not (is_real(value) and np.isfinite(float(value))):
+        raise InvalidParameterError(f"{name} must be a finite number [{unit}], got {value!r}")
+    return float(value)
+
+
 def _constant_rotations(n: int, rotation: ArrayLike | None) -> FloatArray:
     r = np.eye(3) if rotation is None else as_array(rotation, (3, 3), "rotation")
     return np.repeat(r[None], n, axis=0)
@@ -130,11 +158,13 @@ def arc(
     name
         Trajectory name.
     """
-    if n_points < 3:
-        raise InvalidParameterError(f"n_points must be >= 3, got {n_points}")
-    cx, cy = centre_mm
-    radius = float(np.hypot(start_mm[0] - cx, start_mm[1] - cy))
-    phase = float(np.arctan2(start_mm[1] - cy, start_mm[0] - cx))
+    n_points = _builder_points(n_points)
+    cx, cy = as_array(centre_mm, (2,), "centre_mm")
+    sx, sy = as_array(start_mm, (2,), "start_mm")
+    angle_rad = _finite("angle_rad", angle_rad, "rad")
+    z_mm = _finite("z_mm", z_mm, "mm")
+    radius = float(np.hypot(sx - cx, sy - cy))
+    phase = float(np.arctan2(sy - cy, sx - cx))
     s = phase + np.linspace(0.0, angle_rad, n_points)
     centres = np.column_stack(
         [cx + radius * np.cos(s), cy + radius * np.sin(s), np.full(n_points, z_mm)]
@@ -152,8 +182,7 @@ def line(
     name: str = "line",
 ) -> Trajectory:
     """Straight segment of the platform centre from ``start_mm`` to ``end_mm`` [mm]."""
-    if n_points < 3:
-        raise InvalidParameterError(f"n_points must be >= 3, got {n_points}")
+    n_points = _builder_points(n_points)
     a = as_array(start_mm, (3,), "start_mm")
     b = as_array(end_mm, (3,), "end_mm")
     centres = a + np.linspace(0.0, 1.0, n_points)[:, None] * (b - a)

@@ -35,11 +35,17 @@ from dualarm_opt import (
     solve_trajectory,
 )
 from dualarm_opt.cli import main
+from dualarm_opt.solvers.solve_rate import measure_solve_rate
+from dualarm_opt.statics import Payload
+from dualarm_opt.sweep import load_sweep_spec, run_sweep
+from dualarm_opt.trajectory import arc
 from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
 from dualarm_opt.mechanism import Mechanism
 
 ZERO_CONFIGURATION = json.dumps({"q": [0] * 14})
 THREE_POINTS = "x,y,z\n3000,400,0\n2990,450,0\n2980,500,0\n"
+SWEEP = ('mechanism = "paper"\ntrajectories = ["z0"]\nsolvers = ["ipopt"]\nseeds = [0]\n'
+         'criteria = ["q_paper"]\n')
 
 
 def cli(capsys, argv: list[str]) -> tuple[int, str, str]:
@@ -95,6 +101,41 @@ BAD_CLI = [
     ("paper-foreign-folder", {"r/notes.txt": b"mine"}, ["paper", "--out", "{tmp}/r"],
      "does not write"),
     ("paper-out-is-file", {"r": b""}, ["paper", "--out", "{tmp}/r"], "a file of that name"),
+    ("sweep-workers-10000", {"s.toml": SWEEP.encode()},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o", "--workers", "10000"],
+     "workers must be at most"),
+    ("sweep-100000-axis-values", {"s.toml": (SWEEP + "[axes]\nl3_mm = [" + ", ".join(
+        str(200.0 + k / 1000) for k in range(100_000)) + "]\n").encode()},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "at most 10,000"),
+    ("sweep-10000-squared-tasks", {"s.toml": (SWEEP + "[axes]\n"
+                                             "l3_mm = { start = 200, stop = 300, num = 10000 }\n"
+                                             "l2_mm = { start = 150, stop = 200, num = 10000 }\n"
+                                             ).encode()},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "100,000,000 tasks; at most 10,000"),
+    ("sweep-arc-1e9-points", {"s.toml": SWEEP.replace(
+        'trajectories = ["z0"]',
+        'trajectories = [{ builder = "arc", n_points = 1000000000 }]').encode()},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "at most 100,000"),
+    ("sweep-arc-angle-text", {"s.toml": SWEEP.replace(
+        'trajectories = ["z0"]', 'trajectories = [{ builder = "arc", angle_rad = "x" }]').encode()},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "trajectories[0]: angle_rad must be a finite"),
+    ("sweep-negative-particles", {"s.toml": SWEEP.replace('["ipopt"]', '["pso"]').encode()
+                                  + b"[solver_options.pso]\nn_particles = -5\n"},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "solver_options.pso: n_particles must be"),
+    ("sweep-length-1e308", {"s.toml": (SWEEP + "[axes]\nl3_mm = [1e308]\n").encode()},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "l3_mm must lie within 1e+06 mm"),
+    ("sweep-payload-key-named", {"s.toml": SWEEP.replace("criteria", "payload_kg = -1.0\ncriteria")
+                                 .encode()},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "payload_kg must be a mass"),
+    ("sweep-zero-payload-on-axis", {"s.toml": SWEEP.replace('["q_paper"]', '["peak_torque"]')
+                                    .encode() + b"[axes]\npayload_kg = [0.0, 10.0]\n"},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "payload_kg: criterion 'peak_torque' needs"),
+    ("sweep-spec-is-folder", {"s.toml/x": b""}, ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"],
+     "is a folder"),
+    ("statics-payload-1e308", {}, ["statics", "--payload-kg", "1e308"], "mass from 0 to"),
+    ("select-zero-payload", {}, ["select", "--solvers", "ipopt", "--criteria", "peak_torque",
+                                 "--payload-kg", "0"], "needs a payload that loads"),
+    ("solve-rate-1e9", {}, ["solve-rate", "--n", "1000000000"], "between 1 and 1000000"),
 ]
 
 
@@ -202,10 +243,24 @@ def _api_cases(robot: Mechanism):
         ("'bar'", lambda: select_scheme(robot, trajectory, ("ipopt",),
                                         solver_options={"ipopt": {"bar": 1}})),
         ("per-limb", lambda: dualarm_opt.enumerate_schemes(robot, np.zeros(14), per_limb=5)),
+        ("trajectory must be a Trajectory", lambda: select_scheme(robot, None, ("ipopt",))),
+        ("path must be the path", lambda: load_sweep_spec(None)),
+        ("spec must be", lambda: run_sweep(3.0)),
+        ("at most 100,000", lambda: arc(n_points=10**9)),
+        ("angle_rad", lambda: arc(angle_rad="x")),
+        ("n_particles must be at most", lambda: make_limb_solvers("pso", robot,
+                                                                  n_particles=10**9)),
+        ("workers must be at most", lambda: select_scheme(robot, trajectory, ("ipopt",),
+                                                          workers=10_000)),
+        ("mass_kg", lambda: Payload(mass_kg=1e308)),
+        ("com_mm", lambda: Payload(mass_kg=1.0, com_mm=(1e308, 0, 0))),
+        ("needs a payload that loads", lambda: select_scheme(
+            robot, trajectory, ("ipopt",), criteria=("peak_torque",), payload=Payload())),
+        ("n must be at most", lambda: measure_solve_rate(robot, lambda m: solver, n=10**9)),
     ]
 
 
-@pytest.mark.parametrize("index", range(24))
+@pytest.mark.parametrize("index", range(35))
 def test_api_bad_arguments_raise_library_errors(paper, index) -> None:
     word, call = _api_cases(paper)[index]
     with pytest.raises(DualArmOptError, match=word):
@@ -213,7 +268,7 @@ def test_api_bad_arguments_raise_library_errors(paper, index) -> None:
 
 
 def test_api_case_count(paper) -> None:
-    assert len(_api_cases(paper)) == 24
+    assert len(_api_cases(paper)) == 35
 
 
 def test_numpy_lengths_and_list_limits_are_accepted() -> None:

@@ -113,3 +113,17 @@ def test_stop_signal_exits_quickly_and_writes_nothing(tmp_path, sig, code, line)
     assert err.strip().splitlines()[-1] == line
     assert "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o077, 0o002])
+def test_written_files_get_the_mode_of_the_umask(tmp_path, umask) -> None:
+    previous = os.umask(umask)
+    try:
+        path = write_atomic(tmp_path / "q.csv", "a,b\n")
+        with ResultFolder(tmp_path / "r", ["x.csv"]) as folder:
+            write_atomic(folder.path("x.csv"), "1\n")
+    finally:
+        os.umask(previous)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~umask
+    assert (tmp_path / "r" / "x.csv").stat().st_mode & 0o777 == 0o666 & ~umask
+    assert (tmp_path / "r").stat().st_mode & 0o777 == 0o777 & ~umask

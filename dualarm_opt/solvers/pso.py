@@ -39,6 +39,10 @@ from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 #: Entries of R in the paper's objective: R22, R32, R33 (1-based) as row-major indices.
 PAPER_ROTATION_ENTRIES = (4, 7, 8)
 OBJECTIVES = {"paper": PAPER_ROTATION_ENTRIES, "full-pose": tuple(range(9))}
+#: Largest swarm and iteration count accepted: a swarm of 100,000 particles takes
+#: about 0.1 GB per limb solver and 100,000 iterations about an hour per point.
+MAX_PARTICLES = 100_000
+MAX_ITERATIONS = 100_000
 
 
 _LOGGING_CONFIG = Path(__file__).with_name("pyswarms_logging.yaml")
@@ -150,8 +154,9 @@ class PsoSolver(IKSolver):
         super().__init__(robot, **tolerances)
         self.objective = objective
         self.alpha = positive_float("alpha", alpha)
-        self.n_particles = positive_int("n_particles", n_particles, minimum=2)
-        self.iterations = positive_int("iterations", iterations)
+        self.n_particles = positive_int("n_particles", n_particles, minimum=2,
+                                        maximum=MAX_PARTICLES)
+        self.iterations = positive_int("iterations", iterations, maximum=MAX_ITERATIONS)
         self.ftol = positive_float("ftol", ftol, allow_zero=True)
         self.ftol_iter = positive_int("ftol_iter", ftol_iter)
         self.coefficients = {"w": positive_float("w", w, allow_zero=True),

@@ -25,6 +25,10 @@ from dualarm_opt.rotations import rotvecs_from_matrices
 from dualarm_opt.solvers.base import IKSolver
 from dualarm_opt.solvers.restarts import sampling_bounds
 
+#: Most random targets of one measurement: a million (about 20 minutes of
+#: cold-start ipopt and 0.2 GB of results); more is refused before any is drawn.
+MAX_TARGETS = 1_000_000
+
 
 @dataclass(frozen=True)
 class SolveRate:
@@ -138,7 +142,7 @@ def measure_solve_rate(
     progress
         Called with the index of each solved target.
     """
-    n = positive_int("n", n)
+    n = positive_int("n", n, maximum=MAX_TARGETS)
     seed = positive_int("seed", seed, minimum=0)
     model = LimbModel(mechanism, limb_index(mechanism, limb))
     solver = make(model)
