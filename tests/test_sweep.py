@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -202,7 +203,7 @@ def test_an_interrupted_sweep_resumes_with_only_the_missing_tasks(
      "unknown criterion 'cost'"),
     (SPEC.replace("payload_kg = 20.0\n", ""), "'peak_torque' needs a payload"),
     (SPEC.replace('trajectories = ["z0"]', 'trajectories = ["z5"]'), "unknown trajectory"),
-    (SPEC.replace("num = 2", "num = 0"), "num must be a positive integer"),
+    (SPEC.replace("num = 2", "num = 0"), "num must be an integer from 1 to 10,000"),
 ])
 def test_bad_specs_are_one_line_before_any_task(capsys, tmp_path, text, message) -> None:
     spec = tmp_path / "bad.toml"
@@ -241,3 +242,85 @@ def test_a_failing_task_is_recorded_and_the_sweep_goes_on(cluster, tmp_path) -> 
     assert status[300.0][0] == "failed" and "IKFailedError" in status[300.0][1]
     table = pq.read_table(tmp_path / "sweep" / "results.parquet")
     assert table.num_rows == 26 + 1  # the failed task: one row without a candidate
+
+
+def _copy_of(sweep, tmp_path) -> Path:
+    out = tmp_path / "copy"
+    shutil.copytree(sweep.out_dir, out)
+    return out
+
+
+def test_resume_reruns_damaged_task_files_and_rebuilds_a_damaged_summary(
+        capsys, cluster, spec_file, local_sweep, tmp_path) -> None:
+    out = _copy_of(local_sweep, tmp_path)
+    parts = sorted((out / "tasks").glob("*.parquet"))
+    parts[0].write_bytes(parts[0].read_bytes()[:100])  # truncated
+    parts[1].write_bytes(b"")  # emptied
+    (out / "summary.csv").write_bytes(b"\xff\xfe not UTF-8 \x80\n")
+    code = main(["sweep", str(spec_file), "--out", str(out), "--resume", "--scheduler",
+                 cluster])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    warned = captured.err.strip().splitlines()
+    assert len(warned) == 2 and all("is damaged" in w and "runs again" in w for w in warned)
+    assert {parts[0].name, parts[1].name} == {Path(w.split()[2]).name for w in warned}
+    assert "2 run now, 2 found done" in captured.out
+    with open(out / "summary.csv", newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    with open(local_sweep.out_dir / "summary.csv", newline="", encoding="utf-8") as f:
+        assert _stable(rows) == _stable(list(csv.DictReader(f)))
+
+
+def test_resume_with_another_spec_is_refused_and_changes_nothing(
+        capsys, spec_file, local_sweep, tmp_path) -> None:
+    out = _copy_of(local_sweep, tmp_path)
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    other = tmp_path / "other.toml"
+    other.write_text(SPEC.replace("payload_kg = 20.0", "payload_kg = 21.0"))
+    code = main(["sweep", str(other), "--out", str(out), "--resume"])
+    err = capsys.readouterr().err
+    assert code == 2 and "holds another sweep" in err and len(err.strip().splitlines()) == 1
+    assert {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+def test_sweep_files_have_the_mode_the_umask_gives(local_sweep) -> None:
+    umask = os.umask(0)
+    os.umask(umask)
+    files = [p for p in local_sweep.out_dir.rglob("*") if p.is_file()]
+    assert len(files) > 6
+    assert {oct(p.stat().st_mode & 0o777) for p in files} == {oct(0o666 & ~umask)}
+
+
+LONG_SPEC = SPEC.replace("l3_mm = [200.0, 300.0]", "l3_mm = { start = 200.0, stop = 300.0, "
+                                                   "num = 10 }")
+
+
+def _started_sweep(tmp_path) -> tuple[subprocess.Popen, Path]:
+    """A 20-task sweep on 2 local workers in a process group of its own, once a task is stored."""
+    spec = tmp_path / "long.toml"
+    spec.write_text(LONG_SPEC)
+    out = tmp_path / "sweep"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "dualarm_opt.cli", "sweep", str(spec), "--out", str(out),
+         "--workers", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not list((out / "tasks").glob("*.parquet")):
+        assert process.poll() is None and time.monotonic() < deadline
+        time.sleep(0.1)
+    return process, out
+
+
+@pytest.mark.parametrize(("group", "sig", "code", "line"), [
+    (True, signal.SIGINT, 130, "dualarm-opt: interrupted"),
+    (False, signal.SIGTERM, 143, "dualarm-opt: terminated"),
+])
+def test_a_stopped_sweep_says_one_line_and_resumes(tmp_path, group, sig, code, line) -> None:
+    process, out = _started_sweep(tmp_path)
+    (os.killpg if group else os.kill)(process.pid, sig)  # Ctrl-C reaches the whole group
+    _, err = process.communicate(timeout=30)
+    assert process.returncode == code
+    assert err.decode().strip().splitlines() == [line]
+    stored = {p.stem for p in (out / "tasks").glob("*.parquet")}
+    resumed = run_sweep(tmp_path / "long.toml", out, workers=2, resume=True)
+    assert resumed.n_run == 20 - len(stored) and resumed.n_failed == 0

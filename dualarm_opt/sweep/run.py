@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dualarm_opt.checks import positive_int
+from dualarm_opt.checks import max_workers, worker_count
 from dualarm_opt.exceptions import DualArmOptError, InvalidParameterError
 from dualarm_opt.outputs import write_atomic
 from dualarm_opt.sweep.maps import map_figures
@@ -45,6 +45,7 @@ LOCAL_CLUSTER_CONFIG = {
                                             "OPENBLAS_NUM_THREADS": 1},
     "distributed.worker.profile.enabled": False,
     "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.preload": ["dualarm_opt.sweep.task"],  # workers leave Ctrl-C to us
 }
 
 
@@ -96,9 +97,7 @@ def connect(client: Any = None, scheduler: str | None = None,
     Only what this function started is stopped at the end: a local cluster is
     shut down, a cluster given by address is left running.
     """
-    if (client is not None or scheduler is not None) and workers is not None:
-        raise InvalidParameterError("workers sets the local cluster's size; a cluster given by "
-                                    "client or scheduler address has its own workers")
+    n = _local_workers(client, scheduler, workers)
     if client is not None:
         yield client
         return
@@ -116,7 +115,6 @@ def connect(client: Any = None, scheduler: str | None = None,
         finally:
             connected.close()
         return
-    n = positive_int("workers", workers if workers is not None else os.cpu_count() or 1)
     with dask.config.set(LOCAL_CLUSTER_CONFIG):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=":0", silence_logs=logging.CRITICAL)
@@ -126,6 +124,15 @@ def connect(client: Any = None, scheduler: str | None = None,
     finally:
         local.close()
         cluster.close()
+
+
+def _local_workers(client: Any, scheduler: str | None, workers: int | None) -> int:
+    """The local cluster's size (checked), or an error when a cluster is given as well."""
+    if (client is not None or scheduler is not None) and workers is not None:
+        raise InvalidParameterError("workers sets the local cluster's size; a cluster given by "
+                                    "client or scheduler address has its own workers")
+    return worker_count(workers if workers is not None else
+                        min(max_workers(), os.cpu_count() or 1))
 
 
 def _lost(task: Task, exc: BaseException) -> TaskResult:
@@ -167,6 +174,10 @@ def run_sweep(
         Called once with the number of tasks and of those to run, before any runs.
     """
     start = time.perf_counter()
+    _local_workers(client, scheduler, workers)  # before anything is read or started
+    if not isinstance(spec, SweepSpec | str | Path):
+        raise InvalidParameterError(f"spec must be a SweepSpec or the path of a spec file, got "
+                                    f"{type(spec).__name__}")
     spec = spec if isinstance(spec, SweepSpec) else load_sweep_spec(spec)
     tasks = spec.tasks()
     store = SweepStore(out_dir, spec, resume=resume)

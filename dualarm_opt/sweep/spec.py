@@ -39,6 +39,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -52,10 +53,11 @@ from dualarm_opt.criteria import check_criteria, check_payload_needed, check_wei
 from dualarm_opt.exceptions import DualArmOptError, InvalidInputError
 from dualarm_opt.files import read_text
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, build_mechanism
+from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.parameters import check_parameters
 from dualarm_opt.metrics import DIFFERENCES
 from dualarm_opt.selection import DEFAULT_TIE_RTOL, STOCHASTIC_SOLVERS, check_solver_names
-from dualarm_opt.solvers import check_solver_options
+from dualarm_opt.solvers import check_solver_options, make_solver
 from dualarm_opt.statics import Payload
 from dualarm_opt.trajectory import Trajectory, arc, get_trajectory, line
 
@@ -70,6 +72,10 @@ OPTIONAL_KEYS = ("axes", "parameters", "payload_kg", "payload_com_mm", "weights"
                  "difference", "solver_options")
 #: An axis that is not a mechanism parameter.
 PAYLOAD_AXIS = "payload_kg"
+#: Most tasks a spec may expand to, and most values on one axis. A sweep is
+#: checked against both before any task is made: 10,000 tasks of the paper robot
+#: with ipopt take about 3 hours on 2 cores.
+MAX_TASKS = 10_000
 #: Trajectory builders of a spec's trajectory tables.
 BUILDERS: dict[str, Callable[..., Trajectory]] = {"arc": arc, "line": line}
 
@@ -202,8 +208,18 @@ class SweepSpec:
         return [tuple(zip(names, values, strict=True))
                 for values in itertools.product(*(v for _, v in self.axes))]
 
+    @property
+    def n_tasks(self) -> int:
+        """How many tasks :meth:`tasks` makes, counted without making them."""
+        designs = math.prod(len(values) for _, values in self.axes)
+        runs = sum(len(self.seeds) if s in STOCHASTIC_SOLVERS else 1 for s in self.solvers)
+        return designs * len(self.trajectories) * runs
+
     def tasks(self) -> list[Task]:
         """Every task: designs x trajectories x solvers x seeds, in that nesting order."""
+        if self.n_tasks > MAX_TASKS:
+            raise SweepSpecError(f"{self.source or 'sweep spec'}: {self.n_tasks:,} tasks; at "
+                                 f"most {MAX_TASKS:,} are accepted (split the sweep)")
         digest = _file_digest(self.mechanism)
         tasks: list[Task] = []
         for design in self.designs():
@@ -261,8 +277,12 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
 
     Everything is checked here, before any task runs: unknown or missing
     keys, empty axes, unknown mechanism parameters, solver, criterion and
-    trajectory names, and that the first design's mechanism builds.
+    trajectory names, sizes (:data:`MAX_TASKS`), and that the first design's
+    mechanism builds and takes every solver's options.
     """
+    if not isinstance(path, str | Path):
+        raise SweepSpecError(f"path must be the path of a sweep spec file (TOML), got "
+                             f"{type(path).__name__}")
     file = Path(path)
     try:
         data = tomllib.loads(read_text(file, "sweep spec"))
@@ -300,11 +320,14 @@ def sweep_spec(data: Mapping[str, Any], folder: Path, source: str = "") -> Sweep
         check_solver_options(name, _table(table, f"solver_options.{name}", where))
     payload_kg = data.get("payload_kg")
     if payload_kg is not None:
-        Payload(mass_kg=payload_kg)  # checks the value
+        _payload(where, "payload_kg", mass_kg=payload_kg)
     com = data.get("payload_com_mm", [0.0, 0.0, 0.0])
-    x, y, z = Payload(com_mm=com).com_mm
-    has_payload = payload_kg is not None or PAYLOAD_AXIS in dict(axes)
-    check_payload_needed(criteria, has_payload)
+    x, y, z = _payload(where, "payload_com_mm", com_mm=com).com_mm
+    masses = dict(axes).get(PAYLOAD_AXIS, (payload_kg or 0.0,))
+    try:
+        check_payload_needed(criteria, min(masses) > 0)
+    except DualArmOptError as exc:
+        raise SweepSpecError(f"{where}: payload_kg: {exc}") from None
     weights = data.get("weights")
     if weights is not None:
         check_weights(_table(weights, "weights", where), criteria)
@@ -328,8 +351,28 @@ def sweep_spec(data: Mapping[str, Any], folder: Path, source: str = "") -> Sweep
                      criteria, None if payload_kg is None else float(payload_kg), (x, y, z),
                      dict(weights) if weights is not None else None, float(tie_rtol),
                      difference, {k: dict(v) for k, v in options.items()})
-    spec.tasks()[0].mechanism.build()  # the first design builds (a file's URDFs load)
+    _check_first_design(spec, where)
     return spec
+
+
+def _check_first_design(spec: SweepSpec, where: str) -> None:
+    """The first design builds (a file's URDFs load) and takes every solver's options."""
+    mechanism = spec.tasks()[0].mechanism.build()
+    for name in spec.solvers:
+        options = dict((spec.solver_options or {}).get(name, {}))
+        try:
+            make_solver(name, LimbModel(mechanism, 0), **options)
+        except DualArmOptError as exc:
+            raise SweepSpecError(f"{where}: solver_options.{name}: {exc}") from None
+
+
+def _payload(where: str, key: str, **values: Any) -> Payload:
+    """A :class:`Payload` of ``values``, its errors naming the spec's ``key``."""
+    try:
+        return Payload(**values)
+    except DualArmOptError as exc:
+        message = str(exc).replace("mass_kg", key).replace("com_mm", key)
+        raise SweepSpecError(f"{where}: {message}") from None
 
 
 def _mechanism(value: Any, folder: Path, where: str) -> str:
@@ -383,7 +426,7 @@ def _axes(table: Any, mechanism: str, fixed: Mapping[str, float],
             raise SweepSpecError(f"{where}: axes.{name} is also fixed in [parameters]")
         if name == PAYLOAD_AXIS:
             for v in values:
-                Payload(mass_kg=v)
+                _payload(where, f"axes.{PAYLOAD_AXIS}", mass_kg=v)
         else:
             for v in values:
                 check_parameters(mechanism, {name: v})
@@ -397,14 +440,18 @@ def _axis_values(value: Any, where: str) -> tuple[float, ...]:
         if unknown or set(value) != {"start", "stop", "num"}:
             raise SweepSpecError(f"{where}: a range needs exactly the keys start, stop, num")
         num = value["num"]
-        if not isinstance(num, int) or isinstance(num, bool) or num < 1:
-            raise SweepSpecError(f"{where}: num must be a positive integer, got {num!r}")
+        if not isinstance(num, int) or isinstance(num, bool) or not 1 <= num <= MAX_TASKS:
+            raise SweepSpecError(f"{where}: num must be an integer from 1 to {MAX_TASKS:,}, "
+                                 f"got {num!r}")
         if not all(is_real(value[k]) and np.isfinite(value[k]) for k in ("start", "stop")):
             raise SweepSpecError(f"{where}: start and stop must be finite numbers")
         return tuple(np.linspace(float(value["start"]), float(value["stop"]), num).tolist())
     if not isinstance(value, list) or not value:
         raise SweepSpecError(f"{where}: an axis needs a non-empty list of values or a range "
                              "{ start, stop, num }")
+    if len(value) > MAX_TASKS:
+        raise SweepSpecError(f"{where}: {len(value):,} values; at most {MAX_TASKS:,} tasks are "
+                             "accepted")
     if not all(is_real(v) and np.isfinite(v) for v in value):
         raise SweepSpecError(f"{where}: every value must be a finite number")
     if len(set(value)) != len(value):
@@ -423,6 +470,8 @@ def _trajectory(value: Any, folder: Path, min_points: int, where: str) -> Trajec
     try:
         built = BUILDERS[value["builder"]](**arguments)
     except TypeError as exc:
+        raise SweepSpecError(f"{where}: {exc}") from None
+    except DualArmOptError as exc:
         raise SweepSpecError(f"{where}: {exc}") from None
     if built.n_points < min_points:
         raise SweepSpecError(f"{where}: {built.n_points} points; at least {min_points} needed")

@@ -10,6 +10,13 @@ Layout of ``DIR``:
 - ``results.parquet``: one row per task and candidate (a failed task: one
   row with empty candidate columns), gathered from ``tasks/`` at the end.
 - ``spec.toml``: a copy of the spec, when it came from a file.
+- ``sweep.json``: the fingerprint of the spec's tasks, so that ``--resume``
+  refuses a folder that holds another spec's sweep.
+
+On ``--resume`` a damaged ``tasks/*.parquet`` (truncated, emptied, not
+Parquet) is removed and its task runs again, with a
+:class:`SweepStoreWarning` saying so; a damaged ``summary.csv`` (not UTF-8, a
+wrong header) is rebuilt from ``tasks/``.
 
 Columns of ``results.parquet``: ``task`` (key), ``index``, one per axis (named
 as in the spec), ``trajectory``, ``solver``, ``seed``, ``status`` (``ok`` or
@@ -27,8 +34,11 @@ Columns of ``summary.csv``: one per axis, ``trajectory``, ``solver``,
 
 from __future__ import annotations
 
+import hashlib
+import json
 import os
 import shutil
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -44,6 +54,16 @@ from dualarm_opt.sweep.task import TaskResult, best_by_criterion
 TASKS = "tasks"
 SUMMARY = "summary.csv"
 RESULTS = "results.parquet"
+FINGERPRINT = "sweep.json"
+
+
+class SweepStoreWarning(UserWarning):
+    """A stored result was damaged and its task runs again."""
+
+
+def spec_fingerprint(spec: SweepSpec) -> str:
+    """A hash of every task key of ``spec``, in order: equal for equal sweeps."""
+    return hashlib.sha256(" ".join(t.key for t in spec.tasks()).encode()).hexdigest()
 
 
 def results_schema(spec: SweepSpec) -> pa.Schema:
@@ -97,6 +117,14 @@ def summary_rows(rows: Sequence[dict[str, Any]], spec: SweepSpec) -> list[dict[s
     return out
 
 
+def _is_utf8_with_header(data: bytes, header: bytes) -> bool:
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError:
+        return False
+    return data.startswith(header)
+
+
 class SweepStore:
     """The output folder of one sweep (see the module docstring).
 
@@ -113,7 +141,7 @@ class SweepStore:
         if self.out.exists() and not self.out.is_dir():
             raise OutputPathError(f"cannot write the sweep into {self.out}: it is a file")
         present = set(p.name for p in self.out.iterdir()) if self.out.is_dir() else set()
-        ours = {TASKS, SUMMARY, RESULTS, "spec.toml"}
+        ours = {TASKS, SUMMARY, RESULTS, "spec.toml", FINGERPRINT}
         if present - ours and not (present & ours):
             raise OutputPathError(f"{self.out} holds other files; choose an empty or new "
                                   "folder for the sweep")
@@ -124,6 +152,21 @@ class SweepStore:
         if not os.access(existing, os.W_OK):
             raise OutputPathError(f"cannot write the sweep into {self.out}: {existing} is not "
                                   "writable")
+        self.fingerprint = spec_fingerprint(spec)
+        if TASKS in present:
+            self._check_same_spec()
+
+    def _check_same_spec(self) -> None:
+        """Refuse to resume a folder whose sweep is not this spec's."""
+        try:
+            stored = json.loads((self.out / FINGERPRINT).read_text(encoding="utf-8"))
+            same = stored["fingerprint"] == self.fingerprint
+        except (OSError, ValueError, KeyError, TypeError):
+            same = False
+        if not same:
+            raise OutputPathError(
+                f"{self.out} holds another sweep: its tasks are not those of "
+                f"{self.spec.source or 'this spec'}; choose another folder to run this one")
 
     def create(self) -> None:
         """Create the folder, copy the spec and start the summary (if not there yet)."""
@@ -132,17 +175,51 @@ class SweepStore:
             (self.out / TASKS).mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise OutputPathError(f"cannot create {self.out / TASKS}: {exc.strerror}") from None
+        if not (self.out / FINGERPRINT).exists():
+            write_atomic(self.out / FINGERPRINT,
+                         json.dumps({"fingerprint": self.fingerprint,
+                                     "n_tasks": spec.n_tasks}, indent=2) + "\n")
         if spec.source and not (self.out / "spec.toml").exists():
             shutil.copyfile(spec.source, self.out / "spec.toml")
         summary = self.out / SUMMARY
-        header = csv_text([], self.columns)
-        if not summary.exists() or not summary.read_text(encoding="utf-8").startswith(header):
-            write_atomic(summary, header)  # rebuilt from tasks/ at the end
+        header = csv_text([], self.columns).encode()
+        if not summary.is_file() or not _is_utf8_with_header(summary.read_bytes(), header):
+            self._rebuild_summary()
+
+    def _rebuild_summary(self) -> None:
+        """The summary of every stored task (the rest is appended as it arrives)."""
+        lines = [line for part in sorted((self.out / TASKS).glob("*.parquet"))
+                 for line in summary_rows(pq.read_table(part, schema=self.schema).to_pylist(),
+                                          self.spec)]
+        write_atomic(self.out / SUMMARY, csv_text(lines, self.columns))
 
     def done(self) -> set[str]:
-        """Keys of the tasks whose results are stored."""
+        """Keys of the tasks whose results are stored.
+
+        A stored file that cannot be read back whole is removed, with a
+        :class:`SweepStoreWarning`, so that its task runs again.
+        """
         folder = self.out / TASKS
-        return {p.stem for p in folder.glob("*.parquet")} if folder.is_dir() else set()
+        keys = set()
+        for part in sorted(folder.glob("*.parquet")) if folder.is_dir() else ():
+            problem = self._damage(part)
+            if problem is None:
+                keys.add(part.stem)
+                continue
+            part.unlink()
+            warnings.warn(f"{part} is damaged ({problem}); its task runs again",
+                          SweepStoreWarning, stacklevel=2)
+        return keys
+
+    def _damage(self, part: Path) -> str | None:
+        """Why the stored task file ``part`` cannot be used, or None."""
+        try:
+            table = pq.read_table(part, schema=self.schema)
+        except (OSError, pa.ArrowException) as exc:
+            return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        if table.num_rows == 0 or table["task"][0].as_py() != part.stem:
+            return "it holds no rows of its task"
+        return None
 
     def add(self, result: TaskResult) -> list[dict[str, Any]]:
         """Store one task's result (its Parquet file, then its summary lines); return its rows."""
