@@ -35,12 +35,12 @@ from dualarm_opt import (
     solve_trajectory,
 )
 from dualarm_opt.cli import main
+from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
+from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.solvers.solve_rate import measure_solve_rate
 from dualarm_opt.statics import Payload
 from dualarm_opt.sweep import load_sweep_spec, run_sweep
 from dualarm_opt.trajectory import arc
-from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
-from dualarm_opt.mechanism import Mechanism
 
 ZERO_CONFIGURATION = json.dumps({"q": [0] * 14})
 THREE_POINTS = "x,y,z\n3000,400,0\n2990,450,0\n2980,500,0\n"
