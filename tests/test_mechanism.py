@@ -368,3 +368,81 @@ def test_frame_jacobian_equals_the_derivative_of_the_tip_pose(name) -> None:
         for x in rng.uniform(model.lower_limits_rad, model.upper_limits_rad, (10, q.numel())):
             for ours, reference in zip(model.jacobian_function(x), derived(x), strict=True):
                 np.testing.assert_allclose(np.asarray(ours), np.asarray(reference), atol=1e-9)
+
+
+PANDA_URDF = (DATA / "panda_arm.urdf").read_text()
+PANDA_TOML = (DATA / "dual_panda.toml").read_text()
+
+
+def write_panda(tmp_path: Path, urdf: str = PANDA_URDF, toml: str = PANDA_TOML) -> Path:
+    """The dual Panda's mechanism file and a (modified) copy of its URDF in ``tmp_path``."""
+    (tmp_path / "panda_arm.urdf").write_text(urdf)
+    path = tmp_path / "dual_panda.toml"
+    path.write_text(toml)
+    return path
+
+
+def extra_joint(name: str, parent: str, child: str) -> str:
+    """A Panda URDF with one more fixed joint from ``parent`` to ``child``."""
+    joint = (f'  <joint name="{name}" type="fixed"><parent link="{parent}"/>'
+             f'<child link="{child}"/></joint>\n')
+    return PANDA_URDF.replace("</robot>", joint + "</robot>")
+
+
+def assert_one_line_file_error(capsys, path: Path, *words: str) -> str:
+    """Loading ``path`` raises one line naming the URDF file and ``words``; the CLI exits 2."""
+    with pytest.raises(MechanismFileError) as info:
+        load_mechanism(path)
+    message = str(info.value)
+    assert "\n" not in message and str(path.parent / "panda_arm.urdf") in message
+    for word in words:
+        assert word in message
+    assert main(["schemes", "--mechanism", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+    return message
+
+
+NOT_A_TREE = [
+    # The chain's own tip back to its base: today's report (issue 19), once accepted as valid.
+    ("tip-to-base", extra_joint("loop_back", "panda_link8", "panda_link0"),
+     ("'loop_back'", "loop of 9 joints", "must form a tree")),
+    # A second way into link 3 (from link 5): a loop through links 3, 4, 5.
+    ("inner-loop", extra_joint("shortcut", "panda_link5", "panda_link3"),
+     ("'shortcut'", "second parent joint", "'panda_joint3'", "must form a tree")),
+    ("self-loop", extra_joint("self", "panda_link8", "panda_link8"),
+     ("'self'", "second parent joint", "'panda_joint8'")),
+    ("unknown-link", extra_joint("dangling", "panda_link8", "hand"),
+     ("'dangling'", "child link 'hand' is not a link")),
+    ("link-twice", PANDA_URDF.replace('<link name="panda_link3"/>',
+                                      '<link name="panda_link3"/><link name="panda_link3"/>'),
+     ("link 'panda_link3' is defined twice",)),
+    ("joint-twice", PANDA_URDF.replace('name="panda_joint3"', 'name="panda_joint2"'),
+     ("joint 'panda_joint2' is defined twice",)),
+]
+
+
+@pytest.mark.parametrize(("urdf", "words"), [c[1:] for c in NOT_A_TREE],
+                         ids=[c[0] for c in NOT_A_TREE])
+def test_a_urdf_whose_links_do_not_form_a_tree_is_refused(capsys, tmp_path, urdf, words) -> None:
+    assert_one_line_file_error(capsys, write_panda(tmp_path, urdf), *words)
+
+
+def test_a_loop_of_joints_without_a_second_parent_is_found() -> None:
+    """A loop where no link has two parents: every link of the loop has exactly one parent."""
+    import types
+
+    from dualarm_opt.mechanism.urdf import _check_tree
+
+    def joint(name: str, parent: str, child: str) -> types.SimpleNamespace:
+        return types.SimpleNamespace(name=name, parent=parent, child=child)
+
+    links = [types.SimpleNamespace(name=n) for n in ("root", "a", "b", "c")]
+    robot = types.SimpleNamespace(robot=types.SimpleNamespace(
+        links=links, joints=[joint("j1", "root", "a"), joint("j2", "c", "b"),
+                             joint("j3", "b", "c")]))
+    with pytest.raises(MechanismFileError, match=r"f\.urdf: joint 'j3' \(parent 'b', child 'c'\) "
+                                                 r"closes a loop of 2 joints"):
+        _check_tree(robot, Path("f.urdf"))
+    robot.robot.joints[1:] = [joint("j2", "a", "b"), joint("j3", "b", "c")]
+    assert set(_check_tree(robot, Path("f.urdf"))) == {"a", "b", "c"}  # a tree: accepted

@@ -40,28 +40,76 @@ def _load(path: Path) -> Any:
         logger.setLevel(level)
 
 
+def _check_tree(robot: Any, path: Path) -> dict[str, Any]:
+    """Check that the links of ``robot`` form a tree; return each link's parent joint.
+
+    Link and joint names are unique, every joint joins two links of the file,
+    no link has two parent joints and no link is its own ancestor (a loop of
+    joints). Several roots (separate trees) are allowed: the limb uses only
+    the path from its base link to its tip link.
+    """
+    links: set[str] = set()
+    for link in robot.robot.links:
+        if link.name in links:
+            raise MechanismFileError(f"{path}: link {link.name!r} is defined twice; link names "
+                                     "must be unique")
+        links.add(link.name)
+    names: set[str] = set()
+    parents: dict[str, Any] = {}
+    for joint in robot.robot.joints:
+        if joint.name in names:
+            raise MechanismFileError(f"{path}: joint {joint.name!r} is defined twice; joint "
+                                     "names must be unique")
+        names.add(joint.name)
+        for role in ("parent", "child"):
+            if getattr(joint, role) not in links:
+                raise MechanismFileError(
+                    f"{path}: joint {joint.name!r}: {role} link {getattr(joint, role)!r} is not "
+                    "a link of this URDF")
+        if joint.child in parents:
+            raise MechanismFileError(
+                f"{path}: joint {joint.name!r} gives link {joint.child!r} a second parent joint "
+                f"(the first is {parents[joint.child].name!r}); the links of a URDF must form a "
+                "tree, each link with at most one parent joint")
+        parents[joint.child] = joint
+    order = {joint.name: k for k, joint in enumerate(robot.robot.joints)}
+    done: set[str] = set()  # links known to lead up to a root
+    for start in (link.name for link in robot.robot.links):  # in file order: deterministic
+        trail: list[str] = []
+        on_trail: set[str] = set()
+        link = start
+        while link in parents and link not in done:
+            if link in on_trail:  # the parents lead back to a link already met: a loop
+                loop = [parents[link]]
+                while loop[-1].parent != link:
+                    loop.append(parents[loop[-1].parent])
+                closing = max(loop, key=lambda j: order[j.name])  # the last one in the file
+                joints = f"{len(loop)} joint" + ("s" if len(loop) > 1 else "")
+                raise MechanismFileError(
+                    f"{path}: joint {closing.name!r} (parent {closing.parent!r}, child "
+                    f"{closing.child!r}) closes a loop of {joints}; the links of a URDF must "
+                    "form a tree (no link may be its own ancestor)")
+            trail.append(link)
+            on_trail.add(link)
+            link = parents[link].parent
+        done.update(trail)
+    return parents
+
+
 def _chain(robot: Any, path: Path, base_link: str, tip_link: str) -> list[Any]:
+    parents = _check_tree(robot, path)
     links = {link.name for link in robot.robot.links}
     for key, link in (("base_link", base_link), ("tip_link", tip_link)):
         if link not in links:
             raise MechanismFileError(f"{path}: {key} {link!r} is not a link of this URDF")
-    parents: dict[str, Any] = {}
-    for joint in robot.robot.joints:
-        if joint.child in parents:
-            raise MechanismFileError(f"{path}: link {joint.child!r} has two parent joints "
-                                     "(a loop); a limb must be a chain")
-        parents[joint.child] = joint
-    chain, link, seen = [], tip_link, {tip_link}
-    while link != base_link:
+    chain, link = [], tip_link
+    while link != base_link:  # ends: the links form a tree (checked above)
         joint = parents.get(link)
         if joint is None:
             raise MechanismFileError(f"{path}: no chain of joints leads from {base_link!r} to "
                                      f"{tip_link!r}")
         chain.append(joint)
         link = joint.parent
-        if link in seen:
-            raise MechanismFileError(f"{path}: the joints above {tip_link!r} form a loop")
-        seen.add(link)
     return chain[::-1]
 
 
@@ -96,8 +144,10 @@ def limb_joints(path: str | Path, base_link: str, tip_link: str) -> tuple[Joint,
     """The joints from ``base_link`` to ``tip_link`` of a URDF file, lengths in mm.
 
     Raises :class:`~dualarm_opt.exceptions.MechanismFileError` naming the file
-    and the element: an unreadable file, an unknown link, no chain between the
-    links, a loop, an unsupported joint type, a missing limit.
+    and the element: an unreadable file, links that do not form a tree (a
+    loop of joints, a link with two parent joints, a joint to an unknown
+    link, a name defined twice), an unknown link, no chain between the links,
+    an unsupported joint type, a missing limit.
     """
     file = Path(path)
     return tuple(_joint(j, file) for j in _chain(_load(file), file, base_link, tip_link))
