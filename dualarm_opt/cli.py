@@ -122,10 +122,17 @@ def scheme_table(
     return "\n".join(lines)
 
 
-def enumeration_summary(result: SchemeEnumeration, paper: bool = True, rank: int = 6) -> str:
+#: Balanced schemes ``schemes`` lists without ``--all``.
+LISTED_SCHEMES = 60
+
+
+def enumeration_summary(result: SchemeEnumeration, paper: bool = True, rank: int = 6,
+                        limit: int | None = LISTED_SCHEMES) -> str:
     """Counts and Table-2-like listing of an enumeration; ``paper`` adds the paper's counts.
 
-    ``rank`` is the rank a valid passive set has: 6 (k - 1) for k limbs.
+    ``rank`` is the rank a valid passive set has: 6 (k - 1) for k limbs. At
+    most ``limit`` balanced schemes are listed (None: all), and a last line
+    says how many are left out.
     """
     notes = (["   (paper: 158)", "   (paper, 4 per arm: 58)", "   (paper, >= 44: 26)"] if paper
              else ["", "", ""])
@@ -137,11 +144,13 @@ def enumeration_summary(result: SchemeEnumeration, paper: bool = True, rank: int
     ]
     if not result.balanced:
         return "\n".join([*lines, "", "No balanced scheme is valid at this configuration."])
-    return "\n".join([
-        *lines, "", "Balanced schemes (Table 2 order):",
-        scheme_table(result.balanced,
-                     {"conditioning": [f"{result.conditioning[s]:.3e}" for s in result.balanced]}),
-    ])
+    shown = result.balanced if limit is None else result.balanced[:limit]
+    table = scheme_table(shown, {"conditioning": [f"{result.conditioning[s]:.3e}"
+                                                  for s in shown]})
+    left_out = len(result.balanced) - len(shown)
+    more = ([f"... and {left_out} more balanced schemes (--all lists every one, --json "
+             "gives them as data)"] if left_out else [])
+    return "\n".join([*lines, "", "Balanced schemes (Table 2 order):", table, *more])
 
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
@@ -167,7 +176,8 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
     else:
         at_paper_initial = args.configuration in (None, "paper-initial")
         print(enumeration_summary(result, paper=mechanism.name == "paper" and at_paper_initial,
-                                  rank=6 * (len(mechanism.limbs) - 1)))
+                                  rank=6 * (len(mechanism.limbs) - 1),
+                                  limit=None if args.all else LISTED_SCHEMES))
     return 0
 
 
@@ -359,7 +369,7 @@ def selection_json(result: SelectionResult, mechanism: Mechanism) -> dict[str, A
 
 def json_number(value: float) -> float | None:
     """A float for JSON: None where it is infinite (a singular scheme) or NaN."""
-    return float(value) if np.isfinite(value) else None
+    return float(value) + 0.0 if np.isfinite(value) else None  # + 0.0: no -0.0
 
 
 def criteria_json(result: CriteriaResult, mechanism: Mechanism) -> dict[str, Any]:
@@ -419,9 +429,10 @@ def selection_text(result: SelectionResult) -> str:
                                  for sc in scores]
     checks = {c.scheme: c for c in result.path_checks}
     extra["conditioning"] = [f"{checks[s].worst_conditioning:.2e}" for s in result.candidates]
-    lines = [f"Trajectory {result.trajectory.name}: Q [rad^2/s^4] per candidate, averaged over "
-             f"the seeds for {', '.join(result.seed_studies) or 'no solver'} "
-             f"(= marks a tie within rtol {result.tie_rtol:g})", "",
+    averaged = (f", averaged over the seeds for {', '.join(result.seed_studies)}"
+                if result.seed_studies else "")
+    lines = [f"Trajectory {result.trajectory.name}: Q [rad²/s⁴] per candidate{averaged} "
+             f"(= marks a tie: within {result.tie_rtol:g} of the larger value)", "",
              scheme_table(result.candidates, extra), ""]
     for name, selection in result.selections.items():
         study = result.seed_studies.get(name)
@@ -430,8 +441,9 @@ def selection_text(result: SelectionResult) -> str:
         else:
             lines.append(f"best under {name} by mean Q over {len(study.runs)} seeds: "
                          f"{' = '.join(s.label for s in study.mean_best)}")
-    lines.append(f"solvers agree on a best scheme (first run of each): "
-                 f"{'yes' if result.best_agree else 'no'}")
+    if len(result.selections) > 1:
+        lines.append(f"solvers agree on a best scheme (first run of each): "
+                     f"{'yes' if result.best_agree else 'no'}")
     for (a, b), tau in result.kendall_tau.items():
         lines.append(f"Kendall tau {a} vs {b}: {tau:.3f}")
     lines += [st.verdict for st in result.seed_studies.values()]
@@ -550,7 +562,7 @@ def _cmd_statics(args: argparse.Namespace) -> int:
     print(scheme_table(schemes, extra))
     print("\nActuator loads [N m, N for prismatic joints], in the order of each scheme's joints:")
     for k, s in enumerate(statics):
-        print(f"{k + 1:>3}  " + "  ".join(f"{t:9.2f}" for t in s.torques[0]))
+        print(f"{k + 1:>3}  " + "  ".join(f"{round(t, 2) + 0.0:9.2f}" for t in s.torques[0]))
     return 0
 
 
@@ -731,6 +743,8 @@ def build_parser() -> argparse.ArgumentParser:
     schemes.add_argument("--per-arm", "--per-limb", dest="per_arm", type=_int_in(0),
                          help="actuators per limb of a balanced scheme; the mobility split "
                               "equally over the limbs (default: the mechanism's, 4 for the paper)")
+    schemes.add_argument("--all", action="store_true",
+                         help=f"list every balanced scheme (default: the first {LISTED_SCHEMES})")
     schemes.add_argument("--json", action="store_true", help="print one JSON object")
     schemes.set_defaults(func=_cmd_schemes)
 

@@ -324,3 +324,34 @@ def test_importing_the_package_leaves_the_heavy_libraries_unloaded() -> None:
     from dualarm_opt import run_paper_study  # the lazy name still imports
 
     assert run_paper_study.__module__ == "dualarm_opt.study"
+
+
+def test_schemes_lists_the_first_rows_and_all_with_all(capsys) -> None:
+    code, out, _ = run(capsys, "schemes", "--mechanism", "stewart", "--json")
+    balanced = len(json.loads(out)["balanced"])
+    assert code == 0 and balanced > 1000
+    code, out, _ = run(capsys, "schemes", "--mechanism", "stewart")
+    rows = [line for line in out.splitlines() if line[:3].strip().isdigit()]
+    assert code == 0 and [int(r[:3]) for r in rows] == list(range(1, 61))
+    assert f"... and {balanced - 60} more balanced schemes (--all" in out.splitlines()[-1]
+    code, out, _ = run(capsys, "schemes", "--mechanism", "stewart", "--all")
+    rows = [line for line in out.splitlines() if line.split()[:1] and line.split()[0].isdigit()]
+    assert code == 0 and len(rows) == balanced and "more balanced" not in out
+    _, out, _ = run(capsys, "schemes")  # the paper's 58 fit: Table 2 whole
+    assert "more balanced" not in out and "\n 58  " in out
+
+
+def test_select_with_one_solver_says_only_what_applies(capsys) -> None:
+    code, out, _ = run(capsys, "select", "--solvers", "ipopt")
+    assert code == 0
+    assert "seeds" not in out and "agree" not in out and "no solver" not in out
+    assert "within 1e-06 of the larger value" in out and "rad²/s⁴" in out
+    code, out, _ = run(capsys, "select", "--solvers", "pso,ipopt", *REDUCED_PSO)
+    assert code == 0 and "averaged over the seeds for pso" in out and "agree" in out
+
+
+def test_statics_prints_no_negative_zero(capsys) -> None:
+    code, out, _ = run(capsys, "statics", "--payload-kg", "50")
+    assert code == 0 and "-0.00" not in out and " 0.00" in out
+    _, out, _ = run(capsys, "statics", "--payload-kg", "50", "--json")
+    assert "-0.0," not in out and "-0.0\n" not in out
