@@ -143,7 +143,7 @@ BAD_FILES = [
     ("no-path", {"urdf": ARM_URDF.replace('<link name="base_link"/>',
                                           '<link name="base_link"/><link name="island"/>'),
                  "tip": "island"}, "no chain of joints"),
-    ("not-urdf", {"urdf": "<robot"}, "not a readable URDF"),
+    ("not-urdf", {"urdf": "<robot"}, "not a well-formed XML file"),
     ("floating", {"urdf": ARM_URDF.replace('name="t7" type="revolute"',
                                            'name="t7" type="floating"')}, "type 'floating'"),
     ("mimic-unknown", {"urdf": ARM_URDF.replace('<mimic joint="t3"', '<mimic joint="t9"')},
@@ -446,3 +446,69 @@ def test_a_loop_of_joints_without_a_second_parent_is_found() -> None:
         _check_tree(robot, Path("f.urdf"))
     robot.robot.joints[1:] = [joint("j2", "a", "b"), joint("j3", "b", "c")]
     assert set(_check_tree(robot, Path("f.urdf"))) == {"a", "b", "c"}  # a tree: accepted
+
+
+JOINT5 = '<joint name="panda_joint5" type="revolute">'
+
+
+def panda_with(element: str) -> str:
+    """A Panda URDF with ``element`` added to panda_joint5."""
+    assert PANDA_URDF.count(JOINT5) == 1
+    return PANDA_URDF.replace(JOINT5, JOINT5 + element)
+
+
+ONE_CHAIN = "a mimic joint must follow another, independent (not fixed, not mimic) joint of the "
+UNHELPFUL = [
+    # Malformed XML: yourdfpy's fallback said "Invalid input object: NoneType", or its recover
+    # mode read the joints before the error and the limb lacked its tip.
+    ("unclosed-tag", PANDA_URDF.replace('<link name="panda_link3"/>', '<link name="panda_link3">'),
+     ("not a well-formed XML file (mismatched tag: line", "<robot name=...> root element")),
+    ("not-xml", "hello", ("not a well-formed XML file",)),
+    ("cut-short", PANDA_URDF[: len(PANDA_URDF) // 2], ("not a well-formed XML file",)),
+    ("root", '<?xml version="1.0"?><arm name="a"/>', ("root element is <arm name=...>",)),
+    # Mimics that were reported as a wrong `home` length in the mechanism file.
+    ("mimic-self", panda_with('<mimic joint="panda_joint5"/>'),
+     ("joint 'panda_joint5' mimics itself", ONE_CHAIN)),
+    ("mimic-missing", panda_with('<mimic joint="panda_joint9"/>'),
+     ("joint 'panda_joint5' mimics 'panda_joint9', which is not a joint of this URDF", ONE_CHAIN)),
+    ("mimic-fixed", panda_with('<mimic joint="panda_joint8"/>'),
+     ("mimics 'panda_joint8', which is a fixed joint", ONE_CHAIN)),
+    ("mimic-of-mimic", panda_with('<mimic joint="panda_joint4"/>').replace(
+        '<joint name="panda_joint4" type="revolute">',
+        '<joint name="panda_joint4" type="revolute"><mimic joint="panda_joint3"/>'),
+     ("mimics 'panda_joint4', which is itself a mimic joint",)),
+    ("mimic-no-master", panda_with("<mimic/>"),
+     ("joint 'panda_joint5': <mimic> needs a joint attribute",)),
+    # Numbers that are not finite: "limb 1 twists contains NaN", without file or joint.
+    ("multiplier-nan", panda_with('<mimic joint="panda_joint4" multiplier="nan"/>'),
+     ("joint 'panda_joint5': <mimic multiplier='nan'> must be a finite number",)),
+    ("multiplier-inf", panda_with('<mimic joint="panda_joint4" multiplier="-inf"/>'),
+     ("joint 'panda_joint5': <mimic multiplier='-inf'> must be a finite number",)),
+    ("offset-nan", panda_with('<mimic joint="panda_joint4" offset="NaN"/>'),
+     ("joint 'panda_joint5': <mimic offset='NaN'> must be a finite number",)),
+    ("multiplier-text", panda_with('<mimic joint="panda_joint4" multiplier="two"/>'),
+     ("<mimic multiplier='two'> must be a finite number",)),
+    ("origin-inf", PANDA_URDF.replace('xyz="0 0 0.333"', 'xyz="0 inf 0.333"'),
+     ("joint 'panda_joint1': <origin xyz='0 inf 0.333'> must be 3 finite numbers",)),
+    ("axis-short", PANDA_URDF.replace('<axis xyz="0 0 1"/>', '<axis xyz="0 1"/>', 1),
+     ("joint 'panda_joint1': <axis xyz='0 1'> must be 3 finite numbers",)),
+]
+
+
+@pytest.mark.parametrize(("urdf", "words"), [c[1:] for c in UNHELPFUL],
+                         ids=[c[0] for c in UNHELPFUL])
+def test_bad_urdf_content_names_the_joint_and_what_is_allowed(capsys, tmp_path, urdf,
+                                                              words) -> None:
+    message = assert_one_line_file_error(capsys, write_panda(tmp_path, urdf), *words)
+    assert "home" not in message and "twists" not in message
+
+
+def test_mimic_multiplier_and_offset_must_be_finite_in_python_too() -> None:
+    from dualarm_opt.mechanism import Joint
+    from dualarm_opt.mechanism.joint import Mimic
+
+    for mimic, label in ((Mimic("a", np.nan), "multiplier"), (Mimic("a", 1.0, np.inf), "offset"),
+                         (Mimic("a", True), "multiplier")):
+        with pytest.raises(InvalidParameterError, match=f"joint 'b': mimic {label} must be a "
+                                                        "finite number"):
+            Joint("b", "revolute", np.eye(4), np.array([0.0, 0.0, 1.0]), mimic=mimic)

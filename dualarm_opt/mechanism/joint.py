@@ -16,6 +16,7 @@ import casadi as ca
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
+from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InvalidParameterError
 
 #: Joint kinds the model supports (URDF's ``floating`` and ``planar`` are not).
@@ -86,6 +87,12 @@ class Joint:
         if self.kind != "fixed" and not (np.isfinite(norm) and norm > 0):
             raise InvalidParameterError(f"joint {self.name!r}: axis must be 3 finite numbers, "
                                         "not all zero")
+        if self.mimic is not None:
+            for label in ("multiplier", "offset"):
+                value = getattr(self.mimic, label)
+                if not (is_real(value) and np.isfinite(value)):
+                    raise InvalidParameterError(f"joint {self.name!r}: mimic {label} must be a "
+                                                f"finite number, got {value!r}")
         if self.independent and not self.lower < self.upper:
             raise InvalidParameterError(
                 f"joint {self.name!r}: lower limit {self.lower} must be below upper {self.upper}"

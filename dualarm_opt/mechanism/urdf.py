@@ -8,8 +8,10 @@ are converted from the URDF's metres to mm.
 from __future__ import annotations
 
 import logging
+import warnings
 from pathlib import Path
 from typing import Any
+from xml.etree import ElementTree
 
 import numpy as np
 
@@ -20,24 +22,86 @@ from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
 MM_PER_M = 1000.0
 
 
+#: The numeric attributes of a joint's elements that the limb uses, and how many numbers each
+#: holds; :func:`_check_numbers` requires them to be finite.
+JOINT_NUMBERS = {"origin": {"xyz": 3, "rpy": 3}, "axis": {"xyz": 3},
+                 "limit": {"lower": 1, "upper": 1, "effort": 1, "velocity": 1},
+                 "mimic": {"multiplier": 1, "offset": 1}}
+
+
+def _parse_xml(path: Path) -> ElementTree.Element:
+    """The root element of a well-formed URDF file, or one line naming what is wrong.
+
+    yourdfpy retries a file it cannot parse in lxml's *recover* mode, which
+    silently drops what it cannot read (a half-written file loses its last
+    joints) or fails with an unhelpful message; the strict parse here comes
+    first, so only well-formed XML reaches it.
+    """
+    try:
+        root = ElementTree.parse(path).getroot()
+    except ElementTree.ParseError as exc:
+        raise MechanismFileError(f"{path}: not a well-formed XML file ({exc}); a URDF file "
+                                 "is XML with a <robot name=...> root element") from None
+    if root.tag != "robot" or not root.get("name"):
+        raise MechanismFileError(f"{path}: the root element is <{root.tag}"
+                                 f"{' name=...' if root.get('name') else ''}>; a URDF file "
+                                 "needs a <robot name=...> root element")
+    return root
+
+
+def _check_numbers(root: ElementTree.Element, path: Path) -> None:
+    """Every numeric attribute of every joint (:data:`JOINT_NUMBERS`) holds finite numbers."""
+    for joint in root.findall("joint"):  # as yourdfpy reads them: children of <robot>
+        name = joint.get("name")
+        if not name:
+            raise MechanismFileError(f"{path}: a <joint> has no name attribute; every joint "
+                                     "needs a unique name")
+        for tag, attributes in JOINT_NUMBERS.items():
+            element = joint.find(tag)
+            if element is None:
+                continue
+            for attribute, count in attributes.items():
+                text = element.get(attribute)
+                if text is None:
+                    continue
+                try:
+                    values = [float(v) for v in text.split()]
+                except ValueError:
+                    values = []
+                if len(values) != count or not np.all(np.isfinite(values)):
+                    what = f"{count} finite numbers" if count > 1 else "a finite number"
+                    raise MechanismFileError(f"{path}: joint {name!r}: <{tag} {attribute}="
+                                             f"{text!r}> must be {what}")
+
+
 def _load(path: Path) -> Any:
     from yourdfpy import URDF  # imported here: only mechanism files need it
 
     if not path.is_file():
         raise MechanismFileError(f"URDF file not found: {path}")
+    root = _parse_xml(path)
+    _check_numbers(root, path)
     # yourdfpy logs its parse errors too; the one error raised below names the problem,
     # so its logger is quiet while it loads (and restored after).
     logger = logging.getLogger("yourdfpy")
     level = logger.level
     logger.setLevel(logging.CRITICAL + 1)
     try:
-        return URDF.load(str(path), build_scene_graph=False, build_collision_scene_graph=False,
-                         load_meshes=False, load_collision_meshes=False)
+        with warnings.catch_warnings():  # the checks after loading name any bad number
+            warnings.simplefilter("ignore", RuntimeWarning)
+            robot = URDF.load(str(path), build_scene_graph=False,
+                              build_collision_scene_graph=False, load_meshes=False,
+                              load_collision_meshes=False)
     except Exception as exc:  # yourdfpy and lxml raise many kinds; each is a bad file
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise MechanismFileError(f"{path}: not a readable URDF file ({message})") from None
     finally:
         logger.setLevel(level)
+    counts = (len(robot.robot.links), len(robot.robot.joints))
+    if counts != (len(root.findall("link")), len(root.findall("joint"))):
+        raise MechanismFileError(f"{path}: yourdfpy read {counts[0]} links and {counts[1]} "
+                                 "joints, not those of the file")  # never seen: a safeguard
+    return robot
 
 
 def _check_tree(robot: Any, path: Path) -> dict[str, Any]:
@@ -131,6 +195,9 @@ def _joint(urdf_joint: Any, path: Path) -> Joint:
         lower, upper = float(limit.lower) * scale, float(limit.upper) * scale
     mimic = None
     if urdf_joint.mimic is not None:
+        if not urdf_joint.mimic.joint:
+            raise MechanismFileError(f"{path}: joint {urdf_joint.name!r}: <mimic> needs a joint "
+                                     "attribute naming the independent joint it follows")
         mimic = Mimic(urdf_joint.mimic.joint,
                       1.0 if urdf_joint.mimic.multiplier is None else urdf_joint.mimic.multiplier,
                       0.0 if urdf_joint.mimic.offset is None else urdf_joint.mimic.offset * scale)
@@ -140,14 +207,42 @@ def _joint(urdf_joint: Any, path: Path) -> Joint:
         raise MechanismFileError(f"{path}: {exc}") from None
 
 
+def _check_mimics(joints: tuple[Joint, ...], names: set[str], path: Path, base_link: str,
+                  tip_link: str) -> None:
+    """Every mimic joint of the chain follows another, independent joint of the same chain."""
+    chain = {joint.name: joint for joint in joints}
+    allowed = (f"a mimic joint must follow another, independent (not fixed, not mimic) joint "
+               f"of the chain from {base_link!r} to {tip_link!r}")
+    for joint in joints:
+        if joint.mimic is None:
+            continue
+        master = chain.get(joint.mimic.master)
+        if joint.mimic.master == joint.name:
+            problem = "mimics itself"
+        elif master is None:
+            where = "is not on that chain" if joint.mimic.master in names else "is not a joint"
+            problem = f"mimics {joint.mimic.master!r}, which {where} of this URDF"
+        elif not master.independent:
+            kind = "a fixed joint" if master.kind == "fixed" else "itself a mimic joint"
+            problem = f"mimics {joint.mimic.master!r}, which is {kind}"
+        else:
+            continue
+        raise MechanismFileError(f"{path}: joint {joint.name!r} {problem}; {allowed}")
+
+
 def limb_joints(path: str | Path, base_link: str, tip_link: str) -> tuple[Joint, ...]:
     """The joints from ``base_link`` to ``tip_link`` of a URDF file, lengths in mm.
 
     Raises :class:`~dualarm_opt.exceptions.MechanismFileError` naming the file
-    and the element: an unreadable file, links that do not form a tree (a
+    and the element: a file that is not well-formed XML with a ``<robot>``
+    root, a joint number that is not finite, links that do not form a tree (a
     loop of joints, a link with two parent joints, a joint to an unknown
     link, a name defined twice), an unknown link, no chain between the links,
-    an unsupported joint type, a missing limit.
+    an unsupported joint type, a missing limit, a mimic joint that does not
+    follow another, independent joint of the chain.
     """
     file = Path(path)
-    return tuple(_joint(j, file) for j in _chain(_load(file), file, base_link, tip_link))
+    robot = _load(file)
+    joints = tuple(_joint(j, file) for j in _chain(robot, file, base_link, tip_link))
+    _check_mimics(joints, {j.name for j in robot.robot.joints}, file, base_link, tip_link)
+    return joints
