@@ -9,6 +9,7 @@ set and the scheme the lexicographic rule recommends
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from typing import Any
 
@@ -72,9 +73,21 @@ def _unit_suffix(name: str) -> str:
     return CRITERION_UNITS[name].replace("^", "").replace("/", "_").replace(" ", "_")
 
 
+def tie_rule(rtol: float) -> str:
+    """When two values tie, in words: the rule of :func:`~dualarm_opt.criteria.tie_groups`.
+
+    For ``rtol = 1e-6``: ``"within 1e-6 of each other relative to the larger
+    of the two (|a - b| <= 1e-6 max(|a|, |b|))"``.
+    """
+    r = re.sub(r"e([+-])0+(\d)", r"e\1\2", f"{rtol:g}")
+    return (f"within {r} of each other relative to the larger of the two "
+            f"(|a - b| <= {r} max(|a|, |b|))")
+
+
 def report_lines(selections: Mapping[str, SelectionResult]) -> list[str]:
     """The report's section "Beyond the paper"."""
     payload = PAPER_PAYLOAD
+    rtol = next(iter(selections.values())).tie_rtol
     lines = [
         "## Beyond the paper: actuator loads and singularity margin", "",
         f"The paper picks a scheme by Q alone. Here every candidate also carries a payload of "
@@ -86,8 +99,10 @@ def report_lines(selections: Mapping[str, SelectionResult]) -> list[str]:
         "singular value of the passive joints' closure matrix K_P over the largest of K "
         "(0: an actuation singularity); **transmission** the smallest singular value of the "
         "scaled G_A. The **Pareto set** holds the schemes no other beats on Q, peak torque and "
-        "margin together; the **recommended** scheme is the lexicographic choice "
-        "(Q first, ties within 1e-6 to the torque, then the margin).", "",
+        "margin together; the **recommended** scheme is the lexicographic choice: the "
+        f"lowest Q, and among the schemes whose Q ties with it (two values tie when "
+        f"{tie_rule(rtol)}) the lowest "
+        "peak torque, then the largest margin.", "",
     ]
     for traj, result in selections.items():
         selection = physics_selection(result)

@@ -28,9 +28,10 @@ from dualarm_opt.beyond import (
     PARETO_PANELS,
     physics_criteria,
     physics_rows,
+    tie_rule,
 )
 from dualarm_opt.beyond import report_lines as beyond_lines
-from dualarm_opt.checks import positive_int, seed_tuple
+from dualarm_opt.checks import seed_tuple, worker_count
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.figure_pool import FigureJob, save_figures
 from dualarm_opt.mechanism import Mechanism, paper_mechanism
@@ -55,6 +56,7 @@ from dualarm_opt.plotting import (
 from dualarm_opt.screws import InputScheme, SchemeEnumeration, enumerate_schemes
 from dualarm_opt.selection import (
     STOCHASTIC_SOLVERS,
+    SeedStudy,
     SelectionResult,
     SolverSelection,
     best_labels,
@@ -371,7 +373,9 @@ def _report(enumeration: SchemeEnumeration, selections: Mapping[str, SelectionRe
     lines = [
         "# dualarm_opt: the paper's study reproduced", "",
         *_report_summary(enumeration, selections),
-        "## Glossary", "", *[f"- {g}" for g in GLOSSARY], "",
+        "## Glossary", "", *[f"- {g}" for g in GLOSSARY],
+        f"- **Tie**: two values tie when they are {tie_rule(first.tie_rtol)}, a relative "
+        "tolerance; tied schemes share a rank and are joined by = in the tables.", "",
         *_report_schemes(enumeration),
         *_report_ik(selections),
         *_report_table1(selections),
@@ -386,7 +390,22 @@ def _report(enumeration: SchemeEnumeration, selections: Mapping[str, SelectionRe
         "the cores; the results do not.",
         f"- Versions: {_versions()}", "",
     ]
-    return "\n".join(lines)
+    return written_units("\n".join(lines))
+
+
+#: Units as the report and the figures write them, by the ASCII spellings of messages.
+_UNIT_SPELLINGS = {"rad^2/s^4": "rad²/s⁴", "mm^2/s^4": "mm²/s⁴", "rad/s^2": "rad/s²"}
+
+
+def written_units(text: str) -> str:
+    """``text`` with its units written one way, as in the figures (``rad²/s⁴``, ``rad/s²``).
+
+    Messages of other modules (the seed verdict) spell units in ASCII
+    (``rad^2/s^4``); CSV column names (``Q_rad2_s4``) are left as they are.
+    """
+    for ascii_unit, unit in _UNIT_SPELLINGS.items():
+        text = text.replace(ascii_unit, unit)
+    return text
 
 
 def _check_arguments(
@@ -402,7 +421,7 @@ def _check_arguments(
             "mechanism must be the paper's robot, paper_mechanism(parameters), got "
             f"{getattr(mechanism, 'name', type(mechanism).__name__)!r}")
     return (mechanism or paper_mechanism(), names, seed_tuple(seeds),
-            positive_int("workers", workers))
+            worker_count(workers))
 
 
 def _write_tables(folder: ResultFolder, traj: str, result: SelectionResult) -> None:
@@ -416,6 +435,46 @@ def _write_tables(folder: ResultFolder, traj: str, result: SelectionResult) -> N
             folder.path(f"{traj}_seeds_{name}.csv").write_text(csv_text(_seed_rows(study.runs)))
     folder.path(f"{traj}_selection.csv").write_text(csv_text(q_table(result)))
     folder.path(f"{traj}_physics.csv").write_text(csv_text(physics_rows(result)))
+
+
+def motion_title(arm: int, traj: str, selection: SolverSelection,
+                 study: SeedStudy | None = None) -> str:
+    """Title of a joint-motion figure: whose curves, and which ranking chose the bold scheme.
+
+    Parameters
+    ----------
+    arm
+        1-based arm (limb) number.
+    traj
+        Trajectory name.
+    selection
+        The run whose joint curves the figure draws (for a stochastic solver
+        its first seed).
+    study
+        For a stochastic solver, the runs over every seed: the bold scheme is
+        then the best by Q averaged over the seeds, which need not be the
+        drawn seed's own best (the title names both).
+
+    Returns
+    -------
+    str
+        The arm, trajectory, solver (and seed); on the next line the bold
+        scheme and the ranking that chose it, with ties counted; for a
+        stochastic solver a third line with the drawn seed's own best.
+    """
+    if study is None:
+        best, ranking = selection.best, "by Q of this run"
+        head = f"Arm {arm}, trajectory {traj}, solver {selection.solver}"
+        own = ""
+    else:
+        best = study.mean_best
+        seeds = ", ".join(str(run.seed) for run in study.runs)
+        ranking = f"by Q averaged over the {len(study.runs)} seeds ({seeds})"
+        head = (f"Arm {arm}, trajectory {traj}, solver {selection.solver}: the joint curves "
+                f"of seed {selection.seed}")
+        own = f"\n(seed {selection.seed}'s own best: {best_labels(selection)})"
+    tied = f" (the first of {len(best)} tied)" if len(best) > 1 else ""
+    return f"{head}\nbold: {best[0].label}, the best scheme {ranking}{tied}{own}"
 
 
 def _figures(folder: ResultFolder, mechanism: Mechanism, traj: str,
@@ -433,8 +492,7 @@ def _figures(folder: ResultFolder, mechanism: Mechanism, traj: str,
         study = result.seed_studies.get(name)
         chosen = (study.mean_best if study else selection.best)[0]
         for arm in (1, 2):
-            title = (f"Arm {arm}, trajectory {traj}, solver {name} (seed {selection.seed}); "
-                     f"bold: the best scheme {chosen.label}")
+            title = motion_title(arm, traj, selection, study)
             jobs.append(FigureJob(partial(plot_joint_motion, profile, mechanism, arm, title,
                                           chosen),
                                   folder.path(f"{traj}_motion_{name}_arm{arm}.png")))
