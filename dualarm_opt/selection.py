@@ -237,7 +237,7 @@ class SeedStudy:
             return (f"{self.solver}: one seed only, best {mean_best}; robustness to solver "
                     "noise not measured")
         head = (f"{self.solver} over {n} seeds: best by mean Q {mean_best} "
-                f"(Q = {first.q_index:.3e} +- {self.q_std[first.scheme]:.1e} rad^2/s^4)")
+                f"(Q = {first.q_index:.3e} +- {self.q_std[first.scheme]:.1e} rad²/s⁴)")
         if self.stable:
             return f"{head}; the same best scheme in every seed"
         margin = ("its lead over the next scheme exceeds the seed spread"

@@ -390,22 +390,7 @@ def _report(enumeration: SchemeEnumeration, selections: Mapping[str, SelectionRe
         "the cores; the results do not.",
         f"- Versions: {_versions()}", "",
     ]
-    return written_units("\n".join(lines))
-
-
-#: Units as the report and the figures write them, by the ASCII spellings of messages.
-_UNIT_SPELLINGS = {"rad^2/s^4": "rad²/s⁴", "mm^2/s^4": "mm²/s⁴", "rad/s^2": "rad/s²"}
-
-
-def written_units(text: str) -> str:
-    """``text`` with its units written one way, as in the figures (``rad²/s⁴``, ``rad/s²``).
-
-    Messages of other modules (the seed verdict) spell units in ASCII
-    (``rad^2/s^4``); CSV column names (``Q_rad2_s4``) are left as they are.
-    """
-    for ascii_unit, unit in _UNIT_SPELLINGS.items():
-        text = text.replace(ascii_unit, unit)
-    return text
+    return "\n".join(lines)
 
 
 def _check_arguments(

@@ -154,7 +154,7 @@ def test_select_on_physics_json_and_table(capsys) -> None:
     (["--weights", "peak_power=1"], "'peak_power' is not one of the criteria"),
     (["--weights", "q_paper"], "NAME=WEIGHT"),
     (["--payload-com-mm", "1,2,3"], "--payload-com-mm needs --payload-kg"),
-    (["--payload-kg", "-3"], "must be finite and >= 0"),
+    (["--payload-kg", "-3"], "must be a mass from 0 to"),
 ])
 def test_select_criteria_bad_input_is_one_line(capsys, argv, message) -> None:
     try:
@@ -201,7 +201,7 @@ def test_statics_of_the_paper_robot_at_the_start_of_its_trajectory(capsys) -> No
     (["--payload-kg", "50", "--configuration", "home"], "does not close the loop"),
     (["--payload-kg", "50", "--payload-com-mm", "1,x,3"], "comma-separated numbers"),
     (["--payload-kg", "50", "--mechanism", "hexapod"], "unknown mechanism 'hexapod'"),
-    (["--payload-kg", "nan"], "must be finite"),
+    (["--payload-kg", "nan"], "must be a mass from 0 to"),
     ([], "--payload-kg"),
 ])
 def test_statics_bad_input_is_one_line(capsys, argv, message) -> None:
@@ -239,6 +239,7 @@ def test_paper_writes_every_file_deterministically(capsys, tmp_path) -> None:
     table2 = (outputs[0] / "table2.csv").read_text().splitlines()
     assert len(table2) == 59
     assert "## Beyond the paper: actuator loads and singularity margin" in report
+    assert "s^4" not in report and "rad2/s4" not in report and "rad²/s⁴" in report
     physics = list(csv.DictReader(io.StringIO((outputs[0] / "z0_physics.csv").read_text())))
     assert len(physics) == 26 and all(row["solver"] == "ipopt" for row in physics)
     values = np.array([[float(row[c]) for c in ("q_paper_rad2_s4", "peak_torque_N_m",

@@ -25,7 +25,7 @@ from dualarm_opt.plotting import (
 from dualarm_opt.screws import InputScheme
 from dualarm_opt.selection import best_labels, select_scheme
 from dualarm_opt.statics import Payload
-from dualarm_opt.study import motion_title, written_units
+from dualarm_opt.study import motion_title
 from dualarm_opt.trajectory import from_poses, paper_trajectory
 
 #: Joints per limb of the paper robot, for the schemes' labels.
@@ -235,11 +235,9 @@ def test_motion_title_names_the_ranking_and_the_seed_drawn(selection) -> None:
 
 
 def test_report_states_the_tie_rule_and_writes_units_one_way(physics) -> None:
-    text = written_units("\n".join(report_lines({"short": physics})))
+    text = "\n".join(report_lines({"short": physics}))
     assert "relative to the larger of the two (|a - b| <= 1e-6 max(|a|, |b|))" in text
     assert "rad^2" not in text and "rad2/s4" not in text
-    assert written_units("Q = 2e-4 rad^2/s^4 (column Q_rad2_s4), a [rad/s^2]") == (
-        "Q = 2e-4 rad²/s⁴ (column Q_rad2_s4), a [rad/s²]")
 
 
 def _failing_figure():
