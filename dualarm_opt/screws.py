@@ -356,6 +356,16 @@ class SchemeEnumeration:
 
 #: Up to this many passive sets, every subset is tried; beyond it only the balanced ones.
 MAX_ALL_SUBSETS = 200_000
+#: Most passive sets one enumeration examines (:func:`passive_set_count`); more raise
+#: :class:`~dualarm_opt.exceptions.InvalidParameterError` before any set is built (they are
+#: counted, not listed, so the refusal is immediate). Each set examined costs an SVD and each
+#: valid one a scheme of about 1.7 KB: two limbs of 21 joints, 1,768,900 balanced sets, all
+#: valid at a generic configuration, take 23 s and 2.9 GiB on this project's 2-core machine,
+#: and every subset of the Stewart platform, C(36, 6) = 1,947,792 sets of 30 x 30 blocks
+#: (its default tries the 46,656 balanced ones), 67 s and 1.6 GiB: inside a 24 GiB machine
+#: with room to spare. Two limbs of 22 joints (2,371,600 balanced sets) are refused, and so
+#: are two of 30 (16,483,600 sets, which once took 12 GiB and gave no result in 90 s).
+MAX_PASSIVE_SETS = 2_000_000
 #: Passive sets tested per batch (bounds the memory of the batched QR and SVD).
 CHUNK = 4096
 #: Passive sets screened first, to decide whether the screen pays.
@@ -408,6 +418,43 @@ def _on_threads(
         return [work(c) for c in chunks]
     with ThreadPoolExecutor(threads) as pool:
         return list(pool.map(work, chunks))
+
+
+def passive_set_count(
+    limb_sizes: Sequence[int], n_passive: int, per_limb: int, balanced_only: bool
+) -> int:
+    """How many passive sets an enumeration examines (counted, never built).
+
+    The balanced sets (``balanced_only``) are the product over the limbs of
+    ``C(n_i, n_i - per_limb)``; every subset is ``C(sum n_i, n_passive)``.
+    """
+    if balanced_only:
+        return math.prod(math.comb(n, n - per_limb) for n in limb_sizes)
+    return math.comb(sum(limb_sizes), n_passive)
+
+
+def _default_balanced_only(chain: ClosedChain) -> bool:
+    """Whether an enumeration tries only the balanced sets by default (:data:`MAX_ALL_SUBSETS`)."""
+    return math.comb(chain.n_joints, chain.n_passive) > MAX_ALL_SUBSETS
+
+
+def _check_size(chain: ClosedChain, per_limb: int, balanced_only: bool, what: str) -> None:
+    """Refuse an enumeration of more than :data:`MAX_PASSIVE_SETS` passive sets, naming why."""
+    count = passive_set_count(chain.limb_sizes, chain.n_passive, per_limb, balanced_only)
+    if count <= MAX_PASSIVE_SETS:
+        return
+    sizes = ", ".join(map(str, chain.limb_sizes))
+    if balanced_only:
+        product = " x ".join(f"C({n}, {n - per_limb})" for n in chain.limb_sizes)
+        how = (f"the balanced ones, {product}, for limbs of {sizes} independent joints and "
+               f"{per_limb} actuators each")
+    else:
+        how = f"every subset, C({chain.n_joints}, {chain.n_passive}), for limbs of {sizes} joints"
+    raise InvalidParameterError(
+        f"{what}: its schemes need {count:,} passive sets to be examined ({how}); an "
+        f"enumeration examines at most {MAX_PASSIVE_SETS:,} (MAX_PASSIVE_SETS): use limbs "
+        "with fewer independent joints"
+    )
 
 
 @lru_cache(maxsize=8)
@@ -470,6 +517,12 @@ def enumerate_chain_schemes(
         Try only the balanced passive sets (then ``valid`` holds only
         balanced schemes). Default: every subset when there are at most
         :data:`MAX_ALL_SUBSETS`, else only the balanced ones.
+
+    Raises
+    ------
+    InvalidParameterError
+        When more than :data:`MAX_PASSIVE_SETS` passive sets would be
+        examined (checked before any is built).
     """
     if len(joint_scores) != chain.n_joints:
         raise InvalidInputError(
@@ -479,7 +532,8 @@ def enumerate_chain_schemes(
         raise InvalidParameterError(f"rtol must lie in (0, 1), got {rtol}")
     _check_balance(chain, joint_scores, per_limb, min_score)
     if balanced_only is None:
-        balanced_only = math.comb(chain.n_joints, chain.n_passive) > MAX_ALL_SUBSETS
+        balanced_only = _default_balanced_only(chain)
+    _check_size(chain, per_limb, balanced_only, "closed chain")
     passive = (_balanced_passive_sets(chain.limb_sizes, per_limb) if balanced_only
                else _passive_sets(chain.n_joints, chain.n_passive))
     cond = _chunked_conditioning(
@@ -571,7 +625,9 @@ def enumerate_schemes(
     ``per_limb`` and ``min_score`` default to the mechanism's own (a
     mechanism without a per-limb count splits its mobility equally over its
     limbs). ``rtol`` is the validity threshold on the relative smallest scaled
-    singular value.
+    singular value. More than :data:`MAX_PASSIVE_SETS` passive sets raise
+    :class:`~dualarm_opt.exceptions.InvalidParameterError` naming the
+    mechanism, before any set is built.
 
     Examples
     --------
@@ -593,6 +649,8 @@ def enumerate_schemes(
                 f"equally over {k} limbs; give per_limb"
             )
         per_limb = chain.mobility // k
+    if is_integer(per_limb) and 0 <= per_limb <= min(chain.limb_sizes):  # else: refused below
+        _check_size(chain, per_limb, _default_balanced_only(chain), f"mechanism {mechanism.name!r}")
     return enumerate_chain_schemes(
         chain, mechanism.joint_scores, per_limb=per_limb,
         min_score=mechanism.min_score if min_score is None else min_score,

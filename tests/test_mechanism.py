@@ -16,7 +16,7 @@ from dualarm_opt.exceptions import (
     MechanismFileError,
     UnknownNameError,
 )
-from dualarm_opt.mechanism import Mechanism, get_mechanism, load_mechanism
+from dualarm_opt.mechanism import Limb, Mechanism, get_mechanism, load_mechanism
 from dualarm_opt.paper import paper_table2
 from dualarm_opt.screws import enumerate_schemes, mobility
 
@@ -512,3 +512,89 @@ def test_mimic_multiplier_and_offset_must_be_finite_in_python_too() -> None:
         with pytest.raises(InvalidParameterError, match=f"joint 'b': mimic {label} must be a "
                                                         "finite number"):
             Joint("b", "revolute", np.eye(4), np.array([0.0, 0.0, 1.0]), mimic=mimic)
+
+
+def write_chain(tmp_path: Path, n: int, limbs: int = 2) -> Path:
+    """A mechanism file of ``limbs`` limbs, each a chain of ``n`` revolute joints (one URDF)."""
+    axes = ("0 0 1", "0 1 0", "1 0 0")
+    links = "".join(f'<link name="l{i}"/>' for i in range(n + 1))
+    joints = "".join(
+        f'<joint name="j{i + 1}" type="revolute"><parent link="l{i}"/><child link="l{i + 1}"/>'
+        f'<origin xyz="0 0 0.05"/><axis xyz="{axes[i % 3]}"/><limit lower="-1" upper="1"/>'
+        "</joint>\n" for i in range(n))
+    (tmp_path / "chain.urdf").write_text(f'<robot name="chain">{links}\n{joints}</robot>\n')
+    tables = "".join(f'[[limbs]]\nname = "limb{k}"\nurdf = "chain.urdf"\nbase_link = "l0"\n'
+                     f'tip_link = "l{n}"\nbase_xyz = [0.0, {0.3 * k}, 0.0]\n'
+                     for k in range(limbs))
+    path = tmp_path / "chain.toml"
+    path.write_text(f'name = "chain{n}"\n{tables}')
+    return path
+
+
+def test_a_runaway_limb_is_refused_before_any_symbolic_work(capsys, tmp_path,
+                                                            monkeypatch) -> None:
+    """Issue 19: a limb of 9,999 joints used 24 GB and was killed; now one line, at once."""
+    from dualarm_opt.mechanism.limb import MAX_LIMB_JOINTS
+
+    assert MAX_LIMB_JOINTS == 64
+
+    def no_symbolic_work(self: Mechanism) -> None:
+        raise AssertionError("the CasADi functions were built")
+
+    for n in (9999, MAX_LIMB_JOINTS + 1):
+        path = write_chain(tmp_path, n)
+        with monkeypatch.context() as patch:
+            patch.setattr(Mechanism, "_build", no_symbolic_work)
+            with pytest.raises(MechanismFileError) as info:
+                load_mechanism(path)
+        message = str(info.value)
+        assert message == (f"{tmp_path / 'chain.urdf'}: the chain from 'l0' to 'l{n}' has {n} "
+                           "joints (joint 'j65' is number 65 from the base); a limb may have at "
+                           "most 64 (MAX_LIMB_JOINTS)")
+        assert main(["schemes", "--mechanism", str(path)]) == 2
+        assert capsys.readouterr().err.count("\n") == 1
+    mechanism = load_mechanism(write_chain(tmp_path, MAX_LIMB_JOINTS))  # the largest accepted
+    assert mechanism.limb_sizes == (64, 64) and mobility(mechanism) == 122
+    with pytest.raises(InvalidParameterError, match="limb 'long' has 65 joints; a limb may have "
+                                                    r"at most 64 \(MAX_LIMB_JOINTS\)"):
+        Limb("long", mechanism.limbs[0].joints + mechanism.limbs[0].joints[:1],
+             np.eye(4), np.eye(4))
+
+
+def test_enumerating_too_many_passive_sets_is_refused_at_once(capsys, tmp_path,
+                                                              monkeypatch) -> None:
+    """Two limbs of 30 joints: 16.5 million balanced sets took 12 GB and no result in 90 s."""
+    import dualarm_opt.screws as screws
+
+    def no_sets(*args: object) -> None:
+        raise AssertionError("the passive sets were built")
+
+    monkeypatch.setattr(screws, "_balanced_passive_sets", no_sets)
+    monkeypatch.setattr(screws, "_passive_sets", no_sets)
+    path = write_chain(tmp_path, 30)
+    mechanism = load_mechanism(path)  # loading is fine: 0.5 s
+    assert mobility(mechanism) == 54
+    expected = ("mechanism 'chain30': its schemes need 16,483,600 passive sets to be examined "
+                "(the balanced ones, C(30, 3) x C(30, 3), for limbs of 30, 30 independent joints "
+                "and 27 actuators each); an enumeration examines at most 2,000,000 "
+                "(MAX_PASSIVE_SETS): use limbs with fewer independent joints")
+    with pytest.raises(InvalidParameterError) as info:
+        enumerate_schemes(mechanism, mechanism.home_configuration)
+    assert str(info.value) == expected
+    assert main(["schemes", "--mechanism", str(path)]) == 2
+    assert capsys.readouterr().err == f"dualarm-opt: error: {expected}\n"
+
+
+def test_too_many_limbs_are_refused_before_reading_their_urdf(tmp_path, paper) -> None:
+    from dualarm_opt.mechanism.mechanism import MAX_LIMBS
+
+    tables = "".join(f'[[limbs]]\nname = "l{k}"\nurdf = "missing.urdf"\nbase_link = "a"\n'
+                     'tip_link = "b"\n' for k in range(MAX_LIMBS + 1))
+    path = tmp_path / "many.toml"
+    path.write_text(f'name = "many"\n{tables}')
+    with pytest.raises(MechanismFileError, match=r"many\.toml: \[\[limbs\]\] needs at least two "
+                                                 r"limb tables and at most 16 \(MAX_LIMBS\), "
+                                                 "got 17"):
+        load_mechanism(path)
+    with pytest.raises(InvalidParameterError, match=r"at most 16 \(MAX_LIMBS\), got 17"):
+        Mechanism("many", paper.limbs[:1] * 17)

@@ -173,3 +173,27 @@ def test_qr_screen_matches_lapack_and_skipping_it_changes_nothing(paper) -> None
     np.testing.assert_array_equal(screened > 1e-8, exact > 1e-8)
     np.testing.assert_array_equal(screened[screened > 1e-8], exact[exact > 1e-8])
     assert (exact > 1e-8).sum() == 152
+
+
+def test_the_enumeration_bound_admits_every_stewart_subset_and_refuses_beyond() -> None:
+    import math
+
+    from dualarm_opt.exceptions import InvalidParameterError
+    from dualarm_opt.screws import MAX_PASSIVE_SETS, _check_size, passive_set_count
+
+    # Counted without building: the Stewart platform's balanced sets and all of its subsets.
+    assert passive_set_count((6,) * 6, 30, 1, True) == 6**6 == 46_656
+    assert passive_set_count((6,) * 6, 30, 1, False) == math.comb(36, 6) == 1_947_792
+    assert passive_set_count((21, 21), 6, 18, True) == math.comb(21, 3) ** 2 <= MAX_PASSIVE_SETS
+    assert passive_set_count((22, 22), 6, 19, True) > MAX_PASSIVE_SETS
+    rng = np.random.default_rng(4)
+    stewart_like = ClosedChain(tuple(rng.normal(size=(6, 6)) for _ in range(6)), 1.0)
+    _check_size(stewart_like, 1, False, "stewart")  # every subset stays allowed
+    chain = ClosedChain(tuple(rng.normal(size=(6, 22)) for _ in range(2)), 1.0)
+    assert chain.mobility == 38
+    with pytest.raises(InvalidParameterError, match=r"^closed chain: its schemes need 2,371,600 "
+                                                    r"passive sets .* C\(22, 3\) x C\(22, 3\)"):
+        enumerate_chain_schemes(chain, [1] * 44, per_limb=19, min_score=0)
+    with pytest.raises(InvalidParameterError, match=r"every subset, C\(44, 6\), for limbs of "
+                                                    "22, 22 joints"):
+        enumerate_chain_schemes(chain, [1] * 44, per_limb=19, min_score=0, balanced_only=False)

@@ -35,7 +35,7 @@ from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError, Un
 from dualarm_opt.files import read_text
 from dualarm_opt.mechanism.joint import transform_from
 from dualarm_opt.mechanism.limb import Limb
-from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.mechanism import MAX_LIMBS, Mechanism
 from dualarm_opt.mechanism.urdf import MM_PER_M, limb_joints
 from dualarm_opt.rotations import matrix_from_rpy
 
@@ -108,8 +108,10 @@ def _read(file: Path) -> dict[str, Any]:
     if not isinstance(data.get("name"), str):
         raise MechanismFileError(f"{file}: name is missing (a string is needed)")
     limbs = data.get("limbs")
-    if not isinstance(limbs, list) or len(limbs) < 2:
-        raise MechanismFileError(f"{file}: [[limbs]] needs at least two limb tables")
+    if not isinstance(limbs, list) or not 2 <= len(limbs) <= MAX_LIMBS:
+        got = f", got {len(limbs)}" if isinstance(limbs, list) else ""
+        raise MechanismFileError(f"{file}: [[limbs]] needs at least two limb tables and at "
+                                 f"most {MAX_LIMBS} (MAX_LIMBS){got}")
     return data
 
 

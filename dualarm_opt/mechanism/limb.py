@@ -14,6 +14,13 @@ from dualarm_opt.mechanism.joint import Joint, rotation_about
 
 #: Independent joints a limb needs to reach a full 6-D pose.
 MIN_INDEPENDENT = 6
+#: Most joints (of every kind: fixed and mimic joints count) a limb may have from its base
+#: link to its tip link. Far above any arm or leg (the Panda has 8, the paper's arm 11 with
+#: its mimic joints); a limb of 64 joints builds its CasADi functions in about 0.5 s and
+#: 150 MiB. The bound refuses a runaway file (a chain of 9,999 joints) before any symbolic
+#: work. The enumeration of schemes has its own bound,
+#: :data:`~dualarm_opt.screws.MAX_PASSIVE_SETS`, which long limbs reach first.
+MAX_LIMB_JOINTS = 64
 
 
 def default_scores(n: int) -> tuple[int, ...]:
@@ -51,7 +58,12 @@ class Limb:
     scores: tuple[int, ...] | None = None
 
     def __post_init__(self) -> None:
-        """Check names, mimic masters, the number of independent joints, home and scores."""
+        """Check the size, names, mimic masters, independent joints, home and scores."""
+        if len(self.joints) > MAX_LIMB_JOINTS:
+            raise InvalidParameterError(
+                f"limb {self.name!r} has {len(self.joints)} joints; a limb may have at most "
+                f"{MAX_LIMB_JOINTS} (MAX_LIMB_JOINTS)"
+            )
         names = [j.name for j in self.joints]
         if len(set(names)) != len(names):
             raise InvalidParameterError(f"limb {self.name!r}: a joint name appears twice")

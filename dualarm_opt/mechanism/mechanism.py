@@ -26,6 +26,13 @@ from dualarm_opt.files import number_array, read_json
 from dualarm_opt.kinematics import MappedFunctions, angular_jacobian, rows
 from dualarm_opt.mechanism.limb import Limb
 
+#: Most limbs a mechanism may have. The loop-closure matrix has 6 (k - 1) rows for k limbs
+#: and every enumeration, check and statics evaluation works on it, so a runaway file
+#: (thousands of limbs) would exhaust the memory there; 16 is far above the built-ins
+#: (2 and 6) and the platforms in the literature (cable robots with 8 cables, hexapods).
+#: Checked before any symbolic work.
+MAX_LIMBS = 16
+
 
 class Mechanism:
     """A platform held by serial limbs, with its symbolic kinematics compiled once.
@@ -62,9 +69,10 @@ class Mechanism:
         self.name = name
         self.default_trajectory = default_trajectory
         self.limbs = tuple(limbs)
-        if len(self.limbs) < 2:
+        if not 2 <= len(self.limbs) <= MAX_LIMBS:
             raise InvalidParameterError(f"mechanism {name!r}: a closed chain needs at least "
-                                        f"two limbs, got {len(self.limbs)}")
+                                        f"two limbs and at most {MAX_LIMBS} (MAX_LIMBS), got "
+                                        f"{len(self.limbs)}")
         names = [limb.name for limb in self.limbs]
         if len(set(names)) != len(names):
             raise InvalidParameterError(f"mechanism {name!r}: a limb name appears twice")

@@ -17,6 +17,7 @@ import numpy as np
 
 from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError
 from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
+from dualarm_opt.mechanism.limb import MAX_LIMB_JOINTS
 
 #: Metres to millimetres.
 MM_PER_M = 1000.0
@@ -174,6 +175,11 @@ def _chain(robot: Any, path: Path, base_link: str, tip_link: str) -> list[Any]:
                                      f"{tip_link!r}")
         chain.append(joint)
         link = joint.parent
+    if len(chain) > MAX_LIMB_JOINTS:
+        raise MechanismFileError(
+            f"{path}: the chain from {base_link!r} to {tip_link!r} has {len(chain)} joints "
+            f"(joint {chain[-1 - MAX_LIMB_JOINTS].name!r} is number {MAX_LIMB_JOINTS + 1} from "
+            f"the base); a limb may have at most {MAX_LIMB_JOINTS} (MAX_LIMB_JOINTS)")
     return chain[::-1]
 
 
