@@ -4,9 +4,13 @@ A closed chain is given as limbs of joint twists that all move one platform
 with 6 DoF. Locking the actuated joints must leave the platform no motion:
 the loop-closure matrix restricted to the passive joints must be square and
 invertible. For two limbs that is the paper's test, rank 6 of the six passive
-twists (section 2.1.3). Linear twist parts [mm] are divided by a
-characteristic length so that the singular values compare angular and
-linear parts on one scale.
+twists (section 2.1.3). The twists are made dimensionless with a
+characteristic length L (:func:`scale_twists`): a revolute joint's column
+``(omega; v)`` [rad/rad; mm/rad] becomes ``(omega; v / L)``, a prismatic
+joint's, whose variable is then counted in units of L, ``(L omega; v)``, for
+a pure translation ``(0; d)`` with d its unit direction. The singular values
+then compare rotations and translations on one scale, and do not depend on
+the unit of length.
 """
 
 from __future__ import annotations
@@ -62,10 +66,45 @@ def reciprocal_screws(twists: ArrayLike, rtol: float = DEFAULT_RTOL) -> FloatArr
     return np.asarray(vt[rank:].T)
 
 
-def scale_twists(twists: ArrayLike, length_mm: float) -> FloatArray:
-    """Divide the linear parts (rows 3-5 of each 6-block) by ``length_mm`` [mm]."""
-    t = np.array(twists, dtype=float)
-    t[..., 3:6, :] /= length_mm
+def scale_twists(
+    twists: ArrayLike, length_mm: float, prismatic: ArrayLike | None = None
+) -> FloatArray:
+    """Make twist columns dimensionless with the characteristic length ``length_mm`` [mm].
+
+    Works on twists (..., 6, n) and on loop-closure matrices (..., 6 (k - 1), n)
+    alike: every block of six rows ``(omega; v)`` is scaled. A revolute
+    joint's column (omega [rad/rad]; v [mm/rad]) becomes ``(omega; v / L)``. A
+    prismatic joint's (``prismatic`` True; omega [rad/mm], v [mm/mm]) is
+    taken per unit L of its variable, ``L (omega; v)``, and its linear part
+    then divided like the others: ``(L omega; v)``, for a pure translation
+    ``(0; d)`` with ``d`` its unit direction. Both are then dimensionless, so
+    conditioning values compare across mechanisms and do not change when
+    every length is given in another unit. Without ``prismatic`` every column
+    is taken as revolute.
+
+    Examples
+    --------
+    >>> scale_twists([[0, 0], [0, 0], [1, 0], [500, 0], [0, 0], [0, 1]], 1000.0, [False, True])
+    array([[0. , 0. ],
+           [0. , 0. ],
+           [1. , 0. ],
+           [0.5, 0. ],
+           [0. , 0. ],
+           [0. , 1. ]])
+    """
+    t = np.array(twists, dtype=float, order="C")  # C order: ``blocks`` below is a view
+    if t.ndim < 2 or t.shape[-2] % 6:
+        raise InvalidInputError(f"twists need 6 (k - 1) rows, got shape {t.shape}")
+    blocks = t.reshape(*t.shape[:-2], t.shape[-2] // 6, 6, t.shape[-1])  # a view of t
+    if prismatic is None:
+        blocks[..., 3:6, :] /= length_mm
+        return t
+    mask = np.asarray(prismatic, dtype=bool)
+    if mask.shape != (t.shape[-1],):
+        raise InvalidInputError(f"prismatic needs one flag per column ({t.shape[-1]}), got "
+                                f"shape {mask.shape}")
+    blocks[..., 3:6, np.flatnonzero(~mask)] /= length_mm
+    blocks[..., 0:3, np.flatnonzero(mask)] *= length_mm
     return t
 
 
@@ -171,20 +210,32 @@ class ClosedChain:
         One array per limb of shape (6, n_i): the joint twists ``(omega; v)``
         with v in mm.
     length_mm
-        Characteristic length that scales the linear parts [mm].
+        Characteristic length that makes the twists dimensionless [mm]
+        (:func:`scale_twists`).
+    prismatic
+        Per joint, limb after limb, whether it is prismatic (its variable in
+        mm); default none is.
     """
 
     limbs: tuple[FloatArray, ...]
     length_mm: float
+    prismatic: np.ndarray[Any, np.dtype[np.bool_]] | None = None
 
     def __post_init__(self) -> None:
-        """Validate the limbs."""
+        """Validate the limbs and the prismatic flags."""
         if len(self.limbs) < 2:
             raise InvalidInputError("a closed chain needs at least two limbs")
         for i, limb in enumerate(self.limbs):
             as_array(limb, (6, -1), f"limb {i + 1} twists")
         if not (np.isfinite(self.length_mm) and self.length_mm > 0):
             raise InvalidParameterError("length_mm must be finite and positive")
+        flags = np.zeros(self.n_joints, dtype=bool) if self.prismatic is None else np.array(
+            self.prismatic, dtype=bool)
+        if flags.shape != (self.n_joints,):
+            raise InvalidInputError(f"prismatic needs one flag per joint ({self.n_joints}), got "
+                                    f"shape {flags.shape}")
+        flags.setflags(write=False)
+        object.__setattr__(self, "prismatic", flags)
 
     @property
     def limb_sizes(self) -> tuple[int, ...]:
@@ -206,11 +257,15 @@ class ClosedChain:
         """Number of passive joints of a scheme: the rows of K."""
         return 6 * (len(self.limbs) - 1)
 
+    @cached_property
+    def scaled_loop_closure_matrix(self) -> FloatArray:
+        """K made dimensionless (:func:`scale_twists`): the matrix of every rank test."""
+        return scale_twists(self.loop_closure_matrix, self.length_mm, self.prismatic)
+
     @property
     def mobility(self) -> int:
         """Degrees of freedom of the chain: joints minus the rank of K."""
-        scaled = scale_twists(self.loop_closure_matrix, self.length_mm)
-        return self.n_joints - int(np.linalg.matrix_rank(scaled))
+        return self.n_joints - int(np.linalg.matrix_rank(self.scaled_loop_closure_matrix))
 
 
 def conditioning(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]) -> FloatArray:
@@ -536,9 +591,7 @@ def enumerate_chain_schemes(
     _check_size(chain, per_limb, balanced_only, "closed chain")
     passive = (_balanced_passive_sets(chain.limb_sizes, per_limb) if balanced_only
                else _passive_sets(chain.n_joints, chain.n_passive))
-    cond = _chunked_conditioning(
-        scale_twists(chain.loop_closure_matrix, chain.length_mm), passive, rtol
-    )
+    cond = _chunked_conditioning(chain.scaled_loop_closure_matrix, passive, rtol)
     keep = np.flatnonzero(cond > rtol)
     actuated = np.ones((keep.size, chain.n_joints), dtype=bool)
     actuated[np.arange(keep.size)[:, None], passive[keep]] = False
@@ -574,7 +627,7 @@ def mechanism_chain(mechanism: Mechanism, configuration: ArrayLike) -> ClosedCha
     """The closed chain of a :class:`~dualarm_opt.mechanism.mechanism.Mechanism`."""
     twists = mechanism.twists(configuration)
     return ClosedChain(tuple(twists[:, cols] for cols in mechanism.limb_slices),
-                       mechanism.characteristic_length_mm)
+                       mechanism.characteristic_length_mm, mechanism.prismatic)
 
 
 def scheme_for(mechanism: Mechanism, joints: Iterable[int]) -> InputScheme:
@@ -696,7 +749,7 @@ def check_schemes_along(
         return []
     twists = mechanism.twists_many(qs)
     k = loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices])
-    scaled = scale_twists(k, mechanism.characteristic_length_mm)
+    scaled = scale_twists(k, mechanism.characteristic_length_mm, mechanism.prismatic)
     n = mechanism.n_joints
     n_passive = 6 * (len(mechanism.limb_slices) - 1)
     if any(len(set(s.index)) != n - n_passive or max(s.index) >= n for s in scheme_list):

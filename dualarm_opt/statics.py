@@ -230,7 +230,7 @@ def scheme_statics(
     twists = mechanism.twists_many(qs)  # (n, 6, N), native units
     k = loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices])
     length = mechanism.characteristic_length_mm
-    margin = conditioning(scale_twists(k, length), passive)  # (n, m)
+    margin = conditioning(scale_twists(k, length, mechanism.prismatic), passive)  # (n, m)
     singular = margin <= rtol
 
     k_a = np.moveaxis(k[:, :, actuated], 2, 1)  # (n, m, rows, |A|)

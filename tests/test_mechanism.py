@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from itertools import combinations
 from pathlib import Path
 
 import numpy as np
@@ -598,3 +599,73 @@ def test_too_many_limbs_are_refused_before_reading_their_urdf(tmp_path, paper) -
         load_mechanism(path)
     with pytest.raises(InvalidParameterError, match=r"at most 16 \(MAX_LIMBS\), got 17"):
         Mechanism("many", paper.limbs[:1] * 17)
+
+
+@pytest.fixture(scope="module")
+def stewart_home():
+    stewart = get_mechanism("stewart")
+    return stewart, enumerate_schemes(stewart, stewart.home_configuration)
+
+
+def test_stewart_conditioning_is_on_the_paper_robots_scale(paper, stewart_home) -> None:
+    """Issue 19: its prismatic columns were divided by L, its blocks 2-5 not at all.
+
+    Measured at home: balanced values 4.3e-7 to 5.9e-2, median 9.8e-3, the legs 2.8e-2
+    (before: 1.0e-8 to 9.6e-5, median 1.4e-7, the legs 9.6e-5); the paper robot's balanced
+    schemes at its home configuration lie between 6.1e-3 and 0.118.
+    """
+    from dualarm_opt.screws import scheme_for
+
+    stewart, result = stewart_home
+    values = np.array([result.conditioning[s] for s in result.balanced])
+    home = enumerate_schemes(paper, paper.home_configuration)
+    reference = np.array([home.conditioning[s] for s in home.balanced])
+    assert reference.min() < np.median(values) < reference.max()
+    assert reference.min() < values.max() < reference.max()
+    legs = scheme_for(stewart, [6 * k + 3 for k in range(6)])
+    assert reference.min() < result.conditioning[legs] < reference.max()
+
+
+def test_stewart_conditioning_does_not_depend_on_the_unit_of_length(stewart_home) -> None:
+    from dualarm_opt.mechanism import stewart_mechanism
+
+    stewart, result = stewart_home
+    big = stewart_mechanism(500e3, 300e3, 600e3)  # every length times 1000
+    assert big.characteristic_length_mm == pytest.approx(1000 * stewart.characteristic_length_mm)
+    scaled = enumerate_schemes(big, big.home_configuration)
+    assert scaled.valid == result.valid and scaled.balanced == result.balanced
+    np.testing.assert_allclose([scaled.conditioning[s] for s in scaled.valid],
+                               [result.conditioning[s] for s in result.valid], rtol=1e-8)
+
+
+def test_stewart_rank_decisions_agree_with_a_scale_free_test(stewart_home) -> None:
+    """Which balanced sets are valid, checked without the characteristic length.
+
+    Scaling a column of a block does not change whether it is singular, so each raw
+    passive block (mm and rad mixed) with its columns scaled to unit norm is singular
+    exactly when the enumeration says so. At home the platform's symmetry makes 1,788
+    sets exactly singular (ratio below 1e-14) and leaves every other one above 1e-10.
+    The enumeration finds 44,868 valid sets; before issue 19 it found 43,389: with mixed
+    units 1,479 regular sets fell below the threshold.
+    """
+    from itertools import product
+
+    from dualarm_opt.screws import loop_closure
+
+    stewart, result = stewart_home
+    twists = stewart.twists(stewart.home_configuration)
+    k = loop_closure([twists[:, cols] for cols in stewart.limb_slices])
+    per_limb = [list(combinations(range(6 * i, 6 * i + 6), 5)) for i in range(6)]
+    passive = np.array([sum(choice, ()) for choice in product(*per_limb)])
+    ratios = []
+    for start in range(0, len(passive), 4096):
+        blocks = np.moveaxis(k[:, passive[start : start + 4096]], 1, 0)
+        blocks = blocks / np.linalg.norm(blocks, axis=1, keepdims=True)
+        s = np.linalg.svd(blocks, compute_uv=False)
+        ratios.append(s[:, -1] / s[:, 0])
+    ratio = np.concatenate(ratios)
+    assert not np.any((ratio > 1e-14) & (ratio < 1e-10))  # a clear gap
+    every = set(range(1, 37))
+    regular = {tuple(sorted(every - {p + 1 for p in sets})) for sets in passive[ratio > 1e-12]}
+    assert {s.joints for s in result.valid} == regular
+    assert result.rank6_count == len(regular) == 44_868

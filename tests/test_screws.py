@@ -197,3 +197,30 @@ def test_the_enumeration_bound_admits_every_stewart_subset_and_refuses_beyond() 
     with pytest.raises(InvalidParameterError, match=r"every subset, C\(44, 6\), for limbs of "
                                                     "22, 22 joints"):
         enumerate_chain_schemes(chain, [1] * 44, per_limb=19, min_score=0, balanced_only=False)
+
+
+def test_scaling_makes_every_block_and_prismatic_column_dimensionless() -> None:
+    """Revolute columns (w; v / L), prismatic ones (L w; v), in every 6-row block of K."""
+    rng = np.random.default_rng(6)
+    length = 800.0
+    revolute = np.concatenate([rng.normal(size=3), 500.0 * rng.normal(size=3)])  # v in mm/rad
+    translation = np.concatenate([np.zeros(3), [0.6, 0.0, 0.8]])  # (0; d), d a unit direction
+    rack = np.array([0.0, 0.0, 0.01, 0.0, 0.0, 1.0])  # turns 0.01 rad per mm (a mimic revolute)
+    limb = np.column_stack([revolute, translation, rack, revolute])
+    chain = ClosedChain((limb, limb, limb), length, np.tile([False, True, True, False], 3))
+    scaled = chain.scaled_loop_closure_matrix  # 12 x 12: [J1, -J2, 0; J1, 0, -J3]
+    by_hand = np.column_stack([np.concatenate([revolute[:3], revolute[3:] / length]),
+                               translation,  # dimensionless already: unchanged
+                               np.concatenate([length * rack[:3], rack[3:]]),
+                               np.concatenate([revolute[:3], revolute[3:] / length])])
+    for rows, own in ((slice(0, 6), slice(4, 8)), (slice(6, 12), slice(8, 12))):
+        np.testing.assert_allclose(scaled[rows, :4], by_hand, rtol=1e-15)
+        np.testing.assert_allclose(scaled[rows, own], -by_hand, rtol=1e-15)
+    # Without flags every column is taken as revolute (the paper robot has no prismatic
+    # joint): bit for bit the linear rows of every block divided by L.
+    plain = chain.loop_closure_matrix.copy()
+    plain[3:6] /= length
+    plain[9:12] /= length
+    np.testing.assert_array_equal(scale_twists(chain.loop_closure_matrix, length), plain)
+    with pytest.raises(InvalidInputError, match="one flag per joint"):
+        ClosedChain((limb, limb, limb), length, [True, False])

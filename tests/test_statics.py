@@ -244,3 +244,34 @@ def test_singular_value_extremes_match_the_svd_even_near_rank_loss(shape) -> Non
     exact = np.linalg.svd(matrices, compute_uv=False)
     np.testing.assert_allclose(largest, exact[:, 0], rtol=1e-12)
     np.testing.assert_allclose(smallest, exact[:, -1], rtol=1e-7, atol=1e-15)
+
+
+def test_stewart_margin_is_unit_consistent_and_the_enumerations_conditioning() -> None:
+    """Issue 19: the margin scales prismatic columns like the transmission does.
+
+    Every length times 1000 leaves the margin, the transmission and their conditioning
+    unchanged, and the margin equals the enumeration's conditioning (measured at home:
+    the six legs 2.8e-2, before the fix 9.6e-5, which changed with the unit of length).
+    """
+    from dualarm_opt.mechanism import stewart_mechanism
+    from dualarm_opt.screws import check_schemes_along, scheme_for
+
+    figures = []
+    for factor in (1.0, 1000.0):
+        stewart = stewart_mechanism(500.0 * factor, 300.0 * factor, 600.0 * factor)
+        q = stewart.home_configuration
+        # Six schemes: the same joint of every leg actuated (the legs' prismatic joints are 3).
+        schemes = [scheme_for(stewart, [6 * k + j for k in range(6)]) for j in range(1, 7)]
+        centres, rotations = stewart.platform_poses(q[None])
+        statics = scheme_statics(stewart, schemes, q[None], centres[:, 0], rotations[:, 0],
+                                 PAYLOAD)
+        margins = np.array([r.singularity_margin[0] for r in statics])
+        checks = check_schemes_along(stewart, schemes, q[None])
+        np.testing.assert_allclose(margins, [c.worst_conditioning for c in checks], rtol=1e-12)
+        assert 1e-2 < margins[2] < 1e-1  # the legs
+        figures.append(np.array([margins, [r.transmission[0] for r in statics],
+                                 [r.transmission_condition[0] for r in statics]]))
+    regular = figures[0][0] > 1e-8  # three of the six are singular: margin round-off, 1e-17
+    assert regular.sum() == 3
+    np.testing.assert_array_equal(figures[1][0] > 1e-8, regular)
+    np.testing.assert_allclose(figures[1][:, regular], figures[0][:, regular], rtol=1e-8)
