@@ -174,6 +174,20 @@ def test_bad_numbers_in_a_mechanism_file(tmp_path) -> None:
         load_mechanism(path)
 
 
+def test_scores_in_a_mechanism_file_must_be_integers(tmp_path) -> None:
+    path = write_mechanism(tmp_path)
+    text = path.read_text()
+    for scores in ("[10, 8, 6, 4, 2, 2, 2.5]", "[10, 8, 6, 4, 2, 2, nan]", '"high"'):
+        path.write_text(text.replace("base_xyz = [0.0, 0.25, 0.0]",
+                                     f"base_xyz = [0.0, 0.25, 0.0]\nscores = {scores}"))
+        with pytest.raises(MechanismFileError, match=r"limbs\[0\]\.scores must be a list of "
+                                                     "integers, one per independent joint"):
+            load_mechanism(path)
+    path.write_text(text.replace("base_xyz = [0.0, 0.25, 0.0]",
+                                 "base_xyz = [0.0, 0.25, 0.0]\nscores = [1, 2, 3, 4, 5, 6, 7]"))
+    assert load_mechanism(path).joint_scores[:7] == (1, 2, 3, 4, 5, 6, 7)
+
+
 def test_unknown_mechanism_and_too_few_limbs(paper) -> None:
     with pytest.raises(UnknownNameError, match=r"unknown mechanism 'nope'; available: FILE\.toml"):
         get_mechanism("nope")

@@ -83,7 +83,12 @@ def _limb(table: Any, folder: Path, where: str) -> Limb:
         home = values * np.array([MM_PER_M if j.kind == "prismatic" else 1.0 for j in independent])
     scores = None
     if "scores" in table:
-        scores = tuple(int(s) for s in _numbers(table["scores"], f"{where}.scores", None))
+        raw = table["scores"]
+        if not (isinstance(raw, list)
+                and all(isinstance(v, int) and not isinstance(v, bool) for v in raw)):
+            raise MechanismFileError(f"{where}.scores must be a list of integers, one per "
+                                     "independent joint")  # 2.5 was once truncated to 2
+        scores = tuple(raw)
     try:
         return Limb(table["name"], joints, _pose(table, "base", where),
                     _pose(table, "grasp", where), home, scores)
