@@ -30,7 +30,7 @@ from numpy.typing import ArrayLike
 from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.checks import is_integer
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Mechanism, check_mechanism
 
 #: Default relative tolerance of the rank test (smallest / largest singular value).
 DEFAULT_RTOL = 1e-8
@@ -625,7 +625,7 @@ def enumerate_chain_schemes(
 
 def mechanism_chain(mechanism: Mechanism, configuration: ArrayLike) -> ClosedChain:
     """The closed chain of a :class:`~dualarm_opt.mechanism.mechanism.Mechanism`."""
-    twists = mechanism.twists(configuration)
+    twists = check_mechanism(mechanism).twists(configuration)
     return ClosedChain(tuple(twists[:, cols] for cols in mechanism.limb_slices),
                        mechanism.characteristic_length_mm, mechanism.prismatic)
 
@@ -661,7 +661,7 @@ def mobility(mechanism: Mechanism, configuration: ArrayLike | None = None) -> in
 
     Computed at ``configuration`` (default the mechanism's home configuration).
     """
-    q = mechanism.home_configuration if configuration is None else configuration
+    q = check_mechanism(mechanism).home_configuration if configuration is None else configuration
     return mechanism_chain(mechanism, q).mobility
 
 
@@ -690,7 +690,7 @@ def enumerate_schemes(
     >>> result.rank6_count, len(result.balanced), len(result.candidates)
     (152, 58, 26)
     """
-    q = mechanism.check_configuration(configuration, "configuration")
+    q = check_mechanism(mechanism).check_configuration(configuration, "configuration")
     chain = mechanism_chain(mechanism, q)
     if per_limb is None:
         per_limb = mechanism.per_limb

@@ -33,7 +33,7 @@ from dualarm_opt.criteria import (
     ranked,
 )
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Mechanism, check_mechanism
 from dualarm_opt.metrics import DIFFERENCES, joint_motion, scheme_indices
 from dualarm_opt.screws import (
     InputScheme,
@@ -560,9 +560,7 @@ def select_schemes(
     of ``workers`` processes, the long stochastic ones first, so no worker
     idles between trajectories; the results equal separate calls.
     """
-    if not isinstance(mechanism, Mechanism):
-        raise InvalidParameterError(
-            f"mechanism must be a Mechanism, got {type(mechanism).__name__}")
+    check_mechanism(mechanism)
     workers = worker_count(workers)
     solvers = check_solver_names(solvers)
     if difference not in DIFFERENCES:

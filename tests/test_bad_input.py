@@ -257,10 +257,14 @@ def _api_cases(robot: Mechanism):
         ("needs a payload that loads", lambda: select_scheme(
             robot, trajectory, ("ipopt",), criteria=("peak_torque",), payload=Payload())),
         ("n must be at most", lambda: measure_solve_rate(robot, lambda m: solver, n=10**9)),
+        ("get_mechanism\\('paper'\\)", lambda: dualarm_opt.mobility("paper")),
+        ("mechanism must be a Mechanism, got NoneType",
+         lambda: dualarm_opt.enumerate_schemes(None, np.zeros(14))),
+        ("mechanism must be a Mechanism", lambda: select_scheme("paper", trajectory)),
     ]
 
 
-@pytest.mark.parametrize("index", range(35))
+@pytest.mark.parametrize("index", range(38))
 def test_api_bad_arguments_raise_library_errors(paper, index) -> None:
     word, call = _api_cases(paper)[index]
     with pytest.raises(DualArmOptError, match=word):
@@ -268,7 +272,7 @@ def test_api_bad_arguments_raise_library_errors(paper, index) -> None:
 
 
 def test_api_case_count(paper) -> None:
-    assert len(_api_cases(paper)) == 35
+    assert len(_api_cases(paper)) == 38
 
 
 def test_numpy_lengths_and_list_limits_are_accepted() -> None:

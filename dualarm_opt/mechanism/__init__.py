@@ -12,7 +12,7 @@ from dualarm_opt.mechanism.dual_panda import dual_panda_mechanism
 from dualarm_opt.mechanism.file import load_mechanism
 from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
 from dualarm_opt.mechanism.limb import Limb
-from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.mechanism import Mechanism, check_mechanism
 from dualarm_opt.mechanism.paper import RobotParameters, paper_mechanism
 from dualarm_opt.mechanism.parameters import build_mechanism, mechanism_parameters
 from dualarm_opt.mechanism.stewart import stewart_mechanism
@@ -26,6 +26,7 @@ __all__ = [
     "Mimic",
     "RobotParameters",
     "build_mechanism",
+    "check_mechanism",
     "dual_panda_mechanism",
     "get_mechanism",
     "load_mechanism",

@@ -292,3 +292,17 @@ def _rebuild(
 ) -> Mechanism:
     return Mechanism(name, limbs, per_limb=per_limb, min_score=min_score,
                      configurations=configurations, default_trajectory=default_trajectory)
+
+
+def check_mechanism(value: object, name: str = "mechanism") -> Mechanism:
+    """``value`` if it is a :class:`Mechanism`, else an error naming ``name`` and the type.
+
+    A name or a file path is not a mechanism: :func:`~dualarm_opt.mechanism.get_mechanism`
+    builds one from it, and the error says so.
+    """
+    if not isinstance(value, Mechanism):
+        hint = (f" ({value!r} is a name or file: get_mechanism({value!r}) builds it)"
+                if isinstance(value, str | Path) else "")
+        raise InvalidParameterError(f"{name} must be a Mechanism, got "
+                                    f"{type(value).__name__}{hint}")
+    return value
