@@ -40,6 +40,14 @@ def positive_int(name: str, value: object, minimum: int = 1,
     return int(value)
 
 
+def usable_cores() -> int:
+    """The CPU cores this process may run on (its affinity), at least 1."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
 def max_workers() -> int:
     """Most worker processes a local pool or cluster may start: the usable cores, at least 2.
 
@@ -47,11 +55,7 @@ def max_workers() -> int:
     of processes exhaust the open-file limit); 2 are always allowed so that a
     study runs the same way on a 1-core machine.
     """
-    try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not Linux
-        cores = os.cpu_count() or 1
-    return max(2, cores)
+    return max(2, usable_cores())
 
 
 def worker_count(value: object, name: str = "workers") -> int:

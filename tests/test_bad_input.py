@@ -130,6 +130,9 @@ BAD_CLI = [
     ("sweep-zero-payload-on-axis", {"s.toml": SWEEP.replace('["q_paper"]', '["peak_torque"]')
                                     .encode() + b"[axes]\npayload_kg = [0.0, 10.0]\n"},
      ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "payload_kg: criterion 'peak_torque' needs"),
+    ("sweep-solver-refuses-the-mechanism", {"s.toml": SWEEP.replace('"paper"', '"stewart"')
+        .replace('["z0"]', '["stewart-lift"]').replace('["ipopt"]', '["analytic"]').encode()},
+     ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"], "solvers: analytic: the analytic solver"),
     ("sweep-spec-is-folder", {"s.toml/x": b""}, ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o"],
      "is a folder"),
     ("statics-payload-1e308", {}, ["statics", "--payload-kg", "1e308"], "mass from 0 to"),

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import io
 import logging
-import os
 import time
 import uuid
 from collections.abc import Callable, Iterator
@@ -22,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dualarm_opt.checks import max_workers, worker_count
+from dualarm_opt.checks import usable_cores, worker_count
 from dualarm_opt.exceptions import DualArmOptError, InvalidParameterError
 from dualarm_opt.outputs import write_atomic
 from dualarm_opt.sweep.maps import map_figures
@@ -131,8 +130,7 @@ def _local_workers(client: Any, scheduler: str | None, workers: int | None) -> i
     if (client is not None or scheduler is not None) and workers is not None:
         raise InvalidParameterError("workers sets the local cluster's size; a cluster given by "
                                     "client or scheduler address has its own workers")
-    return worker_count(workers if workers is not None else
-                        min(max_workers(), os.cpu_count() or 1))
+    return worker_count(workers if workers is not None else usable_cores())
 
 
 def _lost(task: Task, exc: BaseException) -> TaskResult:

@@ -363,7 +363,8 @@ def _check_first_design(spec: SweepSpec, where: str) -> None:
         try:
             make_solver(name, LimbModel(mechanism, 0), **options)
         except DualArmOptError as exc:
-            raise SweepSpecError(f"{where}: solver_options.{name}: {exc}") from None
+            key = f"solver_options.{name}" if options else f"solvers: {name}"
+            raise SweepSpecError(f"{where}: {key}: {exc}") from None
 
 
 def _payload(where: str, key: str, **values: Any) -> Payload:
