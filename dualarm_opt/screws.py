@@ -623,9 +623,47 @@ def enumerate_chain_schemes(
     )
 
 
+def shift_twists(twists: ArrayLike, points_mm: ArrayLike) -> FloatArray:
+    """Twists (omega; v) about the world origin taken about ``points_mm`` instead.
+
+    ``twists`` has shape (m, 6, n) and ``points_mm`` (m, 3), one point per
+    stack: ``v_p = v + omega x p`` [mm/rad], the velocity of the body point at
+    p. A prismatic column (omega = 0) is unchanged.
+
+    Examples
+    --------
+    >>> shift_twists([[[0.0], [0.0], [1.0], [0.0], [0.0], [0.0]]], [[100.0, 0.0, 0.0]])[0, :, 0]
+    array([  0.,   0.,   1.,   0., 100.,   0.])
+    """
+    t = np.array(twists, dtype=float)
+    p = np.asarray(points_mm, dtype=float)[:, :, None]
+    t[:, 3:] += np.cross(t[:, :3], np.broadcast_to(p, t[:, :3].shape), axis=1)
+    return t
+
+
+def reference_twists(mechanism: Mechanism, configurations: ArrayLike) -> FloatArray:
+    """Joint twists about the platform's reference point at each configuration, (m, 6, n).
+
+    The point is the platform centre that the first limb implies at the
+    configuration (:meth:`~dualarm_opt.mechanism.Mechanism.platform_poses`).
+    Ranks do not depend on the point a twist is taken about, but the scaled
+    conditioning does: taken about a point of the mechanism, the counts,
+    conditioning values, margins and transmission stay the same when the
+    whole mechanism is moved or turned in the world.
+    """
+    qs = as_array(configurations, (-1, mechanism.n_joints), "configurations")
+    points = mechanism.platform_poses(qs)[0][:, 0]
+    return shift_twists(mechanism.twists_many(qs), points)
+
+
 def mechanism_chain(mechanism: Mechanism, configuration: ArrayLike) -> ClosedChain:
-    """The closed chain of a :class:`~dualarm_opt.mechanism.mechanism.Mechanism`."""
-    twists = check_mechanism(mechanism).twists(configuration)
+    """The closed chain of a :class:`~dualarm_opt.mechanism.mechanism.Mechanism`.
+
+    Its twists are taken about the platform's reference point
+    (:func:`reference_twists`).
+    """
+    q = check_mechanism(mechanism).check_configuration(configuration, "configuration")
+    twists = reference_twists(mechanism, q[None])[0]
     return ClosedChain(tuple(twists[:, cols] for cols in mechanism.limb_slices),
                        mechanism.characteristic_length_mm, mechanism.prismatic)
 
@@ -747,7 +785,7 @@ def check_schemes_along(
     scheme_list = list(schemes)
     if not scheme_list:
         return []
-    twists = mechanism.twists_many(qs)
+    twists = reference_twists(mechanism, qs)
     k = loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices])
     scaled = scale_twists(k, mechanism.characteristic_length_mm, mechanism.prismatic)
     n = mechanism.n_joints

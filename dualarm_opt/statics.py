@@ -10,8 +10,10 @@ to the platform twist, through limb 1: ``t = J_1 q_dot_1``. For a wrench
 the unique actuator loads ``tau_A = -G_A^T w``.
 
 Units (SI for the statics): twists ``t = (omega [rad/s]; v [m/s])`` about the
-world origin, wrenches in the same order ``w = (moment about the world origin
-[N m]; force [N])`` so that the power is ``w . t`` [W]; actuator loads in
+platform centre at each point (so that margins and transmission do not
+depend on where the world origin is), wrenches in the same order
+``w = (moment about the platform centre [N m]; force [N])`` so that the power
+is ``w . t`` [W]; actuator loads in
 N m (revolute) or N (prismatic), actuated rates in rad/s or m/s.
 Everything is computed for all schemes and points at once (batched
 solves and SVDs, no Python loop over points).
@@ -31,7 +33,14 @@ from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.mechanism.urdf import MM_PER_M
 from dualarm_opt.metrics import joint_motion
-from dualarm_opt.screws import DEFAULT_RTOL, InputScheme, conditioning, loop_closure, scale_twists
+from dualarm_opt.screws import (
+    DEFAULT_RTOL,
+    InputScheme,
+    conditioning,
+    loop_closure,
+    scale_twists,
+    shift_twists,
+)
 from dualarm_opt.solvers.base import rotation_angles
 from dualarm_opt.trajectory import Trajectory
 
@@ -227,7 +236,7 @@ def scheme_statics(
     mask[np.arange(len(schemes))[:, None], actuated] = False
     passive = np.nonzero(mask)[1].reshape(len(schemes), n_passive)
 
-    twists = mechanism.twists_many(qs)  # (n, 6, N), native units
+    twists = shift_twists(mechanism.twists_many(qs), centres)  # (n, 6, N) about the centres
     k = loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices])
     length = mechanism.characteristic_length_mm
     margin = conditioning(scale_twists(k, length, mechanism.prismatic), passive)  # (n, m)
@@ -247,7 +256,8 @@ def scheme_statics(
     prismatic = mechanism.prismatic[actuated]  # (m, |A|)
     si_rows = np.array([1.0, 1.0, 1.0, 1 / MM_PER_M, 1 / MM_PER_M, 1 / MM_PER_M])
     g_si = si_rows[:, None] * g * np.where(prismatic, MM_PER_M, 1.0)[None, :, None, :]
-    wrench = payload.wrenches(centres, rotations)  # (n, 6)
+    wrench = payload.wrenches(centres, rotations)  # (n, 6), moments about the world origin
+    wrench[:, :3] -= np.cross(centres / MM_PER_M, wrench[:, 3:])  # about the centres
     torques = -np.einsum("nmra,nr->nma", g_si, wrench)
     scaled = (np.array([1.0, 1.0, 1.0, 1 / length, 1 / length, 1 / length])[:, None] * g
               * np.where(prismatic, length, 1.0)[None, :, None, :])
