@@ -369,6 +369,69 @@ def _screened_conditioning(
     return np.asarray(bound)
 
 
+#: A decision gap narrower than this factor makes the counts sensitive to the tolerance.
+SENSITIVE_GAP = 100.0
+
+
+@dataclass(frozen=True)
+class DecisionGap:
+    """How clearly the rank test separated the singular passive sets from the regular ones.
+
+    Attributes
+    ----------
+    largest_singular
+        The largest relative smallest singular value among the sets judged
+        singular, 0 when there are none: exact where it lies within
+        :data:`SENSITIVE_GAP` of ``smallest_regular``, else possibly the
+        screen's upper bound on it (still that far below).
+    smallest_regular
+        The smallest among the sets judged regular (valid), None when none is.
+    rtol
+        The tolerance between them.
+    """
+
+    largest_singular: float
+    smallest_regular: float | None
+    rtol: float
+
+    @property
+    def ratio(self) -> float:
+        """``smallest_regular / largest_singular`` (infinite when either side is empty or 0)."""
+        if self.smallest_regular is None or self.largest_singular == 0.0:
+            return math.inf
+        return self.smallest_regular / self.largest_singular
+
+    @property
+    def sensitive(self) -> bool:
+        """Whether the two sides lie within :data:`SENSITIVE_GAP` of each other.
+
+        Then the count depends on the tolerance at this configuration (a pose
+        near a singular one): a slightly different tolerance, or another
+        library's, counts differently.
+        """
+        return self.ratio < SENSITIVE_GAP
+
+
+def _decision_gap(scaled_k: FloatArray, passive: FloatArray, cond: FloatArray,
+                  rtol: float) -> DecisionGap:
+    """The :class:`DecisionGap` of screened values ``cond`` (upper bounds where singular).
+
+    A singular set whose bound could lie within :data:`SENSITIVE_GAP` of the
+    smallest regular value gets its exact value by SVD; the others keep
+    their bounds, which are far enough below not to matter.
+    """
+    singular = cond <= rtol
+    regular = cond[~singular]
+    smallest = float(regular.min()) if regular.size else None
+    values = cond[singular].copy()
+    near = np.flatnonzero(values > (smallest or rtol) / SENSITIVE_GAP)
+    norm = float(np.linalg.norm(scaled_k, ord=2))
+    if near.size and norm > 0.0:
+        blocks = np.moveaxis(scaled_k[:, passive[singular][near]], 1, 0)
+        values[near] = np.linalg.svd(blocks, compute_uv=False)[:, -1] / norm
+    return DecisionGap(float(values.max()) if values.size else 0.0, smallest, rtol)
+
+
 @dataclass(frozen=True)
 class SchemeEnumeration:
     """Every valid input scheme of a closed chain at one configuration.
@@ -395,6 +458,9 @@ class SchemeEnumeration:
     balanced_only
         Whether only the balanced passive sets were tried (``n_subsets`` and
         ``valid`` then count balanced sets only).
+    gap
+        How clearly the singular and the regular sets were apart
+        (:class:`DecisionGap`; ``gap.sensitive`` warns of a near-singular pose).
     """
 
     n_subsets: int
@@ -407,6 +473,7 @@ class SchemeEnumeration:
     per_limb: int
     configuration_rad: FloatArray | None = None
     balanced_only: bool = False
+    gap: DecisionGap | None = None
 
 
 #: Up to this many passive sets, every subset is tried; beyond it only the balanced ones.
@@ -592,6 +659,7 @@ def enumerate_chain_schemes(
     passive = (_balanced_passive_sets(chain.limb_sizes, per_limb) if balanced_only
                else _passive_sets(chain.n_joints, chain.n_passive))
     cond = _chunked_conditioning(chain.scaled_loop_closure_matrix, passive, rtol)
+    gap = _decision_gap(chain.scaled_loop_closure_matrix, passive, cond, rtol)
     keep = np.flatnonzero(cond > rtol)
     actuated = np.ones((keep.size, chain.n_joints), dtype=bool)
     actuated[np.arange(keep.size)[:, None], passive[keep]] = False
@@ -620,6 +688,7 @@ def enumerate_chain_schemes(
         per_limb=per_limb,
         configuration_rad=configuration_rad,
         balanced_only=balanced_only,
+        gap=gap,
     )
 
 

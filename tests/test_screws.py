@@ -224,3 +224,24 @@ def test_scaling_makes_every_block_and_prismatic_column_dimensionless() -> None:
     np.testing.assert_array_equal(scale_twists(chain.loop_closure_matrix, length), plain)
     with pytest.raises(InvalidInputError, match="one flag per joint"):
         ClosedChain((limb, limb, limb), length, [True, False])
+
+
+def test_the_decision_gap_is_exact_near_the_threshold_and_flags_a_near_singular_pose(
+        paper) -> None:
+    from dualarm_opt.screws import mechanism_chain
+
+    q0 = paper.configuration("paper-initial")
+    clear = enumerate_schemes(paper, q0).gap
+    assert not clear.sensitive and clear.ratio > 1e6 and clear.smallest_regular > 0.01
+    near = q0 + 1e-6 * np.random.default_rng(0).standard_normal(q0.size)
+    result = enumerate_schemes(paper, near)
+    gap = result.gap
+    assert gap.sensitive and gap.largest_singular <= gap.rtol < gap.smallest_regular
+    # every passive set by plain SVD, no screen: the same two sides, exactly
+    k = mechanism_chain(paper, near).scaled_loop_closure_matrix
+    sets = np.array(list(combinations(range(14), 6)))
+    ratios = (np.linalg.svd(np.moveaxis(k[:, sets], 1, 0), compute_uv=False)[:, -1]
+              / np.linalg.norm(k, ord=2))
+    assert np.sum(ratios > gap.rtol) == result.rank6_count
+    np.testing.assert_allclose(gap.largest_singular, ratios[ratios <= gap.rtol].max(), rtol=1e-6)
+    np.testing.assert_allclose(gap.smallest_regular, ratios[ratios > gap.rtol].min(), rtol=1e-6)
