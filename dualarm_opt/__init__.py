@@ -20,6 +20,7 @@ from dualarm_opt.exceptions import (
     OutputPathError,
     UnknownNameError,
 )
+from dualarm_opt.home import HomeNotFoundError, HomeResult, LimbHome, find_home, with_home
 from dualarm_opt.mechanism import (
     BUILTIN_MECHANISMS,
     Joint,
@@ -93,6 +94,8 @@ __all__ = [
     "SOLVERS",
     "ClosedChain",
     "DualArmOptError",
+    "HomeNotFoundError",
+    "HomeResult",
     "IKFailedError",
     "IKResult",
     "IKSolver",
@@ -102,6 +105,7 @@ __all__ = [
     "InvalidParameterError",
     "Joint",
     "Limb",
+    "LimbHome",
     "LimbSolvers",
     "Mechanism",
     "Mimic",
@@ -126,6 +130,7 @@ __all__ = [
     "check_schemes_along",
     "enumerate_chain_schemes",
     "enumerate_schemes",
+    "find_home",
     "from_poses",
     "get_mechanism",
     "get_trajectory",
@@ -148,4 +153,5 @@ __all__ = [
     "select_scheme",
     "select_schemes",
     "solve_trajectory",
+    "with_home",
 ]

@@ -28,9 +28,11 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import MAX_SEEDS
 from dualarm_opt.criteria import CRITERIA, CRITERION_UNITS, CriteriaResult, check_criteria
 from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
+from dualarm_opt.home import HomeResult, find_home, home_platform_pose, with_home
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, get_mechanism
 from dualarm_opt.metrics import DIFFERENCES
 from dualarm_opt.outputs import check_output_file, csv_text, write_atomic
+from dualarm_opt.rotations import rotvecs_from_matrices
 from dualarm_opt.screws import (
     InputScheme,
     SchemeEnumeration,
@@ -87,6 +89,20 @@ class CliError(DualArmOptError):
 
 class Terminated(BaseException):
     """SIGTERM arrived; raised like :class:`KeyboardInterrupt` so clean-up runs."""
+
+
+def _mechanism(spec: str) -> Mechanism:
+    """The mechanism named on the command line, at a found home if it needs one.
+
+    A mechanism with a platform pose and no limb homes gets the home
+    :func:`~dualarm_opt.home.find_home` finds for it.
+    """
+    mechanism = get_mechanism(spec)
+    if mechanism.platform_home is None or mechanism.limb_homes_given:
+        return mechanism
+    with progress_bar(len(mechanism.limbs), "home search", unit="limb") as step:
+        found = find_home(mechanism, progress=step)
+    return with_home(mechanism, found.q_rad)
 
 
 def _configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
@@ -154,7 +170,7 @@ def enumeration_summary(result: SchemeEnumeration, paper: bool = True, rank: int
 
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
-    mechanism = get_mechanism(args.mechanism)
+    mechanism = _mechanism(args.mechanism)
     result = enumerate_schemes(
         mechanism, _configuration(mechanism, args.configuration),
         min_score=args.min_score, per_limb=args.per_arm,
@@ -182,9 +198,10 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
 
 
 @contextmanager
-def progress_bar(total: int, description: str) -> Iterator[Callable[[int], None]]:
+def progress_bar(total: int, description: str,
+                 unit: str = "pt") -> Iterator[Callable[[int], None]]:
     """A tqdm progress bar on stderr (hidden when stderr is not a terminal)."""
-    with tqdm(total=total, desc=description, unit="pt", file=sys.stderr, disable=None,
+    with tqdm(total=total, desc=description, unit=unit, file=sys.stderr, disable=None,
               leave=False) as bar:
         yield lambda _index: bar.update(1)
 
@@ -256,7 +273,7 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     from dualarm_opt.study import error_rows, joint_rows
 
     out = check_output_file(args.out, force=args.force) if args.out else None
-    mechanism = get_mechanism(args.mechanism)
+    mechanism = _mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, MIN_POINTS)
     with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
         result = solve_trajectory(make_limb_solvers(args.solver, mechanism), trajectory,
@@ -467,7 +484,7 @@ def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
 
 def _cmd_solve_rate(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out else None
-    mechanism = get_mechanism(args.mechanism)
+    mechanism = _mechanism(args.mechanism)
     limb_index(mechanism, args.limb)  # an unknown limb fails before anything is built
     options = {"budget_ms": args.budget_ms} if args.solver == "ipopt" else {}
     with progress_bar(args.n, f"{args.solver} solve rate") as step:
@@ -482,7 +499,7 @@ def _cmd_solve_rate(args: argparse.Namespace) -> int:
 
 
 def _cmd_select(args: argparse.Namespace) -> int:
-    mechanism = get_mechanism(args.mechanism)
+    mechanism = _mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, DIFFERENCES["forward"])
     solvers = check_solver_names(_name_list(args.solvers, "--solvers"))
     seeds = tuple(range(args.seed, args.seed + args.seeds))
@@ -536,7 +553,7 @@ def statics_json(mechanism: Mechanism, statics: Sequence[SchemeStatics]) -> list
 
 
 def _cmd_statics(args: argparse.Namespace) -> int:
-    mechanism = get_mechanism(args.mechanism)
+    mechanism = _mechanism(args.mechanism)
     payload = _payload(args)
     if payload is None:
         raise CliError("statics needs --payload-kg")
@@ -563,6 +580,51 @@ def _cmd_statics(args: argparse.Namespace) -> int:
     print("\nActuator loads [N m, N for prismatic joints], in the order of each scheme's joints:")
     for k, s in enumerate(statics):
         print(f"{k + 1:>3}  " + "  ".join(f"{round(t, 2) + 0.0:9.2f}" for t in s.torques[0]))
+    return 0
+
+
+def home_text(mechanism: Mechanism, result: HomeResult) -> list[str]:
+    """The lines ``home`` prints: the platform pose, then per limb its home and figures."""
+    rotvec = np.round(rotvecs_from_matrices(result.platform_rotation[None])[0], 12) + 0.0
+    centre = np.round(result.platform_centre_mm, 9) + 0.0  # no -0.0
+    lines = [f"{mechanism.name}: home at platform centre "
+             f"({', '.join(f'{c:.1f}' for c in centre)}) mm, rotation vector "
+             f"({', '.join(f'{c:.4g}' for c in rotvec)}) rad (seed {result.seed})", ""]
+    header = (f"{'limb':<12}  {'min margin':>10}  {'position error':>14}  "
+              f"{'angle error':>11}  {'conditioning':>12}")
+    lines += [header, "-" * len(header)]
+    for limb in result.limbs:
+        lines.append(f"{limb.name:<12}  {limb.min_limit_margin:>10.4f}  "
+                     f"{limb.position_error_mm:>11.2e} mm  {limb.orientation_error_rad:>7.2e} rad"
+                     f"  {limb.conditioning:>12.4e}")
+    lines.append("")
+    for limb, joints in zip(result.limbs, mechanism.limbs, strict=True):
+        units = ["mm" if j.kind == "prismatic" else "rad" for j in joints.independent_joints]
+        lines.append(f"{limb.name}: q = " + ", ".join(
+            f"{v + 0.0:.6f} {u}" for v, u in zip(limb.q_rad, units, strict=True)))
+        lines.append(f"{'':<{len(limb.name)}}  margins (fraction of each range) = "
+                     + ", ".join(f"{m:.3f}" for m in limb.limit_margins))
+    lines += ["", f"closure error {result.closure_error_mm:.2e} mm, "
+              f"{result.closure_error_rad:.2e} rad; min limit margin "
+              f"{result.min_limit_margin:.4f}; conditioning (worst limb) "
+              f"{result.conditioning:.4e}"]
+    return lines
+
+
+def _cmd_home(args: argparse.Namespace) -> int:
+    out = check_output_file(args.out, force=args.force) if args.out else None
+    mechanism = get_mechanism(args.mechanism)
+    home_platform_pose(mechanism)  # neither homes nor a platform pose: one line, no search
+    with progress_bar(len(mechanism.limbs), "home search", unit="limb") as step:
+        result = find_home(mechanism, seed=args.seed, progress=step)
+    if out is not None:
+        write_atomic(out, json.dumps({"q": result.q_rad.tolist()}, indent=2) + "\n")
+    if args.json:
+        print(json.dumps(result.as_json(), indent=2))
+    else:
+        print("\n".join(home_text(mechanism, result)))
+        if out is not None:
+            print(f"configuration written to {out}")
     return 0
 
 
@@ -811,6 +873,19 @@ def build_parser() -> argparse.ArgumentParser:
     _payload_arguments(statics, required=True)
     statics.add_argument("--json", action="store_true", help="print one JSON object")
     statics.set_defaults(func=_cmd_statics)
+
+    home = _command(sub, "home", "Find a home configuration: every limb reaching its grasp of "
+                    "the platform's home pose, far from its joint limits and from singularity.",
+                    "dualarm-opt home --mechanism my_robot.toml --out home.json")
+    _mechanism_argument(home)
+    home.add_argument("--seed", type=_int_in(0), default=0,
+                      help="seed of the random starts (default 0)")
+    home.add_argument("--json", action="store_true", help="print one JSON object")
+    home.add_argument("--out", metavar="FILE.json",
+                      help="write the configuration as {\"q\": [...]}, a file the other "
+                           "commands read with --configuration")
+    home.add_argument("--force", action="store_true", help="overwrite an existing --out file")
+    home.set_defaults(func=_cmd_home)
 
     sweep = _command(sub, "sweep", "Run a design sweep (a TOML spec) on Dask: a local cluster, "
                      "or any cluster by address; resumable.",

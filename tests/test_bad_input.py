@@ -139,6 +139,31 @@ BAD_CLI = [
     ("select-zero-payload", {}, ["select", "--solvers", "ipopt", "--criteria", "peak_torque",
                                  "--payload-kg", "0"], "needs a payload that loads"),
     ("solve-rate-1e9", {}, ["solve-rate", "--n", "1000000000"], "between 1 and 1000000"),
+    # The dual Panda's file without its homes, a [platform] table appended (issue 20, item 3).
+    *[(f"home-{case}", {
+        "panda_arm.urdf": (Path(dualarm_opt.__file__).parent / "data" / "panda_arm.urdf")
+        .read_bytes(),
+        "m.toml": ("\n".join(line for line in (Path(dualarm_opt.__file__).parent / "data"
+                                              / "dual_panda.toml").read_text().splitlines()
+                             if not line.startswith("home = ")) + "\n" + platform).encode()},
+       [command, "--mechanism", "{tmp}/m.toml"], words)
+      for case, platform, command, words in [
+          ("platform-unknown-key", "[platform]\nhome_xyz = [0.5, 0, 0.4]\nhome_pos = [0, 0]\n",
+           "home", "platform: unknown key 'home_pos'; keys: home_rpy, home_xyz"),
+          ("platform-nan", "[platform]\nhome_xyz = [0.5, nan, 0.4]\n", "home",
+           "platform.home_xyz must be a list of 3 finite numbers"),
+          ("platform-inf-rpy", "[platform]\nhome_xyz = [0.5, 0, 0.4]\nhome_rpy = [0, inf, 0]\n",
+           "home", "platform.home_rpy must be a list of 3 finite numbers"),
+          ("platform-two-values", "[platform]\nhome_xyz = [0.5, 0.4]\n", "home",
+           "platform.home_xyz must be a list of 3 finite numbers"),
+          ("platform-no-xyz", "[platform]\nhome_rpy = [0, 0, 0]\n", "home",
+           "platform.home_xyz is missing"),
+          ("unreachable", "[platform]\nhome_xyz = [3.0, 0, 0.4]\n", "home",
+           "limb 'left' of mechanism 'dual-panda' cannot reach its grasp"),
+          ("unreachable-schemes", "[platform]\nhome_xyz = [3.0, 0, 0.4]\n", "schemes",
+           "cannot reach its grasp of the platform pose"),
+          ("neither", "", "home", "has neither limb homes nor a platform pose: add"),
+      ]],
 ]
 
 

@@ -20,6 +20,14 @@ in mm and rad. The format (every key; see the documentation for an example)::
     [selection]                      # optional
     per_limb = 4                     # default: mobility / number of limbs
     min_score = 44                   # default: no threshold
+
+    [platform]                       # optional: the platform's pose at home
+    home_xyz = [0.5, 0.0, 0.4]       # [m], world frame
+    home_rpy = [0.0, 0.0, 0.0]       # URDF convention [rad] (default 0)
+
+With a ``[platform]`` table and no limb ``home``, a home configuration
+reaching that pose can be found (:func:`dualarm_opt.home.find_home`; the
+command line does it); the limbs then give a ``home`` each or none.
 """
 
 from __future__ import annotations
@@ -48,6 +56,7 @@ LIMB_KEYS = {"name", "urdf", "base_link", "tip_link", "base_xyz", "base_rpy", "g
              "grasp_rpy", "home", "scores"}
 REQUIRED_LIMB_KEYS = ("name", "urdf", "base_link", "tip_link")
 SELECTION_KEYS = {"per_limb", "min_score"}
+PLATFORM_KEYS = {"home_xyz", "home_rpy"}
 
 
 def _numbers(value: Any, where: str, n: int | None) -> np.ndarray:
@@ -106,10 +115,10 @@ def _read(file: Path) -> dict[str, Any]:
         data: dict[str, Any] = tomllib.loads(read_text(file, "mechanism"))
     except tomllib.TOMLDecodeError as exc:
         raise MechanismFileError(f"{file} is not valid TOML: {exc}") from None
-    unknown = sorted(set(data) - {"name", "limbs", "selection"})
+    unknown = sorted(set(data) - {"name", "limbs", "selection", "platform"})
     if unknown:
         raise MechanismFileError(f"{file}: unknown key {unknown[0]!r}; keys: name, limbs, "
-                                 "selection")
+                                 "selection, platform")
     if not isinstance(data.get("name"), str):
         raise MechanismFileError(f"{file}: name is missing (a string is needed)")
     limbs = data.get("limbs")
@@ -158,6 +167,22 @@ def _override(data: dict[str, Any], overrides: Mapping[str, float], file: Path) 
         limb[key] = xyz
 
 
+def _platform_home(data: dict[str, Any], file: Path) -> np.ndarray | None:
+    """The ``[platform]`` table's home pose (4, 4) [mm], or None without the table."""
+    if "platform" not in data:
+        return None
+    table = data["platform"]
+    if not isinstance(table, dict):
+        raise MechanismFileError(f"{file}: platform must be a table ([platform])")
+    unknown = sorted(set(table) - PLATFORM_KEYS)
+    if unknown:
+        raise MechanismFileError(f"{file}: platform: unknown key {unknown[0]!r}; keys: "
+                                 f"{', '.join(sorted(PLATFORM_KEYS))}")
+    if "home_xyz" not in table:
+        raise MechanismFileError(f"{file}: platform.home_xyz is missing (3 numbers, m)")
+    return _pose(table, "home", f"{file}: platform")
+
+
 def load_mechanism(path: str | Path, overrides: Mapping[str, float] | None = None) -> Mechanism:
     """Read a mechanism file (TOML, see the module docstring).
 
@@ -178,8 +203,14 @@ def load_mechanism(path: str | Path, overrides: Mapping[str, float] | None = Non
     for key in SELECTION_KEYS & set(selection):
         if not isinstance(selection[key], int) or isinstance(selection[key], bool):
             raise MechanismFileError(f"{file}: selection.{key} must be an integer")
+    platform_home = _platform_home(data, file)
+    with_home = [isinstance(t, dict) and "home" in t for t in data["limbs"]]
+    if platform_home is not None and any(with_home) and not all(with_home):
+        raise MechanismFileError(f"{file}: with a [platform] table, give every limb a home "
+                                 "or none (then one is found for every limb)")
     try:
         return Mechanism(data["name"], built, per_limb=selection.get("per_limb"),
-                         min_score=selection.get("min_score", 0))
+                         min_score=selection.get("min_score", 0),
+                         platform_home=platform_home, limb_homes_given=all(with_home))
     except InvalidParameterError as exc:
         raise MechanismFileError(f"{file}: {exc}") from None

@@ -54,6 +54,14 @@ class Mechanism:
     default_trajectory
         Name of the trajectory commands use when none is given (see
         :func:`~dualarm_opt.trajectory.get_trajectory`), if any.
+    platform_home
+        The platform's pose at home, (4, 4) [mm] in the world frame, if
+        known (a mechanism file's ``[platform]`` table); data only: a home
+        configuration reaching it is found above this package
+        (:func:`~dualarm_opt.home.find_home`).
+    limb_homes_given
+        Whether every limb's home values were given (False: they are the
+        middle of the limits, and with ``platform_home`` a home can be found).
     """
 
     def __init__(
@@ -65,9 +73,13 @@ class Mechanism:
         min_score: int = 0,
         configurations: Mapping[str, ArrayLike] | None = None,
         default_trajectory: str | None = None,
+        platform_home: ArrayLike | None = None,
+        limb_homes_given: bool = True,
     ) -> None:
         self.name = name
         self.default_trajectory = default_trajectory
+        self.platform_home = _platform_home(platform_home, name)
+        self.limb_homes_given = bool(limb_homes_given)
         self.limbs = tuple(limbs)
         if not 2 <= len(self.limbs) <= MAX_LIMBS:
             raise InvalidParameterError(f"mechanism {name!r}: a closed chain needs at least "
@@ -87,7 +99,7 @@ class Mechanism:
         """Pickle the data only; the CasADi functions are rebuilt (for worker processes)."""
         named = {k: v for k, v in self.configurations.items() if k != "home"}
         return (_rebuild, (self.name, self.limbs, self.per_limb, self.min_score, named,
-                           self.default_trajectory))
+                           self.default_trajectory, self.platform_home, self.limb_homes_given))
 
     # ------------------------------------------------------------- layout
     @property
@@ -289,9 +301,27 @@ class Mechanism:
 def _rebuild(
     name: str, limbs: Sequence[Limb], per_limb: int | None, min_score: int,
     configurations: Mapping[str, ArrayLike], default_trajectory: str | None,
+    platform_home: FloatArray | None = None, limb_homes_given: bool = True,
 ) -> Mechanism:
     return Mechanism(name, limbs, per_limb=per_limb, min_score=min_score,
-                     configurations=configurations, default_trajectory=default_trajectory)
+                     configurations=configurations, default_trajectory=default_trajectory,
+                     platform_home=platform_home, limb_homes_given=limb_homes_given)
+
+
+def _platform_home(pose: ArrayLike | None, name: str) -> FloatArray | None:
+    """A platform home pose as a finite rigid (4, 4) transform [mm], or None."""
+    if pose is None:
+        return None
+    matrix = np.array(pose, dtype=float)
+    ok = (matrix.shape == (4, 4) and bool(np.all(np.isfinite(matrix)))
+          and np.allclose(matrix[3], (0.0, 0.0, 0.0, 1.0))
+          and np.allclose(matrix[:3, :3] @ matrix[:3, :3].T, np.eye(3), atol=1e-9)
+          and np.linalg.det(matrix[:3, :3]) > 0)
+    if not ok:
+        raise InvalidParameterError(f"mechanism {name!r}: platform_home must be a finite rigid "
+                                    "4 x 4 transform")
+    matrix.setflags(write=False)
+    return matrix
 
 
 def check_mechanism(value: object, name: str = "mechanism") -> Mechanism:

@@ -1,0 +1,451 @@
+"""A home found: every limb reaching its grasp of a platform pose, far from limits and singularity.
+
+A mechanism file may give the platform's pose at home (``[platform]``) instead
+of every limb's home configuration. :func:`find_home` then finds, for every
+limb on its own (the platform pose fixes each limb's tip target), a
+configuration that reaches the target within the joint limits and is as far
+as possible from the limits and from singular configurations:
+
+1. **Finds.** :data:`STARTS` seeded random starts within the limits (the
+   limb's own home first) take :data:`DLS_STEPS` damped least-squares steps
+   together, one CasADi call per step for the whole batch (the step of the
+   cold-start IK search, :mod:`dualarm_opt.solvers.restarts`: log-map error,
+   clipped to the limits, so a half turn is never taken for the target).
+2. **Polish.** The :data:`POLISHED` best distinct finds by the objective
+   below are each moved along the limb's solution set by an NLP (CasADi and
+   IPOPT, exact derivatives, built once per chain)::
+
+       minimise   -mean_j log(4 s_j (1 - s_j))  -  (log det M / 6 - log(tr M / 6))
+       subject to p(q) = p_target,  skew(R_target^T R(q)) = 0,  limits on q
+
+   with ``s_j`` joint ``j``'s place in its range (0 and 1 at the limits, 1/2
+   in the middle; continuous joints have no term) and ``M = A A^T``, ``A`` the
+   limb's scaled Jacobian at the platform centre (below). Both terms are 0 at
+   their best (every joint mid-range; all six singular values of ``A``
+   equal) and grow without bound at a limit or a singularity.
+3. **Choice.** Per limb, the polished configuration with the smallest
+   objective that reaches the target within :data:`POSITION_TOL_MM` and
+   :data:`ORIENTATION_TOL_RAD`.
+
+The **conditioning** reported is the limb Jacobian's (not the loop-closure
+matrix's, whose rank depends on all limbs together): the tip twists of the
+limb's joints taken about the platform centre (so it does not depend on
+where the world origin is), scaled as :func:`~dualarm_opt.screws.scale_twists`
+scales every rank test (``(omega; v / L)``, a prismatic column ``(L omega;
+v)``), and the smallest of their six singular values over the largest, as
+:func:`~dualarm_opt.screws.conditioning` compares a block with ``K``: 1 for
+an isotropic limb, 0 at a singular configuration. A mechanism's figure is its
+worst limb's. Everything is seeded (one generator per limb, the caller's
+global random state is left alone) and there is no time budget, so the
+result is the same on every run and machine load.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from dualarm_opt.arrays import FloatArray
+from dualarm_opt.checks import positive_int
+from dualarm_opt.exceptions import DualArmOptError
+from dualarm_opt.kinematics import BatchEvaluator
+from dualarm_opt.mechanism import Mechanism, check_mechanism
+from dualarm_opt.mechanism.limb_model import LimbModel
+from dualarm_opt.screws import scale_twists
+from dualarm_opt.solvers.base import rotation_angles
+from dualarm_opt.solvers.restarts import _step_function, sampling_bounds
+from dualarm_opt.statics import closed_platform_pose
+
+#: Seeded random starts per limb.
+STARTS = 64
+#: Damped least-squares steps every start takes.
+DLS_STEPS = 40
+#: Distinct finds per limb polished by the NLP, best first.
+POLISHED = 6
+#: Finds closer than this to a better one [rad or mm, Euclidean] are not polished again.
+DISTINCT_RAD = 1e-2
+#: Largest tip position error [mm] and orientation error [rad] of a home.
+POSITION_TOL_MM = 1e-9
+ORIENTATION_TOL_RAD = 1e-11
+#: A damped least-squares find counts when it is this close to the target (then polished).
+FIND_TOL_MM = 1e-6
+FIND_TOL_RAD = 1e-8
+
+
+class HomeNotFoundError(DualArmOptError):
+    """No home configuration can be found: no platform pose, or a limb cannot reach it."""
+
+
+@dataclass(frozen=True)
+class LimbHome:
+    """One limb's home configuration and its figures.
+
+    Attributes
+    ----------
+    name
+        The limb's name.
+    q_rad
+        Its independent joints [rad] or [mm].
+    limit_margins
+        Per joint, the distance to the nearer limit as a fraction of the
+        joint's range (0 at a limit, 0.5 mid-range; 0.5 for a continuous joint).
+    position_error_mm
+        Distance of the tip from its target [mm].
+    orientation_error_rad
+        Angle between the tip's rotation and its target [rad].
+    conditioning
+        Smallest over largest singular value of the limb's scaled Jacobian at
+        the platform centre (see the module docstring).
+    objective
+        The value of the objective the search minimised.
+    """
+
+    name: str
+    q_rad: FloatArray
+    limit_margins: FloatArray
+    position_error_mm: float
+    orientation_error_rad: float
+    conditioning: float
+    objective: float
+
+    @property
+    def min_limit_margin(self) -> float:
+        """The smallest of :attr:`limit_margins`."""
+        return float(self.limit_margins.min())
+
+
+@dataclass(frozen=True)
+class HomeResult:
+    """A home configuration found for a mechanism at a platform pose.
+
+    Attributes
+    ----------
+    q_rad
+        Every limb's joints, limb after limb [rad] or [mm].
+    platform_centre_mm
+        The platform pose searched for: centre (3,) [mm] ...
+    platform_rotation
+        ... and rotation (3, 3), world frame.
+    limbs
+        Each limb's home and figures.
+    closure_error_mm
+        Largest distance between the platform centre a limb implies (its
+        world forward kinematics times its grasp inverse) and the one
+        searched for [mm].
+    closure_error_rad
+        Largest angle between the platform rotations they imply and the one
+        searched for [rad].
+    seed
+        The seed of the search.
+    """
+
+    q_rad: FloatArray
+    platform_centre_mm: FloatArray
+    platform_rotation: FloatArray
+    limbs: tuple[LimbHome, ...]
+    closure_error_mm: float
+    closure_error_rad: float
+    seed: int
+
+    @property
+    def min_limit_margin(self) -> float:
+        """The smallest limit margin over every joint (fraction of its range)."""
+        return min(limb.min_limit_margin for limb in self.limbs)
+
+    @property
+    def conditioning(self) -> float:
+        """The worst limb's conditioning."""
+        return min(limb.conditioning for limb in self.limbs)
+
+    def as_json(self) -> dict[str, Any]:
+        """``{"q": [...], "closure_error_mm", "closure_error_rad", "min_limit_margin", ...}``."""
+        return {"q": self.q_rad.tolist(), "closure_error_mm": self.closure_error_mm,
+                "closure_error_rad": self.closure_error_rad,
+                "min_limit_margin": self.min_limit_margin, "conditioning": self.conditioning,
+                "platform_centre_mm": self.platform_centre_mm.tolist(),
+                "platform_rotation": self.platform_rotation.tolist(), "seed": self.seed,
+                "limbs": {limb.name: {"q": limb.q_rad.tolist(),
+                                      "limit_margins": limb.limit_margins.tolist(),
+                                      "min_limit_margin": limb.min_limit_margin,
+                                      "position_error_mm": limb.position_error_mm,
+                                      "orientation_error_rad": limb.orientation_error_rad,
+                                      "conditioning": limb.conditioning}
+                          for limb in self.limbs}}
+
+
+def home_platform_pose(mechanism: Mechanism) -> tuple[FloatArray, FloatArray]:
+    """The platform pose a home is searched at: centre [mm] and rotation.
+
+    The mechanism's ``platform_home`` (a file's ``[platform]`` table), else
+    the pose its limbs' given homes hold the platform at.
+
+    Raises
+    ------
+    HomeNotFoundError
+        When the mechanism has neither, or its homes do not close the loop.
+    """
+    pose = check_mechanism(mechanism).platform_home
+    if pose is not None:
+        return np.array(pose[:3, 3]), np.array(pose[:3, :3])
+    if not mechanism.limb_homes_given:
+        raise HomeNotFoundError(
+            f"mechanism {mechanism.name!r} has neither limb homes nor a platform pose: add "
+            "home = [...] to every limb, or a [platform] table with home_xyz (m) and "
+            "home_rpy (rad)")
+    try:
+        return closed_platform_pose(mechanism, mechanism.home_configuration)
+    except DualArmOptError as exc:
+        raise HomeNotFoundError(f"mechanism {mechanism.name!r}: its limbs' homes give no "
+                                f"platform pose ({exc}); give one in a [platform] table "
+                                "(home_xyz, home_rpy)") from None
+
+
+def limit_margins(q: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
+    """Per joint, the distance to the nearer limit over the range (0.5 when unlimited).
+
+    Examples
+    --------
+    >>> limit_margins(np.array([0.0, 0.9]), np.array([-1.0, -1.0]), np.array([1.0, 1.0]))
+    array([0.5 , 0.05])
+    """
+    finite = np.isfinite(lower) & np.isfinite(upper)
+    span = np.where(finite, upper - lower, 1.0)
+    nearer = np.minimum(q - np.where(finite, lower, 0.0), np.where(finite, upper, 0.0) - q)
+    return np.asarray(np.where(finite, nearer / span, 0.5))
+
+
+def limb_conditioning(
+    model: LimbModel, q: FloatArray, centre_mm: FloatArray
+) -> float:
+    """Smallest over largest singular value of the limb's scaled Jacobian at ``centre_mm``.
+
+    ``centre_mm`` is the platform centre in the limb's base frame; the
+    Jacobian's columns are the joints' tip twists about it, scaled by
+    :func:`~dualarm_opt.screws.scale_twists` with the mechanism's
+    characteristic length.
+    """
+    p, _ = model.arm_fk(q)
+    jp, jw = (np.asarray(m) for m in model.jacobian_function(q))
+    twists = np.vstack([jw, jp + np.cross(jw.T, centre_mm - p).T])
+    scaled = scale_twists(twists, model.characteristic_length_mm, model.prismatic)
+    s = np.linalg.svd(scaled, compute_uv=False)
+    return float(s[-1] / s[0]) if s[0] > 0 else 0.0
+
+
+class _LimbSearch:
+    """The CasADi functions of one chain's search, built once: the batch step, objective, NLP."""
+
+    def __init__(self, model: LimbModel, starts: int) -> None:
+        self.model = model
+        self.starts = starts
+        self.step = BatchEvaluator(_step_function(model), starts)
+        q = ca.SX.sym("q", model.arm_joints)
+        target = ca.SX.sym("target", 3 + 9 + 3)  # tip position, rotation rows, platform centre
+        f = _objective(model, q, target[12:])
+        #: (q, target) -> the objective, for one configuration ...
+        self.objective_function = ca.Function("home_objective", [q, target], [f])
+        #: ... and for a batch of ``starts``.
+        self.objective = BatchEvaluator(self.objective_function, starts)
+        self.nlp = _nlp(model, q, target, f)
+
+
+def _objective(model: LimbModel, q: ca.SX, centre: ca.SX) -> ca.SX:
+    """The search's objective (module docstring): limit term plus isotropy term, both >= 0."""
+    lower, upper = model.lower_limits_rad, model.upper_limits_rad
+    finite = np.flatnonzero(np.isfinite(lower) & np.isfinite(upper))
+    limits = ca.SX(0)
+    if finite.size:
+        s = (q[finite] - ca.DM(lower[finite])) / ca.DM(upper[finite] - lower[finite])
+        limits = -ca.sum1(ca.log(4 * s * (1 - s))) / finite.size
+    p, _ = model.fk_function(q)
+    jp, jw = model.jacobian_function(q)
+    length = model.characteristic_length_mm
+    units = ca.DM(np.where(np.asarray(model.prismatic, dtype=bool), length, 1.0))
+    arm = centre - p
+    linear = jp + ca.vertcat(jw[1, :] * arm[2] - jw[2, :] * arm[1],
+                             jw[2, :] * arm[0] - jw[0, :] * arm[2],
+                             jw[0, :] * arm[1] - jw[1, :] * arm[0])  # omega x (c - p)
+    scaled = ca.vertcat(jw, linear / length) @ ca.diag(units)
+    m = scaled @ scaled.T
+    isotropy = ca.log(ca.det(m)) / 6 - ca.log(ca.trace(m) / 6)
+    return limits - isotropy
+
+
+def _nlp(model: LimbModel, q: ca.SX, target: ca.SX, f: ca.SX) -> ca.Function:
+    """IPOPT: minimise ``f`` on the limb's solutions reaching the target, within the limits."""
+    p_t, r_t = target[:3], ca.reshape(target[3:12], 3, 3).T
+    p, r_rows = model.fk_function(q)
+    relative = r_t.T @ ca.reshape(r_rows, 3, 3).T
+    skew = ca.vertcat(relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0],
+                      relative[1, 0] - relative[0, 1]) / 2
+    g = ca.vertcat((p - p_t) / model.characteristic_length_mm, skew)
+    options: dict[str, Any] = {
+        "print_time": False, "calc_lam_p": False, "show_eval_warnings": False,
+        "ipopt": {"print_level": 0, "sb": "yes", "max_iter": 200, "tol": 1e-10,
+                  "constr_viol_tol": 1e-14, "bound_relax_factor": 0.0}}
+    return ca.nlpsol(f"home_{model.name}", "ipopt", {"x": q, "p": target, "f": f, "g": g},
+                     options)
+
+
+def find_home(
+    mechanism: Mechanism,
+    *,
+    seed: int = 0,
+    starts: int = STARTS,
+    progress: Callable[[int], None] | None = None,
+) -> HomeResult:
+    """Find a home configuration for every limb at the mechanism's platform home pose.
+
+    See the module docstring for the method.
+
+    Parameters
+    ----------
+    mechanism
+        The mechanism; its platform pose comes from :func:`home_platform_pose`.
+    seed
+        Seed of the random starts (the caller's global random state is untouched).
+    starts
+        Random starts per limb.
+    progress
+        Called with the limb's index after each limb is done.
+
+    Returns
+    -------
+    HomeResult
+        The configuration, per-limb figures and closure errors.
+
+    Raises
+    ------
+    HomeNotFoundError
+        When the mechanism has no platform pose and no homes, or a limb
+        reaches its target from none of its starts.
+    """
+    centre, rotation = home_platform_pose(mechanism)
+    starts = positive_int("starts", starts)
+    targets_p, targets_r = mechanism.limb_targets(centre[None], rotation[None])
+    bases = [limb.base for limb in mechanism.limbs]
+    searches: list[_LimbSearch] = []
+    homes = []
+    for k, limb in enumerate(mechanism.limbs):
+        same = next((i for i, other in enumerate(mechanism.limbs[:k]) if other.same_chain(limb)),
+                    None)
+        search = (searches[same] if same is not None
+                  else _LimbSearch(LimbModel(mechanism, k), starts))
+        searches.append(search)
+        centre_b = bases[k][:3, :3].T @ (centre - bases[k][:3, 3])
+        target = np.concatenate([targets_p[0, k], targets_r[0, k].ravel(), centre_b])
+        rng = np.random.default_rng([seed, k])
+        q = _limb_home(search, np.asarray(limb.home_rad), target, rng)
+        if q is None:
+            raise HomeNotFoundError(
+                f"limb {limb.name!r} of mechanism {mechanism.name!r} cannot reach its grasp of "
+                f"the platform pose at ({', '.join(f'{c:.4g}' for c in centre)}) mm within "
+                f"its joint limits (none of {starts} starts did)")
+        homes.append(_figures(search, limb.name, q, target))
+        if progress is not None:
+            progress(k)
+    q_all = np.concatenate([h.q_rad for h in homes])
+    centres, rotations = mechanism.platform_poses(q_all[None])
+    gaps = np.linalg.norm(centres[0] - centre, axis=1)
+    angles = rotation_angles(rotations[0], np.broadcast_to(rotation, rotations[0].shape))
+    return HomeResult(q_all, centre, rotation, tuple(homes), float(gaps.max()),
+                      float(angles.max()), seed)
+
+
+def _limb_home(
+    search: _LimbSearch, own_home: FloatArray, target: FloatArray, rng: np.random.Generator
+) -> FloatArray | None:
+    """The best home of one limb reaching ``target`` (module docstring), or None."""
+    model = search.model
+    n = model.arm_joints
+    lower, upper = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    q = rng.uniform(lower, upper, (search.starts, n))
+    q[0] = own_home
+    state = np.concatenate([q, np.zeros_like(q)], axis=1)  # joints, then held-at-limit flags
+    p_t, r_t = target[:3], target[3:12]
+    for _ in range(DLS_STEPS):
+        state = search.step(state, p_t, r_t).reshape(search.starts, 2 * n + 2)[:, : 2 * n]
+    errors = search.step(state, p_t, r_t).reshape(search.starts, 2 * n + 2)[:, 2 * n:]
+    finds = state[:, :n][(errors[:, 0] <= FIND_TOL_MM) & (errors[:, 1] <= FIND_TOL_RAD)]
+    if not len(finds):
+        return None
+    values = search.objective(_padded(finds, search.starts), target)[: len(finds)]
+    order = np.argsort(np.where(np.isfinite(values), values, np.inf), kind="stable")
+    chosen: list[FloatArray] = []
+    for i in order:
+        if all(np.linalg.norm(finds[i] - c) > DISTINCT_RAD for c in chosen):
+            chosen.append(finds[i])
+        if len(chosen) == POLISHED:
+            break
+    best, best_value = None, np.inf
+    for start in chosen:  # the polished configuration first: it wins a tie with its start
+        for candidate in (_polish(search, start, target), start):
+            value = _value_if_reached(search, candidate, target)
+            if value < best_value:
+                best, best_value = candidate, value
+    return best
+
+
+def _padded(rows: FloatArray, size: int) -> FloatArray:
+    """``rows`` repeated to ``size`` rows (the batch evaluators have a fixed size)."""
+    return np.asarray(rows[np.arange(size) % len(rows)])
+
+
+def _objective_at(search: _LimbSearch, q: FloatArray, target: FloatArray) -> float:
+    """The objective at one configuration."""
+    return float(search.objective_function(q, target))
+
+
+def _polish(search: _LimbSearch, start: FloatArray, target: FloatArray) -> FloatArray:
+    """The NLP from ``start``: nearer the objective's minimum on the limb's solution set."""
+    model = search.model
+    out = search.nlp(x0=start, p=target, lbx=model.lower_limits_rad, ubx=model.upper_limits_rad,
+                     lbg=0.0, ubg=0.0)
+    q = np.asarray(out["x"]).ravel()
+    return np.asarray(np.clip(q, model.lower_limits_rad, model.upper_limits_rad))
+
+
+def _errors(model: LimbModel, q: FloatArray, target: FloatArray) -> tuple[float, float]:
+    """Tip position error [mm] and orientation error [rad] of ``q`` (base-frame FK)."""
+    p, r = model.arm_fk(q)
+    angle = rotation_angles(r[None], target[3:12].reshape(1, 3, 3))[0]
+    return float(np.linalg.norm(p - target[:3])), float(angle)
+
+
+def _value_if_reached(search: _LimbSearch, q: FloatArray, target: FloatArray) -> float:
+    """The objective at ``q`` if it reaches the target within the tolerances, else infinity.
+
+    A configuration that reaches the target where the objective is not finite
+    (at a limit or a singular configuration) gets the largest float: chosen
+    only when nothing else reaches the target.
+    """
+    position, angle = _errors(search.model, q, target)
+    if position > POSITION_TOL_MM or angle > ORIENTATION_TOL_RAD:
+        return np.inf
+    value = _objective_at(search, q, target)
+    return value if np.isfinite(value) else float(np.finfo(float).max)  # at a limit, singular
+
+
+def _figures(search: _LimbSearch, name: str, q: FloatArray, target: FloatArray) -> LimbHome:
+    """A limb's home with its margins, errors, conditioning and objective."""
+    model = search.model
+    position, angle = _errors(model, q, target)
+    value = _objective_at(search, q, target)
+    return LimbHome(name, q, limit_margins(q, model.lower_limits_rad, model.upper_limits_rad),
+                    position, angle, limb_conditioning(model, q, target[12:]), value)
+
+
+def with_home(mechanism: Mechanism, q: FloatArray) -> Mechanism:
+    """The mechanism with ``q`` (every limb's joints) as its limbs' home configuration."""
+    q = check_mechanism(mechanism).check_configuration(q)
+    limbs = [replace(limb, home_rad=np.clip(q[cols], limb.lower_limits, limb.upper_limits))
+             for limb, cols in zip(mechanism.limbs, mechanism.limb_slices, strict=True)]
+    named = {k: v for k, v in mechanism.configurations.items() if k != "home"}
+    return Mechanism(mechanism.name, limbs, per_limb=mechanism.per_limb,
+                     min_score=mechanism.min_score, configurations=named,
+                     default_trajectory=mechanism.default_trajectory,
+                     platform_home=mechanism.platform_home, limb_homes_given=True)
