@@ -38,6 +38,7 @@ from dualarm_opt.screws import (
     SchemeEnumeration,
     actuated_by_limb,
     enumerate_schemes,
+    split_text,
 )
 from dualarm_opt.selection import (
     STOCHASTIC_SOLVERS,
@@ -155,7 +156,7 @@ def enumeration_summary(result: SchemeEnumeration, paper: bool = True, rank: int
     lines = [
         f"passive sets tried:    {result.n_subsets}",
         f"rank-{rank} passive sets:   {result.rank6_count}{notes[0]}",
-        f"balanced ({result.per_limb} per limb):  {len(result.balanced)}{notes[1]}",
+        f"balanced ({split_text(result.per_limb)} per limb):  {len(result.balanced)}{notes[1]}",
         f"candidates (>= {result.min_score}):   {len(result.candidates)}{notes[2]}",
     ]
     if not result.balanced:
@@ -173,7 +174,7 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
     mechanism = _mechanism(args.mechanism)
     result = enumerate_schemes(
         mechanism, _configuration(mechanism, args.configuration),
-        min_score=args.min_score, per_limb=args.per_arm,
+        min_score=args.min_score, per_limb=_per_limb(args),
     )
     if args.json:
         def as_json(s: InputScheme) -> dict[str, Any]:
@@ -184,13 +185,14 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
             "configuration_rad": np.asarray(result.configuration_rad).tolist(),
             "n_subsets": result.n_subsets,
             "rank6_count": result.rank6_count,
-            "per_arm": result.per_limb,
+            "per_limb": list(result.per_limb),
             "min_score": result.min_score,
             "balanced": [as_json(s) for s in result.balanced],
             "candidates": [as_json(s) for s in result.candidates],
         }, indent=2))
     else:
-        at_paper_initial = args.configuration in (None, "paper-initial")
+        at_paper_initial = (args.configuration in (None, "paper-initial")
+                            and args.per_limb is None and args.per_arm is None)
         print(enumeration_summary(result, paper=mechanism.name == "paper" and at_paper_initial,
                                   rank=6 * (len(mechanism.limbs) - 1),
                                   limit=None if args.all else LISTED_SCHEMES))
@@ -312,6 +314,28 @@ def _numbers(text: str, option: str, count: int | None = None) -> list[float]:
     if not all(np.isfinite(values)):
         raise CliError(f"{option} needs finite numbers, got {text!r}")
     return values
+
+
+def _split(text: str) -> int | tuple[int, ...]:
+    """An argparse type: ``4`` (every limb) or ``4,3`` (one count per limb)."""
+    try:
+        counts = tuple(int(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"needs a count or comma-separated counts per limb, "
+                                         f"got {text!r}") from None
+    if min(counts) < 0:
+        raise argparse.ArgumentTypeError(f"counts must be >= 0, got {text}")
+    return counts[0] if len(counts) == 1 else counts
+
+
+def _per_limb(args: argparse.Namespace) -> int | tuple[int, ...] | None:
+    """``--per-limb``, or the deprecated ``--per-arm`` with a warning."""
+    if args.per_arm is None:
+        return args.per_limb  # type: ignore[no-any-return]
+    if args.per_limb is not None:
+        raise CliError("--per-arm is the old name of --per-limb; give only --per-limb")
+    warnings.warn("--per-arm is deprecated; use --per-limb", FutureWarning, stacklevel=2)
+    return args.per_arm  # type: ignore[no-any-return]
 
 
 def _payload(args: argparse.Namespace) -> Payload | None:
@@ -802,9 +826,11 @@ def build_parser() -> argparse.ArgumentParser:
     schemes.add_argument("--min-score", type=_int_in(0),
                          help="candidate score threshold (default: the mechanism's, 44 for the "
                               "paper)")
-    schemes.add_argument("--per-arm", "--per-limb", dest="per_arm", type=_int_in(0),
-                         help="actuators per limb of a balanced scheme; the mobility split "
-                              "equally over the limbs (default: the mechanism's, 4 for the paper)")
+    schemes.add_argument("--per-limb", type=_split, metavar="N[,N...]",
+                         help="actuators per limb of a balanced scheme: one count for every "
+                              "limb, or one per limb summing to the mobility (4,3) (default: "
+                              "the mechanism's, 4 for the paper)")
+    schemes.add_argument("--per-arm", type=_split, help=argparse.SUPPRESS)  # deprecated alias
     schemes.add_argument("--all", action="store_true",
                          help=f"list every balanced scheme (default: the first {LISTED_SCHEMES})")
     schemes.add_argument("--json", action="store_true", help="print one JSON object")

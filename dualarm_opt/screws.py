@@ -446,13 +446,13 @@ class SchemeEnumeration:
     valid
         Every valid scheme, in Table 2 order.
     balanced
-        The valid schemes with ``per_limb`` actuators on every limb.
+        The valid schemes with ``per_limb[i]`` actuators on limb ``i``.
     candidates
         The balanced schemes with score >= ``min_score``.
     conditioning
         Relative smallest scaled singular value of each valid scheme.
     min_score, per_limb
-        The thresholds used.
+        The thresholds used: the score, and the actuators of each limb.
     configuration_rad
         The robot configuration analysed [rad], when there is one.
     balanced_only
@@ -470,7 +470,7 @@ class SchemeEnumeration:
     candidates: tuple[InputScheme, ...]
     conditioning: dict[InputScheme, float]
     min_score: int
-    per_limb: int
+    per_limb: tuple[int, ...]
     configuration_rad: FloatArray | None = None
     balanced_only: bool = False
     gap: DecisionGap | None = None
@@ -496,15 +496,16 @@ PILOT = 512
 SCREEN_PAYS_BELOW = 0.5
 
 
-def _balanced_passive_sets(limb_sizes: Sequence[int], per_limb: int) -> FloatArray:
+def _balanced_passive_sets(limb_sizes: Sequence[int], per_limb: Sequence[int]) -> FloatArray:
     """The passive sets of the balanced schemes: the product of per-limb choices, 0-based.
 
     Built without a Python loop over sets: one index grid over the per-limb
     combinations (for example 6^6 = 46,656 sets for a Stewart platform).
     """
     starts = np.cumsum((0, *limb_sizes))
-    choices = [np.array(list(combinations(range(a, b), b - a - per_limb)), dtype=int)
-               .reshape(-1, b - a - per_limb) for a, b in pairwise(starts)]
+    choices = [np.array(list(combinations(range(a, b), b - a - c)), dtype=int)
+               .reshape(-1, b - a - c) for (a, b), c in zip(pairwise(starts), per_limb,
+                                                            strict=True)]
     grid = np.indices([len(c) for c in choices]).reshape(len(choices), -1).T
     return np.concatenate([c[grid[:, i]] for i, c in enumerate(choices)], axis=1)
 
@@ -543,15 +544,18 @@ def _on_threads(
 
 
 def passive_set_count(
-    limb_sizes: Sequence[int], n_passive: int, per_limb: int, balanced_only: bool
+    limb_sizes: Sequence[int], n_passive: int, per_limb: int | Sequence[int],
+    balanced_only: bool
 ) -> int:
     """How many passive sets an enumeration examines (counted, never built).
 
     The balanced sets (``balanced_only``) are the product over the limbs of
-    ``C(n_i, n_i - per_limb)``; every subset is ``C(sum n_i, n_passive)``.
+    ``C(n_i, n_i - per_limb[i])``; every subset is ``C(sum n_i, n_passive)``.
     """
     if balanced_only:
-        return math.prod(math.comb(n, n - per_limb) for n in limb_sizes)
+        counts = (list(per_limb) if isinstance(per_limb, Sequence)
+                  else [int(per_limb)] * len(limb_sizes))
+        return math.prod(math.comb(n, n - c) for n, c in zip(limb_sizes, counts, strict=True))
     return math.comb(sum(limb_sizes), n_passive)
 
 
@@ -560,16 +564,19 @@ def _default_balanced_only(chain: ClosedChain) -> bool:
     return math.comb(chain.n_joints, chain.n_passive) > MAX_ALL_SUBSETS
 
 
-def _check_size(chain: ClosedChain, per_limb: int, balanced_only: bool, what: str) -> None:
+def _check_size(chain: ClosedChain, per_limb: Sequence[int], balanced_only: bool,
+                what: str) -> None:
     """Refuse an enumeration of more than :data:`MAX_PASSIVE_SETS` passive sets, naming why."""
     count = passive_set_count(chain.limb_sizes, chain.n_passive, per_limb, balanced_only)
     if count <= MAX_PASSIVE_SETS:
         return
     sizes = ", ".join(map(str, chain.limb_sizes))
     if balanced_only:
-        product = " x ".join(f"C({n}, {n - per_limb})" for n in chain.limb_sizes)
+        product = " x ".join(f"C({n}, {n - c})" for n, c in zip(chain.limb_sizes, per_limb,
+                                                                 strict=True))
         how = (f"the balanced ones, {product}, for limbs of {sizes} independent joints and "
-               f"{per_limb} actuators each")
+               + (f"{per_limb[0]} actuators each" if len(set(per_limb)) == 1 else
+                  f"{split_text(per_limb)} actuators"))
     else:
         how = f"every subset, C({chain.n_joints}, {chain.n_passive}), for limbs of {sizes} joints"
     raise InvalidParameterError(
@@ -587,21 +594,51 @@ def _passive_sets(n_joints: int, n_passive: int) -> FloatArray:
     return sets
 
 
-def _check_balance(
-    chain: ClosedChain, joint_scores: Sequence[int], per_limb: int, min_score: int
-) -> None:
-    """Reject a ``per_limb`` or ``min_score`` that no balanced scheme can meet."""
+def split_text(per_limb: Sequence[int]) -> str:
+    """Actuators per limb as text: ``"4"`` when every limb has 4, else ``"4+3"``."""
+    return str(per_limb[0]) if len(set(per_limb)) == 1 else "+".join(map(str, per_limb))
+
+
+def _example_splits(n_actuated: int, limb_sizes: Sequence[int]) -> list[tuple[int, ...]]:
+    """Up to two per-limb splits of ``n_actuated`` that fit the limbs, as even as possible."""
+    k = len(limb_sizes)
+    base, extra = divmod(n_actuated, k)
+    first = tuple(base + (i < extra) for i in range(k))
+    splits = [first, tuple(reversed(first))] if extra else [first]
+    return [c for c in dict.fromkeys(splits) if all(0 <= a <= n for a, n in
+                                                    zip(c, limb_sizes, strict=True))]
+
+
+def per_limb_counts(per_limb: int | Sequence[int], chain: ClosedChain) -> tuple[int, ...]:
+    """The actuators of each limb: one count for every limb, or one count per limb.
+
+    The counts must sum to the mobility and fit each limb; otherwise
+    :class:`InvalidParameterError` says what would be valid.
+    """
     n_actuated = chain.n_joints - chain.n_passive
-    n_limbs = len(chain.limb_sizes)
-    if not (is_integer(per_limb) and per_limb * n_limbs == n_actuated
-            and 0 <= per_limb <= min(chain.limb_sizes)):
-        raise InvalidParameterError(
-            f"per-limb count {per_limb!r} allows no balanced scheme: the {n_actuated} actuators "
-            f"split equally over {n_limbs} limbs only as {n_actuated / n_limbs:g} per limb"
-        )
+    sizes = chain.limb_sizes
+    counts: tuple[Any, ...] = ((per_limb,) * len(sizes) if is_integer(per_limb) else
+                               tuple(per_limb) if isinstance(per_limb, Sequence)
+                               and not isinstance(per_limb, str) else (per_limb,))
+    if (len(counts) == len(sizes) and all(is_integer(c) for c in counts)
+            and sum(counts) == n_actuated
+            and all(0 <= c <= n for c, n in zip(counts, sizes, strict=True))):
+        return tuple(int(c) for c in counts)
+    examples = " or ".join(",".join(map(str, c)) for c in _example_splits(n_actuated, sizes))
+    raise InvalidParameterError(
+        f"per-limb count {per_limb!r} allows no balanced scheme: one count per limb "
+        f"({len(sizes)} limbs of {', '.join(map(str, sizes))} independent joints), or one "
+        f"count for all, must sum to the mobility {n_actuated}"
+        + (f", e.g. {examples}" if examples else ""))
+
+
+def _check_min_score(
+    chain: ClosedChain, joint_scores: Sequence[int], per_limb: Sequence[int], min_score: int
+) -> None:
+    """Reject a ``min_score`` that no balanced scheme can meet."""
     starts = np.cumsum((0, *chain.limb_sizes))
-    best = sum(sum(sorted(joint_scores[a:b], reverse=True)[:per_limb])
-               for a, b in pairwise(starts))
+    best = sum(sum(sorted(joint_scores[a:b], reverse=True)[:c])
+               for (a, b), c in zip(pairwise(starts), per_limb, strict=True))
     if not is_integer(min_score) or min_score > best:
         raise InvalidParameterError(
             f"min_score {min_score!r} is above the largest score a balanced scheme can have "
@@ -613,7 +650,7 @@ def enumerate_chain_schemes(
     chain: ClosedChain,
     joint_scores: Sequence[int],
     *,
-    per_limb: int,
+    per_limb: int | Sequence[int],
     min_score: int,
     rtol: float = DEFAULT_RTOL,
     configuration_rad: FloatArray | None = None,
@@ -652,7 +689,8 @@ def enumerate_chain_schemes(
         )
     if not 0 < rtol < 1:
         raise InvalidParameterError(f"rtol must lie in (0, 1), got {rtol}")
-    _check_balance(chain, joint_scores, per_limb, min_score)
+    per_limb = per_limb_counts(per_limb, chain)
+    _check_min_score(chain, joint_scores, per_limb, min_score)
     if balanced_only is None:
         balanced_only = _default_balanced_only(chain)
     _check_size(chain, per_limb, balanced_only, "closed chain")
@@ -665,7 +703,7 @@ def enumerate_chain_schemes(
     actuated[np.arange(keep.size)[:, None], passive[keep]] = False
     scores = actuated.astype(int) @ np.asarray(joint_scores, dtype=int)
     starts = np.cumsum((0, *chain.limb_sizes))[:-1]
-    is_balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == per_limb, axis=1)
+    is_balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == np.array(per_limb), axis=1)
     joints = np.nonzero(actuated)[1].reshape(keep.size, chain.n_joints - chain.n_passive) + 1
     # Table 2 order (InputScheme.table_key: score, then joints descending), sorted in numpy.
     order = np.lexsort((*(-joints[:, k] for k in range(joints.shape[1] - 1, -1, -1)), scores))
@@ -776,7 +814,7 @@ def enumerate_schemes(
     mechanism: Mechanism,
     configuration: ArrayLike,
     *,
-    per_limb: int | None = None,
+    per_limb: int | Sequence[int] | None = None,
     min_score: int | None = None,
     rtol: float = DEFAULT_RTOL,
 ) -> SchemeEnumeration:
@@ -804,15 +842,17 @@ def enumerate_schemes(
     if per_limb is None:
         k = len(mechanism.limbs)
         if chain.mobility % k:
+            examples = " or ".join(str(list(c)) for c in _example_splits(chain.mobility,
+                                                                         chain.limb_sizes))
             raise InvalidParameterError(
                 f"mechanism {mechanism.name!r}: its mobility {chain.mobility} does not split "
-                f"equally over {k} limbs; give per_limb"
-            )
+                f"equally over {k} limbs; give per_limb, one count per limb"
+                + (f", e.g. {examples}" if examples else ""))
         per_limb = chain.mobility // k
-    if is_integer(per_limb) and 0 <= per_limb <= min(chain.limb_sizes):  # else: refused below
-        _check_size(chain, per_limb, _default_balanced_only(chain), f"mechanism {mechanism.name!r}")
+    counts = per_limb_counts(per_limb, chain)
+    _check_size(chain, counts, _default_balanced_only(chain), f"mechanism {mechanism.name!r}")
     return enumerate_chain_schemes(
-        chain, mechanism.joint_scores, per_limb=per_limb,
+        chain, mechanism.joint_scores, per_limb=counts,
         min_score=mechanism.min_score if min_score is None else min_score,
         rtol=rtol, configuration_rad=q,
     )

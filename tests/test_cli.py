@@ -356,3 +356,9 @@ def test_statics_prints_no_negative_zero(capsys) -> None:
     assert code == 0 and "-0.00" not in out and " 0.00" in out
     _, out, _ = run(capsys, "statics", "--payload-kg", "50", "--json")
     assert "-0.0," not in out and "-0.0\n" not in out
+
+
+def test_per_arm_is_a_deprecated_alias_of_per_limb(capsys) -> None:
+    code, out, err = run(capsys, "schemes", "--per-arm", "4")
+    assert code == 0 and "balanced (4 per limb):  58" in out
+    assert err == "dualarm-opt: warning: --per-arm is deprecated; use --per-limb\n"

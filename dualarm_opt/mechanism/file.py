@@ -18,7 +18,7 @@ in mm and rad. The format (every key; see the documentation for an example)::
     scores = [10, 8, 6, 4, 2, 2, 2]                 # optional
 
     [selection]                      # optional
-    per_limb = 4                     # default: mobility / number of limbs
+    per_limb = 4                     # or [4, 3], one per limb; default: mobility / limbs
     min_score = 44                   # default: no threshold
 
     [platform]                       # optional: the platform's pose at home
@@ -201,15 +201,21 @@ def load_mechanism(path: str | Path, overrides: Mapping[str, float] | None = Non
     if not isinstance(selection, dict) or set(selection) - SELECTION_KEYS:
         raise MechanismFileError(f"{file}: [selection] takes only per_limb and min_score")
     for key in SELECTION_KEYS & set(selection):
-        if not isinstance(selection[key], int) or isinstance(selection[key], bool):
-            raise MechanismFileError(f"{file}: selection.{key} must be an integer")
+        value = selection[key]
+        values = value if key == "per_limb" and isinstance(value, list) and value else [value]
+        if not all(isinstance(v, int) and not isinstance(v, bool) for v in values):
+            raise MechanismFileError(
+                f"{file}: selection.{key} must be an integer"
+                + (" or a list of integers, one per limb" if key == "per_limb" else ""))
     platform_home = _platform_home(data, file)
     with_home = [isinstance(t, dict) and "home" in t for t in data["limbs"]]
     if platform_home is not None and any(with_home) and not all(with_home):
         raise MechanismFileError(f"{file}: with a [platform] table, give every limb a home "
                                  "or none (then one is found for every limb)")
     try:
-        return Mechanism(data["name"], built, per_limb=selection.get("per_limb"),
+        per_limb = selection.get("per_limb")
+        return Mechanism(data["name"], built,
+                         per_limb=tuple(per_limb) if isinstance(per_limb, list) else per_limb,
                          min_score=selection.get("min_score", 0),
                          platform_home=platform_home, limb_homes_given=all(with_home))
     except InvalidParameterError as exc:

@@ -44,8 +44,9 @@ class Mechanism:
     limbs
         At least two limbs with distinct names.
     per_limb
-        Default actuators per limb of a balanced scheme (None: the mobility
-        divided by the number of limbs, when it is a whole number).
+        Default actuators per limb of a balanced scheme: one count for every
+        limb, or one per limb summing to the mobility (``(4, 3)``); None: the
+        mobility divided by the number of limbs, when it is a whole number.
     min_score
         Default candidate threshold on the score (default 0: no threshold).
     configurations
@@ -69,7 +70,7 @@ class Mechanism:
         name: str,
         limbs: Sequence[Limb],
         *,
-        per_limb: int | None = None,
+        per_limb: int | tuple[int, ...] | None = None,
         min_score: int = 0,
         configurations: Mapping[str, ArrayLike] | None = None,
         default_trajectory: str | None = None,
@@ -299,7 +300,7 @@ class Mechanism:
 
 
 def _rebuild(
-    name: str, limbs: Sequence[Limb], per_limb: int | None, min_score: int,
+    name: str, limbs: Sequence[Limb], per_limb: int | tuple[int, ...] | None, min_score: int,
     configurations: Mapping[str, ArrayLike], default_trajectory: str | None,
     platform_home: FloatArray | None = None, limb_homes_given: bool = True,
 ) -> Mechanism:
