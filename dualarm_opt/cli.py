@@ -34,6 +34,7 @@ from dualarm_opt.metrics import DIFFERENCES
 from dualarm_opt.outputs import check_output_file, csv_text, write_atomic
 from dualarm_opt.rotations import rotvecs_from_matrices
 from dualarm_opt.screws import (
+    SENSITIVE_GAP,
     InputScheme,
     SchemeEnumeration,
     actuated_by_limb,
@@ -117,6 +118,54 @@ def _configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
     raise UnknownNameError("configuration", spec, [*mechanism.configurations, "FILE.json"])
 
 
+#: What a configuration that does not close the chain is told to do.
+CLOSE_HINT = ("give a configuration that closes it; `dualarm-opt home` finds one for a "
+              "mechanism file with a [platform] table")
+
+
+def _closing(mechanism: Mechanism, q: FloatArray, what: str) -> FloatArray:
+    """``q`` if it closes the chain, else an error with the gap in mm and rad and a way out."""
+    try:
+        closed_platform_pose(mechanism, q)
+    except DualArmOptError as exc:
+        raise CliError(f"{what}: {exc}; {CLOSE_HINT}") from None
+    return q
+
+
+def _schemes_configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
+    """The configuration ``schemes`` analyses: it must close the chain.
+
+    A mechanism's own named poses besides ``home`` (the paper's initial
+    configuration, drawn with the arms as in its Fig. 2) are analysed as
+    defined; ``home`` and configuration files must close.
+    """
+    q = _configuration(mechanism, spec)
+    name = spec or ("paper-initial" if "paper-initial" in mechanism.configurations else "home")
+    if name in mechanism.configurations and name != "home":
+        return q
+    return _closing(mechanism, q, f"configuration {name}")
+
+
+def _gap_json(result: SchemeEnumeration) -> dict[str, Any] | None:
+    """The enumeration's decision gap for JSON (None without one)."""
+    gap = result.gap
+    if gap is None:
+        return None
+    return {"largest_singular": gap.largest_singular, "smallest_regular": gap.smallest_regular,
+            "ratio": json_number(gap.ratio), "sensitive": gap.sensitive}
+
+
+def _warn_if_sensitive(result: SchemeEnumeration) -> None:
+    """One warning line when the counts depend on the tolerance (a near-singular pose)."""
+    gap = result.gap
+    if gap is not None and gap.sensitive:
+        warnings.warn(
+            f"the counts are sensitive to the tolerance at this configuration: sets judged "
+            f"singular reach a ratio of {gap.largest_singular:.2e} and regular ones go down to "
+            f"{gap.smallest_regular:.2e}, a factor {gap.ratio:.3g} apart (under "
+            f"{SENSITIVE_GAP:g}); the pose is near a singular one", UserWarning, stacklevel=2)
+
+
 def scheme_json(scheme: InputScheme, mechanism: Mechanism, **extra: Any) -> dict[str, Any]:
     """JSON form of a scheme: 1-based joints, labels, joints by limb name, score, extra fields."""
     return {"joints": list(scheme.joints), "labels": list(scheme.labels),
@@ -173,9 +222,10 @@ def enumeration_summary(result: SchemeEnumeration, paper: bool = True, rank: int
 def _cmd_schemes(args: argparse.Namespace) -> int:
     mechanism = _mechanism(args.mechanism)
     result = enumerate_schemes(
-        mechanism, _configuration(mechanism, args.configuration),
+        mechanism, _schemes_configuration(mechanism, args.configuration),
         min_score=args.min_score, per_limb=_per_limb(args),
     )
+    _warn_if_sensitive(result)
     if args.json:
         def as_json(s: InputScheme) -> dict[str, Any]:
             return scheme_json(s, mechanism, conditioning=result.conditioning[s])
@@ -187,6 +237,7 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
             "rank6_count": result.rank6_count,
             "per_limb": list(result.per_limb),
             "min_score": result.min_score,
+            "decision_gap": _gap_json(result),
             "balanced": [as_json(s) for s in result.balanced],
             "candidates": [as_json(s) for s in result.candidates],
         }, indent=2))
@@ -549,8 +600,10 @@ def _statics_configuration(mechanism: Mechanism, spec: str | None) -> tuple[Floa
     trajectory (the paper robot's named configurations do not close it).
     """
     if spec is not None:
-        return _configuration(mechanism, spec), spec
+        return _closing(mechanism, _configuration(mechanism, spec), f"configuration {spec}"), spec
     home = mechanism.configuration("home")
+    if mechanism.default_trajectory is None:
+        return _closing(mechanism, home, "the home configuration"), "home"
     try:
         closed_platform_pose(mechanism, home)
         return home, "home"

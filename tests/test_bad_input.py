@@ -232,11 +232,8 @@ def test_configuration_without_rank_6_sets(capsys, tmp_path, paper) -> None:
     result = dualarm_opt.enumerate_schemes(paper, np.zeros(14))
     assert (result.rank6_count, result.valid, result.balanced) == (0, (), ())
     assert result.n_subsets == 3003 and result.conditioning == {}
-    code, out, _ = cli(capsys, ["schemes", "--configuration", str(path)])
-    assert code == 0
-    assert "rank-6 passive sets:   0" in out and "No balanced scheme" in out
-    code, out, _ = cli(capsys, ["schemes", "--configuration", str(path), "--json"])
-    assert json.loads(out)["balanced"] == []
+    code, out, err = cli(capsys, ["schemes", "--configuration", str(path)])
+    assert code == 2 and out == "" and "does not close the loop" in err  # the CLI checks it
 
 
 def _api_cases(robot: Mechanism):

@@ -42,11 +42,22 @@ def test_schemes_table_and_thresholds(capsys) -> None:
 
 
 def test_schemes_from_file(capsys, tmp_path) -> None:
+    from dualarm_opt import get_mechanism
+
+    home = get_mechanism("dual-panda").configuration("home")
     path = tmp_path / "q.json"
-    path.write_text(json.dumps({"q": [0, 0.5, -0.5, 0.5, 0, 1, 0] * 2}))
-    code, out, _ = run(capsys, "schemes", "--configuration", str(path), "--json")
+    path.write_text(json.dumps({"q": home.tolist()}))
+    code, out, _ = run(capsys, "schemes", "--mechanism", "dual-panda", "--configuration",
+                       str(path), "--json")
     assert code == 0
-    assert json.loads(out)["configuration_rad"][1] == 0.5
+    data = json.loads(out)
+    assert data["configuration_rad"] == home.tolist()
+    assert data["decision_gap"]["sensitive"] is False and data["decision_gap"]["ratio"] > 100
+    path.write_text(json.dumps({"q": (home + 0.01).tolist()}))  # the chain opens
+    code, out, err = run(capsys, "schemes", "--mechanism", "dual-panda", "--configuration",
+                         str(path))
+    assert code == 2 and out == "" and len(err.splitlines()) == 1
+    assert "does not close the loop" in err and " mm and " in err and "dualarm-opt home" in err
 
 
 @pytest.mark.parametrize(
@@ -362,3 +373,36 @@ def test_per_arm_is_a_deprecated_alias_of_per_limb(capsys) -> None:
     code, out, err = run(capsys, "schemes", "--per-arm", "4")
     assert code == 0 and "balanced (4 per limb):  58" in out
     assert err == "dualarm-opt: warning: --per-arm is deprecated; use --per-limb\n"
+
+
+def test_a_sensitive_count_gets_one_warning_line(capsys, monkeypatch) -> None:
+    import dualarm_opt.screws
+
+    monkeypatch.setattr(dualarm_opt.screws, "SENSITIVE_GAP", 1e30)  # every gap is "narrow"
+    code, out, err = run(capsys, "schemes")
+    assert code == 0 and "balanced (4 per limb):  58" in out
+    assert len(err.splitlines()) == 1 and err.startswith("dualarm-opt: warning: the counts are "
+                                                         "sensitive to the tolerance")
+    code, out, _ = run(capsys, "schemes", "--json")
+    assert json.loads(out)["decision_gap"]["sensitive"] is True
+
+
+def test_a_file_whose_home_does_not_close_is_refused_naming_the_home_command(
+        capsys, tmp_path) -> None:
+    from pathlib import Path
+
+    import dualarm_opt
+
+    data = Path(__file__).parent / "data"
+    text = (data / "panda_and_six.toml").read_text()
+    text = text.replace('"../../dualarm_opt/data/panda_arm.urdf"',
+                        f'"{Path(dualarm_opt.__file__).parent / "data" / "panda_arm.urdf"}"')
+    text = text.replace('"six_joint_arm.urdf"', f'"{data / "six_joint_arm.urdf"}"')
+    text = text.replace("home = [0.6007187880281543", "home = [0.7007187880281543")
+    path = tmp_path / "open.toml"
+    path.write_text(text)  # absolute URDF paths, the six-joint arm's home 0.1 rad off
+    for command in (["schemes"], ["statics", "--payload-kg", "5"]):
+        code, out, err = run(capsys, *command, "--mechanism", str(path))
+        assert code == 2 and out == "" and len(err.splitlines()) == 1, err
+        assert "does not close the loop" in err and "dualarm-opt home" in err
+        assert "--trajectory" not in err
