@@ -28,7 +28,7 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import MAX_SEEDS
 from dualarm_opt.criteria import CRITERIA, CRITERION_UNITS, CriteriaResult, check_criteria
 from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
-from dualarm_opt.home import HomeResult, find_home, home_platform_pose, with_home
+from dualarm_opt.home import HomeResult, at_found_home, find_home, home_platform_pose
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, get_mechanism
 from dualarm_opt.metrics import DIFFERENCES
 from dualarm_opt.outputs import check_output_file, csv_text, write_atomic
@@ -103,8 +103,7 @@ def _mechanism(spec: str) -> Mechanism:
     if mechanism.platform_home is None or mechanism.limb_homes_given:
         return mechanism
     with progress_bar(len(mechanism.limbs), "home search", unit="limb") as step:
-        found = find_home(mechanism, progress=step)
-    return with_home(mechanism, found.q_rad)
+        return at_found_home(mechanism, progress=step)
 
 
 def _configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
@@ -322,9 +321,34 @@ def _mechanism_trajectory(mechanism: Mechanism, spec: str | None, min_points: in
     return get_trajectory(spec, min_points=min_points)
 
 
-def _cmd_ik(args: argparse.Namespace) -> int:
-    from dualarm_opt.study import error_rows, joint_rows
+def ik_rows(mechanism: Mechanism, result: TrajectoryIKResult,
+            errors: bool) -> list[dict[str, Any]]:
+    """``ik --out`` rows: per point every joint by limb and joint name, and optionally errors.
 
+    Columns ``point``, ``LIMB.JOINT_rad`` (``_mm`` for a prismatic joint); with
+    ``errors`` per limb ``position_error_LIMB_mm``, ``orientation_error_LIMB_rad``,
+    ``platform_error_LIMB_mm``, ``pose_reached_LIMB``, then ``closure_gap_mm``
+    and ``closure_angle_rad``.
+    """
+    columns = [f"{limb.name}.{joint.name}_{'mm' if joint.kind == 'prismatic' else 'rad'}"
+               for limb in mechanism.limbs for joint in limb.independent_joints]
+    rows = []
+    for i, q in enumerate(result.q_rad):
+        row: dict[str, Any] = {"point": i, **dict(zip(columns, q.tolist(), strict=True))}
+        if errors:
+            for a, limb in enumerate(mechanism.limbs):
+                row[f"position_error_{limb.name}_mm"] = float(result.position_error_mm[i, a])
+                row[f"orientation_error_{limb.name}_rad"] = float(
+                    result.orientation_error_rad[i, a])
+                row[f"platform_error_{limb.name}_mm"] = float(result.platform_error_mm[i, a])
+                row[f"pose_reached_{limb.name}"] = bool(result.success[i, a])
+            row["closure_gap_mm"] = float(result.closure_gap_mm[i])
+            row["closure_angle_rad"] = float(result.closure_angle_rad[i])
+        rows.append(row)
+    return rows
+
+
+def _cmd_ik(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out else None
     mechanism = _mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, MIN_POINTS)
@@ -333,11 +357,7 @@ def _cmd_ik(args: argparse.Namespace) -> int:
                                   seed=args.seed, progress=step)
     summary = ik_summary(result)
     if out is not None:
-        rows = joint_rows(result.q_rad)
-        if args.errors:
-            rows = [{**row, **{k: v for k, v in errors.items() if k != "point"}}
-                    for row, errors in zip(rows, error_rows(result), strict=True)]
-        write_atomic(out, csv_text(rows))
+        write_atomic(out, csv_text(ik_rows(mechanism, result, args.errors)))
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -861,7 +881,9 @@ def _command(sub: Any, name: str, summary: str, example: str) -> _Parser:
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``dualarm-opt``."""
     parser = _Parser(
-        prog=PROG, summary="Choose which joints of the paper's dual-arm closed chain to actuate.",
+        prog=PROG,
+        summary="Choose which joints of a closed-chain mechanism to actuate (the paper's "
+                "dual-arm robot, built-ins, or your own from URDF files).",
         epilog="example:\n  dualarm-opt paper --out paper-results",
     )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")

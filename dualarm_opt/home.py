@@ -449,3 +449,16 @@ def with_home(mechanism: Mechanism, q: FloatArray) -> Mechanism:
                      min_score=mechanism.min_score, configurations=named,
                      default_trajectory=mechanism.default_trajectory,
                      platform_home=mechanism.platform_home, limb_homes_given=True)
+
+
+def at_found_home(mechanism: Mechanism,
+                  progress: Callable[[int], None] | None = None) -> Mechanism:
+    """The mechanism as it is, or at a found home when it needs one.
+
+    A mechanism with a platform pose (a file's ``[platform]`` table) and no
+    limb homes gets the home :func:`find_home` finds (seed 0); every other
+    one is returned unchanged. The command line and the sweep workers use it.
+    """
+    if check_mechanism(mechanism).platform_home is None or mechanism.limb_homes_given:
+        return mechanism
+    return with_home(mechanism, find_home(mechanism, progress=progress).q_rad)

@@ -99,6 +99,8 @@ def test_ik_json_and_csv(capsys, tmp_path) -> None:
     q = np.loadtxt(out_file, delimiter=",", skiprows=1)
     assert q.shape == (91, 15)
     np.testing.assert_array_equal(q[:, 0], np.arange(91))
+    header = out_file.read_text().splitlines()[0].split(",")
+    assert header == ["point", *(f"arm{a}.t{j}_rad" for a in (1, 2) for j in range(1, 8))]
 
 
 def test_ik_unreachable_file_exits_1(capsys, tmp_path) -> None:
@@ -309,7 +311,7 @@ def test_ik_pso_never_claims_the_pose(capsys, tmp_path) -> None:
     assert "reach the pose at every point" not in out
     assert "does not enforce the orientation" in out and "closure gap" in out
     header = out_file.read_text().splitlines()[0].split(",")
-    assert header[:2] == ["point", "q1_rad"] and "closure_gap_mm" in header
+    assert header[:3] == ["point", "arm1.t1_rad", "arm1.t2_rad"] and "closure_gap_mm" in header
     assert "pose_reached_arm2" in header
     rows = np.genfromtxt(out_file, delimiter=",", names=True, dtype=None, encoding="utf-8")
     assert rows.shape == (91,) and float(rows["closure_gap_mm"].max()) > 1.0

@@ -268,3 +268,25 @@ def test_cli_home_text(capsys, no_home_file) -> None:
     code, text, err = run(capsys, "home", "--mechanism", "paper")
     assert code == 2 and text == "" and err.count("\n") == 1
     assert "does not close the loop" in err
+
+
+def test_a_sweep_task_runs_at_the_found_home(no_home_file, found) -> None:
+    from dualarm_opt import enumerate_schemes
+    from dualarm_opt.home import at_found_home
+    from dualarm_opt.sweep import load_sweep_spec
+    from dualarm_opt.sweep.task import run_task
+
+    centre = found.platform_centre_mm
+    end = centre + np.array([0.0, 0.0, 10.0])
+    spec = no_home_file.parent / "sweep.toml"
+    spec.write_text(f'mechanism = "{no_home_file.name}"\nsolvers = ["ipopt"]\nseeds = [0]\n'
+                    'criteria = ["q_paper"]\ntrajectories = [{ builder = "line", n_points = 5, '
+                    f'start_mm = {centre.tolist()}, end_mm = {end.tolist()}, '
+                    f'rotation = {found.platform_rotation.tolist()} }}]\n')
+    result = run_task(load_sweep_spec(spec).tasks()[0])
+    assert result.status == "ok", result.error
+    homed = at_found_home(load_mechanism(no_home_file))
+    np.testing.assert_array_equal(homed.home_configuration, found.q_rad)
+    expected = enumerate_schemes(homed, homed.home_configuration).candidates
+    assert sorted(row["joints"] for row in result.rows) == sorted(
+        " ".join(map(str, s.joints)) for s in expected)

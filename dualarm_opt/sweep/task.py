@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from dualarm_opt.criteria import CRITERIA, CriteriaResult
+from dualarm_opt.home import at_found_home
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.screws import InputScheme
 from dualarm_opt.selection import select_scheme
@@ -45,7 +46,7 @@ def dask_setup(worker: Any) -> None:
 
 def _built(task: Task) -> tuple[Mechanism, LimbSolvers]:
     """The task's mechanism and solvers, from this worker's caches or built now."""
-    mechanism = _MECHANISMS.pop(task.mechanism, None) or task.mechanism.build()
+    mechanism = _MECHANISMS.pop(task.mechanism, None) or at_found_home(task.mechanism.build())
     _MECHANISMS[task.mechanism] = mechanism  # most recently used last
     while len(_MECHANISMS) > CACHE_SIZE:
         _MECHANISMS.popitem(last=False)
