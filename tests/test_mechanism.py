@@ -105,9 +105,18 @@ def test_configuration_file_by_limb(tmp_path, paper) -> None:
         paper.load_configuration(path)
 
 
-def test_schemes_cli_on_a_mechanism_file(capsys) -> None:
-    code = main(["schemes", "--mechanism", str(DATA / "paper.toml"), "--configuration", "home",
-                 "--json"])
+def test_schemes_cli_on_a_mechanism_file(capsys, tmp_path, paper_file) -> None:
+    from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
+    from dualarm_opt.trajectory import paper_trajectory
+
+    code = main(["schemes", "--mechanism", str(DATA / "paper.toml"), "--configuration", "home"])
+    err = capsys.readouterr().err  # the file's home is the paper's initial pose: open
+    assert code == 2 and "does not close the loop" in err
+    start = solve_trajectory(make_limb_solvers("ipopt", paper_file), paper_trajectory("z0"))
+    path = tmp_path / "start.json"
+    path.write_text(json.dumps({"q": start.q_rad[0].tolist()}))  # a pose that closes
+    code = main(["schemes", "--mechanism", str(DATA / "paper.toml"), "--configuration",
+                 str(path), "--json"])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and data["mechanism"] == "paper"
     first = data["balanced"][0]
@@ -540,6 +549,7 @@ def write_chain(tmp_path: Path, n: int, limbs: int = 2) -> Path:
     (tmp_path / "chain.urdf").write_text(f'<robot name="chain">{links}\n{joints}</robot>\n')
     tables = "".join(f'[[limbs]]\nname = "limb{k}"\nurdf = "chain.urdf"\nbase_link = "l0"\n'
                      f'tip_link = "l{n}"\nbase_xyz = [0.0, {0.3 * k}, 0.0]\n'
+                     f'grasp_xyz = [0.0, {0.3 * k}, 0.0]\n'  # the homes hold one platform
                      for k in range(limbs))
     path = tmp_path / "chain.toml"
     path.write_text(f'name = "chain{n}"\n{tables}')
