@@ -325,27 +325,18 @@ def ik_rows(mechanism: Mechanism, result: TrajectoryIKResult,
             errors: bool) -> list[dict[str, Any]]:
     """``ik --out`` rows: per point every joint by limb and joint name, and optionally errors.
 
-    Columns ``point``, ``LIMB.JOINT_rad`` (``_mm`` for a prismatic joint); with
-    ``errors`` per limb ``position_error_LIMB_mm``, ``orientation_error_LIMB_rad``,
-    ``platform_error_LIMB_mm``, ``pose_reached_LIMB``, then ``closure_gap_mm``
-    and ``closure_angle_rad``.
+    Columns ``point``, ``LIMB.JOINT_rad`` (``_mm`` for a prismatic joint), and
+    with ``errors`` those of :meth:`~dualarm_opt.solvers.TrajectoryIKResult.error_rows`
+    by limb name.
     """
     columns = [f"{limb.name}.{joint.name}_{'mm' if joint.kind == 'prismatic' else 'rad'}"
                for limb in mechanism.limbs for joint in limb.independent_joints]
-    rows = []
-    for i, q in enumerate(result.q_rad):
-        row: dict[str, Any] = {"point": i, **dict(zip(columns, q.tolist(), strict=True))}
-        if errors:
-            for a, limb in enumerate(mechanism.limbs):
-                row[f"position_error_{limb.name}_mm"] = float(result.position_error_mm[i, a])
-                row[f"orientation_error_{limb.name}_rad"] = float(
-                    result.orientation_error_rad[i, a])
-                row[f"platform_error_{limb.name}_mm"] = float(result.platform_error_mm[i, a])
-                row[f"pose_reached_{limb.name}"] = bool(result.success[i, a])
-            row["closure_gap_mm"] = float(result.closure_gap_mm[i])
-            row["closure_angle_rad"] = float(result.closure_angle_rad[i])
-        rows.append(row)
-    return rows
+    rows = [{"point": i, **dict(zip(columns, q.tolist(), strict=True))}
+            for i, q in enumerate(result.q_rad)]
+    if not errors:
+        return rows
+    names = [limb.name for limb in mechanism.limbs]
+    return [{**row, **extra} for row, extra in zip(rows, result.error_rows(names), strict=True)]
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:

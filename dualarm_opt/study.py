@@ -143,19 +143,8 @@ def joint_rows(q_rad: np.ndarray) -> list[dict[str, Any]]:
 
 
 def error_rows(ik: TrajectoryIKResult) -> list[dict[str, Any]]:
-    """Per point: each arm's (limb's) pose errors and whether its pose is reached, the closure."""
-    rows = []
-    for i in range(ik.trajectory.n_points):
-        row: dict[str, Any] = {"point": i}
-        for a in range(ik.success.shape[1]):
-            row[f"position_error_arm{a + 1}_mm"] = float(ik.position_error_mm[i, a])
-            row[f"orientation_error_arm{a + 1}_rad"] = float(ik.orientation_error_rad[i, a])
-            row[f"platform_error_arm{a + 1}_mm"] = float(ik.platform_error_mm[i, a])
-            row[f"pose_reached_arm{a + 1}"] = bool(ik.success[i, a])
-        row["closure_gap_mm"] = float(ik.closure_gap_mm[i])
-        row["closure_angle_rad"] = float(ik.closure_angle_rad[i])
-        rows.append(row)
-    return rows
+    """Per point: each arm's pose errors and whether its pose is reached, the closure."""
+    return ik.error_rows([f"arm{a + 1}" for a in range(ik.success.shape[1])])
 
 
 def _best_joints(schemes: Sequence[InputScheme]) -> str:

@@ -380,6 +380,27 @@ class TrajectoryIKResult:
         bad = np.argwhere(~self.success)
         return None if bad.size == 0 else (int(bad[0, 0]), int(bad[0, 1]) + 1)
 
+    def error_rows(self, limb_names: Sequence[str]) -> list[dict[str, Any]]:
+        """Per point: each limb's pose errors and whether its pose is reached, the closure.
+
+        Columns ``point``, per limb ``NAME`` of ``limb_names``
+        ``position_error_NAME_mm``, ``orientation_error_NAME_rad``,
+        ``platform_error_NAME_mm``, ``pose_reached_NAME``, then
+        ``closure_gap_mm`` and ``closure_angle_rad``.
+        """
+        rows = []
+        for i in range(self.trajectory.n_points):
+            row: dict[str, Any] = {"point": i}
+            for a, name in enumerate(limb_names):
+                row[f"position_error_{name}_mm"] = float(self.position_error_mm[i, a])
+                row[f"orientation_error_{name}_rad"] = float(self.orientation_error_rad[i, a])
+                row[f"platform_error_{name}_mm"] = float(self.platform_error_mm[i, a])
+                row[f"pose_reached_{name}"] = bool(self.success[i, a])
+            row["closure_gap_mm"] = float(self.closure_gap_mm[i])
+            row["closure_angle_rad"] = float(self.closure_angle_rad[i])
+            rows.append(row)
+        return rows
+
 
 @dataclass(frozen=True)
 class LimbSolvers:
