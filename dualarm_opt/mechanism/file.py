@@ -74,13 +74,19 @@ def _pose(table: dict[str, Any], prefix: str, where: str) -> np.ndarray:
     return transform_from(xyz * MM_PER_M, matrix_from_rpy(rpy))
 
 
-def _limb(table: Any, folder: Path, where: str) -> Limb:
-    if not isinstance(table, dict):
+def _checked_table(value: Any, keys: set[str], where: str) -> dict[str, Any]:
+    """``value`` if it is a table of only ``keys``, else an error naming ``where`` and the keys."""
+    if not isinstance(value, dict):
         raise MechanismFileError(f"{where} must be a table")
-    unknown = sorted(set(table) - LIMB_KEYS)
+    unknown = sorted(set(value) - keys)
     if unknown:
         raise MechanismFileError(f"{where}: unknown key {unknown[0]!r}; keys: "
-                                 f"{', '.join(sorted(LIMB_KEYS))}")
+                                 f"{', '.join(sorted(keys))}")
+    return value
+
+
+def _limb(table: Any, folder: Path, where: str) -> Limb:
+    table = _checked_table(table, LIMB_KEYS, where)
     for key in REQUIRED_LIMB_KEYS:
         if not isinstance(table.get(key), str):
             raise MechanismFileError(f"{where}.{key} is missing (a string is needed)")
@@ -171,13 +177,7 @@ def _platform_home(data: dict[str, Any], file: Path) -> np.ndarray | None:
     """The ``[platform]`` table's home pose (4, 4) [mm], or None without the table."""
     if "platform" not in data:
         return None
-    table = data["platform"]
-    if not isinstance(table, dict):
-        raise MechanismFileError(f"{file}: platform must be a table ([platform])")
-    unknown = sorted(set(table) - PLATFORM_KEYS)
-    if unknown:
-        raise MechanismFileError(f"{file}: platform: unknown key {unknown[0]!r}; keys: "
-                                 f"{', '.join(sorted(PLATFORM_KEYS))}")
+    table = _checked_table(data["platform"], PLATFORM_KEYS, f"{file}: platform")
     if "home_xyz" not in table:
         raise MechanismFileError(f"{file}: platform.home_xyz is missing (3 numbers, m)")
     return _pose(table, "home", f"{file}: platform")
