@@ -109,7 +109,7 @@ def _mechanism(spec: str) -> Mechanism:
 def _configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
     """A named configuration of the mechanism, or one read from a JSON file."""
     if spec is None:
-        spec = "paper-initial" if "paper-initial" in mechanism.configurations else "home"
+        spec = mechanism.reference_configuration
     if spec in mechanism.configurations:
         return mechanism.configuration(spec)
     if spec.endswith(".json"):
@@ -139,7 +139,7 @@ def _schemes_configuration(mechanism: Mechanism, spec: str | None) -> FloatArray
     defined; ``home`` and configuration files must close.
     """
     q = _configuration(mechanism, spec)
-    name = spec or ("paper-initial" if "paper-initial" in mechanism.configurations else "home")
+    name = spec or mechanism.reference_configuration
     if name in mechanism.configurations and name != "home":
         return q
     return _closing(mechanism, q, f"configuration {name}")

@@ -55,8 +55,8 @@ from dualarm_opt.exceptions import DualArmOptError
 from dualarm_opt.kinematics import BatchEvaluator
 from dualarm_opt.mechanism import Mechanism, check_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
+from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.screws import scale_twists
-from dualarm_opt.solvers.base import rotation_angles
 from dualarm_opt.solvers.restarts import _step_function, sampling_bounds
 from dualarm_opt.statics import closed_platform_pose
 
@@ -444,11 +444,7 @@ def with_home(mechanism: Mechanism, q: FloatArray) -> Mechanism:
     q = check_mechanism(mechanism).check_configuration(q)
     limbs = [replace(limb, home_rad=np.clip(q[cols], limb.lower_limits, limb.upper_limits))
              for limb, cols in zip(mechanism.limbs, mechanism.limb_slices, strict=True)]
-    named = {k: v for k, v in mechanism.configurations.items() if k != "home"}
-    return Mechanism(mechanism.name, limbs, per_limb=mechanism.per_limb,
-                     min_score=mechanism.min_score, configurations=named,
-                     default_trajectory=mechanism.default_trajectory,
-                     platform_home=mechanism.platform_home, limb_homes_given=True)
+    return mechanism.with_limbs(limbs, limb_homes_given=True)
 
 
 def at_found_home(mechanism: Mechanism,

@@ -40,3 +40,9 @@ def matrix_from_rpy(rpy_rad: ArrayLike) -> FloatArray:
 def rotation_magnitudes(matrices: ArrayLike) -> FloatArray:
     """Angles [rad] in [0, pi] of rotation matrices (..., 3, 3)."""
     return np.asarray(_rotation().from_matrix(matrices).magnitude(), dtype=float)
+
+
+def rotation_angles(rotations_a: FloatArray, rotations_b: FloatArray) -> FloatArray:
+    """Geodesic angles between two stacks of rotation matrices (n, 3, 3) [rad], in [0, pi]."""
+    relative = np.swapaxes(rotations_a, 1, 2) @ rotations_b
+    return rotation_magnitudes(relative)

@@ -457,11 +457,12 @@ def _check_candidates(
 def default_candidates(mechanism: Mechanism) -> tuple[InputScheme, ...]:
     """The candidates at the mechanism's reference configuration, with its own defaults.
 
-    The reference is its ``"paper-initial"`` configuration when it has one
-    (the paper's robot: the 26 of Table 2 with score >= 44), else ``"home"``.
+    The reference is :attr:`~dualarm_opt.mechanism.Mechanism.reference_configuration`
+    (the paper's robot: its initial configuration, the 26 of Table 2 with
+    score >= 44; otherwise ``"home"``).
     """
-    name = "paper-initial" if "paper-initial" in mechanism.configurations else "home"
-    return enumerate_schemes(mechanism, mechanism.configuration(name)).candidates
+    return enumerate_schemes(mechanism,
+                             mechanism.configuration(mechanism.reference_configuration)).candidates
 
 
 def select_scheme(

@@ -31,8 +31,8 @@ from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.mechanism import Mechanism
-from dualarm_opt.mechanism.urdf import MM_PER_M
 from dualarm_opt.metrics import joint_motion
+from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.screws import (
     DEFAULT_RTOL,
     InputScheme,
@@ -41,8 +41,8 @@ from dualarm_opt.screws import (
     scale_twists,
     shift_twists,
 )
-from dualarm_opt.solvers.base import rotation_angles
 from dualarm_opt.trajectory import Trajectory
+from dualarm_opt.units import MM_PER_M
 
 #: Standard gravity [m/s^2].
 GRAVITY_M_S2 = 9.80665

@@ -29,10 +29,8 @@ TURN = Rotation.from_rotvec([0.7, -1.9, 2.4]).as_matrix()
 def _moved(mechanism: Mechanism, rotation: np.ndarray) -> Mechanism:
     motion = np.eye(4)
     motion[:3, :3], motion[:3, 3] = rotation, SHIFT_MM
-    limbs = [replace(limb, base=motion @ limb.base) for limb in mechanism.limbs]
-    named = {k: v for k, v in mechanism.configurations.items() if k != "home"}
-    return Mechanism(mechanism.name, limbs, per_limb=mechanism.per_limb,
-                     min_score=mechanism.min_score, configurations=named)
+    return mechanism.with_limbs([replace(limb, base=motion @ limb.base)
+                                 for limb in mechanism.limbs])
 
 
 def _mechanism(name: str) -> Mechanism:

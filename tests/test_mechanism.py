@@ -693,3 +693,18 @@ def test_stewart_rank_decisions_agree_with_a_scale_free_test(stewart_home) -> No
     regular = {tuple(sorted(every - {p + 1 for p in sets})) for sets in passive[ratio > 1e-12]}
     assert {s.joints for s in result.valid} == regular
     assert result.rank6_count == len(regular) == 44_868
+
+
+def test_a_copy_with_other_limbs_keeps_every_other_datum_and_pickles(paper) -> None:
+    import pickle
+
+    copy = paper.with_limbs(paper.limbs)
+    assert copy.reference_configuration == "paper-initial" == paper.reference_configuration
+    assert (copy.per_limb, copy.min_score, copy.default_trajectory) == (
+        paper.per_limb, paper.min_score, paper.default_trajectory)
+    np.testing.assert_array_equal(copy.configuration("paper-initial"),
+                                  paper.configuration("paper-initial"))
+    again = pickle.loads(pickle.dumps(copy))
+    assert again.reference_configuration == "paper-initial"
+    with pytest.raises(UnknownNameError, match="reference configuration"):
+        paper.with_limbs(paper.limbs, reference_configuration="nowhere")

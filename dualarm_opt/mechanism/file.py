@@ -44,8 +44,9 @@ from dualarm_opt.files import read_text
 from dualarm_opt.mechanism.joint import transform_from
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import MAX_LIMBS, Mechanism
-from dualarm_opt.mechanism.urdf import MM_PER_M, limb_joints
+from dualarm_opt.mechanism.urdf import limb_joints
 from dualarm_opt.rotations import matrix_from_rpy
+from dualarm_opt.units import MM_PER_M
 
 if sys.version_info >= (3, 11):
     import tomllib

@@ -63,6 +63,9 @@ class Mechanism:
     limb_homes_given
         Whether every limb's home values were given (False: they are the
         middle of the limits, and with ``platform_home`` a home can be found).
+    reference_configuration
+        The named configuration at which its schemes are enumerated by
+        default (``"home"``; the paper's robot: its initial configuration).
     """
 
     def __init__(
@@ -76,6 +79,7 @@ class Mechanism:
         default_trajectory: str | None = None,
         platform_home: ArrayLike | None = None,
         limb_homes_given: bool = True,
+        reference_configuration: str = "home",
     ) -> None:
         self.name = name
         self.default_trajectory = default_trajectory
@@ -95,12 +99,29 @@ class Mechanism:
         self.configurations = {"home": self.home_configuration}
         for key, q in (configurations or {}).items():
             self.configurations[key] = self.check_configuration(q, f"configuration {key!r}")
+        if reference_configuration not in self.configurations:
+            raise UnknownNameError("reference configuration", reference_configuration,
+                                   self.configurations)
+        self.reference_configuration = reference_configuration
+
+    def _data(self) -> dict[str, Any]:
+        """Every keyword argument this mechanism was built with (its limbs aside)."""
+        return {"per_limb": self.per_limb, "min_score": self.min_score,
+                "configurations": {k: v for k, v in self.configurations.items() if k != "home"},
+                "default_trajectory": self.default_trajectory,
+                "platform_home": self.platform_home, "limb_homes_given": self.limb_homes_given,
+                "reference_configuration": self.reference_configuration}
+
+    def with_limbs(self, limbs: Sequence[Limb], **changes: Any) -> Mechanism:
+        """The same mechanism with other limbs (moved, other homes), every other datum kept.
+
+        ``changes`` override keyword arguments of the constructor.
+        """
+        return Mechanism(self.name, limbs, **{**self._data(), **changes})
 
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
         """Pickle the data only; the CasADi functions are rebuilt (for worker processes)."""
-        named = {k: v for k, v in self.configurations.items() if k != "home"}
-        return (_rebuild, (self.name, self.limbs, self.per_limb, self.min_score, named,
-                           self.default_trajectory, self.platform_home, self.limb_homes_given))
+        return (_rebuild, (self.name, self.limbs, self._data()))
 
     # ------------------------------------------------------------- layout
     @property
@@ -299,14 +320,8 @@ class Mechanism:
                              f"{self.n_joints} values or a key 'limbs'")
 
 
-def _rebuild(
-    name: str, limbs: Sequence[Limb], per_limb: int | tuple[int, ...] | None, min_score: int,
-    configurations: Mapping[str, ArrayLike], default_trajectory: str | None,
-    platform_home: FloatArray | None = None, limb_homes_given: bool = True,
-) -> Mechanism:
-    return Mechanism(name, limbs, per_limb=per_limb, min_score=min_score,
-                     configurations=configurations, default_trajectory=default_trajectory,
-                     platform_home=platform_home, limb_homes_given=limb_homes_given)
+def _rebuild(name: str, limbs: Sequence[Limb], data: Mapping[str, Any]) -> Mechanism:
+    return Mechanism(name, limbs, **data)
 
 
 def _platform_home(pose: ArrayLike | None, name: str) -> FloatArray | None:

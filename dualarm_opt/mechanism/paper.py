@@ -199,4 +199,4 @@ def paper_mechanism(parameters: RobotParameters | None = None) -> Mechanism:
     ]
     return Mechanism("paper", limbs, per_limb=PAPER_PER_ARM, min_score=PAPER_MIN_SCORE,
                      configurations={"paper-initial": paper_initial_configuration()},
-                     default_trajectory="z0")
+                     default_trajectory="z0", reference_configuration="paper-initial")

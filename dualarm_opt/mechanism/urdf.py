@@ -18,10 +18,7 @@ import numpy as np
 from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError
 from dualarm_opt.mechanism.joint import KINDS, Joint, Mimic
 from dualarm_opt.mechanism.limb import MAX_LIMB_JOINTS
-
-#: Metres to millimetres.
-MM_PER_M = 1000.0
-
+from dualarm_opt.units import MM_PER_M
 
 #: The numeric attributes of a joint's elements that the limb uses, and how many numbers each
 #: holds; :func:`_check_numbers` requires them to be finite.

@@ -30,7 +30,6 @@ from dualarm_opt.solvers.base import (
     LimbSolvers,
     RawSolution,
     TrajectoryIKResult,
-    geodesic_angle,
     solve_trajectory,
 )
 from dualarm_opt.solvers.ipopt import IpoptSolver
@@ -133,7 +132,6 @@ __all__ = [
     "SolverPool",
     "TrajectoryIKResult",
     "check_solver_options",
-    "geodesic_angle",
     "make_limb_solvers",
     "make_solver",
     "solve_trajectory",

@@ -16,17 +16,12 @@ from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
 from dualarm_opt.kinematics import MappedFunctions
 from dualarm_opt.mechanism.mechanism import Mechanism
-from dualarm_opt.rotations import rotation_magnitudes
+from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.trajectory import Trajectory
 
 #: Default acceptance tolerances of the exact solvers (ipopt, qp).
 EXACT_POSITION_TOL_MM = 1e-10
 EXACT_ORIENTATION_TOL_RAD = 1e-11
-
-
-def geodesic_angle(rotation_a: ArrayLike, rotation_b: ArrayLike) -> float:
-    """Angle of the rotation between two rotation matrices [rad], in [0, pi]."""
-    return float(rotation_angles(np.asarray(rotation_a)[None], np.asarray(rotation_b)[None])[0])
 
 
 @runtime_checkable
@@ -679,7 +674,3 @@ def closure_errors(
     return platform_error, platform_angle, gap, angle
 
 
-def rotation_angles(rotations_a: FloatArray, rotations_b: FloatArray) -> FloatArray:
-    """Geodesic angles between two stacks of rotation matrices (n, 3, 3) [rad], in [0, pi]."""
-    relative = np.swapaxes(rotations_a, 1, 2) @ rotations_b
-    return rotation_magnitudes(relative)

@@ -30,7 +30,8 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
-from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution, rotation_angles
+from dualarm_opt.rotations import rotation_angles
+from dualarm_opt.solvers.base import ArmModel, IKSolver, RawSolution
 from dualarm_opt.solvers.restarts import RestartSearch
 
 #: A cold-start find this close to ``q_ref`` [rad] is always polished by the NLP (a few
