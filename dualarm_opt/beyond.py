@@ -16,7 +16,8 @@ from typing import Any
 from dualarm_opt.criteria import CRITERION_UNITS, CriteriaResult
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.paper import PAPER_TABLE1
-from dualarm_opt.selection import STOCHASTIC_SOLVERS, SelectionResult, SolverSelection
+from dualarm_opt.selection import SelectionResult, SolverSelection
+from dualarm_opt.solvers import STOCHASTIC_SOLVERS
 from dualarm_opt.statics import Payload
 
 #: The payload of the section: 50 kg at the platform centre.

@@ -42,7 +42,6 @@ from dualarm_opt.screws import (
     split_text,
 )
 from dualarm_opt.selection import (
-    STOCHASTIC_SOLVERS,
     SchemeScore,
     SelectionResult,
     best_labels,
@@ -52,6 +51,7 @@ from dualarm_opt.selection import (
 )
 from dualarm_opt.solvers import (
     SOLVERS,
+    STOCHASTIC_SOLVERS,
     TrajectoryIKResult,
     make_limb_solvers,
     make_solver,

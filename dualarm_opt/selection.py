@@ -43,6 +43,7 @@ from dualarm_opt.screws import (
 )
 from dualarm_opt.solvers import (
     SOLVERS,
+    STOCHASTIC_SOLVERS,
     LimbSolvers,
     TrajectoryIKResult,
     check_solver_options,
@@ -54,8 +55,6 @@ from dualarm_opt.trajectory import Trajectory
 
 #: Default relative tolerance under which two Q values tie.
 DEFAULT_TIE_RTOL = 1e-6
-#: Solvers whose results depend on the seed.
-STOCHASTIC_SOLVERS = frozenset({"pso"})
 
 
 @dataclass(frozen=True)

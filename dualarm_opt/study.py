@@ -55,7 +55,6 @@ from dualarm_opt.plotting import (
 )
 from dualarm_opt.screws import InputScheme, SchemeEnumeration, enumerate_schemes
 from dualarm_opt.selection import (
-    STOCHASTIC_SOLVERS,
     SeedStudy,
     SelectionResult,
     SolverSelection,
@@ -64,7 +63,7 @@ from dualarm_opt.selection import (
     q_table,
     select_schemes,
 )
-from dualarm_opt.solvers import TrajectoryIKResult, check_solver_options
+from dualarm_opt.solvers import STOCHASTIC_SOLVERS, TrajectoryIKResult, check_solver_options
 from dualarm_opt.trajectory import PAPER_TRAJECTORIES, paper_trajectory
 
 #: Captions of the paper's Table 1 schemes in the figures.

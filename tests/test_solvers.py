@@ -441,3 +441,10 @@ def test_analytic_solver_takes_the_turn_of_t6_within_its_limits(arm) -> None:
     result = solver.solve_many(p[None], r[None], ref[None], cold=False)[0]
     assert result.success
     np.testing.assert_allclose(result.q_rad, q, atol=1e-9)
+
+
+def test_whether_a_solver_is_stochastic_is_a_property_of_its_class() -> None:
+    from dualarm_opt.solvers import SOLVERS, STOCHASTIC_SOLVERS
+
+    assert {"pso"} == STOCHASTIC_SOLVERS
+    assert all(SOLVERS[n].stochastic == (n in STOCHASTIC_SOLVERS) for n in SOLVERS)

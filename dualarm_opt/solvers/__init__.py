@@ -39,6 +39,8 @@ from dualarm_opt.solvers.qp import QpSolver
 #: Registered solver classes by name.
 SOLVERS: dict[str, type[IKSolver]] = {
     cls.name: cls for cls in (PsoSolver, IpoptSolver, QpSolver, AnalyticSolver)}
+#: The registered solvers whose results depend on the seed (run once per seed).
+STOCHASTIC_SOLVERS = frozenset(name for name, cls in SOLVERS.items() if cls.stochastic)
 
 
 def make_solver(name: str, robot: ArmModel, **options: Any) -> IKSolver:
@@ -120,6 +122,7 @@ def solver_option_names(name: str) -> tuple[str, ...]:
 
 __all__ = [
     "SOLVERS",
+    "STOCHASTIC_SOLVERS",
     "AnalyticSolver",
     "ArmModel",
     "IKResult",

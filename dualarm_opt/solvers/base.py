@@ -130,6 +130,8 @@ class IKSolver(ABC):
     name: ClassVar[str]
     #: Whether a cold start searches beyond ``q_ref`` (see :meth:`solve_many`).
     searches: ClassVar[bool] = False
+    #: Whether its solution depends on a seed (a swarm): studies run it once per seed.
+    stochastic: ClassVar[bool] = False
     default_position_tol_mm: ClassVar[float] = EXACT_POSITION_TOL_MM
     default_orientation_tol_rad: ClassVar[float] = EXACT_ORIENTATION_TOL_RAD
 

@@ -128,6 +128,7 @@ class PsoSolver(IKSolver):
     """
 
     name = "pso"
+    stochastic = True
     default_position_tol_mm = 1.0
     default_orientation_tol_rad = 0.01
 

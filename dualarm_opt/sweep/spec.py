@@ -56,8 +56,8 @@ from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, build_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.parameters import check_parameters
 from dualarm_opt.metrics import DIFFERENCES
-from dualarm_opt.selection import DEFAULT_TIE_RTOL, STOCHASTIC_SOLVERS, check_solver_names
-from dualarm_opt.solvers import check_solver_options, make_solver
+from dualarm_opt.selection import DEFAULT_TIE_RTOL, check_solver_names
+from dualarm_opt.solvers import STOCHASTIC_SOLVERS, check_solver_options, make_solver
 from dualarm_opt.statics import Payload
 from dualarm_opt.trajectory import Trajectory, arc, get_trajectory, line
 
