@@ -101,7 +101,7 @@ def _mechanism(spec: str) -> Mechanism:
     """
     mechanism = get_mechanism(spec)
     if mechanism.platform_home is None or mechanism.limb_homes_given:
-        return mechanism
+        return at_found_home(mechanism)  # checks that homes and a platform pose agree
     with progress_bar(len(mechanism.limbs), "home search", unit="limb") as step:
         return at_found_home(mechanism, progress=step)
 
@@ -123,7 +123,16 @@ CLOSE_HINT = ("give a configuration that closes it; `dualarm-opt home` finds one
 
 
 def _closing(mechanism: Mechanism, q: FloatArray, what: str) -> FloatArray:
-    """``q`` if it closes the chain, else an error with the gap in mm and rad and a way out."""
+    """``q`` if it is within the limits and closes the chain, else an error saying where not."""
+    outside = np.flatnonzero((q < mechanism.lower_limits_rad - 1e-9)
+                             | (q > mechanism.upper_limits_rad + 1e-9))
+    if outside.size:
+        k = int(outside[0])
+        limb, joint = [(limb.name, joint.name) for limb in mechanism.limbs
+                       for joint in limb.independent_joints][k]
+        raise CliError(f"{what}: joint {joint} of limb {limb} is {q[k]:.6g}, outside its "
+                       f"limits [{mechanism.lower_limits_rad[k]:.6g}, "
+                       f"{mechanism.upper_limits_rad[k]:.6g}] (rad, or mm if prismatic)")
     try:
         closed_platform_pose(mechanism, q)
     except DualArmOptError as exc:
@@ -340,7 +349,7 @@ def ik_rows(mechanism: Mechanism, result: TrajectoryIKResult,
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
-    out = check_output_file(args.out, force=args.force) if args.out else None
+    out = check_output_file(args.out, force=args.force) if args.out is not None else None
     mechanism = _mechanism(args.mechanism)
     trajectory = _mechanism_trajectory(mechanism, args.trajectory, MIN_POINTS)
     with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
@@ -569,7 +578,7 @@ def _pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
 
 
 def _cmd_solve_rate(args: argparse.Namespace) -> int:
-    out = check_output_file(args.out, force=args.force) if args.out else None
+    out = check_output_file(args.out, force=args.force) if args.out is not None else None
     mechanism = _mechanism(args.mechanism)
     limb_index(mechanism, args.limb)  # an unknown limb fails before anything is built
     options = {"budget_ms": args.budget_ms} if args.solver == "ipopt" else {}
@@ -700,7 +709,7 @@ def home_text(mechanism: Mechanism, result: HomeResult) -> list[str]:
 
 
 def _cmd_home(args: argparse.Namespace) -> int:
-    out = check_output_file(args.out, force=args.force) if args.out else None
+    out = check_output_file(args.out, force=args.force) if args.out is not None else None
     mechanism = get_mechanism(args.mechanism)
     home_platform_pose(mechanism)  # neither homes nor a platform pose: one line, no search
     with progress_bar(len(mechanism.limbs), "home search", unit="limb") as step:

@@ -51,17 +51,19 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_int
-from dualarm_opt.exceptions import DualArmOptError
+from dualarm_opt.exceptions import DualArmOptError, InvalidInputError, InvalidParameterError
 from dualarm_opt.kinematics import BatchEvaluator
 from dualarm_opt.mechanism import Mechanism, check_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.screws import scale_twists
 from dualarm_opt.solvers.restarts import _step_function, sampling_bounds
-from dualarm_opt.statics import closed_platform_pose
+from dualarm_opt.statics import CLOSURE_TOL_MM, CLOSURE_TOL_RAD, closed_platform_pose
 
 #: Seeded random starts per limb.
 STARTS = 64
+#: Most random starts per limb (each takes 40 batched steps; 100,000 take about a minute).
+MAX_STARTS = 100_000
 #: Damped least-squares steps every start takes.
 DLS_STEPS = 40
 #: Distinct finds per limb polished by the NLP, best first.
@@ -324,8 +326,11 @@ def find_home(
         When the mechanism has no platform pose and no homes, or a limb
         reaches its target from none of its starts.
     """
+    starts = positive_int("starts", starts, maximum=MAX_STARTS)
+    seed = positive_int("seed", seed, minimum=0)
+    if progress is not None and not callable(progress):
+        raise InvalidParameterError(f"progress must be callable, got {type(progress).__name__}")
     centre, rotation = home_platform_pose(mechanism)
-    starts = positive_int("starts", starts)
     targets_p, targets_r = mechanism.limb_targets(centre[None], rotation[None])
     bases = [limb.base for limb in mechanism.limbs]
     searches: list[_LimbSearch] = []
@@ -455,6 +460,22 @@ def at_found_home(mechanism: Mechanism,
     limb homes gets the home :func:`find_home` finds (seed 0); every other
     one is returned unchanged. The command line and the sweep workers use it.
     """
-    if check_mechanism(mechanism).platform_home is None or mechanism.limb_homes_given:
+    if check_mechanism(mechanism).platform_home is None:
+        return mechanism
+    if mechanism.limb_homes_given:
+        _check_platform_agrees(mechanism)
         return mechanism
     return with_home(mechanism, find_home(mechanism, progress=progress).q_rad)
+
+
+def _check_platform_agrees(mechanism: Mechanism) -> None:
+    """Limb homes and a platform pose, both given, must describe one pose."""
+    centre, rotation = closed_platform_pose(mechanism, mechanism.home_configuration)
+    declared = np.asarray(mechanism.platform_home)
+    gap = float(np.linalg.norm(centre - declared[:3, 3]))
+    angle = float(rotation_angles(rotation[None], declared[None, :3, :3])[0])
+    if gap > CLOSURE_TOL_MM or angle > CLOSURE_TOL_RAD:
+        raise InvalidInputError(
+            f"mechanism {mechanism.name!r}: its limbs' homes hold the platform {gap:.4g} mm "
+            f"and {angle:.3g} rad from the pose of its [platform] table; remove the limb homes "
+            "(one is then found for that pose) or correct the table")

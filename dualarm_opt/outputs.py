@@ -33,7 +33,8 @@ INCOMPLETE = "INCOMPLETE.txt"
 def _probe_folder(folder: Path) -> None:
     """Raise :class:`OutputPathError` unless a file can be created in ``folder``."""
     if not folder.is_dir():
-        raise OutputPathError(f"cannot write into {folder}: the folder does not exist")
+        what = "it is a file" if folder.exists() else "the folder does not exist"
+        raise OutputPathError(f"cannot write into {folder}: {what}")
     try:
         with tempfile.TemporaryFile(dir=folder):
             pass
@@ -47,11 +48,17 @@ def check_output_file(path: str | Path, *, force: bool = False) -> Path:
     The folder must exist and be writable, ``path`` must not be a folder, and
     an existing file is only replaced with ``force``.
     """
+    if not str(path).strip():
+        raise OutputPathError("the output file name is empty")
     file = Path(path)
-    _probe_folder(file.parent if str(file.parent) else Path("."))
-    if file.is_dir():
-        raise OutputPathError(f"cannot write {file}: it is a folder")
-    if file.exists() and not force:
+    try:
+        _probe_folder(file.parent if str(file.parent) else Path("."))
+        if file.is_dir():
+            raise OutputPathError(f"cannot write {file}: it is a folder")
+        exists = file.exists()
+    except OSError as exc:  # a name too long for the file system, say
+        raise OutputPathError(f"cannot write {str(file)[:80]}: {exc.strerror}") from None
+    if exists and not force:
         raise OutputPathError(f"{file} exists; pass --force to overwrite it")
     return file
 

@@ -503,9 +503,9 @@ def _balanced_passive_sets(limb_sizes: Sequence[int], per_limb: Sequence[int]) -
     combinations (for example 6^6 = 46,656 sets for a Stewart platform).
     """
     starts = np.cumsum((0, *limb_sizes))
-    choices = [np.array(list(combinations(range(a, b), b - a - c)), dtype=int)
-               .reshape(-1, b - a - c) for (a, b), c in zip(pairwise(starts), per_limb,
-                                                            strict=True)]
+    sets = [list(combinations(range(a, b), b - a - c))
+            for (a, b), c in zip(pairwise(starts), per_limb, strict=True)]
+    choices = [np.array(c, dtype=int).reshape(len(c), -1 if c[0] else 0) for c in sets]
     grid = np.indices([len(c) for c in choices]).reshape(len(choices), -1).T
     return np.concatenate([c[grid[:, i]] for i, c in enumerate(choices)], axis=1)
 
@@ -612,24 +612,41 @@ def _example_splits(n_actuated: int, limb_sizes: Sequence[int]) -> list[tuple[in
 def per_limb_counts(per_limb: int | Sequence[int], chain: ClosedChain) -> tuple[int, ...]:
     """The actuators of each limb: one count for every limb, or one count per limb.
 
-    The counts must sum to the mobility and fit each limb; otherwise
-    :class:`InvalidParameterError` says what would be valid.
+    The counts must be integers, one per limb, each at most its limb's
+    independent joints, summing to the mobility; otherwise
+    :class:`InvalidParameterError` says which rule fails and what would be valid.
     """
     n_actuated = chain.n_joints - chain.n_passive
     sizes = chain.limb_sizes
-    counts: tuple[Any, ...] = ((per_limb,) * len(sizes) if is_integer(per_limb) else
-                               tuple(per_limb) if isinstance(per_limb, Sequence)
-                               and not isinstance(per_limb, str) else (per_limb,))
-    if (len(counts) == len(sizes) and all(is_integer(c) for c in counts)
-            and sum(counts) == n_actuated
-            and all(0 <= c <= n for c, n in zip(counts, sizes, strict=True))):
+    if isinstance(per_limb, np.ndarray) and per_limb.ndim == 1:
+        per_limb = per_limb.tolist()
+    if is_integer(per_limb):
+        counts: tuple[Any, ...] = (per_limb,) * len(sizes)
+    elif isinstance(per_limb, Sequence) and not isinstance(per_limb, str):
+        counts = tuple(per_limb)
+    else:
+        counts = ()
+    problem = _split_problem(counts, sizes, n_actuated)
+    if problem is None:
         return tuple(int(c) for c in counts)
     examples = " or ".join(",".join(map(str, c)) for c in _example_splits(n_actuated, sizes))
     raise InvalidParameterError(
-        f"per-limb count {per_limb!r} allows no balanced scheme: one count per limb "
-        f"({len(sizes)} limbs of {', '.join(map(str, sizes))} independent joints), or one "
-        f"count for all, must sum to the mobility {n_actuated}"
-        + (f", e.g. {examples}" if examples else ""))
+        f"per-limb count {per_limb!r} allows no balanced scheme: {problem}; the counts "
+        f"must sum to the mobility {n_actuated}" + (f", e.g. {examples}" if examples else ""))
+
+
+def _split_problem(counts: tuple[Any, ...], sizes: Sequence[int], n_actuated: int) -> str | None:
+    """Why ``counts`` is not a split of ``n_actuated`` actuators over limbs of ``sizes``."""
+    if not counts or not all(is_integer(c) for c in counts):
+        return "give one integer for every limb, or one integer per limb"
+    if len(counts) != len(sizes):
+        return f"{len(counts)} counts for {len(sizes)} limbs"
+    for k, (c, n) in enumerate(zip(counts, sizes, strict=True)):
+        if not 0 <= c <= n:
+            return f"limb {k + 1} has {n} independent joints, so its count must lie in [0, {n}]"
+    if sum(counts) != n_actuated:
+        return f"they sum to {sum(counts)}"
+    return None
 
 
 def _check_min_score(

@@ -50,7 +50,7 @@ from dualarm_opt.solvers import (
     make_limb_solvers,
     solve_trajectory,
 )
-from dualarm_opt.statics import Payload, path_statics
+from dualarm_opt.statics import Payload, closed_platform_pose, path_statics
 from dualarm_opt.trajectory import Trajectory
 
 #: Default relative tolerance under which two Q values tie.
@@ -458,10 +458,29 @@ def default_candidates(mechanism: Mechanism) -> tuple[InputScheme, ...]:
 
     The reference is :attr:`~dualarm_opt.mechanism.Mechanism.reference_configuration`
     (the paper's robot: its initial configuration, the 26 of Table 2 with
-    score >= 44; otherwise ``"home"``).
+    score >= 44; otherwise ``"home"``, which must close the chain: schemes
+    of a pose the mechanism cannot take would be no answer).
     """
-    return enumerate_schemes(mechanism,
-                             mechanism.configuration(mechanism.reference_configuration)).candidates
+    check_reference_closes(mechanism)
+    return enumerate_schemes(
+        mechanism, mechanism.configuration(mechanism.reference_configuration)).candidates
+
+
+def check_reference_closes(mechanism: Mechanism) -> None:
+    """Raise unless the reference configuration closes the chain (a named pose is as defined).
+
+    ``home`` must close: its schemes would otherwise be those of a pose the
+    mechanism cannot take.
+    """
+    if mechanism.reference_configuration != "home":
+        return
+    try:
+        closed_platform_pose(mechanism, mechanism.home_configuration)
+    except InvalidInputError as exc:
+        raise InvalidInputError(
+            f"mechanism {mechanism.name!r}: its home configuration does not close the chain "
+            f"({exc}); give every limb a closing home, or a [platform] table so that one is "
+            "found (dualarm-opt home)") from None
 
 
 def select_scheme(

@@ -403,8 +403,23 @@ def test_a_file_whose_home_does_not_close_is_refused_naming_the_home_command(
     text = text.replace("home = [0.6007187880281543", "home = [0.7007187880281543")
     path = tmp_path / "open.toml"
     path.write_text(text)  # absolute URDF paths, the six-joint arm's home 0.1 rad off
-    for command in (["schemes"], ["statics", "--payload-kg", "5"]):
+    for command in (["schemes"], ["statics", "--payload-kg", "5"],
+                    ["select", "--solvers", "ipopt", "--trajectory", "panda-arc"]):
         code, out, err = run(capsys, *command, "--mechanism", str(path))
         assert code == 2 and out == "" and len(err.splitlines()) == 1, err
         assert "does not close the loop" in err and "dualarm-opt home" in err
         assert "--trajectory" not in err
+
+
+def test_a_configuration_outside_the_joint_limits_is_refused(capsys, tmp_path) -> None:
+    from dualarm_opt import get_mechanism
+
+    q = get_mechanism("dual-panda").configuration("home").copy()
+    q[0] += 2 * np.pi  # the same pose, the joint beyond its limit
+    path = tmp_path / "q.json"
+    path.write_text(json.dumps({"q": q.tolist()}))
+    for command in (["schemes"], ["statics", "--payload-kg", "5"]):
+        code, out, err = run(capsys, *command, "--mechanism", "dual-panda", "--configuration",
+                             str(path))
+        assert code == 2 and out == "" and len(err.splitlines()) == 1
+        assert "joint panda_joint1 of limb left" in err and "outside its limits" in err

@@ -290,3 +290,25 @@ def test_a_sweep_task_runs_at_the_found_home(no_home_file, found) -> None:
     expected = enumerate_schemes(homed, homed.home_configuration).candidates
     assert sorted(row["joints"] for row in result.rows) == sorted(
         " ".join(map(str, s.joints)) for s in expected)
+
+
+@pytest.mark.parametrize(("kwargs", "words"), [
+    ({"seed": -1}, "seed must be an integer >= 0"), ({"seed": 1.5}, "seed"),
+    ({"seed": None}, "seed"), ({"starts": 10**12}, "starts must be at most"),
+    ({"progress": 5}, "progress must be callable")])
+def test_find_home_names_a_bad_argument(no_home_file, kwargs, words) -> None:
+    from dualarm_opt.exceptions import DualArmOptError
+
+    with pytest.raises(DualArmOptError, match=words):
+        find_home(load_mechanism(no_home_file), **kwargs)
+
+
+def test_limb_homes_that_disagree_with_the_platform_table_are_refused(tmp_path) -> None:
+    from dualarm_opt.cli import main
+
+    path = panda_file(tmp_path, platform="[platform]\nhome_xyz = [0.5, 0.1, 0.4]\n", homes=True)
+    assert main(["schemes", "--mechanism", str(path)]) == 2  # the homes hold y = 0
+    (tmp_path / "ok").mkdir()
+    agree = panda_file(tmp_path / "ok", platform="[platform]\nhome_xyz = [0.5, 0.0, 0.4]\n",
+                       homes=True)
+    assert main(["schemes", "--mechanism", str(agree)]) == 0

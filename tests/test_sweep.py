@@ -324,3 +324,40 @@ def test_a_stopped_sweep_says_one_line_and_resumes(tmp_path, group, sig, code, l
     stored = {p.stem for p in (out / "tasks").glob("*.parquet")}
     resumed = run_sweep(tmp_path / "long.toml", out, workers=2, resume=True)
     assert resumed.n_run == 20 - len(stored) and resumed.n_failed == 0
+
+
+@pytest.mark.parametrize("damage", ["task-folder", "fingerprint-garbled", "fingerprint-gone"])
+def test_resume_names_what_is_wrong_with_the_folder(capsys, spec_file, local_sweep, tmp_path,
+                                                    damage) -> None:
+    out = _copy_of(local_sweep, tmp_path)
+    if damage == "task-folder":
+        part = sorted((out / "tasks").glob("*.parquet"))[0]
+        part.unlink()
+        part.mkdir()
+        words = "is not a file; remove it"
+    elif damage == "fingerprint-garbled":
+        (out / "sweep.json").write_bytes(b"\x00\xff[1, 2")
+        words = "sweep.json is missing or damaged"
+    else:
+        (out / "sweep.json").unlink()
+        words = "sweep.json is missing or damaged"
+    code = main(["sweep", str(spec_file), "--out", str(out), "--resume"])
+    err = capsys.readouterr().err
+    assert code == 2 and words in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_spec_whose_mechanism_does_not_close_is_refused_before_any_task(
+        capsys, tmp_path) -> None:
+    import dualarm_opt
+
+    data = Path(dualarm_opt.__file__).parent / "data"
+    text = (data / "dual_panda.toml").read_text().replace('"panda_arm.urdf"',
+                                                          f'"{data / "panda_arm.urdf"}"')
+    (tmp_path / "open.toml").write_text(text.replace("home = [0.8769", "home = [0.9769"))
+    spec = tmp_path / "s.toml"
+    spec.write_text('mechanism = "open.toml"\ntrajectories = ["panda-arc"]\nsolvers = ["ipopt"]\n'
+                    'seeds = [0]\ncriteria = ["q_paper"]\n')
+    code = main(["sweep", str(spec), "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2 and "home configuration does not close the chain" in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "o").exists()

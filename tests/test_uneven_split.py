@@ -133,3 +133,13 @@ def test_schemes_select_and_statics_work_on_the_file(capsys, mechanism, tmp_path
                for s in schemes)
     result = select_scheme(mechanism, line(points[0], points[-1], n_points=6), ("ipopt",))
     assert result.selections["ipopt"].ik.all_success
+
+
+def test_a_limb_may_carry_every_actuator() -> None:
+    from dualarm_opt import get_mechanism
+
+    stewart = get_mechanism("stewart")
+    result = enumerate_schemes(stewart, stewart.configuration("home"),
+                               per_limb=np.array([6, 0, 0, 0, 0, 0]))
+    assert result.per_limb == (6, 0, 0, 0, 0, 0)
+    assert [s.joints for s in result.balanced] == [(1, 2, 3, 4, 5, 6)]

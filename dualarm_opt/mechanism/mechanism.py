@@ -302,6 +302,8 @@ class Mechanism:
         ``{"limbs": {"NAME": [...], ...}}`` with each limb's joints.
         """
         data = read_json(path, "configuration")
+        if isinstance(data, dict) and "q" in data and "limbs" in data:
+            raise InputFileError(f"{path}: give 'q' or 'limbs', not both")
         if isinstance(data, dict) and "q" in data:
             q = number_array(data["q"], f"'q' in {path}", 1)
             return as_array(q, (self.n_joints,), f"'q' in {path}")

@@ -52,11 +52,12 @@ from dualarm_opt.checks import is_real, seed_tuple
 from dualarm_opt.criteria import check_criteria, check_payload_needed, check_weights
 from dualarm_opt.exceptions import DualArmOptError, InvalidInputError
 from dualarm_opt.files import read_text
+from dualarm_opt.home import at_found_home
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, Mechanism, build_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.parameters import check_parameters
 from dualarm_opt.metrics import DIFFERENCES
-from dualarm_opt.selection import DEFAULT_TIE_RTOL, check_solver_names
+from dualarm_opt.selection import DEFAULT_TIE_RTOL, check_reference_closes, check_solver_names
 from dualarm_opt.solvers import STOCHASTIC_SOLVERS, check_solver_options, make_solver
 from dualarm_opt.statics import Payload
 from dualarm_opt.trajectory import Trajectory, arc, get_trajectory, line
@@ -356,8 +357,16 @@ def sweep_spec(data: Mapping[str, Any], folder: Path, source: str = "") -> Sweep
 
 
 def _check_first_design(spec: SweepSpec, where: str) -> None:
-    """The first design builds (a file's URDFs load) and takes every solver's options."""
-    mechanism = spec.tasks()[0].mechanism.build()
+    """The first design builds, closes at its reference pose and takes every solver's options.
+
+    A file's URDFs load; a platform pose without limb homes gets its home
+    found; the candidates' reference configuration must close the chain.
+    """
+    try:
+        mechanism = at_found_home(spec.tasks()[0].mechanism.build())
+        check_reference_closes(mechanism)
+    except DualArmOptError as exc:
+        raise SweepSpecError(f"{where}: mechanism: {exc}") from None
     for name in spec.solvers:
         options = dict((spec.solver_options or {}).get(name, {}))
         try:

@@ -146,8 +146,8 @@ class SweepStore:
             raise OutputPathError(f"{self.out} holds other files; choose an empty or new "
                                   "folder for the sweep")
         if TASKS in present and not resume:
-            raise OutputPathError(f"{self.out} already holds a sweep; pass --resume "
-                                  "(resume=True) to continue it, or choose another folder")
+            raise OutputPathError(f"{self.out} already holds a sweep; resume it (--resume) or "
+                                  "choose another folder")
         existing = next(p for p in (self.out, *self.out.parents) if p.exists())
         if not os.access(existing, os.W_OK):
             raise OutputPathError(f"cannot write the sweep into {self.out}: {existing} is not "
@@ -158,12 +158,14 @@ class SweepStore:
 
     def _check_same_spec(self) -> None:
         """Refuse to resume a folder whose sweep is not this spec's."""
+        path = self.out / FINGERPRINT
         try:
-            stored = json.loads((self.out / FINGERPRINT).read_text(encoding="utf-8"))
-            same = stored["fingerprint"] == self.fingerprint
+            stored = json.loads(path.read_text(encoding="utf-8"))["fingerprint"]
         except (OSError, ValueError, KeyError, TypeError):
-            same = False
-        if not same:
+            raise OutputPathError(
+                f"{path} is missing or damaged, so this folder's sweep cannot be matched to "
+                f"{self.spec.source or 'this spec'}; run it into a new folder") from None
+        if stored != self.fingerprint:
             raise OutputPathError(
                 f"{self.out} holds another sweep: its tasks are not those of "
                 f"{self.spec.source or 'this spec'}; choose another folder to run this one")
@@ -202,6 +204,8 @@ class SweepStore:
         folder = self.out / TASKS
         keys = set()
         for part in sorted(folder.glob("*.parquet")) if folder.is_dir() else ():
+            if not part.is_file():
+                raise OutputPathError(f"{part} is not a file; remove it to run its task again")
             problem = self._damage(part)
             if problem is None:
                 keys.add(part.stem)
