@@ -410,6 +410,21 @@ def _add_sweep(sub: Any) -> None:
                        help="skip the tasks whose results DIR already holds")
 
 
+def _add_design(sub: Any) -> None:
+    """The ``design`` command and its arguments."""
+    design = _command(sub, "design", "Optimise a mechanism's dimensions and joint paths in one "
+                      "NLP (a TOML spec), optionally against a grid of fixed designs.",
+                      "dualarm-opt design design.toml --out design-results --grid 11")
+    design.add_argument("spec", metavar="SPEC.toml", help="the design specification")
+    design.add_argument("--out", required=True, metavar="DIR",
+                        help="output folder, replaced as a whole at the end")
+    design.add_argument("--workers", type=_int_in(1),
+                        help="worker processes of the local Dask cluster (default: the cores)")
+    design.add_argument("--grid", type=_int_in(2), metavar="N",
+                        help="also solve the fixed-design NLP on an N x N grid of the first "
+                             "two parameters (the others at the optimum)")
+
+
 def _add_paper(sub: Any) -> None:
     """The ``paper`` command and its arguments."""
     paper = _command(sub, "paper", "Reproduce the paper's whole study: tables, figures and a "
@@ -439,5 +454,6 @@ def build_parser() -> argparse.ArgumentParser:
     _add_statics(sub)
     _add_home(sub)
     _add_sweep(sub)
+    _add_design(sub)
     _add_paper(sub)
     return parser

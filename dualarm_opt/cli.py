@@ -42,7 +42,8 @@ from dualarm_opt.exceptions import DualArmOptError, IKFailedError
 from dualarm_opt.home import at_found_home, find_home, home_platform_pose
 from dualarm_opt.mechanism import Mechanism, get_mechanism
 from dualarm_opt.mechanism.builtins import BUILTINS, PublishedCounts
-from dualarm_opt.outputs import check_output_file, csv_text, write_atomic
+from dualarm_opt.mechanism.parameters import build_mechanism
+from dualarm_opt.outputs import ResultFolder, check_output_file, csv_text, write_atomic
 from dualarm_opt.physics.dynamics import ChainDynamics, path_rates
 from dualarm_opt.physics.motion import DIFFERENCES
 from dualarm_opt.physics.statics import closed_platform_pose, scheme_statics
@@ -284,6 +285,59 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_design(args: argparse.Namespace) -> int:
+    from dualarm_opt.design import DesignInfeasibleError, DesignProblem, design, design_setup
+    from dualarm_opt.design.grid import design_grid
+    from dualarm_opt.design.spec import DesignSpecError, load_design_spec
+    from dualarm_opt.report.design import (
+        design_json,
+        design_text,
+        grid_figure,
+        grid_rows,
+        path_rows,
+    )
+    from dualarm_opt.sweep.run import connect
+
+    spec = load_design_spec(args.spec)
+    if args.grid is not None and len(spec.parameters) < 2:
+        raise DesignSpecError(f"--grid needs two design parameters; {args.spec} has one")
+    files = ["design.json", "paths.csv", *(["grid.csv", "grid.png"] if args.grid else [])]
+    folder = ResultFolder(args.out, files)
+    setup = design_setup(spec.mechanism, spec.trajectories, spec.scheme, spec.objective,
+                         spec.parameters, min_margin=spec.min_margin,
+                         limit_margin=spec.limit_margin, payload=spec.payload)
+    with connect(workers=args.workers) as client:
+        with progress_bar(spec.starts, "design starts") as step:
+            try:
+                result = design(spec.mechanism, spec.trajectories, spec.scheme, spec.objective,
+                                spec.parameters, starts=spec.starts, seed=spec.seed,
+                                start=spec.start, min_margin=spec.min_margin,
+                                limit_margin=spec.limit_margin, payload=spec.payload,
+                                client=client, progress=step)
+            except DesignInfeasibleError as exc:
+                print(f"{PROG}: error: {exc}", file=sys.stderr)
+                return 1
+        grid = None
+        if args.grid is not None:
+            problem = DesignProblem(setup)
+            names = problem.parametric.names
+            with progress_bar(args.grid ** 2, "grid") as step:
+                grid = design_grid(problem, args.grid, names[:2], others=result.parameters,
+                                   client=client, progress=step)
+    mechanism = build_mechanism(spec.mechanism, result.parameters)
+    with folder:
+        write_atomic(folder.path("design.json"), json.dumps(design_json(result, grid), indent=2))
+        write_atomic(folder.path("paths.csv"),
+                     csv_text(path_rows(mechanism, spec.trajectories, result.paths)))
+        if grid is not None:
+            write_atomic(folder.path("grid.csv"), csv_text(grid_rows(grid, names)))
+            defaults = dict(zip(names, problem.parametric.defaults.tolist(), strict=True))
+            grid_figure(grid, result, defaults).savefig(folder.path("grid.png"), dpi=100)
+    print("\n".join(design_text(result, grid)))
+    print(f"results written to {folder.out}")
+    return 0
+
+
 def _cmd_paper(args: argparse.Namespace) -> int:
     # The study draws figures: matplotlib is imported only for this command.
     from dualarm_opt.paper.report import paper_text
@@ -306,7 +360,7 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "schemes": _cmd_schemes, "ik": _cmd_ik, "dynamics": _cmd_dynamics,
     "solve-rate": _cmd_solve_rate,
     "select": _cmd_select, "statics": _cmd_statics, "home": _cmd_home, "sweep": _cmd_sweep,
-    "paper": _cmd_paper,
+    "design": _cmd_design, "paper": _cmd_paper,
 }
 
 

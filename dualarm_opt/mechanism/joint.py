@@ -120,15 +120,17 @@ class Joint:
     def transform(self, value: ca.SX) -> ca.SX:
         """Symbolic transform (4, 4) from the parent link to the child link at ``value``."""
         origin = ca.SX(ca.DM(self.origin))
-        if self.kind == "fixed":
-            return origin
+        return origin if self.kind == "fixed" else origin @ self.motion(value)
+
+    def motion(self, value: ca.SX) -> ca.SX:
+        """Symbolic motion (4, 4) of the joint frame at ``value`` (identity for a fixed joint)."""
         motion = ca.SX.eye(4)
         axis = ca.DM(self.axis)
         if self.kind == "prismatic":
             motion[:3, 3] = axis * value
-        else:
+        elif self.kind != "fixed":
             motion[:3, :3] = rotation_about(axis, value)
-        return origin @ motion
+        return motion
 
 
 #: Rotation entries this close to 0 or +-1 are taken as exact.

@@ -173,13 +173,16 @@ class Limb:
             _massive(a.inertia) == _massive(b.inertia)
             for a, b in zip(self.joints, other.joints, strict=True))
 
-    def frames(self, q: ca.SX, *, in_world: bool = True) -> list[ca.SX]:
+    def frames(self, q: ca.SX, *, in_world: bool = True,
+               placement: LimbPlacement | None = None) -> list[ca.SX]:
         """Symbolic poses (4, 4) [mm] of the base link and of every joint's child link.
 
         ``q`` holds the independent joints in order; a mimic joint's value is
         ``multiplier * q_master + offset``, so derivatives flow to the master
         through the chain rule. The poses are in the world frame, or in the
-        limb's base frame when ``in_world`` is False.
+        limb's base frame when ``in_world`` is False. ``placement`` replaces
+        the base position and the joints' origin translations by symbolic
+        ones (a design study's parameters); the rotations stay the limb's.
 
         Consecutive rotations about one axis, with only a translation between
         them, are merged: ``R(a, x) Trans(p) R(a, y) = Trans(R(a, x) p) R(a, x + y)``.
@@ -188,27 +191,28 @@ class Limb:
         expressions stay about as short as a hand-written closed form.
         """
         index = {j.name: k for k, j in enumerate(self.independent_joints)}
-        transform = ca.SX(ca.DM(self.base)) if in_world else ca.SX.eye(4)
+        places = placement or LimbPlacement.of(self)
+        transform = _pose(self.base[:3, :3], places.base_mm) if in_world else ca.SX.eye(4)
         out = [transform]
         axis: FloatArray | None = None  # a rotation about ``axis`` by ``angle`` not yet applied
         angle: ca.SX = ca.SX(0)
-        for joint in self.joints:
+        for joint, offset in zip(self.joints, places.origins_mm, strict=True):
             value = self._value(joint, q, index)
             turns = joint.kind in ("revolute", "continuous")
             if (axis is not None and turns and np.array_equal(joint.axis, axis)
                     and np.array_equal(joint.origin[:3, :3], np.eye(3))):
-                shift = rotation_about(ca.DM(axis), angle) @ ca.DM(joint.origin[:3, 3])
+                shift = rotation_about(ca.DM(axis), angle) @ offset
                 transform = transform @ _translation(shift)
                 angle = angle + value
             else:
                 if axis is not None:
                     transform = transform @ _rotation(axis, angle)
                     axis = None
+                transform = transform @ _pose(joint.origin[:3, :3], offset)
                 if turns:
-                    transform = transform @ ca.SX(ca.DM(joint.origin))
                     axis, angle = joint.axis, value
                 else:
-                    transform = transform @ joint.transform(value)
+                    transform = transform @ joint.motion(value)
             out.append(transform if axis is None else transform @ _rotation(axis, angle))
         return out
 
@@ -219,7 +223,8 @@ class Limb:
             return joint.mimic.multiplier * q[index[joint.mimic.master]] + joint.mimic.offset
         return q[index[joint.name]] if joint.independent else ca.SX(0)
 
-    def jacobian(self, q: ca.SX, *, in_world: bool = True) -> tuple[ca.SX, ca.SX]:
+    def jacobian(self, q: ca.SX, *, in_world: bool = True,
+                 placement: LimbPlacement | None = None) -> tuple[ca.SX, ca.SX]:
         """Symbolic tip Jacobians: dp/dq (3 x n) [mm/rad or mm/mm] and the angular one (3 x n).
 
         Built from the joint frames instead of by differentiation (it is the
@@ -227,9 +232,10 @@ class Limb:
         pose): a revolute joint's column is ``(a x (p - o); a)`` with ``a`` its
         axis and ``o`` its origin, a prismatic joint's ``(a; 0)``, and a mimic
         joint adds ``multiplier`` times its own column to its master's. About
-        half the operations of the derivative of the chain.
+        half the operations of the derivative of the chain. ``placement``: see
+        :meth:`frames`.
         """
-        frames = self.frames(q, in_world=in_world)
+        frames = self.frames(q, in_world=in_world, placement=placement)
         tip = frames[-1][:3, 3]
         index = {j.name: k for k, j in enumerate(self.independent_joints)}
         linear = [ca.SX.zeros(3, 1) for _ in index]
@@ -249,13 +255,44 @@ class Limb:
                 angular[column] += factor * axis
         return ca.horzcat(*linear), ca.horzcat(*angular)
 
-    def tip_pose(self, q: ca.SX, *, in_world: bool = True) -> tuple[ca.SX, ca.SX]:
+    def tip_pose(self, q: ca.SX, *, in_world: bool = True,
+                 placement: LimbPlacement | None = None) -> tuple[ca.SX, ca.SX]:
         """Symbolic tip position (3,) [mm] and rotation (3, 3), world or base frame.
 
         See :meth:`frames`.
         """
-        tip = self.frames(q, in_world=in_world)[-1]
+        tip = self.frames(q, in_world=in_world, placement=placement)[-1]
         return tip[:3, 3], tip[:3, :3]
+
+
+@dataclass(frozen=True)
+class LimbPlacement:
+    """A limb's base position and joint-origin translations, numeric or symbolic [mm].
+
+    Attributes
+    ----------
+    base_mm
+        The base link's position in the world (3, 1).
+    origins_mm
+        Each joint's origin translation in its parent link (3, 1), in joint order.
+    """
+
+    base_mm: ca.SX
+    origins_mm: tuple[ca.SX, ...]
+
+    @classmethod
+    def of(cls, limb: Limb) -> LimbPlacement:
+        """The limb's own, numeric placement."""
+        return cls(ca.SX(ca.DM(limb.base[:3, 3])),
+                   tuple(ca.SX(ca.DM(j.origin[:3, 3])) for j in limb.joints))
+
+
+def _pose(rotation: FloatArray, position: ca.SX) -> ca.SX:
+    """Symbolic homogeneous transform (4, 4) of a numeric rotation and a position [mm]."""
+    out = ca.SX.eye(4)
+    out[:3, :3] = ca.DM(rotation)
+    out[:3, 3] = position
+    return out
 
 
 def _massive(inertia: LinkInertia | None) -> LinkInertia | None:

@@ -23,7 +23,7 @@ from itertools import combinations, pairwise
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import is_integer
@@ -76,7 +76,7 @@ class DecisionGap:
         return self.ratio < SENSITIVE_GAP
 
 
-def _decision_gap(scaled_k: FloatArray, passive: FloatArray, cond: FloatArray,
+def _decision_gap(scaled_k: FloatArray, passive: NDArray[np.intp], cond: FloatArray,
                   rtol: float) -> DecisionGap:
     """The :class:`DecisionGap` of screened values ``cond`` (upper bounds where singular).
 

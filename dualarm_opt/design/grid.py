@@ -1,0 +1,102 @@
+"""The grid baseline of a design: the same NLP with the parameters fixed on a grid.
+
+Each grid point is the inner problem of a design: the parameters fixed, the
+joint paths free within the closure (started from the ``ipopt`` tracker at
+that design). The best grid point is what a brute-force sweep of the design
+finds; :func:`~dualarm_opt.design.design` should do at least as well.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dualarm_opt.arrays import FloatArray
+from dualarm_opt.design.parametric import DesignParameterError
+from dualarm_opt.design.problem import DesignProblem
+from dualarm_opt.design.tasks import solve_points
+
+
+@dataclass(frozen=True)
+class GridResult:
+    """The fixed-parameter NLP on a grid of designs.
+
+    Attributes
+    ----------
+    names
+        The gridded parameters, in order.
+    axes
+        Each gridded parameter's values, in its unit.
+    points
+        Every grid point's full parameter vector (the setup's order), (n, n_p).
+    objective
+        The criterion at each point (NaN where infeasible or unreachable), (n,).
+    status
+        Each point's IPOPT status, or ``unreachable: ...``.
+    time_s
+        Wall-clock time of the whole grid [s].
+    """
+
+    names: tuple[str, ...]
+    axes: tuple[FloatArray, ...]
+    points: FloatArray
+    objective: FloatArray
+    status: tuple[str, ...]
+    time_s: float
+
+    @property
+    def best(self) -> int:
+        """Index of the best feasible point (raises when there is none)."""
+        if not np.any(np.isfinite(self.objective)):
+            raise DesignParameterError("no grid point is feasible")
+        return int(np.nanargmin(self.objective))
+
+
+def grid_points(problem: DesignProblem, per_axis: int, names: Sequence[str] | None = None,
+                others: Mapping[str, float] | None = None) -> tuple[tuple[FloatArray, ...],
+                                                                    FloatArray]:
+    """The axes and the points of a grid: ``per_axis`` values per gridded parameter.
+
+    The gridded parameters span their bounds (the end points included); the
+    others stay at ``others`` (default: the mechanism's own values clipped
+    into their bounds).
+    """
+    shape = problem.parametric
+    chosen = tuple(names) if names is not None else shape.names
+    if not (isinstance(per_axis, int) and per_axis >= 2):
+        raise DesignParameterError(f"a grid needs at least 2 points per axis, got {per_axis!r}")
+    unknown = [n for n in chosen if n not in shape.names]
+    if unknown:
+        raise DesignParameterError(f"grid parameter {unknown[0]!r} is not a design parameter "
+                                   f"({', '.join(shape.names)})")
+    base = np.clip(shape.defaults, shape.lower, shape.upper)
+    for name, value in (others or {}).items():
+        base[shape.names.index(name)] = value
+    index = [shape.names.index(n) for n in chosen]
+    axes = tuple(np.linspace(shape.lower[i], shape.upper[i], per_axis) for i in index)
+    points = np.tile(base, (per_axis ** len(chosen), 1))
+    for row, values in enumerate(itertools.product(*axes)):
+        points[row, index] = values
+    return axes, points
+
+
+def design_grid(problem: DesignProblem, per_axis: int, names: Sequence[str] | None = None, *,
+                others: Mapping[str, float] | None = None, client: Any = None,
+                progress: Callable[[int], None] | None = None) -> GridResult:
+    """Solve the fixed-parameter NLP at every point of a grid (:func:`grid_points`).
+
+    With a Dask ``client`` the points run on its cluster, in chunks.
+    """
+    begin = time.perf_counter()
+    chosen = tuple(names) if names is not None else problem.parametric.names
+    axes, points = grid_points(problem, per_axis, chosen, others)
+    outcomes = solve_points(problem, list(points), fixed=True, client=client,
+                            progress=progress)
+    objective = np.array([o.objective for o in outcomes])
+    return GridResult(chosen, axes, points, objective, tuple(o.status for o in outcomes),
+                      time.perf_counter() - begin)

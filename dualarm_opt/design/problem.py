@@ -1,0 +1,444 @@
+"""The design NLP: parameters and every limb's joint paths in one CasADi problem, built once.
+
+Decision variables: the design parameters p within their bounds and every
+joint's value at every point of every trajectory, plus an objective's
+auxiliary variables (:mod:`~dualarm_opt.design.objectives`). Constraints, at every point:
+
+- the closed chain: every limb's tip pose equals the planned platform pose
+  composed with its grasp (both may depend on p); 3 position residuals over
+  the reference design's characteristic length and 3 of the rotation,
+  ``vee(R_target^T R_tip - R_tip^T R_target) / 2``;
+- the joint limits, shrunk by ``limit_margin`` (rad or mm), as bounds, or as
+  constraints where a parameter moves them;
+- optionally the singularity margin (the smallest scaled singular value of
+  the passive block K_P over the largest of K,
+  :func:`~dualarm_opt.schemes.screening.conditioning`) at least
+  ``min_margin``, through its smooth conservative form
+  ``||K_P^-1||_F ||K||_F <= 1 / min_margin`` (``sigma_min(K_P) >= 1 / ||K_P^-1||_F``
+  and ``sigma_max(K) <= ||K||_F``): a design that meets it meets the bound on
+  the margin the library reports.
+
+The joint paths are free within the closure, so the redundancy of the limbs
+(a 7-joint arm holding a 6-D pose) is optimised too. The same NLP solves the
+fixed-design problem of a grid point: the parameters' bounds are then equal
+(IPOPT makes fixed variables parameters). The NLP is built once per
+:class:`DesignSetup`; every start and grid point is one ``solve``.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import casadi as ca
+import numpy as np
+
+from dualarm_opt.arrays import FloatArray
+from dualarm_opt.design.objectives import DESIGN_OBJECTIVES, PathTerms
+from dualarm_opt.design.parametric import ParametricMechanism
+from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.physics.statics import Payload, scheme_statics
+from dualarm_opt.rotations import rotation_angles
+from dualarm_opt.schemes import InputScheme, scheme_for, scheme_joint_sets
+from dualarm_opt.trajectory import Trajectory
+from dualarm_opt.units import MM_PER_M
+
+#: Largest gap [mm] and angle [rad] between a limb's tip and its planned pose in a
+#: design that counts as closing the chain.
+DESIGN_CLOSURE_MM = 1e-8
+DESIGN_CLOSURE_RAD = 1e-10
+#: Slack [rad] or [mm] of the joint limits and [1] of the margin bound in the check of a result.
+BOUND_TOL = 1e-9
+#: IPOPT iterations per solve.
+MAX_ITER = 500
+
+
+@dataclass(frozen=True)
+class DesignSetup:
+    """Everything that defines one design problem (picklable: it travels to workers).
+
+    Attributes
+    ----------
+    mechanism
+        A built-in mechanism's name or a mechanism file.
+    bounds
+        Per design parameter, ``(lower, upper)`` in its unit, in order.
+    trajectories
+        The planned trajectories.
+    scheme
+        The actuated joints, 1-based across the mechanism.
+    objective
+        A name in :data:`~dualarm_opt.design.objectives.DESIGN_OBJECTIVES`.
+    min_margin
+        Least singularity margin at every point, or None.
+    limit_margin
+        Distance kept from every joint limit [rad] or [mm].
+    payload
+        What the platform carries (the load objectives).
+    difference
+        The difference method of ``q_paper``.
+    """
+
+    mechanism: str | Path
+    bounds: tuple[tuple[str, tuple[float, float]], ...]
+    trajectories: tuple[Trajectory, ...]
+    scheme: tuple[int, ...]
+    objective: str = "q_paper"
+    min_margin: float | None = None
+    limit_margin: float = 0.0
+    payload: Payload = field(default_factory=Payload)
+    difference: str = "forward"
+
+
+@dataclass(frozen=True)
+class Solution:
+    """One solve of the design NLP.
+
+    Attributes
+    ----------
+    parameters
+        The design parameters p, in the setup's order.
+    paths
+        Per trajectory, the joint paths (n_points, n_joints) [rad] or [mm].
+    objective
+        The criterion at the solution (summed over trajectories), unscaled.
+    status
+        IPOPT's return status.
+    iterations
+        IPOPT iterations.
+    time_s
+        Wall-clock time of the solve [s].
+    """
+
+    parameters: FloatArray
+    paths: tuple[FloatArray, ...]
+    objective: float
+    status: str
+    iterations: int
+    time_s: float
+
+    @property
+    def converged(self) -> bool:
+        """Whether IPOPT reports a solution (optimal or acceptable)."""
+        return self.status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+@dataclass(frozen=True)
+class Check:
+    """An independent check of a solution on the numeric mechanism at its parameters.
+
+    Attributes
+    ----------
+    closure_mm, closure_rad
+        Largest gap and angle between a limb's tip and its planned pose.
+    limit_violation
+        Largest excess over the (shrunk) joint limits [rad] or [mm] (0 inside).
+    min_margin
+        The smallest singularity margin along the paths, as the library reports it.
+    feasible
+        Whether the chain closes within :data:`DESIGN_CLOSURE_MM` and
+        :data:`DESIGN_CLOSURE_RAD`, the limits hold and the margin bound holds.
+    """
+
+    closure_mm: float
+    closure_rad: float
+    limit_violation: float
+    min_margin: float
+    feasible: bool
+
+
+class _PointSymbols(NamedTuple):
+    """The symbols of one path point and the chain's twists and K there."""
+
+    q: ca.SX
+    p: ca.SX
+    c: ca.SX
+    r_rows: ca.SX
+    twists: list[ca.SX]
+    k_matrix: ca.SX
+    placements: list[Any]
+
+
+class DesignProblem:
+    """The design NLP of a :class:`DesignSetup`, built once and solved many times."""
+
+    def __init__(self, setup: DesignSetup) -> None:
+        self.setup = setup
+        self.parametric = ParametricMechanism(setup.mechanism, dict(setup.bounds))
+        self.reference: Mechanism = self.parametric.reference
+        #: The scheme on the mechanism.
+        self.scheme: InputScheme = scheme_for(self.reference, setup.scheme)
+        self.objective = DESIGN_OBJECTIVES[setup.objective]
+        self._build()
+
+    # ------------------------------------------------------------- build
+    def _build(self) -> None:
+        m, setup = self.reference, self.setup
+        p = ca.SX.sym("p", self.parametric.n_parameters)
+        placements = self.parametric.placements(p)
+        self._limb_functions(p, placements)
+        qs = [ca.SX.sym(f"q_{t.name}", m.n_joints, t.n_points) for t in setup.trajectories]
+        g, lbg, ubg = [], [], []
+        exact, cost = ca.SX(0), ca.SX(0)
+        auxiliary, auxiliary_start = [], []
+        for k, (trajectory, q) in enumerate(zip(setup.trajectories, qs, strict=True)):
+            c, r = ca.DM(trajectory.centres_mm.T), ca.DM(trajectory.rotations.reshape(-1, 9).T)
+            for i, cols in enumerate(m.limb_slices):
+                residual = ca.vec(self._closure[i].map(trajectory.n_points)(q[cols, :], p, c, r))
+                g.append(residual)
+                lbg.append(np.zeros(residual.numel()))
+                ubg.append(np.zeros(residual.numel()))
+            terms = PathTerms(trajectory, q, tuple(self.scheme.positions),
+                              self._loads_of(q, p, trajectory), setup.difference)
+            extra = ca.SX.sym(f"a_{k}", self.objective.n_auxiliary(terms))
+            part = self.objective.formulation(terms, extra)
+            exact += self.objective.value(terms)
+            cost += part.cost
+            auxiliary.append(extra)
+            auxiliary_start.append(self.objective.auxiliary_start(terms))
+            g.append(part.constraints)
+            lbg.append(np.zeros(part.constraints.numel()))
+            ubg.append(np.full(part.constraints.numel(), np.inf))
+            if setup.min_margin is not None:
+                g.append(ca.vec(self._margin_function().map(trajectory.n_points)(q, p, c, r)))
+                lbg.append(np.full(trajectory.n_points, -np.inf))
+                ubg.append(np.full(trajectory.n_points, 1 / setup.min_margin**2))
+            for expr in self._moving_limits(q, p):
+                g.append(expr)
+                lbg.append(np.full(expr.numel(), setup.limit_margin))
+                ubg.append(np.full(expr.numel(), np.inf))
+        design = ca.vertcat(p, *[ca.vec(q) for q in qs])
+        extras = ca.vertcat(*auxiliary)
+        self._layout = (p.numel(), [(m.n_joints, t.n_points) for t in setup.trajectories],
+                        extras.numel())
+        #: The criterion (summed over the trajectories) of the parameters and paths.
+        self._value = ca.Function("objective", [design], [exact])
+        self._auxiliary_start = ca.Function("auxiliary_start", [design],
+                                            [ca.vertcat(*auxiliary_start)])
+        self._lbg, self._ubg = np.concatenate(lbg), np.concatenate(ubg)
+        scale = ca.SX.sym("scale")
+        nlp = {"x": ca.vertcat(design, extras), "p": scale, "f": cost * scale,
+               "g": ca.vertcat(*g)}
+        self._solver = ca.nlpsol("design", "ipopt", nlp, _IPOPT_OPTIONS)
+        self._x_bounds()
+
+    def _limb_functions(self, p: ca.SX, placements: list[Any]) -> None:
+        """Per limb its closure residual, and the loads and margin functions of one point."""
+        m = self.reference
+        length = m.characteristic_length_mm
+        c, r_rows, q = ca.SX.sym("c", 3), ca.SX.sym("r", 9), ca.SX.sym("q", m.n_joints)
+        rotation = ca.reshape(r_rows, 3, 3).T
+        self._closure = []
+        twists = []
+        for limb, cols, (placement, grasp_mm) in zip(m.limbs, m.limb_slices, placements,
+                                                     strict=True):
+            qi = ca.SX.sym("qi", limb.n_independent)
+            tip_p, tip_r = limb.tip_pose(qi, placement=placement)
+            target_r = rotation @ ca.DM(limb.grasp[:3, :3])
+            relative = target_r.T @ tip_r
+            skew = ca.vertcat(relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0],
+                              relative[1, 0] - relative[0, 1]) / 2
+            residual = ca.vertcat((tip_p - (c + rotation @ grasp_mm)) / length, skew)
+            self._closure.append(ca.Function(f"closure_{limb.name}", [qi, p, c, r_rows],
+                                             [residual]))
+            linear, angular = limb.jacobian(q[cols], placement=placement)
+            offset = -(rotation @ grasp_mm)  # centre minus tip at the closed pose [mm]
+            for j in range(limb.n_independent):
+                omega = angular[:, j]
+                twists.append(ca.vertcat(omega, linear[:, j] + ca.cross(omega, offset)))
+        self._point = _PointSymbols(q, p, c, r_rows, twists, _loop_closure(twists, m),
+                                    placements)
+
+    @functools.cached_property
+    def _loads(self) -> ca.Function:
+        """The actuator loads [N m] or [N] at one point holding a wrench (built when needed)."""
+        m, (q, p, c, r_rows, twists, k_matrix, _) = self.reference, self._point
+        actuated, passive = (list(a[0]) for a in scheme_joint_sets(m, [self.scheme]))
+        rates = -ca.solve(k_matrix[:, passive], k_matrix[:, actuated])
+        limb1 = m.limb_slices[0]
+        j1 = ca.horzcat(*[t if limb1.start <= i < limb1.stop else ca.SX.zeros(6)
+                          for i, t in enumerate(twists)])
+        g_native = j1[:, actuated] + j1[:, passive] @ rates
+        rows_si = ca.DM([1.0, 1.0, 1.0, 1 / MM_PER_M, 1 / MM_PER_M, 1 / MM_PER_M])
+        cols_si = ca.DM(np.where(m.prismatic[actuated], MM_PER_M, 1.0))
+        g_si = ca.diag(rows_si) @ g_native @ ca.diag(cols_si)
+        wrench = ca.SX.sym("w", 6)
+        return ca.Function("loads", [q, p, c, r_rows, wrench], [-g_si.T @ wrench])
+
+    def _margin_function(self) -> ca.Function:
+        """The margin bound ``||K_P^-1||_F^2 ||K||_F^2`` at one point (built when needed)."""
+        m, (q, p, c, r_rows, _, k_matrix, placements) = self.reference, self._point
+        length = self._characteristic_length(p, placements)
+        block: list[Any] = [1.0, 1.0, 1.0, 1 / length, 1 / length, 1 / length]
+        rows = ca.vertcat(*(block * (len(m.limbs) - 1)))
+        cols = ca.vertcat(*[length if prismatic else 1.0 for prismatic in m.prismatic])
+        scaled = ca.diag(rows) @ k_matrix @ ca.diag(cols)
+        _, passive = (list(a[0]) for a in scheme_joint_sets(m, [self.scheme]))
+        inverse = ca.inv(scaled[:, passive])
+        bound = ca.sumsqr(inverse) * ca.sumsqr(scaled)
+        return ca.Function("margin_bound", [q, p, c, r_rows], [bound])
+
+    def _characteristic_length(self, p: ca.SX, placements: list[Any]) -> ca.SX:
+        """The longest limb's reach [mm] (:attr:`~dualarm_opt.mechanism.Limb.reach_mm`) at p."""
+        lower, upper = self.parametric.limits(p)
+        reaches, start = [], 0
+        for limb, (placement, _) in zip(self.reference.limbs, placements, strict=True):
+            reach = sum((ca.norm_2(o) for o in placement.origins_mm), ca.SX(0))
+            for k, joint in enumerate(limb.independent_joints):
+                if joint.kind == "prismatic":
+                    reach += ca.fmax(ca.fabs(lower[start + k]), ca.fabs(upper[start + k]))
+            start += limb.n_independent
+            reaches.append(reach)
+        longest = reaches[0]
+        for reach in reaches[1:]:
+            longest = ca.fmax(longest, reach)
+        return longest
+
+    def _loads_of(self, q: ca.SX, p: ca.SX, trajectory: Trajectory) -> Any:
+        """A function giving the loads (n_A, n_points) along ``trajectory``, built when asked."""
+        def loads() -> ca.SX:
+            wrench = self.setup.payload.wrenches(trajectory.centres_mm, trajectory.rotations)
+            wrench[:, :3] -= np.cross(trajectory.centres_mm / MM_PER_M, wrench[:, 3:])
+            c = ca.DM(trajectory.centres_mm.T)
+            r = ca.DM(trajectory.rotations.reshape(-1, 9).T)
+            return self._loads.map(trajectory.n_points)(q, p, c, r, ca.DM(wrench.T))
+        return loads
+
+    def _moving_limits(self, q: ca.SX, p: ca.SX) -> list[ca.SX]:
+        """Distances (>= the limit margin) to the limits that a parameter moves."""
+        lower, upper = self.parametric.limits(p)
+        out = []
+        for j in np.flatnonzero(self.parametric.moving_limits):
+            out += [q[int(j), :].T - lower[int(j)], upper[int(j)] - q[int(j), :].T]
+        return out
+
+    def _x_bounds(self) -> None:
+        _, sizes, n_aux = self._layout
+        low, high = self.parametric.limit_box()
+        margin = self.setup.limit_margin
+        fixed = ~self.parametric.moving_limits
+        low = np.where(fixed, low + margin, low)
+        high = np.where(fixed, high - margin, high)
+        q_low = [np.tile(low, points) for _, points in sizes]
+        q_high = [np.tile(high, points) for _, points in sizes]
+        self._lbx = np.concatenate([self.parametric.lower, *q_low, np.full(n_aux, -np.inf)])
+        self._ubx = np.concatenate([self.parametric.upper, *q_high, np.full(n_aux, np.inf)])
+
+    # ------------------------------------------------------------- solve
+    def solve(self, parameters: FloatArray, paths: Sequence[FloatArray], *,
+              fixed: bool = False) -> Solution:
+        """Solve from ``parameters`` and joint ``paths`` (one (n_points, n_joints) per trajectory).
+
+        With ``fixed`` the parameters stay at their start values (the inner
+        problem of a grid point); they may then lie outside the bounds. The
+        objective enters the NLP divided by its value at the start, so that
+        IPOPT's tolerances are relative whatever its unit and magnitude.
+        """
+        n_p = self._layout[0]
+        lbx, ubx = self._lbx.copy(), self._ubx.copy()
+        design = self._design_vector(parameters, paths)
+        if fixed:
+            lbx[:n_p] = ubx[:n_p] = design[:n_p]
+        design = np.clip(design, lbx[: design.size], ubx[: design.size])
+        start_value = float(self._value(design))
+        auxiliary = np.asarray(self._auxiliary_start(design), dtype=float).ravel()
+        x0 = np.concatenate([design, auxiliary])
+        begin = time.perf_counter()
+        out = self._solver(x0=x0, p=1 / max(start_value, np.finfo(float).tiny), lbx=lbx,
+                           ubx=ubx, lbg=self._lbg, ubg=self._ubg)
+        elapsed = time.perf_counter() - begin
+        stats = self._solver.stats()
+        x = np.asarray(out["x"], dtype=float).ravel()[: design.size]
+        return Solution(x[:n_p], self._paths(x), float(self._value(x)),
+                        str(stats["return_status"]), int(stats.get("iter_count", 0)), elapsed)
+
+    def objective_value(self, parameters: FloatArray, paths: Sequence[FloatArray]) -> float:
+        """The criterion (summed over the trajectories) at given parameters and paths."""
+        return float(self._value(self._design_vector(parameters, paths)))
+
+    def _design_vector(self, parameters: FloatArray, paths: Sequence[FloatArray]) -> FloatArray:
+        """``[p; vec(q) per trajectory]`` from parameters and paths (n_points, n_joints)."""
+        n_p, sizes, _ = self._layout
+        p = np.asarray(parameters, dtype=float).ravel()
+        qs = [np.asarray(q, dtype=float) for q in paths]
+        if p.size != n_p or len(qs) != len(sizes) or any(
+                q.shape != (points, n) for q, (n, points) in zip(qs, sizes, strict=False)):
+            raise InvalidInputError(
+                f"a design start needs {n_p} parameters and one path (n_points, "
+                f"{self.reference.n_joints}) per trajectory")
+        return np.concatenate([p, *[q.ravel() for q in qs]])
+
+    def _paths(self, x: FloatArray) -> tuple[FloatArray, ...]:
+        n_p, sizes, _ = self._layout
+        out, start = [], n_p
+        for n, points in sizes:
+            out.append(x[start : start + n * points].reshape(points, n))
+            start += n * points
+        return tuple(out)
+
+    # ------------------------------------------------------------- check
+    def check(self, solution: Solution) -> Check:
+        """Check ``solution`` on the numeric mechanism built at its parameters."""
+        m = self.parametric.build(solution.parameters)
+        gap = angle = excess = 0.0
+        margin = np.inf
+        shrink = self.setup.limit_margin
+        for trajectory, q in zip(self.setup.trajectories, solution.paths, strict=True):
+            tips_p, tips_r = m.tool_targets(trajectory.centres_mm, trajectory.rotations)
+            reached_p, reached_r = _tips(m, q)
+            gap = max(gap, float(np.linalg.norm(reached_p - tips_p, axis=-1).max()))
+            angle = max(angle, float(rotation_angles(reached_r.reshape(-1, 3, 3),
+                                                     tips_r.reshape(-1, 3, 3)).max()))
+            excess = max(excess, float(np.max(m.lower_limits_rad + shrink - q)),
+                         float(np.max(q - m.upper_limits_rad + shrink)), 0.0)
+            statics = scheme_statics(m, [self.scheme], q, trajectory.centres_mm,
+                                     trajectory.rotations, Payload())[0]
+            margin = min(margin, statics.min_singularity_margin)
+        bound = self.setup.min_margin
+        feasible = (gap <= DESIGN_CLOSURE_MM and angle <= DESIGN_CLOSURE_RAD
+                    and excess <= BOUND_TOL and (bound is None or margin >= bound - BOUND_TOL))
+        return Check(gap, angle, excess, float(margin), feasible)
+
+
+def _tips(mechanism: Mechanism, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Every limb's tip pose along a path, (n, k, 3) [mm] and (n, k, 3, 3)."""
+    out = mechanism.mapped(mechanism.tip_poses_function, q.shape[0])(q.T)
+    positions = np.stack([np.asarray(p).T for p in out[::2]], axis=1)
+    rotations = np.stack([np.asarray(r).T.reshape(-1, 3, 3) for r in out[1::2]], axis=1)
+    return positions, rotations
+
+
+def _loop_closure(twists: list[ca.SX], mechanism: Mechanism) -> ca.SX:
+    """The loop-closure matrix K (6 (k - 1), n_joints) of symbolic twists.
+
+    Block row i is ``J_1 ... -J_{i+1}``, as :func:`~dualarm_opt.schemes.screws.loop_closure`.
+    """
+    slices = mechanism.limb_slices
+    blocks = [ca.horzcat(*twists[s]) for s in slices]
+    rows = []
+    for i in range(1, len(slices)):
+        row = [blocks[0]] + [(-blocks[j] if j == i else ca.SX.zeros(6, blocks[j].shape[1]))
+                             for j in range(1, len(slices))]
+        rows.append(ca.horzcat(*row))
+    return ca.vertcat(*rows)
+
+
+_IPOPT_OPTIONS: dict[str, Any] = {
+    "print_time": False,
+    "ipopt": {
+        "print_level": 0,
+        "sb": "yes",
+        "max_iter": MAX_ITER,
+        "tol": 1e-10,
+        "acceptable_tol": 1e-8,
+        "constr_viol_tol": 1e-12,
+        "bound_relax_factor": 0.0,  # the joint limits hold exactly
+        "hessian_approximation": "exact",
+        "fixed_variable_treatment": "make_parameter",
+    },
+}

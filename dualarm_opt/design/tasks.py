@@ -1,0 +1,163 @@
+"""One design solve from a start point, and many of them in this process or on Dask.
+
+A start (a multi-start's point, or a grid point with the parameters fixed) is
+initialised the way the rest of the library solves a mechanism: the numeric
+mechanism is built at the start's parameters and every trajectory is tracked
+with the ``ipopt`` tracker; those joint paths start the NLP. A start whose
+trajectory the limbs cannot reach there is reported as unreachable, with the
+tracker's message. Every result is checked independently
+(:meth:`~dualarm_opt.design.problem.DesignProblem.check`).
+
+On Dask each worker builds the NLP of a setup once and keeps it for the
+setup's later tasks; the tasks are chunks of points, so a task's overhead is
+paid a few times per worker rather than once per point.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import pickle
+import time
+import uuid
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dualarm_opt.arrays import FloatArray
+from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup, Solution
+from dualarm_opt.exceptions import IKFailedError
+from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
+
+#: Chunks per worker when points run on Dask (a balance of overhead and load).
+CHUNKS_PER_WORKER = 4
+
+#: Status of a start whose trajectory the limbs cannot reach.
+UNREACHABLE = "unreachable"
+
+
+@dataclass(frozen=True)
+class PointOutcome:
+    """One start solved.
+
+    Attributes
+    ----------
+    start
+        The start's parameters, in the setup's order.
+    start_objective
+        The criterion of the tracked paths at the start (NaN when unreachable).
+    solution
+        The NLP's solution, or None when the start is unreachable.
+    check
+        Its independent check, or None.
+    status
+        IPOPT's return status, or ``unreachable: ...`` with the tracker's message.
+    time_s
+        Wall-clock time of the start: tracking and solve [s].
+    """
+
+    start: FloatArray
+    start_objective: float
+    solution: Solution | None
+    check: Check | None
+    status: str
+    time_s: float
+
+    @property
+    def feasible(self) -> bool:
+        """Whether the solution closes the chain within the limits and margin bound."""
+        return self.check is not None and self.check.feasible
+
+    @property
+    def objective(self) -> float:
+        """The criterion at the solution, NaN unless it is feasible."""
+        return self.solution.objective if self.feasible and self.solution else math.nan
+
+
+def tracked_paths(problem: DesignProblem, parameters: FloatArray) -> list[FloatArray]:
+    """Every trajectory's joint paths (n_points, n_joints) tracked at ``parameters``.
+
+    Raises :class:`~dualarm_opt.exceptions.IKFailedError` when a limb cannot
+    follow a trajectory there.
+    """
+    solvers = make_limb_solvers("ipopt", problem.parametric.build(parameters))
+    return [solve_trajectory(solvers, t).q_rad for t in problem.setup.trajectories]
+
+
+def solve_point(problem: DesignProblem, start: FloatArray, *, fixed: bool) -> PointOutcome:
+    """Track the trajectories at ``start`` and solve the NLP from there."""
+    begin = time.perf_counter()
+    start = np.asarray(start, dtype=float)
+    try:
+        paths = tracked_paths(problem, start)
+    except IKFailedError as exc:
+        return PointOutcome(start, math.nan, None, None, f"{UNREACHABLE}: {exc}",
+                            time.perf_counter() - begin)
+    solution = problem.solve(start, paths, fixed=fixed)
+    return PointOutcome(start, problem.objective_value(start, paths), solution,
+                        problem.check(solution), solution.status, time.perf_counter() - begin)
+
+
+_PROBLEMS: dict[str, DesignProblem] = {}
+
+
+def _key(setup: DesignSetup) -> str:
+    return hashlib.sha256(pickle.dumps(setup)).hexdigest()
+
+
+def _solve_chunk(setup: DesignSetup, key: str, starts: FloatArray,
+                 fixed: bool) -> list[PointOutcome]:
+    """A Dask task: several points of one setup, its NLP built once per worker."""
+    if key not in _PROBLEMS:
+        _PROBLEMS.clear()  # one setup at a time: a worker does not hoard NLPs
+        _PROBLEMS[key] = DesignProblem(setup)
+    return [solve_point(_PROBLEMS[key], s, fixed=fixed) for s in starts]
+
+
+def solve_points(problem: DesignProblem, starts: Sequence[FloatArray], *, fixed: bool,
+                 client: Any = None, progress: Callable[[int], None] | None = None,
+                 ) -> list[PointOutcome]:
+    """Solve from every start, in this process or, given a Dask ``client``, on its cluster.
+
+    ``progress`` is called once per point finished, with the number finished so far.
+    Outcomes are in the order of ``starts``.
+    """
+    points = np.asarray(starts, dtype=float).reshape(len(starts), -1)
+    if client is None:
+        out = []
+        for point in points:
+            out.append(solve_point(problem, point, fixed=fixed))
+            if progress is not None:
+                progress(len(out))
+        return out
+    return _on_dask(client, problem.setup, points, fixed, progress)
+
+
+def _on_dask(client: Any, setup: DesignSetup, points: FloatArray, fixed: bool,
+             progress: Callable[[int], None] | None) -> list[PointOutcome]:
+    from distributed import as_completed
+
+    workers = max(1, len(client.scheduler_info().get("workers", {})))
+    size = max(1, math.ceil(len(points) / (CHUNKS_PER_WORKER * workers)))
+    chunks = [np.arange(i, min(i + size, len(points))) for i in range(0, len(points), size)]
+    key, token = _key(setup), uuid.uuid4().hex[:8]
+    shared = client.scatter(setup, broadcast=True)
+    futures = {client.submit(_solve_chunk, shared, key, points[c], fixed, pure=False,
+                             key=f"dualarm-opt-design-{token}-{n}"): c
+               for n, c in enumerate(chunks)}
+    out: list[PointOutcome | None] = [None] * len(points)
+    done = 0
+    try:
+        for future in as_completed(futures):
+            for index, outcome in zip(futures[future], future.result(), strict=True):
+                out[index] = outcome
+            future.release()
+            for _ in futures[future]:
+                done += 1
+                if progress is not None:
+                    progress(done)
+    finally:
+        client.cancel([f for f in futures if not f.done()])
+    return [o for o in out if o is not None]

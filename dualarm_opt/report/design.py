@@ -1,0 +1,112 @@
+"""A design as files and text (``dualarm-opt design``): design.json, paths.csv, grid.csv, figure."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from dualarm_opt.design import DesignResult
+from dualarm_opt.design.grid import GridResult
+from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.trajectory import Trajectory
+
+
+def _number(value: float) -> float | None:
+    """A JSON number, or null for NaN."""
+    return None if math.isnan(value) else float(value)
+
+
+def design_json(result: DesignResult, grid: GridResult | None = None) -> dict[str, Any]:
+    """``design.json``: the optimum, the default design, the re-evaluation and every start."""
+    out: dict[str, Any] = {
+        "parameters": result.parameters,
+        "objective": result.objective,
+        "objective_name": result.objective_name,
+        "unit": result.unit,
+        "objective_default": _number(result.objective_default),
+        "reevaluated": _number(result.reevaluated),
+        "status": result.status,
+        "iterations": result.iterations,
+        "time_s": result.time_s,
+        "closure_mm": result.check.closure_mm,
+        "closure_rad": result.check.closure_rad,
+        "min_margin": result.check.min_margin,
+        "starts": [{"start": s.start, "parameters": s.parameters,
+                    "objective": _number(s.objective), "status": s.status,
+                    "feasible": s.feasible, "iterations": s.iterations, "time_s": s.time_s}
+                   for s in result.starts],
+    }
+    if grid is not None:
+        best = grid.best
+        out["grid"] = {"parameters": dict(zip(grid.names, grid.points[best, :len(grid.names)]
+                                              .tolist(), strict=True)),
+                       "best_objective": float(grid.objective[best]), "points": len(grid.status),
+                       "feasible": int(np.isfinite(grid.objective).sum()),
+                       "time_s": grid.time_s}
+    return out
+
+
+def path_rows(mechanism: Mechanism, trajectories: Sequence[Trajectory],
+              paths: Sequence[np.ndarray]) -> list[dict[str, Any]]:
+    """``paths.csv`` rows in the format of ``ik --out``, with a ``trajectory`` column first."""
+    columns = [f"{limb.name}.{joint.name}_{'mm' if joint.kind == 'prismatic' else 'rad'}"
+               for limb in mechanism.limbs for joint in limb.independent_joints]
+    return [{"trajectory": t.name, "point": i, **dict(zip(columns, q.tolist(), strict=True))}
+            for t, path in zip(trajectories, paths, strict=True) for i, q in enumerate(path)]
+
+
+def grid_rows(grid: GridResult, names: Sequence[str]) -> list[dict[str, Any]]:
+    """``grid.csv`` rows: every parameter, the criterion (empty where infeasible), the status."""
+    return [{**dict(zip(names, p.tolist(), strict=True)),
+             "objective": "" if math.isnan(v) else float(v), "status": s}
+            for p, v, s in zip(grid.points, grid.objective, grid.status, strict=True)]
+
+
+def grid_figure(grid: GridResult, result: DesignResult, default: dict[str, float]) -> Any:
+    """Contours of the grid's criterion (log scale) over its first two parameters.
+
+    The optimum and the mechanism's own design are marked.
+    """
+    from matplotlib.figure import Figure
+
+    x_name, y_name = grid.names[:2]
+    x, y = grid.axes[0], grid.axes[1]
+    values = grid.objective.reshape(x.size, y.size).T
+    figure = Figure(figsize=(6.4, 4.8), layout="constrained")
+    axes = figure.subplots()
+    with np.errstate(divide="ignore", invalid="ignore"):
+        shown = np.log10(values)
+    if np.isfinite(shown).sum() >= 4:
+        filled = axes.contourf(x, y, np.ma.masked_invalid(shown), levels=12, cmap="viridis")
+        figure.colorbar(filled, ax=axes, label=f"log10 {result.objective_name} [{result.unit}]")
+    axes.plot(result.parameters[x_name], result.parameters[y_name], "r*", markersize=14,
+              label="optimum (NLP)")
+    if x_name in default and y_name in default:
+        axes.plot(default[x_name], default[y_name], "wo", markeredgecolor="k",
+                  label="mechanism's own design")
+    best = grid.best
+    axes.plot(grid.points[best, 0], grid.points[best, 1], "ks", fillstyle="none",
+              markersize=10, label="best grid point")
+    axes.set(xlabel=x_name, ylabel=y_name, title=f"{len(grid.status)} fixed-design NLPs")
+    axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, fontsize="small")
+    return figure
+
+
+def design_text(result: DesignResult, grid: GridResult | None = None) -> list[str]:
+    """A few lines: the optimum, its criterion against the default design and the grid."""
+    shown = ", ".join(f"{n} = {v:.3f}" for n, v in result.parameters.items())
+    feasible = sum(s.feasible for s in result.starts)
+    lines = [f"optimum: {shown} ({feasible} of {len(result.starts)} starts feasible, "
+             f"{result.time_s:.1f} s)",
+             f"{result.objective_name}: {result.objective:.6g} {result.unit} (NLP paths), "
+             f"{result.reevaluated:.6g} re-evaluated (ipopt tracker); own design "
+             f"{result.objective_default:.6g}",
+             f"closure {result.check.closure_mm:.1e} mm, margin {result.check.min_margin:.3g}"]
+    if grid is not None:
+        best = grid.best
+        lines.append(f"grid: best {grid.objective[best]:.6g} of {len(grid.status)} points in "
+                     f"{grid.time_s:.1f} s")
+    return lines
