@@ -270,8 +270,8 @@ def check_scheme_valid(problem: DesignProblem, parameters: FloatArray) -> None:
                  zip(paths, problem.setup.trajectories, strict=True)]
     except IKFailedError:
         q = mechanism.home_configuration[None, :]
-        centre, rotation = mechanism.platform_poses(q)
-        poses = [(q, centre, rotation)]
+        centres, rotations = mechanism.platform_poses(q)
+        poses = [(q, centres[:, 0], rotations[:, 0])]  # the pose the first limb implies
     margin = min(scheme_statics(mechanism, [problem.scheme], q, c, r, Payload())[0]
                  .min_singularity_margin for q, c, r in poses)
     if not margin > DEFAULT_RTOL:

@@ -1,0 +1,216 @@
+"""Design by optimisation: the NLP's result closes the chain, beats the grid, and errors are clear.
+
+The paper robot with its lengths l2 and l3 free. The closure is checked by
+the independent closed-form model of the tests (``reference_model``) built
+with the optimal lengths; the grid is the same NLP with the lengths fixed.
+Short trajectories (11 points) keep the solves quick.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from dualarm_opt.cli import main
+from dualarm_opt.design import (
+    DesignInfeasibleError,
+    DesignParameterError,
+    DesignProblem,
+    design,
+    design_setup,
+)
+from dualarm_opt.design.grid import design_grid
+from dualarm_opt.design.tasks import tracked_paths
+from dualarm_opt.exceptions import UnknownNameError
+from dualarm_opt.paper.robot import RobotParameters
+from dualarm_opt.schemes import enumerate_schemes
+from dualarm_opt.trajectory import arc
+from reference_model import DualArmRobot
+
+SCHEME = (1, 2, 3, 4, 9, 11, 13, 14)
+BOUNDS = {"l2_mm": (100.0, 400.0), "l3_mm": (150.0, 500.0)}
+SHORT = arc(n_points=11, name="short")
+
+
+@pytest.fixture(scope="module")
+def optimum():
+    """A two-start design on the short arc, with a margin bound."""
+    return design("paper", [SHORT], SCHEME, "q_paper", BOUNDS, starts=2, seed=1,
+                  min_margin=0.005, limit_margin=0.01)
+
+
+@pytest.fixture(scope="module")
+def problem():
+    return DesignProblem(design_setup("paper", [SHORT], SCHEME, "q_paper", BOUNDS))
+
+
+def test_optimum_closes_the_chain_in_the_reference_model(optimum) -> None:
+    lengths = optimum.parameters
+    model = DualArmRobot(RobotParameters(l2_mm=lengths["l2_mm"], l3_mm=lengths["l3_mm"]))
+    from dualarm_opt.mechanism.parameters import build_mechanism
+
+    planned, _ = build_mechanism("paper", lengths).tool_targets(SHORT.centres_mm,
+                                                                SHORT.rotations)
+    reached, _ = model.tool_poses_many(optimum.paths[0])
+    assert np.abs(reached - planned).max() < 1e-8  # mm
+    assert optimum.check.feasible
+    assert optimum.check.min_margin >= 0.005 - 1e-9
+    q = optimum.paths[0]
+    limits = build_mechanism("paper", lengths)
+    assert np.all(q >= limits.lower_limits_rad + 0.01 - 1e-9)
+    assert np.all(q <= limits.upper_limits_rad - 0.01 + 1e-9)
+    assert all(lo <= lengths[n] <= hi for n, (lo, hi) in BOUNDS.items())
+
+
+def test_result_reports_every_start_and_both_numbers(optimum) -> None:
+    assert len(optimum.starts) == 2
+    assert optimum.starts[0].start == {"l2_mm": 200.0, "l3_mm": 250.0}  # own design
+    best = min(s.objective for s in optimum.starts if s.feasible)
+    assert optimum.objective == best
+    # The NLP optimises the redundancy too: at most the tracker's paths at the optimum,
+    # and at most the same NLP at the mechanism's own design.
+    assert optimum.objective <= optimum.reevaluated
+    assert optimum.objective <= optimum.objective_default
+
+
+def test_optimum_beats_every_point_of_a_coarse_grid(problem) -> None:
+    result = design("paper", [SHORT], SCHEME, "q_paper", BOUNDS, starts=3, seed=0)
+    grid = design_grid(problem, 3)
+    assert np.isfinite(grid.objective).sum() >= 5
+    assert result.objective <= np.nanmin(grid.objective) * (1 + 1e-6)
+
+
+def test_one_parameter_optimum_beats_a_fine_grid() -> None:
+    """101 fixed designs of l2; the NLP's optimum is at least as good as the best.
+
+    (The fixed-design NLP is flat in the limbs' self-motion, so its grid
+    values are local optima and the best grid point need not bracket the
+    NLP's optimum: here the NLP ends at the bound l2 = 150 mm.)
+    """
+    bounds = {"l2_mm": (150.0, 300.0)}
+    setup = design_setup("paper", [SHORT], SCHEME, "q_paper", bounds)
+    grid = design_grid(DesignProblem(setup), 101)
+    result = design("paper", [SHORT], SCHEME, "q_paper", bounds, starts=3, seed=0)
+    assert np.isfinite(grid.objective).sum() >= 90
+    assert result.objective <= grid.objective[grid.best] * (1 + 1e-6)
+
+
+def test_gradients_against_finite_differences(problem) -> None:
+    """The criterion's gradient in q, and the closure's Jacobian in p, by central differences."""
+    p = np.array([220.0, 330.0])
+    q = tracked_paths(problem, p)[0]
+    rng = np.random.default_rng(3)
+    q = q + 1e-3 * rng.standard_normal(q.shape)
+    x = np.concatenate([p, q.ravel()])
+    value = problem._value
+    gradient = np.asarray(ca.Function("g", [s := ca.SX.sym("x", x.size)],
+                                      [ca.gradient(value(s), s)])(x)).ravel()
+    for k in [0, 1, 2, 40, 77, x.size - 1]:
+        h = 1e-5
+        up, down = x.copy(), x.copy()
+        up[k] += h
+        down[k] -= h
+        fd = (float(value(up)) - float(value(down))) / (2 * h)
+        assert fd == pytest.approx(gradient[k], rel=1e-5, abs=1e-9 * np.abs(gradient).max())
+    closure = problem._closure[0]
+    c, r = SHORT.centres_mm[3], SHORT.rotations[3].ravel()
+    qi = q[3, :7]
+    jac = np.asarray(ca.Function("j", [ps := ca.SX.sym("p", 2)],
+                                 [ca.jacobian(closure(qi, ps, c, r), ps)])(p))
+    for i in range(2):
+        h = 1e-4
+        step = np.eye(2)[i] * h
+        fd = (np.asarray(closure(qi, p + step, c, r)) - np.asarray(closure(qi, p - step, c, r)))
+        np.testing.assert_allclose(fd.ravel() / (2 * h), jac[:, i], rtol=1e-6, atol=1e-12)
+
+
+def test_unreachable_design_is_infeasible(capsys, tmp_path) -> None:
+    short_arms = {"l2_mm": (100.0, 110.0), "l3_mm": (2000.0, 2010.0)}
+    with pytest.raises(DesignInfeasibleError, match="infeasible") as info:
+        design("paper", [SHORT], SCHEME, "q_paper", short_arms, starts=2)
+    assert all(s.status.startswith("unreachable") for s in info.value.starts)
+    spec = tmp_path / "far.toml"
+    spec.write_text(_spec(l3=(2000.0, 2010.0), starts=2))
+    code, out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+                                   "--workers", "1"])
+    assert code == 1 and len(err.strip().splitlines()) == 1 and "infeasible" in err
+    assert not (tmp_path / "o").exists()
+
+
+def _invalid_scheme() -> tuple[int, ...]:
+    from dualarm_opt.mechanism.parameters import build_mechanism
+
+    mechanism = build_mechanism("paper", {"l2_mm": 200.0, "l3_mm": 250.0})
+    valid = {s.joints for s in enumerate_schemes(mechanism, mechanism.home_configuration).valid}
+    return next(c for c in itertools.combinations(range(1, 15), 8) if c not in valid)
+
+
+def test_api_errors() -> None:
+    with pytest.raises(DesignParameterError, match="no parameter 'l9_mm'"):
+        design("paper", [SHORT], SCHEME, "q_paper", {"l9_mm": (1.0, 2.0)})
+    with pytest.raises(DesignParameterError, match="below the upper"):
+        design("paper", [SHORT], SCHEME, "q_paper", {"l2_mm": (300.0, 300.0)})
+    with pytest.raises(UnknownNameError):
+        design("paper", [SHORT], SCHEME, "fastest", BOUNDS)
+    with pytest.raises(DesignParameterError, match="starts"):
+        design("paper", [SHORT], SCHEME, "q_paper", BOUNDS, starts=0)
+    with pytest.raises(DesignParameterError, match="not valid at the start design"):
+        design("paper", [SHORT], _invalid_scheme(), "q_paper", BOUNDS, starts=1)
+
+
+def _spec(l2=(100.0, 400.0), l3=(150.0, 500.0), starts=1, objective="q_paper",
+          extra="") -> str:
+    return (f'mechanism = "paper"\ntrajectories = ["z0"]\nscheme = {list(SCHEME)}\n'
+            f'objective = "{objective}"\nstarts = {starts}\n{extra}'
+            f"[parameters.l2_mm]\nlower = {l2[0]}\nupper = {l2[1]}\n"
+            f"[parameters.l3_mm]\nlower = {l3[0]}\nupper = {l3[1]}\n")
+
+
+def _cli(capsys, argv):
+    try:
+        code = main(argv)
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    (_spec().replace("l3_mm]", "l9_mm]"), "no parameter 'l9_mm'"),
+    (_spec(l2=(300.0, 200.0)), "must be below upper"),
+    (_spec(objective="fastest"), "objective 'fastest' is unknown"),
+    (_spec(starts=0), "starts must be an integer >= 1"),
+    (_spec(extra="colour = 1\n"), "unknown key 'colour'"),
+    (_spec().replace("scheme = [1, 2", "scheme = [1, 1"), "distinct joint numbers"),
+])
+def test_bad_spec_is_one_line_exit_2(capsys, tmp_path, text, message) -> None:
+    spec = tmp_path / "bad.toml"
+    spec.write_text(text)
+    code, out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+                                   "--workers", "1"])
+    assert code == 2, err
+    assert len(err.strip().splitlines()) == 1 and message in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_cli_writes_a_complete_folder(capsys, tmp_path) -> None:
+    spec = tmp_path / "d.toml"
+    spec.write_text(_spec(starts=1).replace('["z0"]', '["short.csv"]'))
+    rows = "\n".join(f"{x},{y},{z}" for x, y, z in SHORT.centres_mm)
+    (tmp_path / "short.csv").write_text("x,y,z\n" + rows + "\n")
+    code, out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+                                   "--workers", "1", "--grid", "2"])
+    assert code == 0, err
+    data = json.loads((tmp_path / "o" / "design.json").read_text())
+    for key in ("parameters", "objective", "objective_default", "reevaluated", "status",
+                "time_s", "starts"):
+        assert key in data
+    assert data["objective"] <= data["grid"]["best_objective"] * (1 + 1e-6)
+    lines = (tmp_path / "o" / "paths.csv").read_text().splitlines()
+    assert len(lines) == 1 + SHORT.n_points and lines[0].count(",") == 2 + 14 - 1
+    assert len((tmp_path / "o" / "grid.csv").read_text().splitlines()) == 1 + 4
+    assert (tmp_path / "o" / "grid.png").stat().st_size > 1000
