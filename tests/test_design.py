@@ -14,6 +14,7 @@ import json
 import casadi as ca
 import numpy as np
 import pytest
+from reference_model import DualArmRobot
 
 from dualarm_opt.cli import main
 from dualarm_opt.design import (
@@ -23,13 +24,14 @@ from dualarm_opt.design import (
     design,
     design_setup,
 )
+from dualarm_opt.design.design import reevaluate
 from dualarm_opt.design.grid import design_grid
 from dualarm_opt.design.tasks import tracked_paths
 from dualarm_opt.exceptions import UnknownNameError
 from dualarm_opt.paper.robot import RobotParameters
+from dualarm_opt.physics.statics import Payload
 from dualarm_opt.schemes import enumerate_schemes
 from dualarm_opt.trajectory import arc
-from reference_model import DualArmRobot
 
 SCHEME = (1, 2, 3, 4, 9, 11, 13, 14)
 BOUNDS = {"l2_mm": (100.0, 400.0), "l3_mm": (150.0, 500.0)}
@@ -135,7 +137,7 @@ def test_unreachable_design_is_infeasible(capsys, tmp_path) -> None:
     assert all(s.status.startswith("unreachable") for s in info.value.starts)
     spec = tmp_path / "far.toml"
     spec.write_text(_spec(l3=(2000.0, 2010.0), starts=2))
-    code, out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+    code, _out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
                                    "--workers", "1"])
     assert code == 1 and len(err.strip().splitlines()) == 1 and "infeasible" in err
     assert not (tmp_path / "o").exists()
@@ -190,7 +192,7 @@ def _cli(capsys, argv):
 def test_bad_spec_is_one_line_exit_2(capsys, tmp_path, text, message) -> None:
     spec = tmp_path / "bad.toml"
     spec.write_text(text)
-    code, out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+    code, _out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
                                    "--workers", "1"])
     assert code == 2, err
     assert len(err.strip().splitlines()) == 1 and message in err
@@ -202,7 +204,7 @@ def test_cli_writes_a_complete_folder(capsys, tmp_path) -> None:
     spec.write_text(_spec(starts=1).replace('["z0"]', '["short.csv"]'))
     rows = "\n".join(f"{x},{y},{z}" for x, y, z in SHORT.centres_mm)
     (tmp_path / "short.csv").write_text("x,y,z\n" + rows + "\n")
-    code, out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+    code, _out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
                                    "--workers", "1", "--grid", "2"])
     assert code == 0, err
     data = json.loads((tmp_path / "o" / "design.json").read_text())
@@ -214,3 +216,19 @@ def test_cli_writes_a_complete_folder(capsys, tmp_path) -> None:
     assert len(lines) == 1 + SHORT.n_points and lines[0].count(",") == 2 + 14 - 1
     assert len((tmp_path / "o" / "grid.csv").read_text().splitlines()) == 1 + 4
     assert (tmp_path / "o" / "grid.png").stat().st_size > 1000
+
+
+@pytest.mark.parametrize("objective", ["q_paper", "rms_torque", "peak_torque"])
+def test_objective_is_the_library_criterion(objective) -> None:
+    """At the tracker's paths the NLP's criterion is the selection's; a fixed solve improves it."""
+    payload = None if objective == "q_paper" else Payload(mass_kg=50.0)
+    problem = DesignProblem(design_setup("paper", [SHORT], SCHEME, objective, BOUNDS,
+                                         payload=payload))
+    p = np.array([220.0, 330.0])
+    paths = tracked_paths(problem, p)
+    start = problem.objective_value(p, paths)
+    assert start == pytest.approx(reevaluate(problem, p), rel=1e-9)
+    solution = problem.solve(p, paths, fixed=True)
+    assert problem.check(solution).feasible
+    assert solution.objective <= start * (1 + 1e-9)
+    np.testing.assert_array_equal(solution.parameters, p)

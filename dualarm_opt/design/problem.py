@@ -195,8 +195,16 @@ class DesignProblem:
                 ubg.append(np.zeros(residual.numel()))
             terms = PathTerms(trajectory, q, tuple(self.scheme.positions),
                               self._loads_of(q, p, trajectory), setup.difference)
+            nlp_terms = terms
+            if self.objective.needs_payload:
+                nlp_terms, dual, start_dual, balance = self._linear_loads(terms, p, k)
+                auxiliary.append(ca.vec(dual))
+                auxiliary_start.append(ca.vec(start_dual))
+                g.append(balance)
+                lbg.append(np.zeros(balance.numel()))
+                ubg.append(np.zeros(balance.numel()))
             extra = ca.SX.sym(f"a_{k}", self.objective.n_auxiliary(terms))
-            part = self.objective.formulation(terms, extra)
+            part = self.objective.formulation(nlp_terms, extra)
             exact += self.objective.value(terms)
             cost += part.cost
             auxiliary.append(extra)
@@ -299,15 +307,63 @@ class DesignProblem:
             longest = ca.fmax(longest, reach)
         return longest
 
+    def _wrenches(self, trajectory: Trajectory) -> FloatArray:
+        """The payload's wrench (6, n_points) about the world origin along ``trajectory``."""
+        wrench = self.setup.payload.wrenches(trajectory.centres_mm, trajectory.rotations)
+        wrench[:, :3] -= np.cross(trajectory.centres_mm / MM_PER_M, wrench[:, 3:])
+        return np.asarray(wrench.T)
+
     def _loads_of(self, q: ca.SX, p: ca.SX, trajectory: Trajectory) -> Any:
         """A function giving the loads (n_A, n_points) along ``trajectory``, built when asked."""
         def loads() -> ca.SX:
-            wrench = self.setup.payload.wrenches(trajectory.centres_mm, trajectory.rotations)
-            wrench[:, :3] -= np.cross(trajectory.centres_mm / MM_PER_M, wrench[:, 3:])
             c = ca.DM(trajectory.centres_mm.T)
             r = ca.DM(trajectory.rotations.reshape(-1, 9).T)
-            return self._loads.map(trajectory.n_points)(q, p, c, r, ca.DM(wrench.T))
+            return self._loads.map(trajectory.n_points)(q, p, c, r,
+                                                        ca.DM(self._wrenches(trajectory)))
         return loads
+
+    def _linear_loads(self, terms: PathTerms, p: ca.SX,
+                      k: int) -> tuple[PathTerms, ca.SX, ca.SX, ca.SX]:
+        """The loads through auxiliary variables instead of a symbolic inverse of K_P.
+
+        With ``K_P^T y = J_P^T w`` at every point (y: n_P per point, the
+        passive joints' dual), the loads are ``-(J_A^T w - K_A^T y)`` in SI
+        units: linear in y, so the NLP's derivatives stay short. The wrench
+        enters divided by its largest entry along the path, so y is of order
+        one. Returns the NLP's terms, y, y's value at given paths, and the
+        balance residuals (= 0).
+        """
+        trajectory, q = terms.trajectory, terms.q
+        wrench = self._wrenches(trajectory)
+        size = max(float(np.abs(wrench).max()), 1.0)
+        c, r = ca.DM(trajectory.centres_mm.T), ca.DM(trajectory.rotations.reshape(-1, 9).T)
+        balance, loads, start = self._dual_functions
+        n = trajectory.n_points
+        dual = ca.SX.sym(f"y_{k}", balance.size1_in(5), n)
+        w_hat = ca.DM(wrench / size)
+        nlp_loads = size * loads.map(n)(q, p, c, r, w_hat, dual)
+        nlp = PathTerms(trajectory, q, terms.actuated, lambda: nlp_loads, terms.difference)
+        return (nlp, dual, start.map(n)(q, p, c, r, w_hat),
+                ca.vec(balance.map(n)(q, p, c, r, w_hat, dual)))
+
+    @functools.cached_property
+    def _dual_functions(self) -> tuple[ca.Function, ca.Function, ca.Function]:
+        """Per point: the balance ``K_P^T y - J_P^T w``, the loads of y, and y itself."""
+        m, (q, p, c, r_rows, twists, k_matrix, _) = self.reference, self._point
+        actuated, passive = (list(a[0]) for a in scheme_joint_sets(m, [self.scheme]))
+        limb1 = m.limb_slices[0]
+        j1 = ca.horzcat(*[t if limb1.start <= i < limb1.stop else ca.SX.zeros(6)
+                          for i, t in enumerate(twists)])
+        rows_si = ca.DM([1.0, 1.0, 1.0, 1 / MM_PER_M, 1 / MM_PER_M, 1 / MM_PER_M])
+        cols_si = ca.DM(np.where(m.prismatic[actuated], MM_PER_M, 1.0))
+        wrench, dual = ca.SX.sym("w", 6), ca.SX.sym("y", len(passive))
+        pulled = j1.T @ (rows_si * wrench)  # J^T w in native units, every joint
+        balance = k_matrix[:, passive].T @ dual - pulled[passive]
+        loads = -cols_si * (pulled[actuated] - k_matrix[:, actuated].T @ dual)
+        inputs = [q, p, c, r_rows, wrench]
+        return (ca.Function("balance", [*inputs, dual], [balance]),
+                ca.Function("dual_loads", [*inputs, dual], [loads]),
+                ca.Function("dual", inputs, [ca.solve(k_matrix[:, passive].T, pulled[passive])]))
 
     def _moving_limits(self, q: ca.SX, p: ca.SX) -> list[ca.SX]:
         """Distances (>= the limit margin) to the limits that a parameter moves."""
