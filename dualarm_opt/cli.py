@@ -121,7 +121,7 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
 
 
 @contextmanager
-def progress_bar(total: int, description: str,
+def progress_bar(total: int | None, description: str,
                  unit: str = "pt") -> Iterator[Callable[[int], None]]:
     """A tqdm progress bar on stderr (hidden when stderr is not a terminal)."""
     with tqdm(total=total, desc=description, unit=unit, file=sys.stderr, disable=None,
@@ -286,7 +286,13 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
-    from dualarm_opt.design import DesignInfeasibleError, DesignProblem, design, design_setup
+    from dualarm_opt.design import (
+        DesignInfeasibleError,
+        DesignProblem,
+        design,
+        design_candidates,
+        design_setup,
+    )
     from dualarm_opt.design.grid import design_grid
     from dualarm_opt.design.spec import DesignSpecError, load_design_spec
     from dualarm_opt.report.design import (
@@ -303,30 +309,44 @@ def _cmd_design(args: argparse.Namespace) -> int:
         raise DesignSpecError(f"--grid needs two design parameters; {args.spec} has one")
     files = ["design.json", "paths.csv", *(["grid.csv", "grid.png"] if args.grid else [])]
     folder = ResultFolder(args.out, files)
-    setup = design_setup(spec.mechanism, spec.trajectories, spec.scheme, spec.objective,
-                         spec.parameters, min_margin=spec.min_margin,
-                         limit_margin=spec.limit_margin, payload=spec.payload)
+    options: dict[str, Any] = {"starts": spec.starts, "seed": spec.seed, "start": spec.start,
+               "min_margin": spec.min_margin, "limit_margin": spec.limit_margin,
+               "payload": spec.payload}
     with connect(workers=args.workers) as client:
-        with progress_bar(spec.starts, "design starts") as step:
-            try:
-                result = design(spec.mechanism, spec.trajectories, spec.scheme, spec.objective,
-                                spec.parameters, starts=spec.starts, seed=spec.seed,
-                                start=spec.start, min_margin=spec.min_margin,
-                                limit_margin=spec.limit_margin, payload=spec.payload,
-                                client=client, progress=step)
-            except DesignInfeasibleError as exc:
-                print(f"{PROG}: error: {exc}", file=sys.stderr)
+        if spec.scheme is None:
+            with progress_bar(None, "candidates x starts", unit="start") as step:
+                ranked = design_candidates(spec.mechanism, spec.trajectories, spec.objective,
+                                           spec.parameters, client=client, progress=step,
+                                           **options)
+            if ranked[0].result is None:
+                print(f"{PROG}: error: no candidate scheme has a feasible design: "
+                      f"{ranked[0].error}", file=sys.stderr)
                 return 1
+            result, scheme = ranked[0].result, ranked[0].scheme
+        else:
+            ranked, scheme = (), spec.scheme
+            with progress_bar(spec.starts, "design starts", unit="start") as step:
+                try:
+                    result = design(spec.mechanism, spec.trajectories, spec.scheme,
+                                    spec.objective, spec.parameters, client=client,
+                                    progress=step, **options)
+                except DesignInfeasibleError as exc:
+                    print(f"{PROG}: error: {exc}", file=sys.stderr)
+                    return 1
         grid = None
         if args.grid is not None:
-            problem = DesignProblem(setup)
+            problem = DesignProblem(design_setup(
+                spec.mechanism, spec.trajectories, scheme, spec.objective, spec.parameters,
+                min_margin=spec.min_margin, limit_margin=spec.limit_margin,
+                payload=spec.payload))
             names = problem.parametric.names
             with progress_bar(args.grid ** 2, "grid") as step:
                 grid = design_grid(problem, args.grid, names[:2], others=result.parameters,
                                    client=client, progress=step)
     mechanism = build_mechanism(spec.mechanism, result.parameters)
     with folder:
-        write_atomic(folder.path("design.json"), json.dumps(design_json(result, grid), indent=2))
+        write_atomic(folder.path("design.json"),
+                     json.dumps(design_json(result, grid, ranked), indent=2))
         write_atomic(folder.path("paths.csv"),
                      csv_text(path_rows(mechanism, spec.trajectories, result.paths)))
         if grid is not None:

@@ -232,3 +232,23 @@ def test_objective_is_the_library_criterion(objective) -> None:
     assert problem.check(solution).feasible
     assert solution.objective <= start * (1 + 1e-9)
     np.testing.assert_array_equal(solution.parameters, p)
+
+
+def test_candidates_are_optimised_and_ranked(capsys, tmp_path, monkeypatch) -> None:
+    """``scheme = "candidates"``: each candidate gets its design; design.json ranks them."""
+    import dualarm_opt.selection as selection
+
+    every = selection.default_candidates
+    monkeypatch.setattr(selection, "default_candidates", lambda m: every(m)[:2])
+    spec = tmp_path / "c.toml"
+    text = _spec(starts=1).replace('["z0"]', '["short.csv"]')
+    spec.write_text(text.replace(f"scheme = {list(SCHEME)}", 'scheme = "candidates"'))
+    rows = "\n".join(f"{x},{y},{z}" for x, y, z in SHORT.centres_mm)
+    (tmp_path / "short.csv").write_text("x,y,z\n" + rows + "\n")
+    code, _out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+                                    "--workers", "1"])
+    assert code == 0, err
+    data = json.loads((tmp_path / "o" / "design.json").read_text())
+    ranked = [c["objective"] for c in data["candidates"]]
+    assert len(ranked) == 2 and ranked == sorted(ranked)
+    assert data["objective"] == ranked[0]

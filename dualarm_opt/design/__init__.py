@@ -1,10 +1,12 @@
 """Design by optimisation: a mechanism's parameters and joint paths in one CasADi NLP."""
 
 from dualarm_opt.design.design import (
+    CandidateDesign,
     DesignInfeasibleError,
     DesignResult,
     StartOutcome,
     design,
+    design_candidates,
     design_setup,
 )
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES
@@ -13,6 +15,7 @@ from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup, Soluti
 
 __all__ = [
     "DESIGN_OBJECTIVES",
+    "CandidateDesign",
     "Check",
     "DesignInfeasibleError",
     "DesignParameterError",
@@ -23,5 +26,6 @@ __all__ = [
     "Solution",
     "StartOutcome",
     "design",
+    "design_candidates",
     "design_setup",
 ]

@@ -31,7 +31,7 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import is_real
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES
-from dualarm_opt.design.parametric import DesignParameterError
+from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
 from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup
 from dualarm_opt.design.tasks import PointOutcome, solve_point, solve_points, tracked_paths
 from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
@@ -195,7 +195,7 @@ def design(
     if not (isinstance(starts, int) and not isinstance(starts, bool) and starts >= 1):
         raise DesignParameterError(f"starts must be an integer >= 1, got {starts!r}")
     problem = DesignProblem(setup)
-    points = start_points(problem, starts, seed, start)
+    points = start_points(problem.parametric, starts, seed, start)
     check_scheme_valid(problem, points[0])
     outcomes = solve_points(problem, points, fixed=False, client=client, progress=progress)
     reported = tuple(_reported(problem, o) for o in outcomes)
@@ -209,6 +209,51 @@ def design(
         reevaluate(problem, solution.parameters), setup.objective,
         DESIGN_OBJECTIVES[setup.objective].unit, solution.status, solution.iterations,
         time.perf_counter() - begin, reported, solution.paths, best.check)
+
+
+@dataclass(frozen=True)
+class CandidateDesign:
+    """One candidate scheme's design in :func:`design_candidates`.
+
+    Attributes
+    ----------
+    scheme
+        The actuated joints, 1-based.
+    result
+        Its optimal design, or None when no start closed the chain.
+    error
+        Why it is infeasible (empty when ``result`` is set).
+    """
+
+    scheme: tuple[int, ...]
+    result: DesignResult | None
+    error: str = ""
+
+
+def design_candidates(mechanism: str | Path, trajectories: Sequence[Trajectory],
+                      objective: str, parameters: Mapping[str, tuple[float, float]],
+                      **options: Any) -> tuple[CandidateDesign, ...]:
+    """:func:`design` for every candidate scheme, ranked by the optimal criterion.
+
+    The candidates are those of the selection
+    (:func:`~dualarm_opt.selection.default_candidates`) at the first start's
+    design; a candidate that is not valid there is left out, one whose
+    design is infeasible is ranked last with its reason. ``options`` are
+    :func:`design`'s keyword arguments.
+    """
+    from dualarm_opt.selection import default_candidates
+
+    shape = ParametricMechanism(mechanism, dict(parameters))
+    first = start_points(shape, 1, 0, options.get("start"))[0]
+    out = []
+    for candidate in default_candidates(shape.build(first)):
+        try:
+            result = design(mechanism, trajectories, candidate.joints, objective, parameters,
+                            **options)
+            out.append(CandidateDesign(candidate.joints, result))
+        except DesignInfeasibleError as exc:
+            out.append(CandidateDesign(candidate.joints, None, str(exc)))
+    return tuple(sorted(out, key=lambda c: c.result.objective if c.result else math.inf))
 
 
 def design_setup(mechanism: str | Path, trajectories: Sequence[Trajectory],
@@ -235,14 +280,13 @@ def design_setup(mechanism: str | Path, trajectories: Sequence[Trajectory],
                        payload if payload is not None else Payload())
 
 
-def start_points(problem: DesignProblem, n: int, seed: int,
+def start_points(shape: ParametricMechanism, n: int, seed: int,
                  start: Mapping[str, float] | None = None) -> list[FloatArray]:
     """The starts of a design.
 
     The mechanism's own design clipped into the bounds (or ``start``), then
     ``n - 1`` points drawn uniformly in the bounds from ``seed``.
     """
-    shape = problem.parametric
     first = np.clip(shape.defaults, shape.lower, shape.upper)
     for name, value in (start or {}).items():
         if name not in shape.names:

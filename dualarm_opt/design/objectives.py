@@ -14,7 +14,8 @@ symbolically and computed the same way:
   criterion, minimised through an epigraph variable ``t`` with ``-t <= tau <= t``
   at every actuator and point.
 
-In the NLP, ``q_paper`` takes each actuated joint's mean acceleration as an
+In the NLP, ``rms_torque`` is ``sqrt(s)`` with ``s >= mean(tau^2)`` and
+``q_paper`` takes each actuated joint's mean acceleration as an
 auxiliary variable (the variance is the least mean square about it), which
 keeps the Hessian banded: the solve is about ten times faster than with the
 variance's dense quadratic form.
@@ -156,6 +157,20 @@ def _rms_torque(terms: PathTerms) -> ca.SX:
     return ca.sqrt(ca.sumsqr(loads) / loads.numel())
 
 
+def _mean_square(terms: PathTerms) -> ca.SX:
+    loads = terms.loads()
+    return ca.sumsqr(loads) / loads.numel()
+
+
+def _rms_nlp(terms: PathTerms, bound: ca.SX) -> NLPTerms:
+    """The RMS through a variable ``s >= mean(tau^2)``, the cost ``sqrt(s)``.
+
+    The constraint's Hessian is block-diagonal over the points, where
+    ``sqrt(mean(tau^2))`` itself would couple every point with every other.
+    """
+    return NLPTerms(ca.sqrt(bound[0]), bound[0] - _mean_square(terms))
+
+
 def _peak_torque(terms: PathTerms) -> ca.SX:
     """The largest static actuator load magnitude [N m]."""
     return ca.mmax(ca.fabs(terms.loads()))
@@ -167,16 +182,11 @@ def _peak_nlp(terms: PathTerms, bound: ca.SX) -> NLPTerms:
     return NLPTerms(bound[0], ca.vertcat(bound[0] - loads, bound[0] + loads))
 
 
-def _plain(value: Callable[[PathTerms], ca.SX]) -> Callable[[PathTerms, ca.SX], NLPTerms]:
-    """The formulation of a smooth criterion: itself, no auxiliary variable."""
-    return lambda terms, _: NLPTerms(value(terms), ca.SX(0, 1))
-
-
 _OBJECTIVES = {o.name: o for o in (
     DesignObjective("q_paper", "rad^2/s^4", _q_paper, lambda t: len(t.actuated), _q_paper_nlp,
                     _mean_accelerations),
-    DesignObjective("rms_torque", "N m", _rms_torque, lambda t: 0, _plain(_rms_torque),
-                    lambda t: ca.SX(0, 1), needs_payload=True),
+    DesignObjective("rms_torque", "N m", _rms_torque, lambda t: 1, _rms_nlp, _mean_square,
+                    needs_payload=True),
     DesignObjective("peak_torque", "N m", _peak_torque, lambda t: 1, _peak_nlp, _peak_torque,
                     needs_payload=True),
 )}

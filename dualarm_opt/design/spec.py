@@ -4,7 +4,8 @@ Every key::
 
     mechanism = "paper"             # a built-in name or a mechanism file (relative to the spec)
     trajectories = ["z0"]           # names or trajectory files (relative to the spec)
-    scheme = [1, 2, 3, 4, 9, 11, 13, 14]   # actuated joints, 1-based across the mechanism
+    scheme = [1, 2, 3, 4, 9, 11, 13, 14]   # actuated joints, 1-based across the mechanism,
+                                    #   or "candidates": every candidate optimised and ranked
     objective = "q_paper"           # q_paper, rms_torque or peak_torque
     starts = 8                      # optional: multi-start points (default 8)
     seed = 0                        # optional: seed of the starts after the first
@@ -59,7 +60,7 @@ class DesignSpec:
 
     mechanism: str | Path
     trajectories: tuple[Trajectory, ...]
-    scheme: tuple[int, ...]
+    scheme: tuple[int, ...] | None  # None: every candidate
     objective: str
     parameters: dict[str, tuple[float, float]]
     start: dict[str, float]
@@ -172,10 +173,13 @@ def _trajectories(value: Any, folder: Path) -> tuple[Trajectory, ...]:
     return tuple(out)
 
 
-def _scheme(value: Any) -> tuple[int, ...]:
+def _scheme(value: Any) -> tuple[int, ...] | None:
+    if value == "candidates":
+        return None
     if not (isinstance(value, list) and value
             and all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
-        raise DesignSpecError(f"scheme must be a list of 1-based joint numbers, got {value!r}")
+        raise DesignSpecError(f"scheme must be a list of 1-based joint numbers or "
+                              f"\"candidates\", got {value!r}")
     return tuple(value)
 
 

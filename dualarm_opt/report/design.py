@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from dualarm_opt.design import DesignResult
+from dualarm_opt.design import CandidateDesign, DesignResult
 from dualarm_opt.design.grid import GridResult
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.trajectory import Trajectory
@@ -19,8 +19,13 @@ def _number(value: float) -> float | None:
     return None if math.isnan(value) else float(value)
 
 
-def design_json(result: DesignResult, grid: GridResult | None = None) -> dict[str, Any]:
-    """``design.json``: the optimum, the default design, the re-evaluation and every start."""
+def design_json(result: DesignResult, grid: GridResult | None = None,
+                candidates: Sequence[CandidateDesign] = ()) -> dict[str, Any]:
+    """``design.json``: the optimum, the default design, the re-evaluation and every start.
+
+    With ``candidates`` (``scheme = "candidates"``), also every candidate's
+    optimum, ranked (the top-level keys are the best candidate's).
+    """
     out: dict[str, Any] = {
         "parameters": result.parameters,
         "objective": result.objective,
@@ -39,6 +44,12 @@ def design_json(result: DesignResult, grid: GridResult | None = None) -> dict[st
                     "feasible": s.feasible, "iterations": s.iterations, "time_s": s.time_s}
                    for s in result.starts],
     }
+    if candidates:
+        out["candidates"] = [
+            {"scheme": list(c.scheme), "objective": c.result.objective if c.result else None,
+             "parameters": c.result.parameters if c.result else None,
+             "reevaluated": _number(c.result.reevaluated) if c.result else None,
+             "status": c.result.status if c.result else c.error} for c in candidates]
     if grid is not None:
         best = grid.best
         out["grid"] = {"parameters": dict(zip(grid.names, grid.points[best, :len(grid.names)]
