@@ -72,6 +72,8 @@ class StartOutcome:
         the trajectory at the start's design.
     feasible
         Whether the result closes the chain within the limits and margin bound.
+    closure_mm
+        Its largest gap between a limb's tip and its planned pose (NaN when unreachable).
     iterations
         IPOPT iterations.
     time_s
@@ -83,6 +85,7 @@ class StartOutcome:
     objective: float
     status: str
     feasible: bool
+    closure_mm: float
     iterations: int
     time_s: float
 
@@ -353,8 +356,9 @@ def _best(outcomes: Sequence[PointOutcome]) -> PointOutcome | None:
 def _reported(problem: DesignProblem, outcome: PointOutcome) -> StartOutcome:
     shape, solution = problem.parametric, outcome.solution
     end = solution.parameters if solution is not None else outcome.start
+    closure = outcome.check.closure_mm if outcome.check is not None else math.nan
     return StartOutcome(shape.values(outcome.start), shape.values(end), outcome.objective,
-                        outcome.status, outcome.feasible,
+                        outcome.status, outcome.feasible, closure,
                         solution.iterations if solution is not None else 0, outcome.time_s)
 
 

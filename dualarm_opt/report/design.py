@@ -41,7 +41,8 @@ def design_json(result: DesignResult, grid: GridResult | None = None,
         "min_margin": result.check.min_margin,
         "starts": [{"start": s.start, "parameters": s.parameters,
                     "objective": _number(s.objective), "status": s.status,
-                    "feasible": s.feasible, "iterations": s.iterations, "time_s": s.time_s}
+                    "feasible": s.feasible, "closure_mm": _number(s.closure_mm),
+                    "iterations": s.iterations, "time_s": s.time_s}
                    for s in result.starts],
     }
     if candidates:
