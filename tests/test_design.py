@@ -86,19 +86,27 @@ def test_optimum_beats_every_point_of_a_coarse_grid(problem) -> None:
     assert result.objective <= np.nanmin(grid.objective) * (1 + 1e-6)
 
 
-def test_one_parameter_optimum_beats_a_fine_grid() -> None:
-    """101 fixed designs of l2; the NLP's optimum is at least as good as the best.
+def test_one_parameter_optimum_inside_the_fine_grid_bracket() -> None:
+    """101 fixed designs of l1 under rms_torque: the NLP lands in the best grid point's bracket.
 
-    (The fixed-design NLP is flat in the limbs' self-motion, so its grid
-    values are local optima and the best grid point need not bracket the
-    NLP's optimum: here the NLP ends at the bound l2 = 150 mm.)
+    The loads fall as the parallelogram links shorten, until the arc leaves
+    the arms' reach (near l1 = 1000 mm): the optimum is on the closure
+    constraint, not on a bound. (``rms_torque`` because its fixed-design
+    NLPs converge; Q's are flat in the limbs' self-motion, so its grid values
+    are only local improvements.)
     """
-    bounds = {"l2_mm": (150.0, 300.0)}
-    setup = design_setup("paper", [SHORT], SCHEME, "q_paper", bounds)
+    bounds = {"l1_mm": (900.0, 1500.0)}
+    payload = Payload(mass_kg=50.0)
+    setup = design_setup("paper", [SHORT], SCHEME, "rms_torque", bounds, payload=payload)
     grid = design_grid(DesignProblem(setup), 101)
-    result = design("paper", [SHORT], SCHEME, "q_paper", bounds, starts=3, seed=0)
-    assert np.isfinite(grid.objective).sum() >= 90
-    assert result.objective <= grid.objective[grid.best] * (1 + 1e-6)
+    result = design("paper", [SHORT], SCHEME, "rms_torque", bounds, starts=2, seed=0,
+                    payload=payload)
+    assert np.isnan(grid.objective[0]) and np.isfinite(grid.objective[-1])  # 900 mm: too short
+    best, axis = grid.best, grid.axes[0]
+    assert 0 < best < axis.size - 1
+    assert result.objective <= grid.objective[best] * (1 + 1e-6)
+    low, high = axis[max(best - 1, 0)], axis[min(best + 1, axis.size - 1)]
+    assert low <= result.parameters["l1_mm"] <= high
 
 
 def test_gradients_against_finite_differences(problem) -> None:
