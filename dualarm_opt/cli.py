@@ -346,7 +346,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
     mechanism = build_mechanism(spec.mechanism, result.parameters)
     with folder:
         write_atomic(folder.path("design.json"),
-                     json.dumps(design_json(result, grid, ranked), indent=2))
+                     json.dumps(design_json(result, grid, ranked), indent=2, allow_nan=False))
         write_atomic(folder.path("paths.csv"),
                      csv_text(path_rows(mechanism, spec.trajectories, result.paths)))
         if grid is not None:

@@ -260,3 +260,18 @@ def test_candidates_are_optimised_and_ranked(capsys, tmp_path, monkeypatch) -> N
     ranked = [c["objective"] for c in data["candidates"]]
     assert len(ranked) == 2 and ranked == sorted(ranked)
     assert data["objective"] == ranked[0]
+
+
+def test_bad_api_arguments_name_the_problem() -> None:
+    """Checked before any solve: a load objective without a payload, a bad seed, bad bounds,
+    two trajectories of one name, a limit margin wider than a joint's range."""
+    with pytest.raises(DesignParameterError, match="needs a payload"):
+        design("paper", [SHORT], SCHEME, "rms_torque", BOUNDS)
+    with pytest.raises(DesignParameterError, match="seed must be an integer"):
+        design("paper", [SHORT], SCHEME, "q_paper", BOUNDS, seed=-1)
+    with pytest.raises(DesignParameterError, match="bounds must be two numbers"):
+        design("paper", [SHORT], SCHEME, "q_paper", {"l2_mm": 100.0})
+    with pytest.raises(DesignParameterError, match="two trajectories are named 'short'"):
+        design("paper", [SHORT, SHORT], SCHEME, "q_paper", BOUNDS)
+    with pytest.raises(DesignParameterError, match="leaves no room for joint"):
+        design("paper", [SHORT], SCHEME, "q_paper", BOUNDS, limit_margin=10.0)

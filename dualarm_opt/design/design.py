@@ -55,6 +55,10 @@ class DesignInfeasibleError(DualArmOptError):
         self.starts = starts
 
 
+class SchemeNotValidError(DesignParameterError):
+    """The scheme's singularity margin is not above the rank tolerance at a start design."""
+
+
 @dataclass(frozen=True)
 class StartOutcome:
     """One start of a design.
@@ -187,16 +191,20 @@ def design(
     Raises
     ------
     DesignParameterError
-        Unknown parameter or objective, bad bounds, starts < 1, a start
-        outside the bounds, or a scheme not valid at the first start.
+        Unknown parameter, bad bounds, starts < 1, a bad seed, a start outside
+        the bounds, a load objective without a payload, or a scheme not valid
+        at the first start.
+    UnknownNameError
+        An unknown objective.
     DesignInfeasibleError
         When no start gives a solution that closes the chain.
     """
     begin = time.perf_counter()
     setup = design_setup(mechanism, trajectories, scheme, objective, parameters,
                          min_margin=min_margin, limit_margin=limit_margin, payload=payload)
-    if not (isinstance(starts, int) and not isinstance(starts, bool) and starts >= 1):
-        raise DesignParameterError(f"starts must be an integer >= 1, got {starts!r}")
+    for name, value, least in (("starts", starts, 1), ("seed", seed, 0)):
+        if not (isinstance(value, int) and not isinstance(value, bool) and value >= least):
+            raise DesignParameterError(f"{name} must be an integer >= {least}, got {value!r}")
     problem = DesignProblem(setup)
     points = start_points(problem.parametric, starts, seed, start)
     check_scheme_valid(problem, points[0])
@@ -256,6 +264,10 @@ def design_candidates(mechanism: str | Path, trajectories: Sequence[Trajectory],
             out.append(CandidateDesign(candidate.joints, result))
         except DesignInfeasibleError as exc:
             out.append(CandidateDesign(candidate.joints, None, str(exc)))
+        except SchemeNotValidError:  # not valid at the first start's design: left out
+            pass
+    if not out:
+        raise DesignParameterError("no candidate scheme is valid at the first start's design")
     return tuple(sorted(out, key=lambda c: c.result.objective if c.result else math.inf))
 
 
@@ -265,10 +277,20 @@ def design_setup(mechanism: str | Path, trajectories: Sequence[Trajectory],
                  min_margin: float | None = None, limit_margin: float = 0.0,
                  payload: Payload | None = None) -> DesignSetup:
     """The checked :class:`~dualarm_opt.design.problem.DesignSetup` of the arguments."""
-    if objective not in DESIGN_OBJECTIVES:
-        raise UnknownNameError("design objective", objective, list(DESIGN_OBJECTIVES))
-    if not parameters:
-        raise DesignParameterError("a design needs at least one parameter with its bounds")
+    if not isinstance(objective, str) or objective not in DESIGN_OBJECTIVES:
+        raise UnknownNameError("design objective", str(objective), list(DESIGN_OBJECTIVES))
+    if DESIGN_OBJECTIVES[objective].needs_payload and (payload is None or payload.is_zero):
+        raise DesignParameterError(f"objective {objective} needs a payload")
+    if not parameters or not isinstance(parameters, Mapping):
+        raise DesignParameterError("a design needs at least one parameter with its bounds, "
+                                   "{name: (lower, upper)}")
+    for name, pair in parameters.items():
+        if not (isinstance(pair, tuple | list) and len(pair) == 2
+                and all(is_real(v) for v in pair)):
+            raise DesignParameterError(f"design parameter {name}: bounds must be two numbers "
+                                       f"(lower, upper), got {pair!r}")
+    if not all(isinstance(j, int | np.integer) and not isinstance(j, bool) for j in scheme):
+        raise DesignParameterError(f"scheme must hold 1-based joint numbers, got {list(scheme)}")
     if min_margin is not None and not (is_real(min_margin) and 0 < min_margin < 1):
         raise DesignParameterError(f"min_margin must be a number in (0, 1), got {min_margin!r}")
     if not (is_real(limit_margin) and 0 <= limit_margin < math.inf):
@@ -276,6 +298,10 @@ def design_setup(mechanism: str | Path, trajectories: Sequence[Trajectory],
                                    f"got {limit_margin!r}")
     if not trajectories or not all(isinstance(t, Trajectory) for t in trajectories):
         raise DesignParameterError("a design needs one or more Trajectory objects")
+    names = [t.name for t in trajectories]
+    if len(set(names)) != len(names):
+        raise DesignParameterError(f"two trajectories are named "
+                                   f"{next(n for n in names if names.count(n) > 1)!r}")
     return DesignSetup(mechanism, tuple((n, (float(lo), float(hi)))
                                         for n, (lo, hi) in parameters.items()),
                        tuple(trajectories), tuple(int(j) for j in scheme), objective,
@@ -323,7 +349,7 @@ def check_scheme_valid(problem: DesignProblem, parameters: FloatArray) -> None:
                  .min_singularity_margin for q, c, r in poses)
     if not margin > DEFAULT_RTOL:
         shown = " ".join(str(j) for j in problem.scheme.joints)
-        raise DesignParameterError(
+        raise SchemeNotValidError(
             f"scheme {shown} is not valid at the start design "
             f"({_shown(problem, parameters)}): its singularity margin {margin:.2e} is not above "
             f"the rank tolerance {DEFAULT_RTOL:g}")
@@ -342,14 +368,14 @@ def reevaluate(problem: DesignProblem, parameters: FloatArray) -> float:
                                  solvers=("ipopt",), candidates=[problem.scheme],
                                  criteria=(setup.objective,), payload=payload,
                                  difference=setup.difference)
-    except IKFailedError:
+    except DualArmOptError:  # the tracker fails there, or the selection refuses the paths
         return math.nan
     return float(sum(r.selections["ipopt"].criteria.values[0, 0]  # type: ignore[union-attr]
                      for r in results.values()))
 
 
 def _best(outcomes: Sequence[PointOutcome]) -> PointOutcome | None:
-    feasible = [o for o in outcomes if o.feasible]
+    feasible = [o for o in outcomes if o.feasible and math.isfinite(o.objective)]
     return min(feasible, key=lambda o: o.objective) if feasible else None
 
 

@@ -30,6 +30,8 @@ class GridResult:
     ----------
     names
         The gridded parameters, in order.
+    all_names
+        Every design parameter, in the order of ``points``' columns.
     axes
         Each gridded parameter's values, in its unit.
     points
@@ -43,11 +45,17 @@ class GridResult:
     """
 
     names: tuple[str, ...]
+    all_names: tuple[str, ...]
     axes: tuple[FloatArray, ...]
     points: FloatArray
     objective: FloatArray
     status: tuple[str, ...]
     time_s: float
+
+    def values(self, index: int) -> dict[str, float]:
+        """The gridded parameters of point ``index`` by name."""
+        row = self.points[index]
+        return {n: float(row[self.all_names.index(n)]) for n in self.names}
 
     @property
     def best(self) -> int:
@@ -98,5 +106,5 @@ def design_grid(problem: DesignProblem, per_axis: int, names: Sequence[str] | No
     outcomes = solve_points(problem, list(points), fixed=True, client=client,
                             progress=progress)
     objective = np.array([o.objective for o in outcomes])
-    return GridResult(chosen, axes, points, objective, tuple(o.status for o in outcomes),
-                      time.perf_counter() - begin)
+    return GridResult(chosen, problem.parametric.names, axes, points, objective,
+                      tuple(o.status for o in outcomes), time.perf_counter() - begin)

@@ -39,7 +39,7 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES, PathTerms
-from dualarm_opt.design.parametric import ParametricMechanism
+from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
 from dualarm_opt.exceptions import InvalidInputError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.statics import Payload, scheme_statics
@@ -121,11 +121,6 @@ class Solution:
     status: str
     iterations: int
     time_s: float
-
-    @property
-    def converged(self) -> bool:
-        """Whether IPOPT reports a solution (optimal or acceptable)."""
-        return self.status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
 @dataclass(frozen=True)
@@ -213,7 +208,7 @@ class DesignProblem:
             lbg.append(np.zeros(part.constraints.numel()))
             ubg.append(np.full(part.constraints.numel(), np.inf))
             if setup.min_margin is not None:
-                g.append(ca.vec(self._margin_function().map(trajectory.n_points)(q, p, c, r)))
+                g.append(ca.vec(self._margin_function.map(trajectory.n_points)(q, p, c, r)))
                 lbg.append(np.full(trajectory.n_points, -np.inf))
                 ubg.append(np.full(trajectory.n_points, 1 / setup.min_margin**2))
             for expr in self._moving_limits(q, p):
@@ -278,6 +273,7 @@ class DesignProblem:
         wrench = ca.SX.sym("w", 6)
         return ca.Function("loads", [q, p, c, r_rows, wrench], [-g_si.T @ wrench])
 
+    @functools.cached_property
     def _margin_function(self) -> ca.Function:
         """The margin bound ``||K_P^-1||_F^2 ||K||_F^2`` at one point (built when needed)."""
         m, (q, p, c, r_rows, _, k_matrix, placements) = self.reference, self._point
@@ -308,7 +304,7 @@ class DesignProblem:
         return longest
 
     def _wrenches(self, trajectory: Trajectory) -> FloatArray:
-        """The payload's wrench (6, n_points) about the world origin along ``trajectory``."""
+        """The payload's wrench (6, n_points) along ``trajectory``, moment about the centre."""
         wrench = self.setup.payload.wrenches(trajectory.centres_mm, trajectory.rotations)
         wrench[:, :3] -= np.cross(trajectory.centres_mm / MM_PER_M, wrench[:, 3:])
         return np.asarray(wrench.T)
@@ -380,6 +376,11 @@ class DesignProblem:
         fixed = ~self.parametric.moving_limits
         low = np.where(fixed, low + margin, low)
         high = np.where(fixed, high - margin, high)
+        narrow = np.flatnonzero(low > high)
+        if narrow.size:
+            raise DesignParameterError(
+                f"limit_margin {margin:g} leaves no room for joint {narrow[0] + 1} (limits "
+                f"{low[narrow[0]] - margin:g} to {high[narrow[0]] + margin:g})")
         q_low = [np.tile(low, points) for _, points in sizes]
         q_high = [np.tile(high, points) for _, points in sizes]
         self._lbx = np.concatenate([self.parametric.lower, *q_low, np.full(n_aux, -np.inf)])
@@ -401,7 +402,9 @@ class DesignProblem:
         if fixed:
             lbx[:n_p] = ubx[:n_p] = design[:n_p]
         design = np.clip(design, lbx[: design.size], ubx[: design.size])
-        start_value = float(self._value(design))
+        start_value = abs(float(self._value(design)))
+        if not np.isfinite(start_value):
+            raise InvalidInputError("the design's criterion is not finite at the start")
         auxiliary = np.asarray(self._auxiliary_start(design), dtype=float).ravel()
         x0 = np.concatenate([design, auxiliary])
         begin = time.perf_counter()
@@ -447,17 +450,20 @@ class DesignProblem:
         for trajectory, q in zip(self.setup.trajectories, solution.paths, strict=True):
             tips_p, tips_r = m.tool_targets(trajectory.centres_mm, trajectory.rotations)
             reached_p, reached_r = _tips(m, q)
-            gap = max(gap, float(np.linalg.norm(reached_p - tips_p, axis=-1).max()))
-            angle = max(angle, float(rotation_angles(reached_r.reshape(-1, 3, 3),
-                                                     tips_r.reshape(-1, 3, 3)).max()))
-            excess = max(excess, float(np.max(m.lower_limits_rad + shrink - q)),
-                         float(np.max(q - m.upper_limits_rad + shrink)), 0.0)
+            # np.maximum and np.minimum carry a NaN through, so a NaN is never feasible
+            gap = float(np.maximum(gap, np.linalg.norm(reached_p - tips_p, axis=-1).max()))
+            angle = float(np.maximum(angle, rotation_angles(reached_r.reshape(-1, 3, 3),
+                                                            tips_r.reshape(-1, 3, 3)).max()))
+            excess = float(np.maximum(excess, np.max(np.concatenate(
+                [m.lower_limits_rad + shrink - q, q - m.upper_limits_rad + shrink], axis=1))))
             statics = scheme_statics(m, [self.scheme], q, trajectory.centres_mm,
                                      trajectory.rotations, Payload())[0]
-            margin = min(margin, statics.min_singularity_margin)
+            margin = float(np.minimum(margin, statics.min_singularity_margin))
         bound = self.setup.min_margin
-        feasible = (gap <= DESIGN_CLOSURE_MM and angle <= DESIGN_CLOSURE_RAD
-                    and excess <= BOUND_TOL and (bound is None or margin >= bound - BOUND_TOL))
+        finite = all(np.isfinite(v) for v in (gap, angle, excess, margin))
+        feasible = finite and (gap <= DESIGN_CLOSURE_MM and angle <= DESIGN_CLOSURE_RAD
+                               and excess <= BOUND_TOL
+                               and (bound is None or margin >= bound - BOUND_TOL))
         return Check(gap, angle, excess, float(margin), feasible)
 
 

@@ -89,7 +89,7 @@ def design_spec(data: Mapping[str, Any], folder: Path) -> DesignSpec:
     _keys(data, REQUIRED_KEYS, OPTIONAL_KEYS, "")
     mechanism = _mechanism(data["mechanism"], folder)
     objective = data["objective"]
-    if objective not in DESIGN_OBJECTIVES:
+    if not isinstance(objective, str) or objective not in DESIGN_OBJECTIVES:
         raise DesignSpecError(f"objective {objective!r} is unknown; objectives: "
                               f"{', '.join(DESIGN_OBJECTIVES)}")
     bounds, start = _parameters(data["parameters"], mechanism)

@@ -46,8 +46,6 @@ class PointOutcome:
     ----------
     start
         The start's parameters, in the setup's order.
-    start_objective
-        The criterion of the tracked paths at the start (NaN when unreachable).
     solution
         The NLP's solution, or None when the start is unreachable.
     check
@@ -59,7 +57,6 @@ class PointOutcome:
     """
 
     start: FloatArray
-    start_objective: float
     solution: Solution | None
     check: Check | None
     status: str
@@ -93,11 +90,11 @@ def solve_point(problem: DesignProblem, start: FloatArray, *, fixed: bool) -> Po
     try:
         paths = tracked_paths(problem, start)
     except IKFailedError as exc:
-        return PointOutcome(start, math.nan, None, None, f"{UNREACHABLE}: {exc}",
+        return PointOutcome(start, None, None, f"{UNREACHABLE}: {exc}",
                             time.perf_counter() - begin)
     solution = problem.solve(start, paths, fixed=fixed)
-    return PointOutcome(start, problem.objective_value(start, paths), solution,
-                        problem.check(solution), solution.status, time.perf_counter() - begin)
+    return PointOutcome(start, solution, problem.check(solution), solution.status,
+                        time.perf_counter() - begin)
 
 
 _PROBLEMS: dict[str, DesignProblem] = {}

@@ -28,7 +28,7 @@ def design_json(result: DesignResult, grid: GridResult | None = None,
     """
     out: dict[str, Any] = {
         "parameters": result.parameters,
-        "objective": result.objective,
+        "objective": _number(result.objective),
         "objective_name": result.objective_name,
         "unit": result.unit,
         "objective_default": _number(result.objective_default),
@@ -36,9 +36,9 @@ def design_json(result: DesignResult, grid: GridResult | None = None,
         "status": result.status,
         "iterations": result.iterations,
         "time_s": result.time_s,
-        "closure_mm": result.check.closure_mm,
-        "closure_rad": result.check.closure_rad,
-        "min_margin": result.check.min_margin,
+        "closure_mm": _number(result.check.closure_mm),
+        "closure_rad": _number(result.check.closure_rad),
+        "min_margin": _number(result.check.min_margin),
         "starts": [{"start": s.start, "parameters": s.parameters,
                     "objective": _number(s.objective), "status": s.status,
                     "feasible": s.feasible, "closure_mm": _number(s.closure_mm),
@@ -47,18 +47,23 @@ def design_json(result: DesignResult, grid: GridResult | None = None,
     }
     if candidates:
         out["candidates"] = [
-            {"scheme": list(c.scheme), "objective": c.result.objective if c.result else None,
+            {"scheme": list(c.scheme),
+             "objective": _number(c.result.objective) if c.result else None,
              "parameters": c.result.parameters if c.result else None,
              "reevaluated": _number(c.result.reevaluated) if c.result else None,
              "status": c.result.status if c.result else c.error} for c in candidates]
     if grid is not None:
-        best = grid.best
-        out["grid"] = {"parameters": dict(zip(grid.names, grid.points[best, :len(grid.names)]
-                                              .tolist(), strict=True)),
-                       "best_objective": float(grid.objective[best]), "points": len(grid.status),
-                       "feasible": int(np.isfinite(grid.objective).sum()),
-                       "time_s": grid.time_s}
+        best = _grid_best(grid)
+        out["grid"] = {"parameters": None if best is None else grid.values(best),
+                       "best_objective": None if best is None else float(grid.objective[best]),
+                       "points": len(grid.status),
+                       "feasible": int(np.isfinite(grid.objective).sum()), "time_s": grid.time_s}
     return out
+
+
+def _grid_best(grid: GridResult) -> int | None:
+    """The best feasible grid point, or None when no point is feasible."""
+    return grid.best if np.any(np.isfinite(grid.objective)) else None
 
 
 def path_rows(mechanism: Mechanism, trajectories: Sequence[Trajectory],
@@ -99,9 +104,11 @@ def grid_figure(grid: GridResult, result: DesignResult, default: dict[str, float
     if x_name in default and y_name in default:
         axes.plot(default[x_name], default[y_name], "wo", markeredgecolor="k",
                   label="mechanism's own design")
-    best = grid.best
-    axes.plot(grid.points[best, 0], grid.points[best, 1], "ks", fillstyle="none",
-              markersize=10, label="best grid point")
+    best = _grid_best(grid)
+    if best is not None:
+        shown = grid.values(best)
+        axes.plot(shown[x_name], shown[y_name], "ks", fillstyle="none", markersize=10,
+                  label="best grid point")
     axes.set(xlabel=x_name, ylabel=y_name, title=f"{len(grid.status)} fixed-design NLPs")
     axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, fontsize="small")
     return figure
@@ -118,7 +125,7 @@ def design_text(result: DesignResult, grid: GridResult | None = None) -> list[st
              f"{result.objective_default:.6g}",
              f"closure {result.check.closure_mm:.1e} mm, margin {result.check.min_margin:.3g}"]
     if grid is not None:
-        best = grid.best
-        lines.append(f"grid: best {grid.objective[best]:.6g} of {len(grid.status)} points in "
-                     f"{grid.time_s:.1f} s")
+        best = _grid_best(grid)
+        shown = "no feasible point" if best is None else f"best {grid.objective[best]:.6g}"
+        lines.append(f"grid: {shown} of {len(grid.status)} points in {grid.time_s:.1f} s")
     return lines
