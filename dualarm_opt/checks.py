@@ -40,6 +40,16 @@ def positive_int(name: str, value: object, minimum: int = 1,
     return int(value)
 
 
+def key_problem(table: Collection[str], required: Sequence[str],
+                optional: Sequence[str]) -> str | None:
+    """What is wrong with a spec table's keys (an unknown or a missing key), or None."""
+    unknown = sorted(set(table) - set(required) - set(optional))
+    if unknown:
+        return f"unknown key {unknown[0]!r}; keys: {', '.join((*required, *optional))}"
+    missing = [k for k in required if k not in table]
+    return f"key {missing[0]!r} is missing" if missing else None
+
+
 def usable_cores() -> int:
     """The CPU cores this process may run on (its affinity), at least 1."""
     try:

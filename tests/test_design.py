@@ -15,8 +15,8 @@ import casadi as ca
 import numpy as np
 import pytest
 from reference_model import DualArmRobot
+from test_bad_input import cli
 
-from dualarm_opt.cli import main
 from dualarm_opt.design import (
     DesignInfeasibleError,
     DesignParameterError,
@@ -145,7 +145,7 @@ def test_unreachable_design_is_infeasible(capsys, tmp_path) -> None:
     assert all(s.status.startswith("unreachable") for s in info.value.starts)
     spec = tmp_path / "far.toml"
     spec.write_text(_spec(l3=(2000.0, 2010.0), starts=2))
-    code, _out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+    code, _out, err = cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
                                    "--workers", "1"])
     assert code == 1 and len(err.strip().splitlines()) == 1 and "infeasible" in err
     assert not (tmp_path / "o").exists()
@@ -180,15 +180,6 @@ def _spec(l2=(100.0, 400.0), l3=(150.0, 500.0), starts=1, objective="q_paper",
             f"[parameters.l3_mm]\nlower = {l3[0]}\nupper = {l3[1]}\n")
 
 
-def _cli(capsys, argv):
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 @pytest.mark.parametrize(("text", "message"), [
     (_spec().replace("l3_mm]", "l9_mm]"), "no parameter 'l9_mm'"),
     (_spec(l2=(300.0, 200.0)), "must be below upper"),
@@ -200,7 +191,7 @@ def _cli(capsys, argv):
 def test_bad_spec_is_one_line_exit_2(capsys, tmp_path, text, message) -> None:
     spec = tmp_path / "bad.toml"
     spec.write_text(text)
-    code, _out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+    code, _out, err = cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
                                    "--workers", "1"])
     assert code == 2, err
     assert len(err.strip().splitlines()) == 1 and message in err
@@ -212,7 +203,7 @@ def test_cli_writes_a_complete_folder(capsys, tmp_path) -> None:
     spec.write_text(_spec(starts=1).replace('["z0"]', '["short.csv"]'))
     rows = "\n".join(f"{x},{y},{z}" for x, y, z in SHORT.centres_mm)
     (tmp_path / "short.csv").write_text("x,y,z\n" + rows + "\n")
-    code, _out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+    code, _out, err = cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
                                    "--workers", "1", "--grid", "2"])
     assert code == 0, err
     data = json.loads((tmp_path / "o" / "design.json").read_text())
@@ -253,7 +244,7 @@ def test_candidates_are_optimised_and_ranked(capsys, tmp_path, monkeypatch) -> N
     spec.write_text(text.replace(f"scheme = {list(SCHEME)}", 'scheme = "candidates"'))
     rows = "\n".join(f"{x},{y},{z}" for x, y, z in SHORT.centres_mm)
     (tmp_path / "short.csv").write_text("x,y,z\n" + rows + "\n")
-    code, _out, err = _cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
+    code, _out, err = cli(capsys, ["design", str(spec), "--out", str(tmp_path / "o"),
                                     "--workers", "1"])
     assert code == 0, err
     data = json.loads((tmp_path / "o" / "design.json").read_text())

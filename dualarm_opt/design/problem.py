@@ -499,6 +499,7 @@ _IPOPT_OPTIONS: dict[str, Any] = {
         "tol": 1e-10,
         "acceptable_tol": 1e-8,
         "constr_viol_tol": 1e-12,
+        "acceptable_constr_viol_tol": 1e-12,  # an "acceptable" stop must still close the chain
         "bound_relax_factor": 0.0,  # the joint limits hold exactly
         "hessian_approximation": "exact",
         "fixed_variable_treatment": "make_parameter",

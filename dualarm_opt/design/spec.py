@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from dualarm_opt.checks import is_real
+from dualarm_opt.checks import is_real, key_problem
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES
 from dualarm_opt.design.parametric import DesignParameterError
 from dualarm_opt.exceptions import DualArmOptError
@@ -47,7 +47,6 @@ else:  # pragma: no cover - Python 3.10
 REQUIRED_KEYS = ("mechanism", "trajectories", "scheme", "objective", "parameters")
 OPTIONAL_KEYS = ("starts", "seed", "payload_kg", "constraints")
 CONSTRAINT_KEYS = ("min_margin", "limit_margin")
-PARAMETER_KEYS = ("lower", "upper", "start")
 
 
 class DesignSpecError(DesignParameterError):
@@ -94,7 +93,7 @@ def design_spec(data: Mapping[str, Any], folder: Path) -> DesignSpec:
                               f"{', '.join(DESIGN_OBJECTIVES)}")
     bounds, start = _parameters(data["parameters"], mechanism)
     constraints = data.get("constraints", {})
-    _keys(constraints, (), CONSTRAINT_KEYS, "constraints.")
+    _keys(constraints, (), CONSTRAINT_KEYS, "constraints")
     payload = None
     if "payload_kg" in data:
         if not (is_real(data["payload_kg"]) and data["payload_kg"] > 0):
@@ -114,14 +113,10 @@ def design_spec(data: Mapping[str, Any], folder: Path) -> DesignSpec:
 
 def _keys(table: Any, required: tuple[str, ...], optional: tuple[str, ...], prefix: str) -> None:
     if not isinstance(table, Mapping):
-        raise DesignSpecError(f"{prefix.rstrip('.') or 'the spec'} must be a table")
-    unknown = sorted(set(table) - set(required) - set(optional))
-    if unknown:
-        raise DesignSpecError(f"unknown key {prefix}{unknown[0]!r}; keys: "
-                              f"{', '.join((*required, *optional))}")
-    missing = [k for k in required if k not in table]
-    if missing:
-        raise DesignSpecError(f"key {prefix}{missing[0]!r} is missing")
+        raise DesignSpecError(f"{prefix or 'the spec'} must be a table")
+    problem = key_problem(table, required, optional)
+    if problem is not None:
+        raise DesignSpecError(f"{prefix}: {problem}" if prefix else problem)
 
 
 def _mechanism(value: Any, folder: Path) -> str | Path:
@@ -147,7 +142,7 @@ def _parameters(table: Any, mechanism: str | Path) -> tuple[dict[str, tuple[floa
         if name not in known:
             raise DesignSpecError(f"parameters.{name}: the mechanism has no parameter {name!r}; "
                                   f"its parameters: {', '.join(known)}")
-        _keys(entry, ("lower", "upper"), ("start",), f"parameters.{name}.")
+        _keys(entry, ("lower", "upper"), ("start",), f"parameters.{name}")
         lower = _number(entry["lower"], f"parameters.{name}.lower")
         upper = _number(entry["upper"], f"parameters.{name}.upper")
         if not lower < upper:  # type: ignore[operator]

@@ -50,7 +50,7 @@ from typing import Any
 
 import numpy as np
 
-from dualarm_opt.checks import is_real, positive_float, seed_tuple
+from dualarm_opt.checks import is_real, key_problem, positive_float, seed_tuple
 from dualarm_opt.exceptions import DualArmOptError
 from dualarm_opt.files import read_text
 from dualarm_opt.home import at_found_home
@@ -120,13 +120,9 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
 def sweep_spec(data: Mapping[str, Any], folder: Path, source: str = "") -> SweepSpec:
     """A :class:`SweepSpec` from parsed TOML ``data``; relative paths are taken in ``folder``."""
     where = source or "sweep spec"
-    unknown = sorted(set(data) - set(REQUIRED_KEYS) - set(OPTIONAL_KEYS))
-    if unknown:
-        raise SweepSpecError(f"{where}: unknown key {unknown[0]!r}; keys: "
-                             f"{', '.join((*REQUIRED_KEYS, *OPTIONAL_KEYS))}")
-    missing = [k for k in REQUIRED_KEYS if k not in data]
-    if missing:
-        raise SweepSpecError(f"{where}: key {missing[0]!r} is missing")
+    problem = key_problem(data, REQUIRED_KEYS, OPTIONAL_KEYS)
+    if problem is not None:
+        raise SweepSpecError(f"{where}: {problem}")
     mechanism = _mechanism(data["mechanism"], folder, where)
     parameters = check_parameters(mechanism, _table(data.get("parameters", {}), "parameters",
                                                     where))
