@@ -18,7 +18,7 @@ import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from types import FrameType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from tqdm import tqdm
 
@@ -38,7 +38,7 @@ from dualarm_opt.configurations import (
     schemes_configuration,
     statics_configuration,
 )
-from dualarm_opt.exceptions import DualArmOptError, IKFailedError
+from dualarm_opt.exceptions import DesignInfeasibleError, DualArmOptError, IKFailedError
 from dualarm_opt.home import at_found_home, find_home, home_platform_pose
 from dualarm_opt.mechanism import Mechanism, get_mechanism
 from dualarm_opt.mechanism.builtins import BUILTINS, PublishedCounts
@@ -69,6 +69,11 @@ from dualarm_opt.selection import (
 )
 from dualarm_opt.solvers import is_stochastic, make_limb_solvers, make_solver, solve_trajectory
 from dualarm_opt.solvers.solve_rate import limb_index, measure_solve_rate
+
+if TYPE_CHECKING:  # the design modules are imported by the design command only
+    from dualarm_opt.design import CandidateDesign, DesignResult
+    from dualarm_opt.design.grid import GridResult
+    from dualarm_opt.design.spec import DesignSpec
 
 #: Exit codes besides 0 (success), 1 (failed computation) and 2 (bad input).
 EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_BROKEN_PIPE = 130, 143, 141
@@ -286,22 +291,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
-    from dualarm_opt.design import (
-        DesignInfeasibleError,
-        DesignProblem,
-        design,
-        design_candidates,
-        design_setup,
-    )
-    from dualarm_opt.design.grid import design_grid
     from dualarm_opt.design.spec import DesignSpecError, load_design_spec
-    from dualarm_opt.report.design import (
-        design_json,
-        design_text,
-        grid_figure,
-        grid_rows,
-        path_rows,
-    )
+    from dualarm_opt.report.design import design_text, write_design
     from dualarm_opt.sweep.run import connect
 
     spec = load_design_spec(args.spec)
@@ -309,53 +300,54 @@ def _cmd_design(args: argparse.Namespace) -> int:
         raise DesignSpecError(f"--grid needs two design parameters; {args.spec} has one")
     files = ["design.json", "paths.csv", *(["grid.csv", "grid.png"] if args.grid else [])]
     folder = ResultFolder(args.out, files)
-    options: dict[str, Any] = {"starts": spec.starts, "seed": spec.seed, "start": spec.start,
-               "min_margin": spec.min_margin, "limit_margin": spec.limit_margin,
-               "payload": spec.payload}
     with connect(workers=args.workers) as client:
-        if spec.scheme is None:
-            with progress_bar(None, "candidates x starts", unit="start") as step:
-                ranked = design_candidates(spec.mechanism, spec.trajectories, spec.objective,
-                                           spec.parameters, client=client, progress=step,
-                                           **options)
-            if ranked[0].result is None:
-                print(f"{PROG}: error: no candidate scheme has a feasible design: "
-                      f"{ranked[0].error}", file=sys.stderr)
-                return 1
-            result, scheme = ranked[0].result, ranked[0].scheme
-        else:
-            ranked, scheme = (), spec.scheme
-            with progress_bar(spec.starts, "design starts", unit="start") as step:
-                try:
-                    result = design(spec.mechanism, spec.trajectories, spec.scheme,
-                                    spec.objective, spec.parameters, client=client,
-                                    progress=step, **options)
-                except DesignInfeasibleError as exc:
-                    print(f"{PROG}: error: {exc}", file=sys.stderr)
-                    return 1
-        grid = None
-        if args.grid is not None:
-            problem = DesignProblem(design_setup(
-                spec.mechanism, spec.trajectories, scheme, spec.objective, spec.parameters,
-                min_margin=spec.min_margin, limit_margin=spec.limit_margin,
-                payload=spec.payload))
-            names = problem.parametric.names
-            with progress_bar(args.grid ** 2, "grid") as step:
-                grid = design_grid(problem, args.grid, names[:2], others=result.parameters,
-                                   client=client, progress=step)
-    mechanism = build_mechanism(spec.mechanism, result.parameters)
+        result, ranked, scheme = _design_optimum(spec, client)
+        grid, defaults = (_design_grid(spec, scheme, result.parameters, args.grid, client)
+                          if args.grid is not None else (None, {}))
     with folder:
-        write_atomic(folder.path("design.json"),
-                     json.dumps(design_json(result, grid, ranked), indent=2, allow_nan=False))
-        write_atomic(folder.path("paths.csv"),
-                     csv_text(path_rows(mechanism, spec.trajectories, result.paths)))
-        if grid is not None:
-            write_atomic(folder.path("grid.csv"), csv_text(grid_rows(grid, names)))
-            defaults = dict(zip(names, problem.parametric.defaults.tolist(), strict=True))
-            grid_figure(grid, result, defaults).savefig(folder.path("grid.png"), dpi=100)
+        write_design(folder, build_mechanism(spec.mechanism, result.parameters), spec,
+                     result, grid, ranked, defaults)
     print("\n".join(design_text(result, grid)))
     print(f"results written to {folder.out}")
     return 0
+
+
+def _design_optimum(spec: DesignSpec, client: Any
+                    ) -> tuple[DesignResult, tuple[CandidateDesign, ...], tuple[int, ...]]:
+    """The design of the spec's scheme, or of every candidate (ranked; the best first)."""
+    from dualarm_opt.design import DesignInfeasibleError, design, design_candidates
+
+    options: dict[str, Any] = {"starts": spec.starts, "seed": spec.seed, "start": spec.start,
+                               "min_margin": spec.min_margin, "limit_margin": spec.limit_margin,
+                               "payload": spec.payload, "client": client}
+    if spec.scheme is not None:
+        with progress_bar(spec.starts, "design starts", unit="start") as step:
+            result = design(spec.mechanism, spec.trajectories, spec.scheme, spec.objective,
+                            spec.parameters, progress=step, **options)
+        return result, (), spec.scheme
+    with progress_bar(None, "candidates x starts", unit="start") as step:
+        ranked = design_candidates(spec.mechanism, spec.trajectories, spec.objective,
+                                   spec.parameters, progress=step, **options)
+    if ranked[0].result is None:
+        raise DesignInfeasibleError(f"no candidate scheme has a feasible design: "
+                                    f"{ranked[0].error}", ())
+    return ranked[0].result, ranked, ranked[0].scheme
+
+
+def _design_grid(spec: DesignSpec, scheme: tuple[int, ...], optimum: dict[str, float],
+                 per_axis: int, client: Any) -> tuple[GridResult, dict[str, float]]:
+    """The fixed-design grid of the first two parameters (the others at the optimum)."""
+    from dualarm_opt.design import DesignProblem, design_setup
+    from dualarm_opt.design.grid import design_grid
+
+    problem = DesignProblem(design_setup(
+        spec.mechanism, spec.trajectories, scheme, spec.objective, spec.parameters,
+        min_margin=spec.min_margin, limit_margin=spec.limit_margin, payload=spec.payload))
+    shape = problem.parametric
+    with progress_bar(per_axis ** 2, "grid") as step:
+        grid = design_grid(problem, per_axis, shape.names[:2], others=optimum, client=client,
+                           progress=step)
+    return grid, shape.values(shape.defaults)
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
@@ -403,7 +395,7 @@ def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
         with warnings.catch_warnings():
             warnings.showwarning = _show_warning
             return COMMANDS[args.command](args)
-    except IKFailedError as exc:
+    except (IKFailedError, DesignInfeasibleError) as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 1
     except DualArmOptError as exc:

@@ -8,6 +8,7 @@ the data that describes the problem.
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 
 class DualArmOptError(Exception):
@@ -58,6 +59,20 @@ class InputFileError(DualArmOptError, ValueError):
 
 class OutputPathError(DualArmOptError, ValueError):
     """An output file or folder cannot be written (checked before any work starts)."""
+
+
+class DesignInfeasibleError(DualArmOptError):
+    """No start of a design reached a solution that closes the chain within its bounds.
+
+    Attributes
+    ----------
+    starts
+        Every start's outcome (:class:`~dualarm_opt.design.StartOutcome`).
+    """
+
+    def __init__(self, message: str, starts: tuple[Any, ...]) -> None:
+        super().__init__(message)
+        self.starts = starts
 
 
 class IKFailedError(DualArmOptError):

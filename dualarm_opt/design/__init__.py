@@ -2,7 +2,6 @@
 
 from dualarm_opt.design.design import (
     CandidateDesign,
-    DesignInfeasibleError,
     DesignResult,
     StartOutcome,
     design,
@@ -12,6 +11,7 @@ from dualarm_opt.design.design import (
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES
 from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
 from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup, Solution
+from dualarm_opt.exceptions import DesignInfeasibleError
 
 __all__ = [
     "DESIGN_OBJECTIVES",

@@ -34,25 +34,16 @@ from dualarm_opt.design.objectives import DESIGN_OBJECTIVES
 from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
 from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup
 from dualarm_opt.design.tasks import PointOutcome, solve_point, solve_points, tracked_paths
-from dualarm_opt.exceptions import DualArmOptError, IKFailedError, UnknownNameError
+from dualarm_opt.exceptions import (
+    DesignInfeasibleError,
+    DualArmOptError,
+    IKFailedError,
+    UnknownNameError,
+)
 from dualarm_opt.physics.statics import Payload, scheme_statics
 from dualarm_opt.schemes.screws import DEFAULT_RTOL
 from dualarm_opt.selection import select_schemes
 from dualarm_opt.trajectory import Trajectory
-
-
-class DesignInfeasibleError(DualArmOptError):
-    """No start of a design reached a solution that closes the chain within its bounds.
-
-    Attributes
-    ----------
-    starts
-        Every start's outcome.
-    """
-
-    def __init__(self, message: str, starts: tuple[StartOutcome, ...]) -> None:
-        super().__init__(message)
-        self.starts = starts
 
 
 class SchemeNotValidError(DesignParameterError):

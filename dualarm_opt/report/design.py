@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -10,7 +11,9 @@ import numpy as np
 
 from dualarm_opt.design import CandidateDesign, DesignResult
 from dualarm_opt.design.grid import GridResult
+from dualarm_opt.design.spec import DesignSpec
 from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.outputs import ResultFolder, csv_text, write_atomic
 from dualarm_opt.trajectory import Trajectory
 
 
@@ -112,6 +115,19 @@ def grid_figure(grid: GridResult, result: DesignResult, default: dict[str, float
     axes.set(xlabel=x_name, ylabel=y_name, title=f"{len(grid.status)} fixed-design NLPs")
     axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, fontsize="small")
     return figure
+
+
+def write_design(folder: ResultFolder, mechanism: Mechanism, spec: DesignSpec,
+                 result: DesignResult, grid: GridResult | None,
+                 candidates: Sequence[CandidateDesign], defaults: dict[str, float]) -> None:
+    """Write design.json, paths.csv and, with a grid, grid.csv and grid.png into ``folder``."""
+    write_atomic(folder.path("design.json"),
+                 json.dumps(design_json(result, grid, candidates), indent=2, allow_nan=False))
+    write_atomic(folder.path("paths.csv"),
+                 csv_text(path_rows(mechanism, spec.trajectories, result.paths)))
+    if grid is not None:
+        write_atomic(folder.path("grid.csv"), csv_text(grid_rows(grid, grid.all_names)))
+        grid_figure(grid, result, defaults).savefig(folder.path("grid.png"), dpi=100)
 
 
 def design_text(result: DesignResult, grid: GridResult | None = None) -> list[str]:
