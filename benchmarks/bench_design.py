@@ -46,15 +46,16 @@ def main() -> None:
           f"{args.workers} workers, parameters {', '.join(bounds)}")
     with connect(workers=args.workers) as client:
         result = design("paper", trajectories, SCHEME, "q_paper", bounds, client=client)
+        shown = ", ".join(f"{n} = {v:.2f}" for n, v in result.parameters.items())
+        print(f"NLP : {result.objective:.6e} rad^2/s^4 at {shown} in {result.time_s:.1f} s "
+              f"({sum(s.feasible for s in result.starts)} of {len(result.starts)} starts "
+              "feasible)", flush=True)
         problem = DesignProblem(design_setup("paper", trajectories, SCHEME, "q_paper", bounds))
         grid = design_grid(problem, per_axis, client=client)
     best = grid.best
-    shown = ", ".join(f"{n} = {v:.2f}" for n, v in result.parameters.items())
     grid_shown = ", ".join(f"{n} = {v:.2f}" for n, v in
                            zip(problem.parametric.names, grid.points[best], strict=True))
     feasible = int(np.isfinite(grid.objective).sum())
-    print(f"NLP : {result.objective:.6e} rad^2/s^4 at {shown} in {result.time_s:.1f} s "
-          f"({sum(s.feasible for s in result.starts)} of {len(result.starts)} starts feasible)")
     print(f"grid: {grid.objective[best]:.6e} rad^2/s^4 at {grid_shown} in {grid.time_s:.1f} s "
           f"({feasible} of {len(grid.status)} points feasible)")
     print(f"own design (l2 = 200, l3 = 250 mm): {result.objective_default:.6e} with the NLP's "
