@@ -1,4 +1,4 @@
-"""Check a built site: no page over 1.5 MB and no asset loaded from the internet.
+"""Check a built site: no page over 1.5 MB, no asset from the internet, no long output.
 
 Usage: ``python docs/check_pages.py HTML_DIR``; prints each problem on one
 line and exits with 1 when there is one (the docs build of the README and CI
@@ -15,10 +15,15 @@ from pathlib import Path
 MAX_PAGE_BYTES = 1_500_000
 #: A script, stylesheet or image fetched from the internet when a page opens.
 REMOTE = re.compile(r"<(?:script|img|link)\b[^>]*\b(?:src|href)=[\"']https?://", re.IGNORECASE)
+#: Most lines an executed example's output may show: a reader still sees where it ends.
+MAX_OUTPUT_LINES = 45
+#: The text of an executed cell's output block.
+OUTPUT = re.compile(r'<div class="cell_output[^"]*">(?:\s*<div[^>]*>)*\s*<pre>(.*?)</pre>',
+                    re.DOTALL)
 
 
 def problems(site: Path) -> list[str]:
-    """Every page over :data:`MAX_PAGE_BYTES` and every remote asset, one line each."""
+    """Every page over :data:`MAX_PAGE_BYTES`, remote asset and long output, one line each."""
     found = []
     for page in sorted(site.rglob("*.html")):
         size = page.stat().st_size
@@ -28,7 +33,15 @@ def problems(site: Path) -> list[str]:
         match = REMOTE.search(page.read_text(errors="replace"))
         if match:
             found.append(f"{page.relative_to(site)}: loads {match.group(0)}...")
+        found += [f"{page.relative_to(site)}: an output of {n} lines, more than "
+                  f"{MAX_OUTPUT_LINES}" for n in output_lengths(page.read_text(errors="replace"))
+                  if n > MAX_OUTPUT_LINES]
     return found
+
+
+def output_lengths(html: str) -> list[int]:
+    """The number of lines of every executed cell's output on a page."""
+    return [block.strip("\n").count("\n") + 1 for block in OUTPUT.findall(html)]
 
 
 def main(argv: list[str]) -> int:

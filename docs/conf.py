@@ -25,7 +25,8 @@ extensions = [
 ]
 html_theme = "furo"
 html_title = f"dualarm_opt {release}"
-html_static_path: list[str] = []
+html_static_path = ["_static"]
+html_css_files = ["code.css"]
 exclude_patterns = ["_build", "jupyter_execute", "**.ipynb_checkpoints"]
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}

@@ -267,6 +267,12 @@ def _output_arguments(parser: argparse.ArgumentParser, metavar: str, out_help: s
     parser.add_argument("--force", action="store_true", help="overwrite an existing --out file")
 
 
+def _top_argument(parser: argparse.ArgumentParser | argparse._MutuallyExclusiveGroup,
+                  text: str) -> None:
+    """``--top N``: a shorter table (the text says which rows it keeps)."""
+    parser.add_argument("--top", type=_int_in(1), metavar="N", help=text)
+
+
 def _command(sub: Any, name: str, summary: str, example: str) -> _Parser:
     parser: _Parser = sub.add_parser(name, help=summary, summary=summary,
                                      epilog=f"example:\n  {example}")
@@ -292,8 +298,10 @@ def _add_schemes(sub: Any) -> None:
                               "limb, or one per limb summing to the mobility (4,3) (default: "
                               "the mechanism's, 4 for the paper)")
     schemes.add_argument("--per-arm", type=_split, help=argparse.SUPPRESS)  # deprecated alias
-    schemes.add_argument("--all", action="store_true",
-                         help=f"list every balanced scheme (default: the first {LISTED_SCHEMES})")
+    listed = schemes.add_mutually_exclusive_group()
+    listed.add_argument("--all", action="store_true",
+                        help=f"list every balanced scheme (default: the first {LISTED_SCHEMES})")
+    _top_argument(listed, f"list the first N balanced schemes (default {LISTED_SCHEMES})")
     schemes.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -363,6 +371,9 @@ def _add_select(sub: Any) -> None:
     select.add_argument("--weights", metavar="NAME=W,...",
                         help="recommend by the weighted sum of the criteria normalised to [0, 1] "
                              "instead of their lexicographic order")
+    _top_argument(select, "list only the N best candidates, best first: by Q under the first "
+                          "solver, and with --criteria by the recommendation's rule (default: "
+                          "every candidate; --json always gives every one)")
     select.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -379,6 +390,8 @@ def _add_statics(sub: Any) -> None:
              "(default: home if it closes the loop, else the solved start of the mechanism's "
              "trajectory)")
     _payload_arguments(statics, required=True)
+    _top_argument(statics, "list only the N schemes with the smallest peak load (default: "
+                           "every candidate; --json always gives every one)")
     statics.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -425,6 +438,18 @@ def _add_design(sub: Any) -> None:
                              "two parameters (the others at the optimum)")
 
 
+def _add_examples(sub: Any) -> None:
+    """The ``examples`` command and its arguments."""
+    examples = _command(sub, "examples", "Copy the shipped example files (the built-in "
+                        "mechanisms' TOML files and URDFs, a sweep spec, a design spec) into a "
+                        "folder.", "dualarm-opt examples examples")
+    examples.add_argument("out", metavar="DIR",
+                          help="the folder to copy them into (created if needed; other files "
+                               "in it are left alone)")
+    examples.add_argument("--force", action="store_true",
+                          help="replace example files already in DIR")
+
+
 def _add_paper(sub: Any) -> None:
     """The ``paper`` command and its arguments."""
     paper = _command(sub, "paper", "Reproduce the paper's whole study: tables, figures and a "
@@ -455,5 +480,6 @@ def build_parser() -> argparse.ArgumentParser:
     _add_home(sub)
     _add_sweep(sub)
     _add_design(sub)
+    _add_examples(sub)
     _add_paper(sub)
     return parser

@@ -17,6 +17,7 @@ import threading
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
+from pathlib import Path
 from types import FrameType
 from typing import TYPE_CHECKING, Any
 
@@ -121,7 +122,7 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
     else:
         print(enumeration_summary(result, published=_published(args, mechanism),
                                   rank=passive_count(mechanism),
-                                  limit=None if args.all else LISTED_SCHEMES))
+                                  limit=None if args.all else args.top or LISTED_SCHEMES))
     return 0
 
 
@@ -228,7 +229,7 @@ def _cmd_select(args: argparse.Namespace) -> int:
                                progress=step, criteria=criteria, payload=payload,
                                weights=weights, motors=motors_of(args))
     print(json.dumps(selection_json(result, mechanism), indent=2) if args.json
-          else selection_text(result))
+          else selection_text(result, args.top))
     return 0
 
 
@@ -242,7 +243,8 @@ def _cmd_statics(args: argparse.Namespace) -> int:
     schemes = default_candidates(mechanism)
     statics = scheme_statics(mechanism, schemes, q[None], centre[None], rotation[None], payload)
     print(json.dumps(statics_report_json(mechanism, where, q, centre, payload, statics), indent=2)
-          if args.json else statics_text(mechanism, where, centre, payload, schemes, statics))
+          if args.json else statics_text(mechanism, where, centre, payload, schemes, statics,
+                                         args.top))
     return 0
 
 
@@ -350,6 +352,17 @@ def _design_grid(spec: DesignSpec, scheme: tuple[int, ...], optimum: dict[str, f
     return grid, shape.values(shape.defaults)
 
 
+def _cmd_examples(args: argparse.Namespace) -> int:
+    from dualarm_opt.examples import EXAMPLE_FILES, copy_examples
+
+    paths = copy_examples(args.out, force=args.force)
+    width = max(len(p.name) for p in paths)
+    print(f"copied {len(paths)} example files into {args.out}:")
+    print("\n".join(f"  {p.name:<{width}}  {EXAMPLE_FILES[p.name]}" for p in paths))
+    print(f"try: dualarm-opt schemes --mechanism {Path(args.out) / 'dual_panda.toml'} --top 5")
+    return 0
+
+
 def _cmd_paper(args: argparse.Namespace) -> int:
     # The study draws figures: matplotlib is imported only for this command.
     from dualarm_opt.paper.report import paper_text
@@ -372,7 +385,7 @@ COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
     "schemes": _cmd_schemes, "ik": _cmd_ik, "dynamics": _cmd_dynamics,
     "solve-rate": _cmd_solve_rate,
     "select": _cmd_select, "statics": _cmd_statics, "home": _cmd_home, "sweep": _cmd_sweep,
-    "design": _cmd_design, "paper": _cmd_paper,
+    "design": _cmd_design, "examples": _cmd_examples, "paper": _cmd_paper,
 }
 
 

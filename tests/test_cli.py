@@ -360,6 +360,38 @@ def test_schemes_lists_the_first_rows_and_all_with_all(capsys) -> None:
     assert "more balanced" not in out and "\n 58  " in out
 
 
+def _table_joints(out: str) -> list[list[int]]:
+    """The joints of every row of the text tables (rows start with their 1-based number)."""
+    rows = [line.split() for line in out.splitlines() if re.match(r"^ *\d+  +\d", line)]
+    return [[int(j) for j in row[1:9]] for row in rows if len(row) > 9 and row[9].startswith("S")]
+
+
+def test_top_keeps_the_best_rows(capsys) -> None:
+    _, out, _ = run(capsys, "statics", "--payload-kg", "50", "--json")
+    schemes = json.loads(out)["schemes"]
+    peak = {tuple(s["joints"]): max(abs(t) for t in s["torques"]) for s in schemes}
+    code, out, _ = run(capsys, "statics", "--payload-kg", "50", "--top", "4")
+    shown = _table_joints(out)
+    assert code == 0 and len(shown) == 4 and "... and 22 more schemes" in out
+    assert [peak[tuple(j)] for j in shown] == sorted(peak.values())[:4]
+    loads = [line for line in out.splitlines() if re.match(r"^  [1-4]  +-?\d+\.\d\d ", line)]
+    assert len(loads) == 4
+
+    criteria = ("--criteria", "peak_torque,q_paper", "--payload-kg", "50")
+    _, out, _ = run(capsys, "select", "--solvers", "ipopt", *criteria, "--json")
+    data = json.loads(out)
+    rank = {tuple(s["joints"]): s["solvers"]["ipopt"]["rank"] for s in data["candidates"]}
+    code, out, _ = run(capsys, "select", "--solvers", "ipopt", *criteria, "--top", "3")
+    q_table, criteria_table = _table_joints(out)[:3], _table_joints(out)[3:]
+    assert code == 0 and out.count("... and 23 more candidates") == 2
+    assert [rank[tuple(j)] for j in q_table] == sorted(rank.values())[:3]
+    recommended = data["criteria"]["ipopt"]["recommended"]["joints"]
+    assert criteria_table[0] == recommended and len(criteria_table) == 3
+
+    code, out, _ = run(capsys, "schemes", "--top", "5")
+    assert code == 0 and len(_table_joints(out)) == 5 and "... and 53 more balanced" in out
+
+
 def test_select_with_one_solver_says_only_what_applies(capsys) -> None:
     code, out, _ = run(capsys, "select", "--solvers", "ipopt")
     assert code == 0
@@ -472,3 +504,30 @@ def test_select_with_a_duration_ranks_on_the_retimed_path(capsys) -> None:
     selection = result.selections["ipopt"]
     assert timed == [selection.score_of(s).value for s in result.candidates]
     assert timed != q_values([])  # the constant speed gives other values
+
+
+def test_examples_copies_working_files_and_keeps_the_users(capsys, tmp_path) -> None:
+    from dualarm_opt.design.spec import load_design_spec
+    from dualarm_opt.examples import EXAMPLE_FILES
+    from dualarm_opt.mechanism import get_mechanism, load_mechanism
+    from dualarm_opt.sweep import load_sweep_spec
+
+    out = tmp_path / "new" / "examples"
+    code, printed, _ = run(capsys, "examples", str(out))
+    assert code == 0 and sorted(p.name for p in out.iterdir()) == sorted(EXAMPLE_FILES)
+    assert printed.count("\n") == len(EXAMPLE_FILES) + 2
+    copied = load_mechanism(out / "dual_panda.toml")  # its URDF found beside it
+    q = copied.configuration("home")
+    np.testing.assert_allclose(copied.platform_poses(q[None])[0],
+                               get_mechanism("dual-panda").platform_poses(q[None])[0], atol=1e-9)
+    assert load_sweep_spec(out / "sweep_paper.toml").n_tasks == 9
+    assert load_design_spec(out / "design_paper.toml").scheme == (1, 2, 3, 4, 9, 11, 13, 14)
+
+    (out / "my_robot.toml").write_text("mine")
+    (out / "paper.toml").write_text("edited")
+    code, _, err = run(capsys, "examples", str(out))
+    assert code == 2 and "already holds paper.toml" in err and len(err.splitlines()) == 1
+    assert (out / "paper.toml").read_text() == "edited"
+    code, _, _ = run(capsys, "examples", str(out), "--force")
+    assert code == 0 and (out / "my_robot.toml").read_text() == "mine"
+    assert "name = \"paper\"" in (out / "paper.toml").read_text()

@@ -48,13 +48,17 @@ def test_the_site_check_finds_a_heavy_page_and_a_remote_asset(tmp_path) -> None:
 
     sys.path.insert(0, str(ROOT / "docs"))
     try:
-        from check_pages import MAX_PAGE_BYTES, main, problems
+        from check_pages import MAX_OUTPUT_LINES, MAX_PAGE_BYTES, main, problems
     finally:
         sys.path.remove(str(ROOT / "docs"))
     (tmp_path / "fine.html").write_text('<script src="_static/mathjax/tex-chtml.js"></script>')
     assert problems(tmp_path) == [] and main([str(tmp_path)]) == 0
     (tmp_path / "heavy.html").write_text("x" * (MAX_PAGE_BYTES + 1))
     (tmp_path / "remote.html").write_text('<link rel="stylesheet" href="https://cdn.example/x.css">')
+    output = '<div class="cell_output docutils container"><div><pre>{}</pre></div></div>'
+    (tmp_path / "short.html").write_text(output.format("line\n" * MAX_OUTPUT_LINES))
+    (tmp_path / "long.html").write_text(output.format("line\n" * (MAX_OUTPUT_LINES + 1)))
     found = problems(tmp_path)
-    assert len(found) == 2 and "heavy.html" in found[0] and "remote.html" in found[1]
+    assert len(found) == 3 and "heavy.html" in found[0] and "long.html" in found[1]
+    assert "remote.html" in found[2] and f"{MAX_OUTPUT_LINES + 1} lines" in found[1]
     assert main([str(tmp_path)]) == 1

@@ -45,7 +45,12 @@ def scheme_table(
     return "\n".join(lines)
 
 
-#: Balanced schemes ``schemes`` lists without ``--all``.
+def left_out_line(left_out: int, what: str, hint: str) -> list[str]:
+    """The last line of a shortened table: how many rows it leaves out and how to see them."""
+    return [f"... and {left_out} more {what} ({hint})"] if left_out > 0 else []
+
+
+#: Balanced schemes ``schemes`` lists without ``--all`` or ``--top``.
 LISTED_SCHEMES = 60
 
 
@@ -75,9 +80,8 @@ def enumeration_summary(result: SchemeEnumeration, published: PublishedCounts | 
     shown = result.balanced if limit is None else result.balanced[:limit]
     table = scheme_table(shown, {"conditioning": [f"{result.conditioning[s]:.3e}"
                                                   for s in shown]})
-    left_out = len(result.balanced) - len(shown)
-    more = ([f"... and {left_out} more balanced schemes (--all lists every one, --json "
-             "gives them as data)"] if left_out else [])
+    more = left_out_line(len(result.balanced) - len(shown), "balanced schemes",
+                         "--all lists every one, --json gives them as data")
     return "\n".join([*lines, "", "Balanced schemes (Table 2 order):", table, *more])
 
 

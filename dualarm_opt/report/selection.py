@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from dualarm_opt.mechanism import Mechanism
-from dualarm_opt.report.schemes import json_number, scheme_json, scheme_table
+from dualarm_opt.report.schemes import json_number, left_out_line, scheme_json, scheme_table
 from dualarm_opt.schemes import InputScheme
 from dualarm_opt.selection import (
     CRITERIA,
@@ -80,46 +82,80 @@ def criteria_json(result: CriteriaResult, mechanism: Mechanism) -> dict[str, Any
     }
 
 
-def criteria_text(result: CriteriaResult, solver: str) -> str:
-    """Table of every candidate's criteria (* marks the Pareto set), then the recommendation."""
-    extra = {f"{n} [{CRITERION_UNITS[n]}]": [f"{v:.4g} ({result.rank_of(s, n)})" for s, v in
-                                               zip(result.candidates, result.values[:, i],
-                                                   strict=True)]
-             for i, n in enumerate(result.criteria)}
-    extra["Pareto"] = ["*" if s in result.pareto else "" for s in result.candidates]
+def _recommendation_order(result: CriteriaResult) -> list[int]:
+    """The candidates' indices best first by the recommendation's rule."""
+    if result.recommendation.scores is not None:
+        return [int(i) for i in np.argsort(result.recommendation.scores, kind="stable")]
+    return sorted(range(len(result.candidates)), key=lambda i: tuple(
+        result.rank_of(result.candidates[i], n) for n in result.criteria))
+
+
+def criteria_text(result: CriteriaResult, solver: str, top: int | None = None) -> str:
+    """Table of every candidate's criteria (* marks the Pareto set), then the recommendation.
+
+    With ``top``, only the ``top`` best candidates by the recommendation's
+    rule, best first.
+    """
+    rows = (list(range(len(result.candidates))) if top is None
+            else _recommendation_order(result)[:top])
+    shown = [result.candidates[i] for i in rows]
+    extra = {f"{n} [{CRITERION_UNITS[n]}]": [f"{result.values[i, k]:.4g} "
+                                               f"({result.rank_of(result.candidates[i], n)})"
+                                               for i in rows]
+             for k, n in enumerate(result.criteria)}
+    extra["Pareto"] = ["*" if s in result.pareto else "" for s in shown]
     rule = ("weighted sum of the criteria normalised to [0, 1], weights "
             + ", ".join(f"{k} {v:g}" for k, v in (result.weights or {}).items())
             if result.recommendation.rule == "weighted"
             else "lexicographic in the order " + ", ".join(result.criteria))
     return "\n".join([
         f"Criteria under {solver} along the path (rank in brackets; margins and transmission "
-        "maximised, the rest minimised):", "", scheme_table(result.candidates, extra), "",
+        "maximised, the rest minimised):", "", scheme_table(shown, extra),
+        *left_out_line(len(result.candidates) - len(shown), "candidates",
+                       "without --top the table lists every one"), "",
         f"Pareto set under {solver}: {len(result.pareto)} of {len(result.candidates)} schemes",
         f"recommended under {solver} ({rule}): {result.recommended.label}",
     ])
 
 
-def selection_text(result: SelectionResult) -> str:
-    """Table of candidates with Q and rank per solver, then the verdicts."""
+def _q_score(result: SelectionResult, solver: str, scheme: InputScheme) -> SchemeScore:
+    """A candidate's Q and rank under ``solver``: its mean over the seeds for a seed study."""
+    study = result.seed_studies.get(solver)
+    return (result.selections[solver].score_of(scheme) if study is None
+            else study.mean_score_of(scheme))
+
+
+def selection_text(result: SelectionResult, top: int | None = None) -> str:
+    """Table of candidates with Q and rank per solver, then the verdicts.
+
+    With ``top``, the tables list only the ``top`` best candidates, best
+    first: by Q under the first solver, and the criteria tables by their
+    recommendation's rule.
+    """
+    shown = list(result.candidates)
+    if top is not None:
+        first = next(iter(result.selections))
+        shown = sorted(shown, key=lambda s: _q_score(result, first, s).rank)[:top]
     extra: dict[str, list[str]] = {}
-    for name, selection in result.selections.items():
+    for name in result.selections:
         study = result.seed_studies.get(name)
+        scores = [_q_score(result, name, s) for s in shown]
         if study is None:
-            scores = [selection.score_of(s) for s in result.candidates]
             extra[f"Q {name}"] = [f"{sc.q_index:.4e}" for sc in scores]
         else:
-            scores = [study.mean_score_of(s) for s in result.candidates]
             extra[f"Q {name} mean"] = [f"{sc.q_index:.4e}" for sc in scores]
-            extra[f"Q {name} std"] = [f"{study.q_std[s]:.1e}" for s in result.candidates]
+            extra[f"Q {name} std"] = [f"{study.q_std[s]:.1e}" for s in shown]
         extra[f"rank {name}"] = [f"{sc.rank}{'=' if len(sc.tie_group) > 1 else ''}"
                                  for sc in scores]
     checks = {c.scheme: c for c in result.path_checks}
-    extra["conditioning"] = [f"{checks[s].worst_conditioning:.2e}" for s in result.candidates]
+    extra["conditioning"] = [f"{checks[s].worst_conditioning:.2e}" for s in shown]
     averaged = (f", averaged over the seeds for {', '.join(result.seed_studies)}"
                 if result.seed_studies else "")
     lines = [f"Trajectory {result.trajectory.name}: Q [rad²/s⁴] per candidate{averaged} "
              f"(= marks a tie: within {result.tie_rtol:g} of the larger value)", "",
-             scheme_table(result.candidates, extra), ""]
+             scheme_table(shown, extra),
+             *left_out_line(len(result.candidates) - len(shown), "candidates",
+                            "without --top the table lists every one"), ""]
     for name in result.selections:
         study = result.seed_studies.get(name)
         how = "" if study is None else f" by mean Q over {len(study.runs)} seeds"
@@ -134,6 +170,6 @@ def selection_text(result: SelectionResult) -> str:
     lines.append(f"candidates singular on the path: {len(result.singular_candidates)}")
     for name, selection in result.selections.items():
         if selection.criteria is not None and selection.criteria.criteria != ("q_paper",):
-            lines += ["", criteria_text(selection.criteria, name)]
+            lines += ["", criteria_text(selection.criteria, name, top)]
     return "\n".join(lines)
 

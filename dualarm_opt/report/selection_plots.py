@@ -10,7 +10,7 @@ from matplotlib.axes import Axes
 from matplotlib.axis import XAxis, YAxis
 from matplotlib.container import BarContainer, ErrorbarContainer
 from matplotlib.figure import Figure
-from matplotlib.ticker import ScalarFormatter
+from matplotlib.ticker import MaxNLocator, ScalarFormatter
 
 from dualarm_opt.report.plotting import IntArray
 from dualarm_opt.schemes import InputScheme
@@ -43,7 +43,8 @@ def plot_scheme_indices(
     """
     names = list(result.selections)
     rows = np.arange(len(result.candidates))
-    fig = Figure(figsize=(4.6 * len(names) + 3.4, 0.27 * len(rows) + 2.4),
+    # About page width (9-10 in for two solvers), so that the labels stay legible there.
+    fig = Figure(figsize=(3.0 * len(names) + 3.4, 0.3 * len(rows) + 2.4),
                  layout="constrained")
     axes = np.atleast_1d(fig.subplots(1, len(names), sharey=True))
     for ax, name in zip(axes, names, strict=True):
@@ -95,6 +96,7 @@ def _scheme_panel(ax: Axes, result: SelectionResult, name: str, rows: IntArray) 
         ax.annotate("best", (reach[i], i), xytext=(3, 0), textcoords="offset points",
                     ha="left", va="center", fontsize="small", color="C3")
     ax.set_xlim(right=1.3 * max(float(reach.max()), 1.0))  # room for the captions
+    ax.xaxis.set_major_locator(MaxNLocator(4))  # few ticks: legible in a narrow panel
     ax.grid(axis="x", alpha=0.3)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.statics import Payload, SchemeStatics
-from dualarm_opt.report.schemes import json_number, scheme_json, scheme_table
+from dualarm_opt.report.schemes import json_number, left_out_line, scheme_json, scheme_table
 from dualarm_opt.schemes import InputScheme
 
 
@@ -33,21 +33,32 @@ def statics_json(mechanism: Mechanism, statics: Sequence[SchemeStatics]) -> list
 
 
 def statics_text(mechanism: Mechanism, where: str, centre_mm: FloatArray, payload: Payload,
-                 schemes: Sequence[InputScheme], statics: Sequence[SchemeStatics]) -> str:
-    """``statics``: the pose and payload, each scheme's margin, transmission and loads."""
+                 schemes: Sequence[InputScheme], statics: Sequence[SchemeStatics],
+                 top: int | None = None) -> str:
+    """``statics``: the pose and payload, each scheme's margin, transmission and loads.
+
+    With ``top``, only the ``top`` schemes of smallest peak load, smallest first.
+    """
     lines = [f"{mechanism.name} at {where}: platform centre "
              f"({', '.join(f'{c:.1f}' for c in centre_mm)}) mm, payload {payload.mass_kg:g} kg "
              f"at ({', '.join(f'{c:g}' for c in payload.com_mm)}) mm in the platform frame"]
     if not statics:
         return "\n".join([*lines, "The mechanism has no candidate scheme at its reference "
                            "configuration."])
-    extra = {"margin": [f"{s.singularity_margin[0]:.3e}" for s in statics],
-             "transmission": [f"{s.transmission[0]:.3e}" for s in statics],
-             "peak |load|": [f"{np.abs(s.torques[0]).max():.4g}" for s in statics]}
-    lines += [scheme_table(schemes, extra), "", "Actuator loads [N m, N for prismatic joints], "
-              "in the order of each scheme's joints:"]
+    peaks = [float(np.abs(s.torques[0]).max()) for s in statics]
+    rows = (list(range(len(statics))) if top is None
+            else [int(i) for i in np.argsort(peaks, kind="stable")[:top]])
+    shown = [statics[i] for i in rows]
+    extra = {"margin": [f"{s.singularity_margin[0]:.3e}" for s in shown],
+             "transmission": [f"{s.transmission[0]:.3e}" for s in shown],
+             "peak |load|": [f"{peaks[i]:.4g}" for i in rows]}
+    lines += [scheme_table([schemes[i] for i in rows], extra),
+              *left_out_line(len(statics) - len(shown), "schemes",
+                             "without --top the table lists every one"),
+              "", "Actuator loads [N m, N for prismatic joints], in the order of each scheme's "
+              "joints:"]
     lines += [f"{k + 1:>3}  " + "  ".join(f"{round(t, 2) + 0.0:9.2f}" for t in s.torques[0])
-              for k, s in enumerate(statics)]
+              for k, s in enumerate(shown)]
     return "\n".join(lines)
 
 

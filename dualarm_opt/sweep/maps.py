@@ -61,7 +61,7 @@ def plot_sweep_map(
             categories.append(r["best_joints"])
         best[i, j] = categories.index(r["best_joints"])
         value[i, j] = float(r["best_value"])
-    fig = Figure(figsize=(13, 4.8), layout="constrained")
+    fig = Figure(figsize=(9.5, 4.6), layout="constrained")
     left, right = fig.subplots(1, 2)
     colours = [_COLOURS[k % len(_COLOURS)] for k in range(max(len(categories), 1))]
     shown = np.ma.masked_less(best, 0)
@@ -71,7 +71,7 @@ def plot_sweep_map(
                for k, c in enumerate(categories)]
     if np.any(best < 0):
         handles.append(Patch(facecolor="white", edgecolor="k", hatch="//", label="failed"))
-    fig.legend(handles=handles, fontsize="x-small", loc="outside lower center", ncols=2)
+    fig.legend(handles=handles, fontsize="small", loc="outside lower center", ncols=2)
     left.set_title(f"best scheme by {criterion}")
     mesh = right.pcolormesh(_edges(xs), _edges(ys), np.ma.masked_invalid(value),
                             cmap="viridis")

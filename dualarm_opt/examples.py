@@ -1,0 +1,58 @@
+"""The example files shipped with the package, copied into a folder (``dualarm-opt examples``).
+
+A pip-installed package keeps its files in ``site-packages``; this copies the
+built-in mechanisms' files, their URDFs and an example spec of each study
+into a folder of the user's, where they can be read, run and edited. Each
+file is written whole (:func:`~dualarm_opt.outputs.write_atomic`); other
+files in the folder are left alone, and an existing example file is only
+replaced with ``force``.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+from dualarm_opt.exceptions import OutputPathError
+from dualarm_opt.outputs import check_output_file, write_atomic
+
+#: Every example file, by name, with what it is.
+EXAMPLE_FILES: dict[str, str] = {
+    "paper.toml": "the paper's dual-arm robot as a mechanism file (two paper_arm.urdf limbs)",
+    "paper_arm.urdf": "one arm of the paper's robot, its parallelograms as mimic joints",
+    "dual_panda.toml": "two Franka Emika Panda arms holding a box (the built-in dual-panda)",
+    "panda_arm.urdf": "the Panda arm: published joint origins and limits, link inertials",
+    "LICENSE-franka_ros": "the licence of panda_arm.urdf's inertials (franka_ros)",
+    "NOTICE-franka_ros": "where panda_arm.urdf's inertials come from",
+    "sweep_paper.toml": "a 3 x 3 design sweep of the paper's robot (dualarm-opt sweep)",
+    "design_paper.toml": "l2 and l3 of the paper's robot by optimisation (dualarm-opt design)",
+}
+
+
+def copy_examples(out: str | Path, *, force: bool = False) -> list[Path]:
+    """Copy every file of :data:`EXAMPLE_FILES` into the folder ``out``; return their paths.
+
+    The folder is created if needed. Every check is made before the first copy.
+
+    Raises
+    ------
+    OutputPathError
+        When ``out`` cannot be created or written, or already holds an
+        example file and ``force`` is not given.
+    """
+    folder = Path(out)
+    targets = [folder / name for name in EXAMPLE_FILES]
+    existing = [t.name for t in targets if t.exists()]
+    if existing and not force:
+        raise OutputPathError(f"{folder} already holds {', '.join(existing)}; "
+                              "give --force to replace them")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputPathError(f"cannot create {folder}: {exc.strerror}") from None
+    for target in targets:
+        check_output_file(target, force=True)
+    data = resources.files("dualarm_opt") / "data"
+    for target in targets:
+        write_atomic(target, (data / target.name).read_bytes())
+    return targets
