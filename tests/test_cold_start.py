@@ -153,3 +153,51 @@ def test_a_continuous_joint_is_searched_over_one_turn() -> None:
     assert np.all(np.isfinite(result.targets_mm)) and np.all(np.isfinite(result.q))
     assert result.solved >= 39
     assert np.ptp(result.q[:, 0]) > np.pi  # targets all around the base
+
+
+def _step_by_step(model, q, position, rotation, tolerances, max_steps):
+    """The batch search as a Python loop over interpreted steps: the reference of one batch."""
+    from dualarm_opt.kinematics import BatchEvaluator
+    from dualarm_opt.solvers.restarts import EXTRA_STEPS, step_function
+
+    size, n = q.shape
+    q, step = q.copy(), BatchEvaluator(step_function(model), size)
+    state = np.concatenate([q, np.zeros_like(q)], axis=1)
+    reached, extra, taken = np.zeros(size, dtype=bool), -1, 0
+    for taken in range(max_steps + 1):  # noqa: B007 - the count is compared
+        out = step(state, position, rotation.ravel()).reshape(size, 2 * n + 2)
+        now = (out[:, 2 * n] <= tolerances[0]) & (out[:, 2 * n + 1] <= tolerances[1]) & ~reached
+        q[now], reached = state[now, :n], reached | now
+        extra = EXTRA_STEPS if reached.any() and extra < 0 else extra
+        if reached.all() or extra == 0:
+            break
+        extra -= 1 if extra > 0 else 0
+        state = out[:, : 2 * n]
+    return q[reached], reached, taken
+
+
+@pytest.mark.parametrize("mechanism", ["paper", "dual-panda", "stewart"])
+def test_one_batch_function_equals_the_step_by_step_search(mechanism) -> None:
+    from dualarm_opt.kinematics import BatchEvaluator
+    from dualarm_opt.solvers.restarts import RestartSearch, batch_function, sampling_bounds
+
+    model = LimbModel(get_mechanism(mechanism), 0)
+    search = RestartSearch(model, batch_size=4, max_steps=12)
+    interpreted = BatchEvaluator(batch_function(model, 4, 12), 1)
+    rng = np.random.default_rng(3)
+    bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    tolerances = np.array([1e-10, 1e-11])
+    found = 0
+    for k in range(40):
+        position, rotation = model.arm_fk(rng.uniform(*bounds))
+        position = position * (10.0 if k % 5 == 0 else 1.0)  # out of reach: to the step cap
+        starts = rng.uniform(*bounds, (4, model.n_joints))
+        expected = _step_by_step(model, starts, position, rotation, tolerances, 12)
+        for evaluate in (search._batch, interpreted):  # compiled (with a compiler) and not
+            out = evaluate(starts, position, rotation.ravel(), tolerances)
+            reached = out[4 * model.n_joints: 4 * model.n_joints + 4] > 0
+            finds = out[: 4 * model.n_joints].reshape(4, model.n_joints)[reached]
+            assert np.array_equal(reached, expected[1]) and int(out[-1]) == expected[2]
+            assert np.array_equal(finds, expected[0])  # bit for bit
+        found += expected[1].any()
+    assert 5 <= found <= 32  # batches that end early and batches that run to the cap

@@ -11,12 +11,20 @@ the rotation vector (log map) of ``R_target R^T``: unlike the skew part of
 half turn. The steps are damped (``lambda = 0.002 |e|^2 + 1e-6``), clipped
 to the joint limits, and a joint at a limit that the step would push out is
 held there (an active set), so that the others take over.
+
+A whole batch, every step of it up to the cap and the test that ends it
+early, is one CasADi function (:func:`batch_function`), compiled to C once
+per limb chain when the machine has a C compiler
+(:func:`~dualarm_opt.compiled.compiled`: the same bits as the interpreted
+function, which stays the fallback). One call then runs a batch with no
+Python between the steps.
 """
 
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import casadi as ca
@@ -89,7 +97,17 @@ class RestartSearch:
         self.limb = limb
         self.batch_size = batch_size
         self.max_steps = max_steps
-        self._step = BatchEvaluator(step_function(limb), batch_size)
+
+    @cached_property
+    def _batch(self) -> BatchEvaluator:
+        """The batch function, built (and compiled, about 0.5 s) at the first search."""
+        return BatchEvaluator(batch_function(self.limb, self.batch_size, self.max_steps), 1,
+                              compile=True)
+
+    @property
+    def compiled(self) -> bool:
+        """Whether a batch runs as compiled C rather than in CasADi's interpreter."""
+        return self._batch.compiled
 
     def search(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
@@ -103,48 +121,83 @@ class RestartSearch:
         compared too; the solutions are returned nearest to ``q_ref`` first.
         """
         lower, upper = sampling_bounds(self.limb.lower_limits_rad, self.limb.upper_limits_rad)
-        n = self.limb.n_joints
+        n, size = self.limb.n_joints, self.batch_size
+        tolerances = np.array([position_tol_mm, orientation_tol_rad])
         starts = batches = steps = 0
         while True:
-            q = rng.uniform(lower, upper, (self.batch_size, n))
+            q = rng.uniform(lower, upper, (size, n))
             if batches == 0:
                 q[0] = q_ref
             batches += 1
-            starts += self.batch_size
-            reached, taken = self._run(q, position_mm, rotation, deadline_s, position_tol_mm,
-                                       orientation_tol_rad)
-            steps += taken
+            starts += size
+            out = self._batch(q, position_mm, rotation.ravel(), tolerances)
+            found, reached = out[: size * n].reshape(size, n), out[size * n: size * (n + 1)] > 0
+            steps += int(out[-1])
             if reached.any():
-                found = q[reached]
+                found = found[reached]
                 order = np.argsort(np.linalg.norm(found - q_ref, axis=1), kind="stable")
                 return SearchResult(tuple(found[order]), starts, batches, steps)
             if time.perf_counter() >= deadline_s:
                 return SearchResult((), starts, batches, steps)
 
-    def _run(
-        self, q: FloatArray, position_mm: FloatArray, rotation: FloatArray, deadline_s: float,
-        position_tol_mm: float, orientation_tol_rad: float,
-    ) -> tuple[np.ndarray, int]:
-        """Step every start of the batch; which reached the pose (their ``q`` in place), steps."""
-        n = q.shape[1]
-        state = np.concatenate([q, np.zeros_like(q)], axis=1)  # joints, then held flags
-        reached = np.zeros(q.shape[0], dtype=bool)
-        extra = -1  # steps left once the first start has reached the pose
-        target = rotation.ravel()
-        taken = 0
-        for taken in range(self.max_steps + 1):  # noqa: B007 - the count is returned
-            out = self._step(state, position_mm, target).reshape(q.shape[0], 2 * n + 2)
-            now = ((out[:, 2 * n] <= position_tol_mm)
-                   & (out[:, 2 * n + 1] <= orientation_tol_rad) & ~reached)
-            q[now] = state[now, :n]
-            reached |= now
-            if reached.any() and extra < 0:
-                extra = EXTRA_STEPS
-            if reached.all() or extra == 0 or time.perf_counter() >= deadline_s:
-                break
-            extra -= 1 if extra > 0 else 0
-            state = out[:, : 2 * n]
-        return reached, taken
+
+def batch_function(limb: LimbKinematics, batch_size: int, max_steps: int) -> ca.Function:
+    """One batch of the search: starts (batch_size x n, row by row), target, tolerances -> finds.
+
+    Inputs: the starts, the target position [mm], its rotation (9, row by
+    row) and the tolerances ``[position_mm, orientation_rad]``. Every start
+    takes :func:`step_function` steps together until every start has reached
+    the pose, or :data:`EXTRA_STEPS` steps after the first one has, or after
+    ``max_steps`` steps; a start's find is its configuration at the step its
+    errors were first within the tolerances. The output, one column: the
+    finds (batch_size x n, row by row; a start's own values where it found
+    nothing), 1 or 0 per start for whether it reached the pose, and the
+    steps taken. The steps after the end are skipped, not computed
+    (short-circuiting conditionals).
+    """
+    n = limb.n_joints
+    step = step_function(limb).map(batch_size)
+    starts = ca.MX.sym("starts", n * batch_size)
+    p_t, r_t, tolerances = ca.MX.sym("p_t", 3), ca.MX.sym("r_t", 9), ca.MX.sym("tolerances", 2)
+    # The state: joints and held flags (2n x batch), finds (n x batch), reached (1 x batch),
+    # then [steps left after the first find (-1: none yet), steps taken after the first
+    # (the count the search reports), finished].
+    state = ca.MX.sym("state", 3 * n * batch_size + batch_size + 3)
+    arguments = [state, p_t, r_t, tolerances]
+    body = ca.Function("restart_body", arguments,
+                       [_batch_step(step, state, p_t, r_t, tolerances, n, batch_size)])
+    # A switch on the finished flag: the step while it is 0, else the state as it is. (Its
+    # inputs are explicit: an if_else of expressions would nest every earlier step in it.)
+    step_or_keep = ca.Function.conditional("restart_step_or_keep", [body],
+                                           ca.Function("restart_keep", arguments, [state]))
+    q0 = ca.reshape(starts, n, batch_size)
+    current = ca.vertcat(ca.vec(ca.vertcat(q0, ca.MX.zeros(n, batch_size))), ca.vec(q0),
+                         ca.MX.zeros(batch_size), -1, -1, 0)
+    for _ in range(max_steps + 1):
+        current = step_or_keep(current[-1], current, p_t, r_t, tolerances)
+    finds = current[2 * n * batch_size: 3 * n * batch_size]
+    reached = current[3 * n * batch_size: 3 * n * batch_size + batch_size]
+    return ca.Function("restart_batch", [starts, p_t, r_t, tolerances],
+                       [ca.vertcat(finds, reached, current[-2])])
+
+
+def _batch_step(step: ca.Function, state: ca.MX, p_t: ca.MX, r_t: ca.MX, tolerances: ca.MX,
+                n: int, size: int) -> ca.MX:
+    """One step of every start and the bookkeeping of :func:`batch_function`'s state."""
+    joints = ca.reshape(state[: 2 * n * size], 2 * n, size)
+    finds = ca.reshape(state[2 * n * size: 3 * n * size], n, size)
+    reached = state[3 * n * size: 3 * n * size + size].T
+    extra, taken = state[-3], state[-2]
+    out = step(joints, p_t, r_t)
+    now = ca.logic_and(ca.logic_and(out[2 * n, :] <= tolerances[0],
+                                    out[2 * n + 1, :] <= tolerances[1]), 1 - reached)
+    finds = ca.if_else(ca.repmat(now, n, 1), joints[:n, :], finds)  # exact: no arithmetic
+    reached = ca.logic_or(reached, now)
+    extra = ca.if_else(ca.logic_and(extra < 0, ca.sum2(reached) > 0), EXTRA_STEPS, extra)
+    finished = ca.logic_or(ca.sum2(reached) >= size, extra == 0)
+    extra = ca.if_else(extra > 0, extra - 1, extra)
+    return ca.vertcat(ca.vec(out[: 2 * n, :]), ca.vec(finds), reached.T, extra, taken + 1,
+                      finished)
 
 
 def step_function(limb: LimbKinematics) -> ca.Function:
