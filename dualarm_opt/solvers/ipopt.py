@@ -17,12 +17,19 @@ budget. The start that reached the pose nearest to ``q_ref`` is then polished
 by the NLP above from that start, which moves it along the solution set to a
 local minimiser of ``|q - q_ref|``. The true geodesic error is checked after
 every solve, so a half turn is never returned as a solution.
+
+A warm start (every trajectory point) is first solved by Newton's method on
+the same problem's optimality conditions, compiled
+(:class:`~dualarm_opt.solvers.newton.NewtonTracker`): the same solution to
+round-off, in a few hundredths of the time of an IPOPT call. A point where it
+does not converge is solved by IPOPT; ``newton=False`` uses IPOPT alone.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 import casadi as ca
@@ -32,6 +39,7 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.solvers.base import IKSolver, LimbKinematics, RawSolution
+from dualarm_opt.solvers.newton import NewtonTracker
 from dualarm_opt.solvers.restarts import RestartSearch
 
 #: A cold-start find this close to ``q_ref`` [rad] is always polished by the NLP (a few
@@ -62,6 +70,9 @@ class IpoptSolver(IKSolver):
         After a cold start, always move the solution found along the solution
         set to a local minimiser of ``|q - q_ref|`` with the NLP (about 2-3 ms
         more); without it, only finds within :data:`NEAR_RAD` of ``q_ref`` are.
+    newton
+        Solve warm starts by the compiled Newton iteration first, IPOPT only
+        where it does not converge (default); False: IPOPT always.
     **tolerances
         ``position_tol_mm``, ``orientation_tol_rad`` of :class:`IKSolver`.
     """
@@ -79,6 +90,7 @@ class IpoptSolver(IKSolver):
         budget_ms: float = 50.0,
         batch_size: int = 8,
         polish: bool = False,
+        newton: bool = True,
         **tolerances: float,
     ) -> None:
         super().__init__(limb, **tolerances)
@@ -87,7 +99,12 @@ class IpoptSolver(IKSolver):
         self.verbose = bool(verbose)
         self.budget_ms = positive_float("budget_ms", budget_ms)
         self.polish = bool(polish)
+        self.newton = bool(newton)
+        self._newton = NewtonTracker(limb, self.position_tol_mm, self.orientation_tol_rad)
         self._search = RestartSearch(limb, batch_size=positive_int("batch_size", batch_size))
+        # Built (and compiled to C, about a second once per process and chain) now, so that
+        # no solve's time includes it.
+        self._search.compiled, self._newton.compiled  # noqa: B018
         self._nlps: dict[int, ca.Function] = {}
         self._nlp_for(1)  # problems of several limbs of this chain are built when first used
 
@@ -140,7 +157,7 @@ class IpoptSolver(IKSolver):
         """Settings for reports."""
         return {**super().options(), "max_iter": self.max_iter, "tol": self.tol,
                 "budget_ms": self.budget_ms, "batch_size": self._search.batch_size,
-                "polish": self.polish}
+                "polish": self.polish, "newton": self.newton}
 
     def _solve(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
@@ -157,9 +174,12 @@ class IpoptSolver(IKSolver):
 
     def _solve_many(
         self, positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray,
-        seeds: Sequence[int], *, cold: bool = False,
+        seeds: Sequence[int], *, cold: bool = False, newton: bool | None = None,
     ) -> tuple[list[RawSolution], float]:
         """Solve all limbs in one NLP warm-started from ``q_refs``, or each from a cold start.
+
+        Warm starts go to :meth:`_tracked` first unless ``newton`` (default:
+        the solver's setting) is False.
 
         If the joint NLP fails, each limb is solved on its own, so that one
         limb's unreachable target does not mark the other limbs as failed.
@@ -169,6 +189,8 @@ class IpoptSolver(IKSolver):
             raws = [self._cold(p, r, q, s)
                     for p, r, q, s in zip(positions_mm, rotations, q_refs, seeds, strict=True)]
             return raws, time.perf_counter() - start
+        if self.newton if newton is None else newton:
+            return self._tracked(positions_mm, rotations, q_refs, seeds)
         k = positions_mm.shape[0]
         self._nlp_for(k)  # built before the clock starts
         params = _parameters(positions_mm, rotations, q_refs)
@@ -176,13 +198,49 @@ class IpoptSolver(IKSolver):
         q, stats = self._run(params, q_refs, k)
         elapsed = time.perf_counter() - start
         if k > 1 and not stats["success"]:
-            separate = [self._solve_many(p[None], r[None], q_ref[None], [s])
+            separate = [self._solve_many(p[None], r[None], q_ref[None], [s], newton=False)
                         for p, r, q_ref, s in zip(positions_mm, rotations, q_refs, seeds,
                                                   strict=True)]
             return [raws[0] for raws, _ in separate], elapsed + sum(t for _, t in separate)
         raw = [RawSolution(q_i, int(stats.get("iter_count", 0)), str(stats["return_status"]))
                for q_i in q]
         return raw, elapsed
+
+    def _tracked(
+        self, positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray,
+        seeds: Sequence[int],
+    ) -> tuple[list[RawSolution], float]:
+        """Warm starts by the Newton iteration; IPOPT (one NLP) for those it leaves."""
+        start = time.perf_counter()
+        raws: list[RawSolution | None] = []
+        for p, r, q_ref in zip(positions_mm, rotations, q_refs, strict=True):
+            q, converged, iterations = self._newton.solve(p, r, q_ref)
+            raws.append(RawSolution(q, iterations, f"Newton: converged in {iterations} "
+                                                   "iterations") if converged else None)
+        elapsed = time.perf_counter() - start
+        left = [i for i, raw in enumerate(raws) if raw is None]
+        if left:
+            ipopt, taken = self._solve_many(positions_mm[left], rotations[left], q_refs[left],
+                                            [seeds[i] for i in left], newton=False)
+            for i, raw in zip(left, ipopt, strict=True):
+                raws[i] = replace(raw, status=f"Newton did not converge; IPOPT: {raw.status}")
+            elapsed += taken
+        return [raw for raw in raws if raw is not None], elapsed
+
+    def _solve_sequence(self, positions_mm: FloatArray, rotations: FloatArray,
+                        q_start: FloatArray) -> tuple[list[RawSolution], float] | None:
+        """One limb's points in order, each from the previous solution (:meth:`_tracked`)."""
+        if not self.newton:
+            return None
+        raws, elapsed = [], 0.0
+        q_ref = q_start
+        for p, r in zip(positions_mm, rotations, strict=True):
+            solved, taken = self._tracked(p[None], r[None], q_ref[None], [0])
+            raws.append(solved[0])
+            elapsed += taken
+            q_ref = np.clip(solved[0].q_rad, self.limb.lower_limits_rad,
+                            self.limb.upper_limits_rad)
+        return raws, elapsed
 
     def _cold(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, seed: int
@@ -200,17 +258,25 @@ class IpoptSolver(IKSolver):
         near = np.linalg.norm(best - q_ref) <= NEAR_RAD
         if not (self.polish or near) or time.perf_counter() >= deadline:
             return RawSolution(best, found.steps, head)
-        params = _parameters(position_mm[None], rotation[None], q_ref[None])
-        polished, stats = self._run(params, best, 1)
-        q = polished[0]
+        q, iterations, how = self._polished(position_mm, rotation, q_ref, best)
         p, r = self.limb.arm_fk(q)
         reached = (np.linalg.norm(p - position_mm) <= self.position_tol_mm and
                    rotation_angles(r[None], rotation[None])[0] <= self.orientation_tol_rad)
-        steps = found.steps + int(stats.get("iter_count", 0))
+        steps = found.steps + iterations
         if reached and np.linalg.norm(q - q_ref) < np.linalg.norm(best - q_ref):
-            return RawSolution(q, steps, f"{head}; polished ({stats['return_status']})")
-        return RawSolution(best, steps, f"{head}; polishing brought it no nearer "
-                                        f"({stats['return_status']})")
+            return RawSolution(q, steps, f"{head}; polished ({how})")
+        return RawSolution(best, steps, f"{head}; polishing brought it no nearer ({how})")
+
+    def _polished(self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
+                  start: FloatArray) -> tuple[FloatArray, int, str]:
+        """From a find ``start``, the solution nearest to ``q_ref``: Newton's, else IPOPT's."""
+        if self.newton:
+            q, converged, iterations = self._newton.solve(position_mm, rotation, q_ref, start)
+            if converged:
+                return q, iterations, f"Newton, {iterations} iterations"
+        params = _parameters(position_mm[None], rotation[None], q_ref[None])
+        polished, stats = self._run(params, start, 1)
+        return polished[0], int(stats.get("iter_count", 0)), str(stats["return_status"])
 
 
 def _parameters(positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray) -> FloatArray:
