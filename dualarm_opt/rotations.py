@@ -55,6 +55,15 @@ def rotation_magnitudes(matrices: ArrayLike) -> FloatArray:
 
 
 def rotation_angles(rotations_a: FloatArray, rotations_b: FloatArray) -> FloatArray:
-    """Geodesic angles between two stacks of rotation matrices (n, 3, 3) [rad], in [0, pi]."""
-    relative = np.swapaxes(rotations_a, 1, 2) @ rotations_b
-    return rotation_magnitudes(relative)
+    """Geodesic angles between two stacks of rotation matrices (n, 3, 3) [rad], in [0, pi].
+
+    ``atan2(|vee(M - M^T)| / 2, (trace M - 1) / 2)`` of ``M = A^T B``: the sine
+    from the skew part keeps small angles exact (no arccos near 1), the
+    cosine keeps angles near pi; numpy alone, about ten times faster than
+    scipy's quaternion conversion for one pair (the IK checks every solution).
+    """
+    m = np.swapaxes(rotations_a, 1, 2) @ rotations_b
+    skew = np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0],
+                     m[:, 1, 0] - m[:, 0, 1]], axis=1)
+    cosine = (np.trace(m, axis1=1, axis2=2) - 1.0) / 2.0
+    return np.arctan2(np.sqrt(np.sum(skew * skew, axis=1)) / 2.0, cosine)

@@ -13,13 +13,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
+import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray, as_array, as_rotations
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
-from dualarm_opt.kinematics import MappedFunctions
+from dualarm_opt.kinematics import BatchEvaluator
 from dualarm_opt.rotations import rotation_angles
 
 #: Default acceptance tolerances of the exact solvers (ipopt, qp).
@@ -160,7 +161,7 @@ class IKSolver(ABC):
             )
         #: The limb's kinematics.
         self.limb = limb
-        self._mapped = MappedFunctions()
+        self._tip_batches: dict[int, BatchEvaluator] = {}  # the FK of m solutions, by m
         self.position_tol_mm = positive_float(
             "position_tol_mm",
             self.default_position_tol_mm if position_tol_mm is None else position_tol_mm,
@@ -337,9 +338,12 @@ class IKSolver(ABC):
         m = q.shape[0]
         if m == 0:
             return []
-        p, r = self._mapped(self.limb.fk_function, m)(q.T)
-        tips = np.asarray(p).T
-        tip_rotations = np.asarray(r).T.reshape(-1, 3, 3)
+        if m not in self._tip_batches:
+            joints = ca.SX.sym("q", self.limb.n_joints)
+            pose = ca.Function("tip_pose", [joints], [ca.vertcat(*self.limb.fk_function(joints))])
+            self._tip_batches[m] = BatchEvaluator(pose, m)
+        poses = self._tip_batches[m](q).reshape(m, 12)
+        tips, tip_rotations = poses[:, :3], poses[:, 3:].reshape(m, 3, 3)
         angles = rotation_angles(tip_rotations, rotations)
         distances = np.sqrt(np.sum((tips - positions_mm) ** 2, axis=1))
         return list(zip(distances.tolist(), angles.tolist(), strict=True))
