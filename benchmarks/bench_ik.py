@@ -5,7 +5,9 @@ and the total of the paper study, 2 trajectories x 91 points x 2 arms = 364
 solves (the median of 5 runs, one run for pso), with the accuracy reached and
 the closure gap between the two arms' platforms. Targets (2-core machine),
 per arm-point through ``solve_trajectory`` with every check: ipopt <= 0.25 ms,
-analytic <= 0.05 ms.
+analytic <= 0.05 ms. Then the exact tracker on the dual Panda's panda-arc:
+``ipopt`` (Newton's iteration, IPOPT where it fails) against ``ipopt`` with
+``newton=False`` (IPOPT alone), interleaved; target <= 0.1 ms per arm-point.
 
 Usage: ``python benchmarks/bench_ik.py [solver ...]``
 """
@@ -18,11 +20,11 @@ import time
 import numpy as np
 from figures import record
 
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Mechanism, get_mechanism
 from dualarm_opt.paper import paper_mechanism
 from dualarm_opt.paper.trajectories import PAPER_TRAJECTORIES, paper_trajectory
 from dualarm_opt.solvers import SOLVERS, make_limb_solvers, solve_trajectory
-from dualarm_opt.trajectory import from_poses
+from dualarm_opt.trajectory import from_poses, get_trajectory
 
 VARIANTS = {"pso-full-pose": ("pso", {"objective": "full-pose"})}
 #: Targets per arm-point through solve_trajectory [ms].
@@ -82,10 +84,32 @@ def bench_single_arm(robot: Mechanism) -> None:
           f"(the trajectory call solves both arms in one NLP per point)")
 
 
+def bench_exact_tracker(repeat: int = 5) -> None:
+    """The dual Panda along panda-arc: the Newton tracker against IPOPT alone, interleaved."""
+    panda, path = get_mechanism("dual-panda"), get_trajectory("panda-arc")
+    solvers = {"newton": make_limb_solvers("ipopt", panda),
+               "IPOPT alone": make_limb_solvers("ipopt", panda, newton=False)}
+    times: dict[str, list[float]] = {name: [] for name in solvers}
+    paths = {}
+    for _ in range(repeat):
+        for name, solver in solvers.items():
+            start = time.perf_counter()
+            paths[name] = solve_trajectory(solver, path).q_rad
+            times[name].append(time.perf_counter() - start)
+    arm_points = path.n_points * len(panda.limbs)
+    per = {name: 1e3 * float(np.median(t)) / arm_points for name, t in times.items()}
+    record("exact tracker per arm-point (dual Panda)", per["newton"], "ms", 0.1)
+    print(f"dual Panda panda-arc, {arm_points} arm-points, median of {repeat}: Newton tracker "
+          f"{per['newton']:.3f} ms per arm-point, IPOPT alone {per['IPOPT alone']:.3f} ms "
+          f"(ratio {per['newton'] / per['IPOPT alone']:.3f}); paths equal to "
+          f"{np.abs(paths['newton'] - paths['IPOPT alone']).max():.1e} rad")
+
+
 def main() -> None:
     robot = paper_mechanism()
     if not sys.argv[1:]:
         bench_single_arm(robot)
+        bench_exact_tracker()
     for name in sys.argv[1:] or [*sorted(SOLVERS), *VARIANTS]:
         bench(name, robot)
 

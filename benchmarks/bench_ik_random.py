@@ -5,7 +5,7 @@ as targets, each solved from the limb's home configuration (what
 ``dualarm-opt solve-rate`` does). Prints the solve rate, time percentiles and
 the error percentiles of the successes. Targets for ``ipopt`` (2-core
 machine): solve rate >= 99.5 %, errors <= 1e-9 mm and 1e-10 rad, median
-<= 2 ms, 99th percentile <= 25 ms. Then the PSO with the paper objective and
+<= 0.15 ms, 99th percentile <= 2 ms. Then the PSO with the paper objective and
 with the full pose on fewer targets (it takes about 90 ms a solve), and
 ``ipopt`` on unreachable targets (beyond the reach, and within reach but only
 outside the limits), which must all fail within the budget.
@@ -70,7 +70,9 @@ def main() -> None:
             record(f"ipopt cold-start solve rate, {name} {limb.name}",
                    100 * summary["solve_rate"], "%", 99.5, larger_is_better=True)
             record(f"ipopt cold-start median time, {name} {limb.name}",
-                   summary["time_ms"]["p50"], "ms", 2.0)
+                   summary["time_ms"]["p50"], "ms", 0.15)
+            record(f"ipopt cold-start p99 time, {name} {limb.name}",
+                   summary["time_ms"]["p99"], "ms", 2.0)
             print(f"[{name}] " + " | ".join(solve_rate_text(summary)))
     for objective in ("paper", "full-pose"):
         result = measure_solve_rate(
