@@ -14,9 +14,10 @@ the right branch: batched damped least squares on the log-map error from
 ``q_ref`` and seeded random in-limit starts
 (:class:`~dualarm_opt.solvers.restarts.RestartSearch`), within a time
 budget. The start that reached the pose nearest to ``q_ref`` is then polished
-by the NLP above from that start, which moves it along the solution set to a
-local minimiser of ``|q - q_ref|``. The true geodesic error is checked after
-every solve, so a half turn is never returned as a solution.
+(by the Newton iteration below, else the NLP) from that start, which moves it
+along the solution set to a local minimiser of ``|q - q_ref|``. The true
+geodesic error is checked after every solve, so a half turn is never returned
+as a solution.
 
 A warm start (every trajectory point) is first solved by Newton's method on
 the same problem's optimality conditions, compiled
@@ -42,8 +43,8 @@ from dualarm_opt.solvers.base import IKSolver, LimbKinematics, RawSolution
 from dualarm_opt.solvers.newton import NewtonTracker
 from dualarm_opt.solvers.restarts import RestartSearch
 
-#: A cold-start find this close to ``q_ref`` [rad] is always polished by the NLP (a few
-#: iterations from there), so that a target near the reference gets the local nearest
+#: A cold-start find this close to ``q_ref`` [rad] is always polished (a few iterations
+#: from there), so that a target near the reference gets the local nearest
 #: solution, as a warm start would.
 NEAR_RAD = 0.5
 
@@ -68,8 +69,8 @@ class IpoptSolver(IKSolver):
         Starts per batch of the restart search.
     polish
         After a cold start, always move the solution found along the solution
-        set to a local minimiser of ``|q - q_ref|`` with the NLP (about 2-3 ms
-        more); without it, only finds within :data:`NEAR_RAD` of ``q_ref`` are.
+        set to a local minimiser of ``|q - q_ref|`` (Newton's iteration, else
+        the NLP); without it, only finds within :data:`NEAR_RAD` of ``q_ref`` are.
     newton
         Solve warm starts by the compiled Newton iteration first, IPOPT only
         where it does not converge (default); False: IPOPT always.

@@ -28,7 +28,7 @@ from dualarm_opt.sweep.maps import map_figures
 from dualarm_opt.sweep.spec import SweepSpec, Task
 from dualarm_opt.sweep.spec_file import load_sweep_spec
 from dualarm_opt.sweep.store import RESULTS, SUMMARY, SweepStore
-from dualarm_opt.sweep.task import TaskResult, run_task
+from dualarm_opt.sweep.task import TaskResult, run_tasks
 
 #: How long to wait for a scheduler given by address [s].
 CONNECT_TIMEOUT_S = 5
@@ -196,24 +196,37 @@ def _run(client: Any, todo: list[Task], store: SweepStore,
     from distributed import as_completed
 
     token = uuid.uuid4().hex[:8]
-    futures = {client.submit(run_task, task, key=f"dualarm-opt-{task.key}-{token}",
-                             pure=False): task for task in todo}
+    futures = {client.submit(run_tasks, chunk, key=f"dualarm-opt-{chunk[0].key}-{token}",
+                             pure=False): chunk for chunk in _chunks(todo, client)}
     lost = []
     try:
         for future in as_completed(futures):
-            task = futures[future]
+            chunk = futures[future]
             try:
-                result = future.result()
+                results = future.result()
             except Exception as exc:
-                result = _lost(task, exc)
-                lost.append(result)
+                results = [_lost(task, exc) for task in chunk]
+                lost += results
             future.release()
-            store.add(result)
-            if progress is not None:
-                progress(result)
+            for result in results:
+                store.add(result)
+                if progress is not None:
+                    progress(result)
     finally:
         client.cancel([f for f in futures if not f.done()])
     return lost
+
+
+#: Chunks of tasks per worker thread: enough to balance the load, few enough that the
+#: scheduler's cost per Dask task (several milliseconds) stays small against the work.
+CHUNKS_PER_THREAD = 4
+
+
+def _chunks(todo: list[Task], client: Any) -> list[list[Task]]:
+    """The tasks in consecutive chunks, about :data:`CHUNKS_PER_THREAD` per worker thread."""
+    threads = max(1, sum(client.nthreads().values()))
+    size = max(1, len(todo) // (CHUNKS_PER_THREAD * threads))
+    return [todo[a:a + size] for a in range(0, len(todo), size)]
 
 
 def _write_maps(spec: SweepSpec, summary: list[dict[str, Any]], out: Path) -> list[Path]:

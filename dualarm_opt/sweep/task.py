@@ -102,6 +102,11 @@ def run_task(task: Task) -> TaskResult:
     return TaskResult(task, "ok", "", time.perf_counter() - start, tuple(rows))
 
 
+def run_tasks(tasks: Sequence[Task]) -> list[TaskResult]:
+    """Run several tasks one after the other on one worker (one Dask task for all of them)."""
+    return [run_task(task) for task in tasks]
+
+
 def candidate_rows(criteria: CriteriaResult) -> list[dict[str, Any]]:
     """Per candidate: joints, labels, score, each criterion's value and rank, Pareto set, choice."""
     rows = []
