@@ -38,8 +38,15 @@ napoleon_use_rtype = False
 autodoc_typehints = "description"
 autodoc_member_order = "bysource"
 autodoc_default_options = {"members": True, "show-inheritance": True}
-autodoc_type_aliases = {"ArrayLike": "ArrayLike", "FloatArray": "FloatArray"}
-nitpicky = False
+autodoc_type_aliases = {"FloatArray": "dualarm_opt.arrays.FloatArray"}
+# Every reference to the library must resolve to its API entry.
+nitpicky = True
+# The build is offline, so it has no intersphinx inventories of Python, numpy, CasADi,
+# matplotlib, pyarrow or Dask: their names in signatures stay plain text.
+_EXTERNAL = (r"(collections\.abc|typing|pathlib|argparse|numpy|numpy\.typing|numpy\.random"
+             r"|casadi|matplotlib|pyarrow|distributed|concurrent\.futures)(\.\w+)*"
+             r"|ArrayLike|NDArray|Path|ca\.(SX|MX|DM|Function)|TypeAliasForwardRef")
+nitpick_ignore_regex = [(r"py:(class|obj|data|func|meth|attr)", _EXTERNAL)]
 
 # Notebooks: executed at build time (outputs are not stored); a failing cell fails the build.
 nb_execution_mode = "force"

@@ -7,6 +7,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from dualarm_opt.exceptions import InvalidInputError
 
+#: A numpy array of float64 values (the library's numeric arrays: joints, poses, loads).
 FloatArray = NDArray[np.float64]
 
 

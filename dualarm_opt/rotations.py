@@ -66,4 +66,4 @@ def rotation_angles(rotations_a: FloatArray, rotations_b: FloatArray) -> FloatAr
     skew = np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0],
                      m[:, 1, 0] - m[:, 0, 1]], axis=1)
     cosine = (np.trace(m, axis1=1, axis2=2) - 1.0) / 2.0
-    return np.arctan2(np.sqrt(np.sum(skew * skew, axis=1)) / 2.0, cosine)
+    return np.asarray(np.arctan2(np.sqrt(np.sum(skew * skew, axis=1)) / 2.0, cosine))
