@@ -5,6 +5,8 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+from sphinx.ext.napoleon import docstring as napoleon_docstring
+
 import dualarm_opt
 
 HERE = Path(__file__).parent
@@ -43,10 +45,26 @@ autodoc_type_aliases = {"FloatArray": "dualarm_opt.arrays.FloatArray"}
 nitpicky = True
 # The build is offline, so it has no intersphinx inventories of Python, numpy, CasADi,
 # matplotlib, pyarrow or Dask: their names in signatures stay plain text.
-_EXTERNAL = (r"(collections\.abc|typing|pathlib|argparse|numpy|numpy\.typing|numpy\.random"
+_EXTERNAL = (r"(collections\.abc|typing|pathlib|argparse|abc|contextlib|builtins|numpy"
              r"|casadi|matplotlib|pyarrow|distributed|concurrent\.futures)(\.\w+)*"
              r"|ArrayLike|NDArray|Path|ca\.(SX|MX|DM|Function)|TypeAliasForwardRef")
 nitpick_ignore_regex = [(r"py:(class|obj|data|func|meth|attr)", _EXTERNAL)]
+
+
+def _inline_attribute(self: object) -> tuple[str, list[str]]:
+    """An attribute's docstring, whole: no "type: text" split of its first line.
+
+    Napoleon reads ``"Bounds: a payload above ..."`` in a constant's or a
+    property's docstring as the type ``Bounds``; the library's types come from
+    its annotations, and its first lines are sentences that may hold a colon.
+    """
+    lines = self._lines  # type: ignore[attr-defined]
+    first = lines.next()
+    return "", type(self)([first, *self._dedent(self._consume_to_end())],  # type: ignore[attr-defined]
+                          self._config).lines()  # type: ignore[attr-defined]
+
+
+napoleon_docstring.GoogleDocstring._consume_inline_attribute = _inline_attribute  # type: ignore[method-assign]
 
 # Notebooks: executed at build time (outputs are not stored); a failing cell fails the build.
 nb_execution_mode = "force"

@@ -2,7 +2,7 @@
 
 Every option value is checked here, before any work: a bad one ends with
 one line on stderr and exit code 2 (argparse's own errors, or
-:class:`CliError`).
+:class:`.CliError`).
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ FloatArray = NDArray[np.float64]
 def as_array(values: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
     """Convert ``values`` to a finite float array of exactly ``shape``.
 
-    ``-1`` in ``shape`` matches any length. Raises :class:`InvalidInputError`
+    ``-1`` in ``shape`` matches any length. Raises :class:`.InvalidInputError`
     naming ``name`` on a wrong shape, NaN or infinity.
     """
     try:
@@ -36,7 +36,7 @@ def as_array(values: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray
 def as_rotations(values: ArrayLike, n: int, name: str) -> FloatArray:
     """Convert ``values`` to ``n`` rotation matrices, shape (n, 3, 3).
 
-    Raises :class:`InvalidInputError` naming ``name`` and the first bad index
+    Raises :class:`.InvalidInputError` naming ``name`` and the first bad index
     when a matrix is not orthonormal with determinant +1 (tolerance 1e-9).
     """
     r = as_array(values, (n, 3, 3), name)

@@ -32,7 +32,7 @@ def is_real(value: object) -> TypeGuard[float]:
 
 def positive_int(name: str, value: object, minimum: int = 1,
                  maximum: int | None = None) -> int:
-    """``value`` as an int in [``minimum``, ``maximum``], or :class:`InvalidParameterError`."""
+    """``value`` as an int in [``minimum``, ``maximum``], or :class:`.InvalidParameterError`."""
     if not (is_integer(value) and int(value) >= minimum):
         raise InvalidParameterError(f"{name} must be an integer >= {minimum}, got {value!r}")
     if maximum is not None and int(value) > maximum:
@@ -74,7 +74,7 @@ def worker_count(value: object, name: str = "workers") -> int:
 
 
 def positive_float(name: str, value: object, *, allow_zero: bool = False) -> float:
-    """``value`` as a finite float > 0 (or >= 0), or :class:`InvalidParameterError`."""
+    """``value`` as a finite float > 0 (or >= 0), or :class:`.InvalidParameterError`."""
     number = float(value) if is_real(value) else math.nan
     if not (math.isfinite(number) and (number >= 0 if allow_zero else number > 0)):
         bound = ">= 0" if allow_zero else "> 0"
@@ -101,8 +101,8 @@ def registered_names(
 ) -> tuple[str, ...]:
     """At least one name, each in ``registry``, none twice (``kind``: "solver", "criterion").
 
-    Raises :class:`InvalidInputError` for none or a repeated name and
-    :class:`UnknownNameError`, listing the registry, for an unknown one.
+    Raises :class:`.InvalidInputError` for none or a repeated name and
+    :class:`.UnknownNameError`, listing the registry, for an unknown one.
     """
     chosen = tuple(names)
     plural = "criteria" if kind == "criterion" else f"{kind}s"

@@ -1,7 +1,7 @@
 """Exceptions raised by :mod:`dualarm_opt`.
 
 Every error the library raises on bad input or failed computation derives from
-:class:`DualArmOptError`, so callers can catch one class; the subclasses carry
+:class:`.DualArmOptError`, so callers can catch one class; the subclasses carry
 the data that describes the problem.
 """
 
@@ -67,7 +67,7 @@ class DesignInfeasibleError(DualArmOptError):
     Attributes
     ----------
     starts
-        Every start's outcome (:class:`~dualarm_opt.design.StartOutcome`).
+        Every start's outcome (:class:`~dualarm_opt.design.design.StartOutcome`).
     """
 
     def __init__(self, message: str, starts: tuple[Any, ...]) -> None:

@@ -24,7 +24,7 @@ ENCODING = "utf-8-sig"
 
 
 def read_text(path: str | Path, what: str) -> str:
-    """The text of a UTF-8 file, or :class:`InputFileError` naming ``what``."""
+    """The text of a UTF-8 file, or :class:`.InputFileError` naming ``what``."""
     file = Path(path)
     if file.is_dir():
         raise InputFileError(f"{what} file {file} is a folder; give the path of a file")
@@ -64,7 +64,7 @@ def number_array(value: Any, name: str, depth: int) -> np.ndarray[Any, np.dtype[
     """Convert nested JSON lists of numbers (``depth`` levels) to a float array.
 
     Strings, booleans, ``null`` and integers too large for a float are
-    rejected with :class:`InputFileError` naming ``name``; the shape is
+    rejected with :class:`.InputFileError` naming ``name``; the shape is
     checked by the caller.
     """
 

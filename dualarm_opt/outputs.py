@@ -1,7 +1,7 @@
 """Output files and folders that are complete or absent, never half-written.
 
 A single file is written to a temporary file beside it and renamed into place
-(:func:`write_atomic`). A results folder (:class:`ResultFolder`) is filled in
+(:func:`write_atomic`). A results folder (:class:`.ResultFolder`) is filled in
 a hidden temporary folder beside it, ``.NAME.incomplete-XXXX`` holding an
 ``INCOMPLETE.txt``, and swapped into place when everything is written. A run
 stopped by Ctrl-C, SIGTERM or an error removes that folder and leaves the
@@ -31,7 +31,7 @@ INCOMPLETE = "INCOMPLETE.txt"
 
 
 def _probe_folder(folder: Path) -> None:
-    """Raise :class:`OutputPathError` unless a file can be created in ``folder``."""
+    """Raise :class:`.OutputPathError` unless a file can be created in ``folder``."""
     if not folder.is_dir():
         what = "it is a file" if folder.exists() else "the folder does not exist"
         raise OutputPathError(f"cannot write into {folder}: {what}")
@@ -121,7 +121,7 @@ class ResultFolder:
 
     Raises
     ------
-    OutputPathError
+    .OutputPathError
         When the folder cannot be created or replaced; raised by the
         constructor, before any work.
     """

@@ -181,13 +181,13 @@ def design(
 
     Raises
     ------
-    DesignParameterError
+    .DesignParameterError
         Unknown parameter, bad bounds, starts < 1, a bad seed, a start outside
         the bounds, a load objective without a payload, or a scheme not valid
         at the first start.
-    UnknownNameError
+    .UnknownNameError
         An unknown objective.
-    DesignInfeasibleError
+    .DesignInfeasibleError
         When no start gives a solution that closes the chain.
     """
     begin = time.perf_counter()

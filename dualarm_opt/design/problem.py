@@ -22,7 +22,7 @@ The joint paths are free within the closure, so the redundancy of the limbs
 (a 7-joint arm holding a 6-D pose) is optimised too. The same NLP solves the
 fixed-design problem of a grid point: the parameters' bounds are then equal
 (IPOPT makes fixed variables parameters). The NLP is built once per
-:class:`DesignSetup`; every start and grid point is one ``solve``.
+:class:`.DesignSetup`; every start and grid point is one ``solve``.
 """
 
 from __future__ import annotations
@@ -160,7 +160,7 @@ class _PointSymbols(NamedTuple):
 
 
 class DesignProblem:
-    """The design NLP of a :class:`DesignSetup`, built once and solved many times."""
+    """The design NLP of a :class:`.DesignSetup`, built once and solved many times."""
 
     def __init__(self, setup: DesignSetup) -> None:
         self.setup = setup

@@ -84,7 +84,7 @@ def load_design_spec(path: str | Path) -> DesignSpec:
 
 
 def design_spec(data: Mapping[str, Any], folder: Path) -> DesignSpec:
-    """A :class:`DesignSpec` from parsed TOML; relative paths are taken in ``folder``."""
+    """A :class:`.DesignSpec` from parsed TOML; relative paths are taken in ``folder``."""
     _keys(data, REQUIRED_KEYS, OPTIONAL_KEYS, "")
     mechanism = _mechanism(data["mechanism"], folder)
     objective = data["objective"]

@@ -162,7 +162,7 @@ def home_platform_pose(mechanism: Mechanism) -> tuple[FloatArray, FloatArray]:
 
     Raises
     ------
-    HomeNotFoundError
+    .HomeNotFoundError
         When the mechanism has neither, or its homes do not close the loop.
     """
     pose = check_mechanism(mechanism).platform_home
@@ -210,7 +210,7 @@ def find_home(
 
     Raises
     ------
-    HomeNotFoundError
+    .HomeNotFoundError
         When the mechanism has no platform pose and no homes, or a limb
         reaches its target from none of its starts.
     """

@@ -1,8 +1,8 @@
 """Mechanisms described by data: joints, serial limbs, and the closed chain they form.
 
-A :class:`Mechanism` is built from :class:`Limb` objects (each a chain of
-:class:`Joint` objects, URDF-like, with mimic joints, each joint carrying its
-child link's :class:`LinkInertia` if it has mass), from a mechanism file
+A :class:`.Mechanism` is built from :class:`.Limb` objects (each a chain of
+:class:`.Joint` objects, URDF-like, with mimic joints, each joint carrying its
+child link's :class:`.LinkInertia` if it has mass), from a mechanism file
 (:func:`load_mechanism`, TOML with URDF limbs) or by name
 (:func:`get_mechanism`: the built-ins of :mod:`dualarm_opt.mechanism.builtins`
 and those registered elsewhere, such as the paper's robot), with numeric

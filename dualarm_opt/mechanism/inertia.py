@@ -1,6 +1,6 @@
 """The mass, centre of mass and rotational inertia of one link, as in URDF's ``<inertial>``.
 
-A :class:`LinkInertia` belongs to a link and is expressed in that link's
+A :class:`.LinkInertia` belongs to a link and is expressed in that link's
 frame: the centre of mass in mm (the library's length unit), the inertia
 tensor in kg m^2 about the centre of mass, along the axes of the link frame
 (URDF's ``<inertia>`` after its ``<origin>`` rotation is applied, see
@@ -56,7 +56,7 @@ class LinkInertia:
 
     Raises
     ------
-    InvalidParameterError
+    .InvalidParameterError
         Naming the problem: a mass that is negative, NaN, infinite or not a
         number; a centre of mass that is not 3 finite numbers; an inertia
         that is not 3 x 3 finite numbers, not symmetric, not positive

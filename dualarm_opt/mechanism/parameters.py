@@ -1,6 +1,6 @@
 """Numeric parameters of mechanisms, for design studies: names, defaults, and a builder.
 
-Each built-in declares its own (:class:`~dualarm_opt.mechanism.builtins.BuiltinMechanism`):
+Each built-in declares its own (:class:`~dualarm_opt.mechanism.builtins.registry.BuiltinMechanism`):
 
 - ``stewart``: the arguments of
   :func:`~dualarm_opt.mechanism.builtins.stewart.stewart_mechanism`:
@@ -9,7 +9,7 @@ Each built-in declares its own (:class:`~dualarm_opt.mechanism.builtins.BuiltinM
   its base position ``NAME.base_x_mm``, ``NAME.base_y_mm``, ``NAME.base_z_mm``
   (world frame) and grasp position ``NAME.grasp_x_mm`` ... (platform frame).
 - ``paper``: the lengths ``l1_mm``, ``m_mm``, ``l2_mm``, ``l3_mm``
-  (:class:`~dualarm_opt.paper.RobotParameters`).
+  (:class:`~dualarm_opt.paper.robot.RobotParameters`).
 """
 
 from __future__ import annotations

@@ -246,7 +246,7 @@ def paper_arm_joints(parameters: RobotParameters) -> tuple[Joint, ...]:
 
 
 def paper_mechanism(parameters: RobotParameters | None = None) -> Mechanism:
-    """The paper's closed chain (two 7-joint arms) as a :class:`Mechanism`.
+    """The paper's closed chain (two 7-joint arms) as a :class:`.Mechanism`.
 
     Its named configurations are ``"home"`` (both arms at
     :func:`paper_home_configuration`) and ``"paper-initial"`` (eq. 1-2); the

@@ -226,7 +226,7 @@ def run_paper_study(
 
     Raises
     ------
-    OutputPathError
+    .OutputPathError
         Before any solve, when the output folder cannot be written.
     """
     start = time.perf_counter()

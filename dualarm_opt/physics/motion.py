@@ -40,7 +40,7 @@ DIFFERENCES = {"forward": 4, "central": 3}
 
 
 def check_difference(method: str) -> str:
-    """``method`` if it is one of :data:`DIFFERENCES`, else :class:`UnknownNameError`."""
+    """``method`` if it is one of :data:`DIFFERENCES`, else :class:`.UnknownNameError`."""
     if method not in DIFFERENCES:
         raise UnknownNameError("difference method", method, DIFFERENCES)
     return method

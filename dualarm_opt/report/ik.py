@@ -73,7 +73,7 @@ def ik_rows(mechanism: Mechanism, result: TrajectoryIKResult,
     Columns ``point``, ``t_s`` (the arrival time [s], only for a trajectory
     with explicit times: a file's ``t_s``, or ``--duration-s``),
     ``LIMB.JOINT_rad`` (``_mm`` for a prismatic joint), and with ``errors``
-    those of :meth:`~dualarm_opt.solvers.TrajectoryIKResult.error_rows` by limb
+    those of :meth:`~dualarm_opt.solvers.trajectory_ik.TrajectoryIKResult.error_rows` by limb
     name.
     """
     columns = [f"{limb.name}.{joint.name}_{'mm' if joint.kind == 'prismatic' else 'rad'}"

@@ -7,9 +7,9 @@ twists (section 2.1.3); for k limbs the rank is 6 (k - 1). Every passive set
 is tried (:func:`enumerate_chain_schemes`, :func:`enumerate_schemes`), or
 only the balanced ones when there are too many (:data:`MAX_ALL_SUBSETS`),
 with the screened rank test of :mod:`dualarm_opt.schemes.screening`. The
-result (:class:`SchemeEnumeration`) holds the valid schemes, the balanced
+result (:class:`.SchemeEnumeration`) holds the valid schemes, the balanced
 ones (``per_limb`` actuators on each limb, :func:`per_limb_counts`) and the
-candidates, and how clearly the test decided (:class:`DecisionGap`).
+candidates, and how clearly the test decided (:class:`.DecisionGap`).
 """
 
 from __future__ import annotations
@@ -78,7 +78,7 @@ class DecisionGap:
 
 def _decision_gap(scaled_k: FloatArray, passive: NDArray[np.intp], cond: FloatArray,
                   rtol: float) -> DecisionGap:
-    """The :class:`DecisionGap` of screened values ``cond`` (upper bounds where singular).
+    """The :class:`.DecisionGap` of screened values ``cond`` (upper bounds where singular).
 
     A singular set whose bound could lie within :data:`SENSITIVE_GAP` of the
     smallest regular value gets its exact value by SVD; the others keep
@@ -124,7 +124,7 @@ class SchemeEnumeration:
         ``valid`` then count balanced sets only).
     gap
         How clearly the singular and the regular sets were apart
-        (:class:`DecisionGap`; ``gap.sensitive`` warns of a near-singular pose).
+        (:class:`.DecisionGap`; ``gap.sensitive`` warns of a near-singular pose).
     """
 
     n_subsets: int
@@ -241,7 +241,7 @@ def per_limb_counts(per_limb: int | Sequence[int], chain: ClosedChain) -> tuple[
 
     The counts must be integers, one per limb, each at most its limb's
     independent joints, summing to the mobility; otherwise
-    :class:`InvalidParameterError` says which rule fails and what would be valid.
+    :class:`.InvalidParameterError` says which rule fails and what would be valid.
     """
     n_actuated = chain.n_joints - chain.n_passive
     sizes = chain.limb_sizes
@@ -323,7 +323,7 @@ def enumerate_chain_schemes(
 
     Raises
     ------
-    InvalidParameterError
+    .InvalidParameterError
         When more than :data:`MAX_PASSIVE_SETS` passive sets would be
         examined (checked before any is built).
     """

@@ -3,7 +3,7 @@
 A scheme valid at one configuration can meet a singular pose further along
 a trajectory: :func:`check_schemes_along` computes each scheme's
 conditioning at every configuration at once and reports the worst
-(:class:`SchemePathCheck`).
+(:class:`.SchemePathCheck`).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Screw algebra of the closed chain: twists, the loop-closure matrix, mobility.
 
 A closed chain is given as limbs of joint twists that all move one platform
-with 6 DoF (:class:`ClosedChain`, :func:`mechanism_chain`). Its loop-closure
+with 6 DoF (:class:`.ClosedChain`, :func:`mechanism_chain`). Its loop-closure
 matrix K (:func:`loop_closure`) has 6 (k - 1) rows for k limbs, the number
 of passive joints a scheme leaves (:func:`passive_count`). The twists are
 made dimensionless with a characteristic length L (:func:`scale_twists`): a

@@ -37,7 +37,7 @@ def check_candidates(candidates: Sequence[InputScheme],
 def default_candidates(mechanism: Mechanism) -> tuple[InputScheme, ...]:
     """The candidates at the mechanism's reference configuration, with its own defaults.
 
-    The reference is :attr:`~dualarm_opt.mechanism.Mechanism.reference_configuration`
+    The reference is ``Mechanism.reference_configuration``
     (the paper's robot: its initial configuration, the 26 of Table 2 with
     score >= 44; otherwise ``"home"``, which must close the chain: schemes
     of a pose the mechanism cannot take would be no answer).

@@ -1,6 +1,6 @@
 """Several criteria per scheme: the registry of criteria, the Pareto set, one recommended scheme.
 
-Every criterion is a :class:`Criterion` in one registry: its name, unit,
+Every criterion is a :class:`.Criterion` in one registry: its name, unit,
 direction, what it needs (the statics along the path, a payload) and how its
 value follows for one candidate along one solved path; adding a criterion is
 one :func:`register_criterion` call. Some are minimised (the paper's Q,

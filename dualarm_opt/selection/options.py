@@ -122,7 +122,7 @@ class SelectionOptions:
 
 def selection_options(options: SelectionOptions | None,
                       changes: Mapping[str, Any]) -> SelectionOptions:
-    """``options`` (default :class:`SelectionOptions`) with ``changes`` applied, by field name."""
+    """``options`` (default :class:`.SelectionOptions`) with ``changes`` applied, by field name."""
     if options is not None and not isinstance(options, SelectionOptions):
         raise InvalidParameterError(
             f"options must be a SelectionOptions, got {type(options).__name__} (name every "

@@ -26,7 +26,7 @@ DEFAULT_TIE_RTOL = 1e-6
 
 
 def check_tie_rtol(rtol: object, name: str = "tie tolerance") -> float:
-    """``rtol`` as a float in [0, 1), or :class:`InvalidParameterError` naming ``name``."""
+    """``rtol`` as a float in [0, 1), or :class:`.InvalidParameterError` naming ``name``."""
     if not (is_real(rtol) and 0 <= rtol < 1):
         raise InvalidParameterError(f"{name} must lie in [0, 1), got {rtol!r}")
     return float(rtol)
@@ -154,7 +154,7 @@ def rank_schemes(
 
 
 def score_in(index: Mapping[InputScheme, SchemeScore], scheme: InputScheme) -> SchemeScore:
-    """The entry of ``scheme`` in a ranking's index, or :class:`InvalidInputError`."""
+    """The entry of ``scheme`` in a ranking's index, or :class:`.InvalidInputError`."""
     if scheme not in index:
         raise InvalidInputError(f"scheme {scheme} is not a candidate")
     return index[scheme]

@@ -31,7 +31,7 @@ class SolverSelection:
     ik
         The trajectory IK behind the ranking.
     options
-        The solver's settings (:meth:`~dualarm_opt.solvers.IKSolver.options`).
+        The solver's settings (:meth:`~dualarm_opt.solvers.base.IKSolver.options`).
     criteria
         Every requested criterion of every candidate along this run's path,
         its rankings, the Pareto set and the recommended scheme (its Q

@@ -94,7 +94,7 @@ class SeedStudy:
 
 
 def seed_study(runs: Sequence[SolverSelection], rtol: float) -> SeedStudy:
-    """Summarise the runs of one solver over seeds (see :class:`SeedStudy`)."""
+    """Summarise the runs of one solver over seeds (see :class:`.SeedStudy`)."""
     candidates = [s.scheme for s in runs[0].scores]
     mean_variances = np.mean([r.variances for r in runs], axis=0)
     q = np.array([[r.score_of(c).q_index for c in candidates] for r in runs])

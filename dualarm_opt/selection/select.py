@@ -75,8 +75,9 @@ class SelectionResult:
     def best_of(self, solver: str) -> tuple[InputScheme, ...]:
         """The best scheme(s) under ``solver``: by Q averaged over the seeds for a stochastic one.
 
-        That is :attr:`SeedStudy.mean_best` where the solver has a seed
-        study, else the best of its one run (:attr:`SolverSelection.best`).
+        That is :attr:`~dualarm_opt.selection.seeds.SeedStudy.mean_best` where the solver has
+        a seed study, else the best of its one run
+        (:attr:`~dualarm_opt.selection.runs.SolverSelection.best`).
         """
         if solver not in self.selections:
             raise UnknownNameError("solver", solver, self.selections)

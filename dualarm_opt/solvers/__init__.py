@@ -1,6 +1,6 @@
 """IK solvers behind one interface, registered by name.
 
-- :mod:`~dualarm_opt.solvers.base`: the single-limb interface (:class:`IKSolver`, its result);
+- :mod:`~dualarm_opt.solvers.base`: the single-limb interface (:class:`.IKSolver`, its result);
 - :mod:`~dualarm_opt.solvers.pso`, :mod:`~dualarm_opt.solvers.ipopt`,
   :mod:`~dualarm_opt.solvers.qp`: the solvers for any chain;
 - :mod:`~dualarm_opt.solvers.restarts`: the cold-start search of the exact solvers;

@@ -68,7 +68,7 @@ class LimbKinematics(Protocol):
         """Numeric tip position (3,) [mm] and rotation (3, 3)."""
 
 
-#: Deprecated alias of :class:`LimbKinematics`, the protocol's former name.
+#: Deprecated alias of :class:`.LimbKinematics`, the protocol's former name.
 ArmModel = LimbKinematics
 
 

@@ -75,7 +75,7 @@ class IpoptSolver(IKSolver):
         Solve warm starts by the compiled Newton iteration first, IPOPT only
         where it does not converge (default); False: IPOPT always.
     **tolerances
-        ``position_tol_mm``, ``orientation_tol_rad`` of :class:`IKSolver`.
+        ``position_tol_mm``, ``orientation_tol_rad`` of :class:`.IKSolver`.
     """
 
     name = "ipopt"

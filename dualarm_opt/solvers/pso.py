@@ -121,7 +121,7 @@ class PsoSolver(IKSolver):
         interpreter. ``options()["compiled"]`` tells which one runs.
     **tolerances
         ``position_tol_mm`` (default 1 mm) and ``orientation_tol_rad``
-        (default 0.01 rad) of :class:`IKSolver`. They decide whether the pose
+        (default 0.01 rad) of :class:`.IKSolver`. They decide whether the pose
         is reached. Eq. (12) weighs orientation no more than continuity, so
         under ``"paper"`` the orientation drifts: such points are reported as
         not reached, and a trajectory solve fails only on the position.

@@ -47,7 +47,7 @@ class QpSolver(IKSolver):
     solver
         cvxpy solver name (default ``"CLARABEL"``).
     **tolerances
-        ``position_tol_mm``, ``orientation_tol_rad`` of :class:`IKSolver`;
+        ``position_tol_mm``, ``orientation_tol_rad`` of :class:`.IKSolver`;
         the iteration stops as soon as both are met.
     """
 

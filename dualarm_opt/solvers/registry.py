@@ -3,7 +3,7 @@
 ``pso``, ``ipopt`` and ``qp`` work on any chain. A solver for one mechanism
 alone (a closed form of its limbs) is registered with ``generic=False`` and
 offered only for the mechanisms that name it in
-:attr:`~dualarm_opt.mechanism.Mechanism.solvers` (the paper robot's
+``Mechanism.solvers`` (the paper robot's
 ``analytic``, registered by :mod:`dualarm_opt.paper`).
 
 >>> from dualarm_opt.mechanism import get_mechanism
@@ -47,7 +47,7 @@ def register_solver(cls: type[IKSolver], *, generic: bool = False) -> None:
     """Register ``cls`` by its :attr:`~dualarm_opt.solvers.base.IKSolver.name`.
 
     Without ``generic`` it is offered only for the mechanisms that name it in
-    :attr:`~dualarm_opt.mechanism.Mechanism.solvers`.
+    ``Mechanism.solvers``.
     """
     SOLVERS[cls.name] = cls
     if generic:

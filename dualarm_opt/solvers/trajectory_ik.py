@@ -1,7 +1,7 @@
 """Trajectory IK of a whole mechanism: every limb's solver at every point, and the closure.
 
 :func:`solve_trajectory` drives the single-limb solvers of
-:mod:`dualarm_opt.solvers.base` (one per limb, :class:`LimbSolvers`) along a
+:mod:`dualarm_opt.solvers.base` (one per limb, :class:`.LimbSolvers`) along a
 platform trajectory, each limb warm-started from the previous point, and
 measures how well the limbs' platform poses agree (:func:`closure_errors`).
 """
@@ -53,7 +53,7 @@ class LimbPaths:
 class TrajectoryIKResult(LimbPaths):
     """IK of every limb at every point of a trajectory (k limbs, n points).
 
-    Besides the limbs' paths (:class:`LimbPaths`):
+    Besides the limbs' paths (:class:`.LimbPaths`):
 
     Attributes
     ----------
@@ -368,7 +368,7 @@ def _failure(solver: IKSolver, point: int, limb: int, result: IKResult, seed: in
 
 def _raise_first_failure(groups: _Groups, results: Sequence[Sequence[IKResult]], seed: int,
                          names: Sequence[str]) -> None:
-    """Raise :class:`IKFailedError` for the first point at which a limb fails, if any."""
+    """Raise :class:`.IKFailedError` for the first point at which a limb fails, if any."""
     n = len(results[0])
     failure = next(((i, limb, solver) for i in range(n) for solver, limbs in groups
                     for limb in limbs if _failed(solver, results[limb][i])), None)

@@ -148,7 +148,7 @@ def run_sweep(
     Parameters
     ----------
     spec
-        A :class:`SweepSpec` or the path of a spec file (TOML).
+        A :class:`.SweepSpec` or the path of a spec file (TOML).
     out_dir
         Output folder (see :mod:`dualarm_opt.sweep.store` for its layout);
         default ``sweep-results`` in the working folder.

@@ -118,7 +118,7 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
 
 
 def sweep_spec(data: Mapping[str, Any], folder: Path, source: str = "") -> SweepSpec:
-    """A :class:`SweepSpec` from parsed TOML ``data``; relative paths are taken in ``folder``."""
+    """A :class:`.SweepSpec` from parsed TOML ``data``; relative paths are taken in ``folder``."""
     where = source or "sweep spec"
     problem = key_problem(data, REQUIRED_KEYS, OPTIONAL_KEYS)
     if problem is not None:
@@ -209,7 +209,7 @@ def _inertia(values: Any, where: str) -> tuple[tuple[float, ...], ...]:
 
 
 def _motors(data: Mapping[str, Any], where: str) -> Motors | None:
-    """``motor_mass_kg`` and ``rotor_inertia_kg_m2`` as :class:`Motors`, or None without them."""
+    """``motor_mass_kg`` and ``rotor_inertia_kg_m2`` as :class:`.Motors`, or None without them."""
     mass, rotor = data.get("motor_mass_kg"), data.get("rotor_inertia_kg_m2")
     if mass is None and rotor is None:
         return None
@@ -221,7 +221,7 @@ def _motors(data: Mapping[str, Any], where: str) -> Motors | None:
 
 
 def _payload(where: str, key: str, **values: Any) -> Payload:
-    """A :class:`Payload` of ``values``, its errors naming the spec's ``key``."""
+    """A :class:`.Payload` of ``values``, its errors naming the spec's ``key``."""
     try:
         return Payload(**values)
     except DualArmOptError as exc:

@@ -15,7 +15,7 @@ Layout of ``DIR``:
 
 On ``--resume`` a damaged ``tasks/*.parquet`` (truncated, emptied, not
 Parquet) is removed and its task runs again, with a
-:class:`SweepStoreWarning` saying so; a damaged ``summary.csv`` (not UTF-8, a
+:class:`.SweepStoreWarning` saying so; a damaged ``summary.csv`` (not UTF-8, a
 wrong header) is rebuilt from ``tasks/``.
 
 Columns of ``results.parquet``: ``task`` (key), ``index``, one per axis (named
@@ -199,7 +199,7 @@ class SweepStore:
         """Keys of the tasks whose results are stored.
 
         A stored file that cannot be read back whole is removed, with a
-        :class:`SweepStoreWarning`, so that its task runs again.
+        :class:`.SweepStoreWarning`, so that its task runs again.
         """
         folder = self.out / TASKS
         keys = set()

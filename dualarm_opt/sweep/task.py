@@ -2,7 +2,7 @@
 
 A worker keeps what it builds for the tasks it runs: the last
 :data:`CACHE_SIZE` mechanisms (by recipe), with their CasADi functions, and
-one :class:`~dualarm_opt.solvers.SolverPool`, which shares the IK solvers of
+one :class:`~dualarm_opt.solvers.registry.SolverPool`, which shares the IK solvers of
 equal limb chains across designs (a sweep over base spacing or grasp width
 builds them once per worker).
 """
