@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
@@ -47,8 +48,14 @@ nitpicky = True
 # matplotlib, pyarrow or Dask: their names in signatures stay plain text.
 _EXTERNAL = (r"(collections\.abc|typing|pathlib|argparse|abc|contextlib|builtins|numpy"
              r"|casadi|matplotlib|pyarrow|distributed|concurrent\.futures)(\.\w+)*"
-             r"|ArrayLike|NDArray|Path|ca\.(SX|MX|DM|Function)|TypeAliasForwardRef")
-nitpick_ignore_regex = [(r"py:(class|obj|data|func|meth|attr)", _EXTERNAL)]
+             r"|ArrayLike|NDArray|Path|ca\.(SX|MX|DM|Function)|TypeAliasForwardRef"
+             r"|bool|int|float|str|bytes|tuple|list|dict|object|of|optional")
+nitpick_ignore_regex = [
+    (r"py:(class|obj|data|func|meth|attr)", _EXTERNAL),
+    # The alias in a signature: Sphinx quotes it ('dualarm_opt.arrays.FloatArray') and then
+    # looks for the quoted name; the alias itself is documented in dualarm_opt.arrays.
+    ("py:class", r"'dualarm_opt\.arrays\.FloatArray'"),
+]
 
 
 def _inline_attribute(self: object) -> tuple[str, list[str]]:
@@ -67,6 +74,9 @@ def _inline_attribute(self: object) -> tuple[str, list[str]]:
 napoleon_docstring.GoogleDocstring._consume_inline_attribute = _inline_attribute  # type: ignore[method-assign]
 
 # Notebooks: executed at build time (outputs are not stored); a failing cell fails the build.
+# Their kernels inherit this environment: a caller's MPLBACKEND=Agg would keep every figure
+# off the page, so the kernels get IPython's inline backend.
+os.environ.pop("MPLBACKEND", None)
 nb_execution_mode = "force"
 nb_execution_raise_on_error = True
 nb_execution_timeout = 600

@@ -101,8 +101,8 @@ def registered_names(
 ) -> tuple[str, ...]:
     """At least one name, each in ``registry``, none twice (``kind``: "solver", "criterion").
 
-    Raises :class:`.InvalidInputError` for none or a repeated name and
-    :class:`.UnknownNameError`, listing the registry, for an unknown one.
+    Raises :class:`~dualarm_opt.exceptions.InvalidInputError` for none or a repeated name and
+    :class:`~dualarm_opt.exceptions.UnknownNameError`, listing the registry, for an unknown one.
     """
     chosen = tuple(names)
     plural = "criteria" if kind == "criterion" else f"{kind}s"

@@ -36,7 +36,7 @@ def copy_examples(out: str | Path, *, force: bool = False) -> list[Path]:
 
     Raises
     ------
-    .OutputPathError
+    ~dualarm_opt.exceptions.OutputPathError
         When ``out`` cannot be created or written, or already holds an
         example file and ``force`` is not given.
     """

@@ -1,4 +1,4 @@
-"""Exceptions raised by :mod:`dualarm_opt`.
+"""Exceptions raised by ``dualarm_opt``.
 
 Every error the library raises on bad input or failed computation derives from
 :class:`.DualArmOptError`, so callers can catch one class; the subclasses carry
@@ -12,7 +12,7 @@ from typing import Any
 
 
 class DualArmOptError(Exception):
-    """Root of every exception raised by :mod:`dualarm_opt`."""
+    """Root of every exception raised by ``dualarm_opt``."""
 
 
 class InvalidParameterError(DualArmOptError, ValueError):

@@ -64,7 +64,7 @@ def number_array(value: Any, name: str, depth: int) -> np.ndarray[Any, np.dtype[
     """Convert nested JSON lists of numbers (``depth`` levels) to a float array.
 
     Strings, booleans, ``null`` and integers too large for a float are
-    rejected with :class:`.InputFileError` naming ``name``; the shape is
+    rejected with :class:`~dualarm_opt.exceptions.InputFileError` naming ``name``; the shape is
     checked by the caller.
     """
 

@@ -121,7 +121,7 @@ class ResultFolder:
 
     Raises
     ------
-    .OutputPathError
+    ~dualarm_opt.exceptions.OutputPathError
         When the folder cannot be created or replaced; raised by the
         constructor, before any work.
     """

@@ -1,7 +1,7 @@
 """Conversions between rotation matrices, rotation vectors and angles (scipy's ``Rotation``).
 
 ``scipy.spatial`` takes about 0.4 s to import, longer than the rest of the
-library, and most uses of :mod:`dualarm_opt` (an enumeration, a statics
+library, and most uses of ``dualarm_opt`` (an enumeration, a statics
 table) never convert a rotation; so it is imported on first use here, the
 one place that calls it.
 """

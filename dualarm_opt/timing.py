@@ -54,7 +54,7 @@ def quintic_inverse(progress: ArrayLike) -> FloatArray:
 
     Raises
     ------
-    .InvalidInputError
+    ~dualarm_opt.exceptions.InvalidInputError
         On a progress outside [0, 1] or not finite.
     """
     p = np.asarray(progress, dtype=float)
@@ -79,7 +79,7 @@ def path_progress(trajectory: Trajectory) -> tuple[FloatArray, str]:
 
     Raises
     ------
-    .InvalidInputError
+    ~dualarm_opt.exceptions.InvalidInputError
         When the platform does not move, or a step does not advance the
         progress (the message names its points).
     """
@@ -107,9 +107,9 @@ def retimed(trajectory: Trajectory, duration_s: float) -> Trajectory:
 
     Raises
     ------
-    .InvalidParameterError
+    ~dualarm_opt.exceptions.InvalidParameterError
         On a duration that is not a finite number > 0.
-    .InvalidInputError
+    ~dualarm_opt.exceptions.InvalidInputError
         On a path the law cannot time (:func:`path_progress`).
     """
     duration = positive_float("duration_s", duration_s)

@@ -155,7 +155,7 @@ def check_times(times_s: ArrayLike, n_points: int, where: Callable[[int], str],
 
     Raises
     ------
-    .InvalidInputError
+    ~dualarm_opt.exceptions.InvalidInputError
         On a wrong count, a time that is not finite, a negative first time
         or a time not after the one before; one message, naming the first.
     """
@@ -389,9 +389,9 @@ def load_trajectory(
 
     Raises
     ------
-    .InputFileError
+    ~dualarm_opt.exceptions.InputFileError
         On a missing or malformed file.
-    .InvalidInputError
+    ~dualarm_opt.exceptions.InvalidInputError
         On bad values (NaN, wrong shape, repeated points without times, times
         that do not increase, too few points), naming the file and the line or key.
     """

@@ -181,13 +181,13 @@ def design(
 
     Raises
     ------
-    .DesignParameterError
+    ~dualarm_opt.design.parametric.DesignParameterError
         Unknown parameter, bad bounds, starts < 1, a bad seed, a start outside
         the bounds, a load objective without a payload, or a scheme not valid
         at the first start.
-    .UnknownNameError
+    ~dualarm_opt.exceptions.UnknownNameError
         An unknown objective.
-    .DesignInfeasibleError
+    ~dualarm_opt.exceptions.DesignInfeasibleError
         When no start gives a solution that closes the chain.
     """
     begin = time.perf_counter()
@@ -238,7 +238,7 @@ def design_candidates(mechanism: str | Path, trajectories: Sequence[Trajectory],
     """:func:`design` for every candidate scheme, ranked by the optimal criterion.
 
     The candidates are those of the selection
-    (:func:`~dualarm_opt.selection.default_candidates`) at the first start's
+    (:func:`~dualarm_opt.selection.candidates.default_candidates`) at the first start's
     design; a candidate that is not valid there is left out, one whose
     design is infeasible is ranked last with its reason. ``options`` are
     :func:`design`'s keyword arguments.

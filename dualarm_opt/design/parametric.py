@@ -77,7 +77,7 @@ class ParametricMechanism:
 
     Raises
     ------
-    .DesignParameterError
+    ~dualarm_opt.design.parametric.DesignParameterError
         A name the mechanism does not have, bounds that are not finite or
         not increasing, a mechanism that cannot be built inside the bounds,
         or a parameter that turns a frame or enters non-affinely.

@@ -51,6 +51,7 @@ from dualarm_opt.units import MM_PER_M
 #: Largest gap [mm] and angle [rad] between a limb's tip and its planned pose in a
 #: design that counts as closing the chain.
 DESIGN_CLOSURE_MM = 1e-8
+#: The same in angle [rad].
 DESIGN_CLOSURE_RAD = 1e-10
 #: Slack [rad] or [mm] of the joint limits and [1] of the margin bound in the check of a result.
 BOUND_TOL = 1e-9

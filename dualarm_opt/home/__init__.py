@@ -1,10 +1,10 @@
 """A home found for a mechanism: every limb reaching its grasp of a platform pose.
 
-- :mod:`~dualarm_opt.home.search`: :func:`find_home`, the seeded search far from the
-  joint limits and from singularity, for the platform pose :func:`home_platform_pose`;
+- :mod:`~dualarm_opt.home.search`: :func:`.find_home`, the seeded search far from the
+  joint limits and from singularity, for the platform pose :func:`.home_platform_pose`;
 - :mod:`~dualarm_opt.home.result`: what it finds (:class:`.HomeResult`, :class:`.LimbHome`);
-- :mod:`~dualarm_opt.home.placement`: a mechanism at its home (:func:`with_home`,
-  :func:`at_found_home`).
+- :mod:`~dualarm_opt.home.placement`: a mechanism at its home (:func:`.with_home`,
+  :func:`.at_found_home`).
 """
 
 from dualarm_opt.home.placement import at_found_home, with_home

@@ -28,7 +28,7 @@ def at_found_home(mechanism: Mechanism,
     """The mechanism as it is, or at a found home when it needs one.
 
     A mechanism with a platform pose (a file's ``[platform]`` table) and no
-    limb homes gets the home :func:`find_home` finds (seed 0); every other
+    limb homes gets the home :func:`.find_home` finds (seed 0); every other
     one is returned unchanged. The command line and the sweep workers use it.
     """
     if check_mechanism(mechanism).platform_home is None:

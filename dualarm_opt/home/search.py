@@ -1,7 +1,7 @@
 """A home found: every limb reaching its grasp of a platform pose, far from limits and singularity.
 
 A mechanism file may give the platform's pose at home (``[platform]``) instead
-of every limb's home configuration. :func:`find_home` then finds, for every
+of every limb's home configuration. :func:`.find_home` then finds, for every
 limb on its own (the platform pose fixes each limb's tip target), a
 configuration that reaches the target within the joint limits and is as far
 as possible from the limits and from singular configurations:
@@ -89,6 +89,7 @@ DISTINCT_RAD = 1e-2
 POSITION_TOL_MM = 1e-9
 
 
+#: Largest tip orientation error [rad] of a home.
 ORIENTATION_TOL_RAD = 1e-11
 
 
@@ -162,7 +163,7 @@ def home_platform_pose(mechanism: Mechanism) -> tuple[FloatArray, FloatArray]:
 
     Raises
     ------
-    .HomeNotFoundError
+    ~dualarm_opt.home.result.HomeNotFoundError
         When the mechanism has neither, or its homes do not close the loop.
     """
     pose = check_mechanism(mechanism).platform_home
@@ -195,7 +196,7 @@ def find_home(
     Parameters
     ----------
     mechanism
-        The mechanism; its platform pose comes from :func:`home_platform_pose`.
+        The mechanism; its platform pose comes from :func:`.home_platform_pose`.
     seed
         Seed of the random starts (the caller's global random state is untouched).
     starts
@@ -210,7 +211,7 @@ def find_home(
 
     Raises
     ------
-    .HomeNotFoundError
+    ~dualarm_opt.home.result.HomeNotFoundError
         When the mechanism has no platform pose and no homes, or a limb
         reaches its target from none of its starts.
     """

@@ -56,7 +56,7 @@ class LinkInertia:
 
     Raises
     ------
-    .InvalidParameterError
+    ~dualarm_opt.exceptions.InvalidParameterError
         Naming the problem: a mass that is negative, NaN, infinite or not a
         number; a centre of mass that is not 3 finite numbers; an inertia
         that is not 3 x 3 finite numbers, not symmetric, not positive

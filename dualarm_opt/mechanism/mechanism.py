@@ -352,7 +352,7 @@ def _platform_home(pose: ArrayLike | None, name: str) -> FloatArray | None:
 def check_mechanism(value: object, name: str = "mechanism") -> Mechanism:
     """``value`` if it is a :class:`.Mechanism`, else an error naming ``name`` and the type.
 
-    A name or a file path is not a mechanism: :func:`~dualarm_opt.mechanism.get_mechanism`
+    A name or a file path is not a mechanism: :func:`.get_mechanism`
     builds one from it, and the error says so.
     """
     if not isinstance(value, Mechanism):

@@ -32,7 +32,7 @@ from dualarm_opt.rotations import matrix_from_rpy
 from dualarm_opt.units import MM_PER_M
 
 #: The numeric attributes of a joint's elements that the limb uses, and how many numbers each
-#: holds; :func:`_check_numbers` requires them to be finite.
+#: holds; ``_check_numbers`` requires them to be finite.
 JOINT_NUMBERS = {"origin": {"xyz": 3, "rpy": 3}, "axis": {"xyz": 3},
                  "limit": {"lower": 1, "upper": 1, "effort": 1, "velocity": 1},
                  "mimic": {"multiplier": 1, "offset": 1}}

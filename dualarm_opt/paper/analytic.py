@@ -24,7 +24,7 @@ The whole solution is one CasADi function (every branch computed, the
 nearest valid one selected; at most 30 Newton steps; the fallbacks are
 conditionals, computed only where needed), compiled to C when a C compiler
 is present (:mod:`dualarm_opt.compiled`). Along a trajectory the solver
-follows the points itself (:meth:`AnalyticSolver._solve_sequence`): one call
+follows the points itself (``AnalyticSolver._solve_sequence``): one call
 of the function accumulated over the points (``mapaccum``), each solved
 from the previous solution.
 """

@@ -215,18 +215,18 @@ def run_paper_study(
     solver_options
         Per solver, constructor options (for example reduced PSO settings).
     mechanism
-        The paper's robot (default :func:`~dualarm_opt.paper.robot_mechanism`
+        The paper's robot (default ``dualarm_opt.paper.robot_mechanism``
         with the parameters of ``docs/model.md``; pass ``paper_mechanism(p)``
         for other :class:`~dualarm_opt.paper.robot.RobotParameters`).
     workers
-        Processes for the trajectory solves (see :func:`select_scheme`) and
+        Processes for the trajectory solves (see :func:`.select_scheme`) and
         then for drawing the figures.
     progress
         Called once per solved trajectory point.
 
     Raises
     ------
-    .OutputPathError
+    ~dualarm_opt.exceptions.OutputPathError
         Before any solve, when the output folder cannot be written.
     """
     start = time.perf_counter()

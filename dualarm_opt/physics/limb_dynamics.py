@@ -111,7 +111,7 @@ def limb_dynamics_function(limb: Limb) -> ca.Function:
     """``(q, qd, qdd, payload (13), motors (n)) -> tau (n)`` of one limb, in the world frame.
 
     ``q`` in rad or mm, ``qd`` and ``qdd`` their first and second time
-    derivatives; ``payload`` and ``motors`` as in :func:`_extra_bodies`;
+    derivatives; ``payload`` and ``motors`` as in ``_extra_bodies``;
     ``tau`` in N m or N. Symbolic in SX, so it can be mapped and compiled.
     """
     n = limb.n_independent

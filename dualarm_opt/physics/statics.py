@@ -49,6 +49,7 @@ from dualarm_opt.units import GRAVITY_M_S2, MM_PER_M
 #: Largest gap [mm] and angle [rad] between the platform poses the limbs imply
 #: at a configuration that counts as closing the loop.
 CLOSURE_TOL_MM = 1e-3
+#: The same in angle [rad].
 CLOSURE_TOL_RAD = 1e-6
 
 

@@ -86,6 +86,10 @@ def plot_joint_motion(
 ) -> Figure:
     """Angle, velocity and acceleration curves of one limb's joints (paper Figs. 6-9).
 
+    Each joint has its own colour and line style, so curves that coincide
+    (the wrist joints under exact IK) stay distinguishable; the legend sits
+    beside the axes, off the curves.
+
     Parameters
     ----------
     profile
@@ -99,10 +103,6 @@ def plot_joint_motion(
     actuated
         A scheme whose actuated joints are drawn bold and marked ``actuated``
         in the legend (for example the selected scheme).
-
-    Each joint has its own colour and line style, so curves that coincide
-    (the wrist joints under exact IK) stay distinguishable; the legend sits
-    beside the axes, off the curves.
     """
     fig = Figure(figsize=(12, 8), layout="constrained")
     q_ax, vel_ax, acc_ax = fig.subplots(3, 1, sharex=True)

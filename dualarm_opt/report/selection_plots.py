@@ -55,7 +55,7 @@ def plot_scheme_indices(
     axes[0].set_ylim(len(rows) - 0.5, -0.5)  # the first candidate on top
     axes[0].set_ylabel("candidate scheme (actuated joints S<limb><joint>)")
     handles, labels = _unique_legend_entries(list(axes))
-    fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), 4),
+    fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), 2),
                fontsize="small")
     fig.suptitle(f"Index Q per candidate, trajectory {result.trajectory.name} "
                  "(grey rows: the paper's best schemes)")

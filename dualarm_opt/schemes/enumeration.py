@@ -323,7 +323,7 @@ def enumerate_chain_schemes(
 
     Raises
     ------
-    .InvalidParameterError
+    ~dualarm_opt.exceptions.InvalidParameterError
         When more than :data:`MAX_PASSIVE_SETS` passive sets would be
         examined (checked before any is built).
     """

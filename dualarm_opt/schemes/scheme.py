@@ -110,7 +110,7 @@ def split_text(per_limb: Sequence[int]) -> str:
 def scheme_for(mechanism: Mechanism, joints: Iterable[int]) -> InputScheme:
     """The scheme of ``mechanism`` actuating ``joints`` (1-based numbers), with its score.
 
-    Raises :class:`.InvalidInputError` naming the problem when a joint number
+    Raises :class:`~dualarm_opt.exceptions.InvalidInputError` naming the problem when a joint number
     is out of range or repeated.
     """
     chosen = tuple(sorted(int(j) for j in joints))
@@ -139,7 +139,7 @@ def scheme_joint_sets(
     """The 0-based actuated and passive joints of each scheme, (m, n_A) and (m, n_P).
 
     ``n_P`` is :func:`~dualarm_opt.schemes.screws.passive_count` and ``n_A``
-    the other joints of ``mechanism``. Raises :class:`.InvalidInputError`
+    the other joints of ``mechanism``. Raises :class:`~dualarm_opt.exceptions.InvalidInputError`
     unless every scheme actuates exactly ``n_A`` distinct joints of it.
 
     Examples

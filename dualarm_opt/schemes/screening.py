@@ -132,7 +132,7 @@ def _screened_conditioning(
 
 
 def chunked_conditioning(scaled_k: FloatArray, passive: FloatArray, rtol: float) -> FloatArray:
-    """:func:`_screened_conditioning` over batches of :data:`CHUNK` passive sets.
+    """``_screened_conditioning`` over batches of :data:`CHUNK` passive sets.
 
     Up to one batch is screened at once. Beyond that, the first
     :data:`PILOT` sets are screened; when more than

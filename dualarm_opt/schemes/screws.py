@@ -124,7 +124,7 @@ def reference_twists(mechanism: Mechanism, configurations: ArrayLike) -> FloatAr
     """Joint twists about the platform's reference point at each configuration, (m, 6, n).
 
     The point is the platform centre that the first limb implies at the
-    configuration (:meth:`~dualarm_opt.mechanism.Mechanism.platform_poses`).
+    configuration (:meth:`~dualarm_opt.mechanism.mechanism.Mechanism.platform_poses`).
     Ranks do not depend on the point a twist is taken about, but the scaled
     conditioning does: taken about a point of the mechanism, the counts,
     conditioning values, margins and transmission stay the same when the
@@ -182,7 +182,7 @@ class ClosedChain:
     length_mm
         Characteristic length that makes the twists dimensionless [mm]
         (:func:`scale_twists`).
-    prismatic
+    prismatic : numpy.ndarray of bool, optional
         Per joint, limb after limb, whether it is prismatic (its variable in
         mm); default none is.
     """

@@ -68,7 +68,7 @@ class SelectionOptions:
         the lexicographic order.
     limb_solvers
         Solvers already built for the mechanism with the same options, by
-        solver name (:func:`~dualarm_opt.solvers.make_limb_solvers`), reused
+        solver name (:func:`~dualarm_opt.solvers.registry.make_limb_solvers`), reused
         instead of building new ones when the solves run in this process (a
         sweep worker keeps them across its tasks).
     motors

@@ -78,7 +78,7 @@ def _ties(a: float, b: float, rtol: float) -> bool:
 
 
 def strictly_less(a: FloatArray, b: FloatArray, rtol: float) -> np.ndarray:
-    """Elementwise ``a < b`` beyond a tie: :func:`_ties` does not hold (broadcasting)."""
+    """Elementwise ``a < b`` beyond a tie: ``_ties`` does not hold (broadcasting)."""
     with np.errstate(invalid="ignore"):
         tie = (a == b) | (np.isfinite(a) & np.isfinite(b)
                           & (b - a <= rtol * np.maximum(np.abs(a), np.abs(b))))
@@ -88,7 +88,7 @@ def strictly_less(a: FloatArray, b: FloatArray, rtol: float) -> np.ndarray:
 def tie_groups(costs: Sequence[float], keys: Sequence[Any], rtol: float) -> list[list[int]]:
     """Indices sorted by cost (then ``keys``), best first, grouped into ties.
 
-    Neighbours in the sorted order tie when :func:`_ties` says so; groups are
+    Neighbours in the sorted order tie when ``_ties`` says so; groups are
     transitive along that order.
     """
     order = sorted(range(len(costs)), key=lambda k: (costs[k], keys[k]))

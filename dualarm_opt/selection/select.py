@@ -69,7 +69,7 @@ class SelectionResult:
 
     @property
     def reference(self) -> SolverSelection:
-        """The run of :func:`~dualarm_opt.solvers.reference_solver`: the first exact solver's."""
+        """The run of :func:`.reference_solver`: the first exact solver's."""
         return self.selections[reference_solver(list(self.selections))]
 
     def best_of(self, solver: str) -> tuple[InputScheme, ...]:
@@ -107,7 +107,7 @@ def select_scheme(
     Parameters
     ----------
     mechanism
-        The mechanism (for example :func:`~dualarm_opt.mechanism.get_mechanism`
+        The mechanism (for example :func:`~dualarm_opt.mechanism.builtins.registry.get_mechanism`
         ``("paper")``).
     trajectory
         The platform trajectory.
@@ -151,7 +151,7 @@ def select_schemes(
     options: SelectionOptions | None = None,
     **changes: Any,
 ) -> dict[str, SelectionResult]:
-    """:func:`select_scheme` on several trajectories, by trajectory name.
+    """:func:`.select_scheme` on several trajectories, by trajectory name.
 
     Every solve of every trajectory (one per solver and seed) shares one pool
     of ``workers`` processes, the long stochastic ones first, so no worker

@@ -123,11 +123,11 @@ class RawSolution:
 class IKSolver(ABC):
     """Inverse kinematics of one limb, built once per limb model, solved many times.
 
-    Subclasses implement :meth:`_solve`; :meth:`solve` validates the input,
+    Subclasses implement ``_solve``; :meth:`solve` validates the input,
     times the call, measures the errors on the true FK and decides success.
-    A back-end may also override :meth:`_solve_many` (several limbs in one
-    problem) and :meth:`_solve_sequence` (a limb's targets in one call);
-    callers reach them through :meth:`solve_many`, :meth:`solve_raw` and
+    A back-end may also override ``_solve_many`` (several limbs in one
+    problem) and ``_solve_sequence`` (a limb's targets in one call);
+    callers reach them through :meth:`.solve_many`, :meth:`solve_raw` and
     :meth:`solve_sequence_raw`.
 
     Parameters
@@ -141,7 +141,7 @@ class IKSolver(ABC):
 
     #: Registry name of the solver.
     name: ClassVar[str]
-    #: Whether a cold start searches beyond ``q_ref`` (see :meth:`solve_many`).
+    #: Whether a cold start searches beyond ``q_ref`` (see :meth:`.solve_many`).
     searches: ClassVar[bool] = False
     #: Whether its solution depends on a seed (a swarm): studies run it once per seed.
     stochastic: ClassVar[bool] = False
@@ -238,7 +238,7 @@ class IKSolver(ABC):
         For a caller that checks many solutions at once with :meth:`clip`,
         :meth:`pose_errors` and :meth:`result` (a trajectory solve): the
         inputs are taken as they are, already valid, and the solutions are
-        neither clipped nor measured. :meth:`solve_many` is the checked form.
+        neither clipped nor measured. :meth:`.solve_many` is the checked form.
 
         Parameters
         ----------

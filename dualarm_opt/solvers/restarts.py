@@ -42,6 +42,7 @@ if TYPE_CHECKING:
 #: and 1e-3) miss 11 % of the Panda's targets within 50 ms; a larger bias makes
 #: near-singular targets (a paper wrist at t6 = 0) converge only linearly.
 DAMPING_SCALE = 0.002
+#: The bias of that damping (see :data:`DAMPING_SCALE`).
 DAMPING_BIAS = 1e-9
 #: Steps a batch goes on after its first start reaches the pose, so others can too.
 EXTRA_STEPS = 3

@@ -4,7 +4,7 @@
 for a continuous joint) with
 ``numpy.random.default_rng(seed)``; their FK gives the targets (in the limb's
 base frame), so every target is reachable within the limits. Each is solved
-from the limb's home configuration with :meth:`IKSolver.solve`, and success is
+from the limb's home configuration with ``IKSolver.solve``, and success is
 the solver's: the true pose errors within its tolerances.
 """
 
@@ -45,7 +45,7 @@ class SolveRate:
         vectors (n, 3) [rad].
     q
         The solutions (n, joints) [rad] or [mm].
-    success
+    success : numpy.ndarray of bool
         Per target, whether the pose was reached (n,).
     position_error_mm, orientation_error_rad, time_ms
         Per target (n,).

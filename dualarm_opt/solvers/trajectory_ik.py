@@ -128,7 +128,7 @@ class TrajectoryIKResult(LimbPaths):
 class LimbSolvers:
     """One IK solver per limb of a mechanism, built once.
 
-    :func:`~dualarm_opt.solvers.make_limb_solvers` builds them. Limbs with
+    :func:`~dualarm_opt.solvers.registry.make_limb_solvers` builds them. Limbs with
     the same chain share one solver object, which solves them together (in
     one :meth:`~dualarm_opt.solvers.base.IKSolver.solve_many` call per point).
 
@@ -188,7 +188,7 @@ def solve_trajectory(
     Parameters
     ----------
     solvers
-        The mechanism's limb solvers (:func:`~dualarm_opt.solvers.make_limb_solvers`).
+        The mechanism's limb solvers (:func:`~dualarm_opt.solvers.registry.make_limb_solvers`).
     trajectory
         The platform trajectory.
     q_start

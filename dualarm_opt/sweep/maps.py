@@ -34,7 +34,7 @@ def plot_sweep_map(
     Parameters
     ----------
     summary
-        Rows of ``summary.csv`` (:func:`~dualarm_opt.sweep.run_sweep`'s summary).
+        Rows of ``summary.csv`` (:func:`~dualarm_opt.sweep.run.run_sweep`'s summary).
     x_axis, y_axis
         Axis names.
     criterion

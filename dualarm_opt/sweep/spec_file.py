@@ -32,7 +32,7 @@ example)::
     n_particles = 100
 
 The mechanism parameters are those of
-:func:`~dualarm_opt.mechanism.mechanism_parameters` (for a mechanism file,
+:func:`~dualarm_opt.mechanism.parameters.mechanism_parameters` (for a mechanism file,
 quoted names such as ``"left.base_y_mm"``). ``duration_s`` retimes every
 trajectory (:func:`~dualarm_opt.timing.retimed`), so its times enter the task
 keys. The tasks are the Cartesian
@@ -98,7 +98,7 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
 
     Everything is checked here, before any task runs: unknown or missing
     keys, empty axes, unknown mechanism parameters, solver, criterion and
-    trajectory names, sizes (:data:`MAX_TASKS`), and that the first design's
+    trajectory names, sizes (:data:`.MAX_TASKS`), and that the first design's
     mechanism builds and takes every solver's options.
     """
     if not isinstance(path, str | Path):

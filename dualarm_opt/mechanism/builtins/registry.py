@@ -75,7 +75,7 @@ BUILTIN_MECHANISMS: dict[str, Callable[[], Mechanism]] = {}
 
 
 def register_mechanism(builtin: BuiltinMechanism) -> None:
-    """Make ``builtin`` available by name (:func:`get_mechanism`, sweeps, the CLI)."""
+    """Make ``builtin`` available by name (:func:`.get_mechanism`, sweeps, the CLI)."""
     BUILTINS[builtin.name] = builtin
     BUILTIN_MECHANISMS[builtin.name] = lambda: builtin.build({})
 
