@@ -31,9 +31,6 @@ from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup, Soluti
 from dualarm_opt.exceptions import IKFailedError
 from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
 
-#: Chunks per worker when points run on Dask (a balance of overhead and load).
-CHUNKS_PER_WORKER = 4
-
 #: Status of a start whose trajectory the limbs cannot reach.
 UNREACHABLE = "unreachable"
 
@@ -136,9 +133,9 @@ def _on_dask(client: Any, setup: DesignSetup, points: FloatArray, fixed: bool,
              progress: Callable[[int], None] | None) -> list[PointOutcome]:
     from distributed import as_completed
 
-    workers = max(1, len(client.scheduler_info().get("workers", {})))
-    size = max(1, math.ceil(len(points) / (CHUNKS_PER_WORKER * workers)))
-    chunks = [np.arange(i, min(i + size, len(points))) for i in range(0, len(points), size)]
+    from dualarm_opt.sweep.run import chunk_ranges
+
+    chunks = [np.asarray(part) for part in chunk_ranges(len(points), client)]
     key, token = _key(setup), uuid.uuid4().hex[:8]
     shared = client.scatter(setup, broadcast=True)
     futures = {client.submit(_solve_chunk, shared, key, points[c], fixed, pure=False,

@@ -8,7 +8,7 @@ drawn uniformly within the limits; all of them take damped least-squares
 batch. The error is the position error over the characteristic length and
 the rotation vector (log map) of ``R_target R^T``: unlike the skew part of
 ``R_target^T R``, it vanishes only at the target orientation, never at a
-half turn. The steps are damped (``lambda = 0.002 |e|^2 + 1e-6``), clipped
+half turn. The steps are damped (``lambda = 0.002 |e|^2 + 1e-9``), clipped
 to the joint limits, and a joint at a limit that the step would push out is
 held there (an active set), so that the others take over.
 
@@ -101,7 +101,7 @@ class RestartSearch:
 
     @cached_property
     def _batch(self) -> BatchEvaluator:
-        """The batch function, built (and compiled, about 0.5 s) at the first search."""
+        """The batch function, built (and compiled, about 0.5 s) at its first use."""
         return BatchEvaluator(batch_function(self.limb, self.batch_size, self.max_steps), 1,
                               compile=True)
 

@@ -196,8 +196,9 @@ def _run(client: Any, todo: list[Task], store: SweepStore,
     from distributed import as_completed
 
     token = uuid.uuid4().hex[:8]
+    chunks = [[todo[i] for i in part] for part in chunk_ranges(len(todo), client)]
     futures = {client.submit(run_tasks, chunk, key=f"dualarm-opt-{chunk[0].key}-{token}",
-                             pure=False): chunk for chunk in _chunks(todo, client)}
+                             pure=False): chunk for chunk in chunks}
     lost = []
     try:
         for future in as_completed(futures):
@@ -217,16 +218,19 @@ def _run(client: Any, todo: list[Task], store: SweepStore,
     return lost
 
 
-#: Chunks of tasks per worker thread: enough to balance the load, few enough that the
+#: Chunks of work per worker thread: enough to balance the load, few enough that the
 #: scheduler's cost per Dask task (several milliseconds) stays small against the work.
 CHUNKS_PER_THREAD = 4
 
 
-def _chunks(todo: list[Task], client: Any) -> list[list[Task]]:
-    """The tasks in consecutive chunks, about :data:`CHUNKS_PER_THREAD` per worker thread."""
+def chunk_ranges(count: int, client: Any) -> list[range]:
+    """``range(count)`` in consecutive chunks, about :data:`CHUNKS_PER_THREAD` per thread.
+
+    One Dask task per chunk: a sweep's tasks, a design's starts or grid points.
+    """
     threads = max(1, sum(client.nthreads().values()))
-    size = max(1, len(todo) // (CHUNKS_PER_THREAD * threads))
-    return [todo[a:a + size] for a in range(0, len(todo), size)]
+    size = max(1, -(-count // (CHUNKS_PER_THREAD * threads)))  # ceiling division
+    return [range(a, min(a + size, count)) for a in range(0, count, size)]
 
 
 def _write_maps(spec: SweepSpec, summary: list[dict[str, Any]], out: Path) -> list[Path]:
