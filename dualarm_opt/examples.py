@@ -40,7 +40,11 @@ def copy_examples(out: str | Path, *, force: bool = False) -> list[Path]:
         When ``out`` cannot be created or written, or already holds an
         example file and ``force`` is not given.
     """
+    if not str(out).strip():
+        raise OutputPathError("the examples folder name is empty")
     folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        raise OutputPathError(f"cannot copy into {folder}: it is a file")
     targets = [folder / name for name in EXAMPLE_FILES]
     existing = [t.name for t in targets if t.exists()]
     if existing and not force:

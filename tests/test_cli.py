@@ -530,4 +530,8 @@ def test_examples_copies_working_files_and_keeps_the_users(capsys, tmp_path) -> 
     assert (out / "paper.toml").read_text() == "edited"
     code, _, _ = run(capsys, "examples", str(out), "--force")
     assert code == 0 and (out / "my_robot.toml").read_text() == "mine"
+    for bad, message in (("", "folder name is empty"), (str(out / "paper.toml"), "it is a file"),
+                         (str(out / "paper.toml" / "sub"), "cannot create")):
+        code, _, err = run(capsys, "examples", bad)
+        assert code == 2 and message in err and len(err.splitlines()) == 1
     assert "name = \"paper\"" in (out / "paper.toml").read_text()
