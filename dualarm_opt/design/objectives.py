@@ -98,6 +98,9 @@ class DesignObjective:
         the criterion), to start the NLP from.
     needs_payload
         Whether it is computed from the payload's loads.
+    quadratic
+        Whether it is a quadratic of the joint paths alone, so that a solution
+        is refined by Newton steps (:mod:`~dualarm_opt.design.refine`).
     """
 
     name: str
@@ -107,6 +110,7 @@ class DesignObjective:
     formulation: Callable[[PathTerms, ca.SX], NLPTerms]
     auxiliary_start: Callable[[PathTerms], ca.SX]
     needs_payload: bool = False
+    quadratic: bool = False
 
 
 def acceleration_matrix(trajectory: Trajectory, difference: str) -> np.ndarray:
@@ -184,7 +188,7 @@ def _peak_nlp(terms: PathTerms, bound: ca.SX) -> NLPTerms:
 
 _OBJECTIVES = {o.name: o for o in (
     DesignObjective("q_paper", "rad^2/s^4", _q_paper, lambda t: len(t.actuated), _q_paper_nlp,
-                    _mean_accelerations),
+                    _mean_accelerations, quadratic=True),
     DesignObjective("rms_torque", "N m", _rms_torque, lambda t: 1, _rms_nlp, _mean_square,
                     needs_payload=True),
     DesignObjective("peak_torque", "N m", _peak_torque, lambda t: 1, _peak_nlp, _peak_torque,

@@ -40,6 +40,7 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES, PathTerms
 from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
+from dualarm_opt.design.refine import Refiner
 from dualarm_opt.exceptions import InvalidInputError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.statics import Payload, scheme_statics
@@ -179,13 +180,17 @@ class DesignProblem:
         placements = self.parametric.placements(p)
         self._limb_functions(p, placements)
         qs = [ca.SX.sym(f"q_{t.name}", m.n_joints, t.n_points) for t in setup.trajectories]
-        g, lbg, ubg = [], [], []
+        g: list[ca.SX] = []
+        lbg: list[FloatArray] = []
+        ubg: list[FloatArray] = []
+        rows: list[int] = []  # indices into g of the design's own rows (not the objective's)
         exact, cost = ca.SX(0), ca.SX(0)
         auxiliary, auxiliary_start = [], []
         for k, (trajectory, q) in enumerate(zip(setup.trajectories, qs, strict=True)):
             c, r = ca.DM(trajectory.centres_mm.T), ca.DM(trajectory.rotations.reshape(-1, 9).T)
             for i, cols in enumerate(m.limb_slices):
                 residual = ca.vec(self._closure[i].map(trajectory.n_points)(q[cols, :], p, c, r))
+                rows.append(len(g))
                 g.append(residual)
                 lbg.append(np.zeros(residual.numel()))
                 ubg.append(np.zeros(residual.numel()))
@@ -209,10 +214,12 @@ class DesignProblem:
             lbg.append(np.zeros(part.constraints.numel()))
             ubg.append(np.full(part.constraints.numel(), np.inf))
             if setup.min_margin is not None:
+                rows.append(len(g))
                 g.append(ca.vec(self._margin_function.map(trajectory.n_points)(q, p, c, r)))
                 lbg.append(np.full(trajectory.n_points, -np.inf))
                 ubg.append(np.full(trajectory.n_points, 1 / setup.min_margin**2))
             for expr in self._moving_limits(q, p):
+                rows.append(len(g))
                 g.append(expr)
                 lbg.append(np.full(expr.numel(), setup.limit_margin))
                 ubg.append(np.full(expr.numel(), np.inf))
@@ -225,6 +232,10 @@ class DesignProblem:
         self._auxiliary_start = ca.Function("auxiliary_start", [design],
                                             [ca.vertcat(*auxiliary_start)])
         self._lbg, self._ubg = np.concatenate(lbg), np.concatenate(ubg)
+        #: The closure, margin and moving-limit rows of ``[p; vec(q)]``, with their bounds.
+        self._rows = (ca.Function("rows", [design], [ca.vertcat(*[g[i] for i in rows])]),
+                      np.concatenate([lbg[i] for i in rows]),
+                      np.concatenate([ubg[i] for i in rows]))
         scale = ca.SX.sym("scale")
         nlp = {"x": ca.vertcat(design, extras), "p": scale, "f": cost * scale,
                "g": ca.vertcat(*g)}
@@ -411,11 +422,27 @@ class DesignProblem:
         begin = time.perf_counter()
         out = self._solver(x0=x0, p=1 / max(start_value, np.finfo(float).tiny), lbx=lbx,
                            ubx=ubx, lbg=self._lbg, ubg=self._ubg)
-        elapsed = time.perf_counter() - begin
         stats = self._solver.stats()
         x = np.asarray(out["x"], dtype=float).ravel()[: design.size]
-        return Solution(x[:n_p], self._paths(x), float(self._value(x)),
-                        str(stats["return_status"]), int(stats.get("iter_count", 0)), elapsed)
+        status = str(stats["return_status"])
+        if self.objective.quadratic:
+            x, status = self._refined(x, lbx[: x.size], ubx[: x.size], status)
+        return Solution(x[:n_p], self._paths(x), float(self._value(x)), status,
+                        int(stats.get("iter_count", 0)), time.perf_counter() - begin)
+
+    @functools.cached_property
+    def _refiner(self) -> Refiner:
+        rows, lower, upper = self._rows
+        return Refiner(self._value, rows, lower, upper, self._layout[0])
+
+    def _refined(self, x: FloatArray, lower: FloatArray, upper: FloatArray,
+                 status: str) -> tuple[FloatArray, str]:
+        """IPOPT's solution refined by Newton steps when it closes the chain, and its status."""
+        refined = self._refiner.refine(x, lower, upper)
+        if refined.steps == 0:
+            return x, status
+        plural = "s" if refined.steps > 1 else ""
+        return refined.design, f"{status}; refined by {refined.steps} Newton step{plural}"
 
     def objective_value(self, parameters: FloatArray, paths: Sequence[FloatArray]) -> float:
         """The criterion (summed over the trajectories) at given parameters and paths."""
