@@ -100,7 +100,7 @@ class DesignObjective:
         Whether it is computed from the payload's loads.
     quadratic
         Whether it is a quadratic of the joint paths alone, so that a solution
-        is refined by Newton steps (:mod:`~dualarm_opt.design.refine`).
+        is refined by second-order steps (:mod:`~dualarm_opt.design.refine`).
     """
 
     name: str

@@ -400,13 +400,17 @@ class DesignProblem:
 
     # ------------------------------------------------------------- solve
     def solve(self, parameters: FloatArray, paths: Sequence[FloatArray], *,
-              fixed: bool = False) -> Solution:
+              fixed: bool = False, refine: bool = True) -> Solution:
         """Solve from ``parameters`` and joint ``paths`` (one (n_points, n_joints) per trajectory).
 
         With ``fixed`` the parameters stay at their start values (the inner
         problem of a grid point); they may then lie outside the bounds. The
         objective enters the NLP divided by its value at the start, so that
-        IPOPT's tolerances are relative whatever its unit and magnitude.
+        IPOPT's tolerances are relative whatever its unit and magnitude. With
+        ``refine`` (default) a criterion that is quadratic in the paths
+        (``q_paper``) is refined after IPOPT by second-order steps on the
+        closure (:mod:`~dualarm_opt.design.refine`), which escape the saddle
+        points IPOPT stalls on; the status then says how many steps were taken.
         """
         n_p = self._layout[0]
         lbx, ubx = self._lbx.copy(), self._ubx.copy()
@@ -425,8 +429,8 @@ class DesignProblem:
         stats = self._solver.stats()
         x = np.asarray(out["x"], dtype=float).ravel()[: design.size]
         status = str(stats["return_status"])
-        if self.objective.quadratic:
-            x, status = self._refined(x, lbx[: x.size], ubx[: x.size], status)
+        if refine and self.objective.quadratic:
+            x, status = self._refined(x, design, lbx[: x.size], ubx[: x.size], status)
         return Solution(x[:n_p], self._paths(x), float(self._value(x)), status,
                         int(stats.get("iter_count", 0)), time.perf_counter() - begin)
 
@@ -435,14 +439,26 @@ class DesignProblem:
         rows, lower, upper = self._rows
         return Refiner(self._value, rows, lower, upper, self._layout[0])
 
-    def _refined(self, x: FloatArray, lower: FloatArray, upper: FloatArray,
+    def _refined(self, x: FloatArray, start: FloatArray, lower: FloatArray, upper: FloatArray,
                  status: str) -> tuple[FloatArray, str]:
-        """IPOPT's solution refined by Newton steps when it closes the chain, and its status."""
-        refined = self._refiner.refine(x, lower, upper)
-        if refined.steps == 0:
+        """IPOPT's solution refined by second-order steps, and its status.
+
+        Where IPOPT's end does not close the chain, or is worse than the start
+        (IPOPT wanders on a flat Q), the start is refined instead, so a start
+        that closes the chain never ends worse than it began.
+        """
+        refiner = self._refiner
+        ended = refiner.refine(x, lower, upper)
+        if not (refiner.closes(x) and ended.objective <= float(self._value(start))):
+            again = refiner.refine(start, lower, upper)
+            if refiner.closes(start) and (not refiner.closes(x)
+                                          or again.objective < ended.objective):
+                return again.design, (f"{status}; its end did not close the chain or was "
+                                      f"worse than the start: the start refined by "
+                                      f"{_steps(again.steps)}")
+        if ended.steps == 0:
             return x, status
-        plural = "s" if refined.steps > 1 else ""
-        return refined.design, f"{status}; refined by {refined.steps} Newton step{plural}"
+        return ended.design, f"{status}; refined by {_steps(ended.steps)}"
 
     def objective_value(self, parameters: FloatArray, paths: Sequence[FloatArray]) -> float:
         """The criterion (summed over the trajectories) at given parameters and paths."""
@@ -493,6 +509,10 @@ class DesignProblem:
                                and excess <= BOUND_TOL
                                and (bound is None or margin >= bound - BOUND_TOL))
         return Check(gap, angle, excess, float(margin), feasible)
+
+
+def _steps(n: int) -> str:
+    return f"{n} second-order step{'s' if n != 1 else ''}"
 
 
 def _tips(mechanism: Mechanism, q: FloatArray) -> tuple[FloatArray, FloatArray]:

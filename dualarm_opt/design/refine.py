@@ -45,7 +45,7 @@ from scipy.sparse.linalg import splu
 from dualarm_opt.arrays import FloatArray
 
 #: Steps at most.
-MAX_STEPS = 40
+MAX_STEPS = 60
 #: A step is kept only when it lowers Q by more than this fraction of Q.
 MIN_DECREASE = 1e-12
 #: Largest closure residual (scaled, as in the NLP) a refined point may have.
@@ -110,12 +110,19 @@ class Refiner:
         self._equal = self._lower == self._upper
         self._n_p = n_parameters
 
+    def closes(self, design: FloatArray) -> bool:
+        """Whether ``design`` meets the closure and inequality rows within :data:`START_TOL`."""
+        return self._violation(np.asarray(design, dtype=float)) <= START_TOL
+
     def refine(self, design: FloatArray, lower: FloatArray, upper: FloatArray) -> Refined:
-        """Refine a closing ``design`` within the variable bounds ``lower``, ``upper``."""
+        """Refine a closing ``design`` within the variable bounds ``lower``, ``upper``.
+
+        A design that does not close (:meth:`closes`) is returned as it is.
+        """
         z = np.asarray(design, dtype=float).copy()
         best = float(self._value(z))
         steps = 0
-        if not (self._violation(z) <= START_TOL and np.isfinite(best)):
+        if not (self.closes(z) and np.isfinite(best)):
             return Refined(z, best, steps)
         for _ in range(MAX_STEPS):
             candidate = self._step(z, lower, upper)
