@@ -28,8 +28,8 @@ Parameters at a bound stay there unless the reduced gradient pulls them
 inside. Where a joint sits at its limit or a margin or moving-limit row is
 active, the refinement stops: it handles the closure and the parameters'
 bounds only. The linear algebra is NumPy and SciPy on blocks of a few
-hundred rows; a general NLP solver would bring back the regularisation that
-stalls IPOPT.
+hundred rows. CasADi's own SQP method (``sqpmethod`` with ``qrqp``), tried
+from the same points, stopped at once with a search direction too small.
 """
 
 from __future__ import annotations
