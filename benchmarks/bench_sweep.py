@@ -72,6 +72,11 @@ def direct_s() -> float:
     return time.perf_counter() - start
 
 
+def _warm(_: int) -> None:
+    """Pay a pool process's imports before the clock starts."""
+    __import__("dualarm_opt.selection")
+
+
 def pool_s(workers: int) -> float:
     """Wall time of the 16 studies split over a plain pool of processes, imports paid first.
 
@@ -82,7 +87,7 @@ def pool_s(workers: int) -> float:
     os.environ.update(SINGLE_THREADED)
     try:
         with ProcessPoolExecutor(workers, mp_context=get_context("spawn")) as pool:
-            list(pool.map(__import__, ["dualarm_opt.selection"] * workers))
+            list(pool.map(_warm, range(workers)))
             start = time.perf_counter()
             list(pool.map(studies, [DESIGNS[k::workers] for k in range(workers)]))
             return time.perf_counter() - start
