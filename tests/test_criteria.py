@@ -33,6 +33,31 @@ def test_pareto_members_are_undominated_and_the_rest_dominated(values) -> None:
             assert any(dominates(cost[j], cost[i]) for j in front)
 
 
+@settings(max_examples=150)
+@given(VALUES, st.integers(1, 3), st.integers(1, 40), st.floats(0.0, 1e-6))
+def test_pareto_blocks_and_one_criterion_agree_with_all_pairs(values, k, pairs, jitter) -> None:
+    """The blocked and the one-criterion forms decide as the all-pairs definition, ties too."""
+    from dualarm_opt.selection import criteria
+    from dualarm_opt.selection.ranking import strictly_less
+
+    values = values[:, :k] * (1 + jitter * np.arange(len(values)))[:, None]
+    c = criteria.costs(values, NAMES[:k])
+    better = strictly_less(c[:, None, :], c[None, :, :], criteria.DEFAULT_TIE_RTOL)
+    dominated = (better.any(axis=2) & ~better.transpose(1, 0, 2).any(axis=2)).any(axis=0)
+    saved = criteria.PARETO_PAIRS
+    try:
+        criteria.PARETO_PAIRS = pairs  # blocks of a few schemes
+        np.testing.assert_array_equal(pareto_set(values, NAMES[:k]), np.flatnonzero(~dominated))
+    finally:
+        criteria.PARETO_PAIRS = saved
+
+
+def test_pareto_of_the_stewart_candidate_count_is_linear_in_memory() -> None:
+    """44,868 schemes on one criterion: all pairs would take 15 GiB."""
+    values = np.random.default_rng(0).permutation(44_868)[:, None] + 1.0
+    np.testing.assert_array_equal(pareto_set(values, ("q_paper",)), [np.argmin(values)])
+
+
 def test_directions_and_a_small_case() -> None:
     assert CRITERIA["singularity_margin"] and not CRITERIA["q_paper"]
     values = np.array([[1.0, 10.0, 0.5],    # best Q

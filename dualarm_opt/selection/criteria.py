@@ -250,6 +250,10 @@ def costs(values: ArrayLike, criteria: Sequence[str]) -> FloatArray:
     return np.asarray(v * signs, dtype=float)
 
 
+#: Pairwise comparisons per block of :func:`pareto_set` (bounds its memory: about 8 bytes each).
+PARETO_PAIRS = 1 << 22
+
+
 def pareto_set(values: ArrayLike, criteria: Sequence[str],
                tie_rtol: float = DEFAULT_TIE_RTOL) -> np.ndarray:
     """Indices (ascending) of the schemes no other scheme dominates.
@@ -260,11 +264,24 @@ def pareto_set(values: ArrayLike, criteria: Sequence[str],
     ``tie_rtol`` times the larger magnitude tie, as in the rankings: a
     round-off difference (two schemes sharing a load, say) never decides
     dominance. Equal or tied schemes do not dominate each other, so both stay.
+
+    With one criterion a scheme is dominated exactly when the best value is
+    strictly less than its own (O(m)); with several, the schemes are compared
+    pairwise in blocks of :data:`PARETO_PAIRS` comparisons, so the memory
+    stays bounded whatever the number of schemes (the Stewart platform has
+    44,868 candidates: one all-pairs array would take 15 GiB).
     """
     c = costs(values, criteria)
-    better = strictly_less(c[:, None, :], c[None, :, :], tie_rtol)  # [j, i, criterion]
-    worse = better.transpose(1, 0, 2)  # worse[j, i]: j is worse than i beyond a tie
-    dominated = (better.any(axis=2) & ~worse.any(axis=2)).any(axis=0)
+    m, k = c.shape
+    if k == 1:
+        return np.flatnonzero(~strictly_less(c[:, 0].min(initial=np.inf), c[:, 0], tie_rtol))
+    dominated = np.zeros(m, dtype=bool)
+    step = max(1, PARETO_PAIRS // max(m * k, 1))
+    for a in range(0, m, step):
+        block = c[a : a + step][None, :, :]
+        better = strictly_less(c[:, None, :], block, tie_rtol).any(axis=2)  # [j, i]: j beats i
+        worse = strictly_less(block, c[:, None, :], tie_rtol).any(axis=2)  # [j, i]: i beats j
+        dominated[a : a + step] = (better & ~worse).any(axis=0)
     return np.flatnonzero(~dominated)
 
 
