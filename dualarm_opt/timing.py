@@ -62,7 +62,9 @@ def quintic_inverse(progress: ArrayLike) -> FloatArray:
         raise InvalidInputError("the quintic's progress must lie in [0, 1]")
     upper = p > 0.5
     q = np.where(upper, 1.0 - p, p)
-    low, high = np.cbrt(q / 10.0), np.cbrt(q)
+    # The bracket is widened by a few rounding errors: for a tiny progress the root is
+    # cbrt(p / 10) to the last bits, and the rounded cube root can lie above it.
+    low, high = np.cbrt(q / 10.0) * (1 - 1e-14), np.cbrt(q) * (1 + 1e-14)
     for _ in range(_BISECTIONS):
         middle = (low + high) / 2
         below = quintic_progress(middle) < q
