@@ -26,7 +26,7 @@ from dualarm_opt.design import (
 )
 from dualarm_opt.design.design import reevaluate
 from dualarm_opt.design.grid import design_grid
-from dualarm_opt.design.tasks import tracked_paths
+from dualarm_opt.design.tasks import solve_point, tracked_paths
 from dualarm_opt.exceptions import UnknownNameError
 from dualarm_opt.paper.robot import RobotParameters
 from dualarm_opt.physics.statics import Payload
@@ -77,6 +77,17 @@ def test_result_reports_every_start_and_both_numbers(optimum) -> None:
     # and at most the same NLP at the mechanism's own design.
     assert optimum.objective <= optimum.reevaluated
     assert optimum.objective <= optimum.objective_default
+
+
+def test_every_start_ends_no_worse_than_its_fixed_design(optimum) -> None:
+    """A start frees the parameters from its point's fixed-design solution, never worse."""
+    problem = DesignProblem(design_setup("paper", [SHORT], SCHEME, "q_paper", BOUNDS,
+                                         min_margin=0.005, limit_margin=0.01))
+    for start in optimum.starts:
+        fixed = solve_point(problem, np.array(list(start.start.values())), fixed=True)
+        assert fixed.feasible and start.feasible
+        assert start.objective <= fixed.objective * (1 + 1e-9)
+        assert start.status.startswith("fixed: ")
 
 
 def test_optimum_beats_every_point_of_a_coarse_grid(problem) -> None:

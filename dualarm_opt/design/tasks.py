@@ -3,7 +3,8 @@
 A start (a multi-start's point, or a grid point with the parameters fixed) is
 initialised the way the rest of the library solves a mechanism: the numeric
 mechanism is built at the start's parameters and every trajectory is tracked
-with the ``ipopt`` tracker; those joint paths start the NLP. A start whose
+with the ``ipopt`` tracker; those joint paths start the NLP, first with the
+parameters fixed, then (a design's start) free. A start whose
 trajectory the limbs cannot reach there is reported as unreachable, with the
 tracker's message. Every result is checked independently
 (:meth:`~dualarm_opt.design.problem.DesignProblem.check`).
@@ -21,7 +22,7 @@ import pickle
 import time
 import uuid
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -81,7 +82,18 @@ def tracked_paths(problem: DesignProblem, parameters: FloatArray) -> list[FloatA
 
 
 def solve_point(problem: DesignProblem, start: FloatArray, *, fixed: bool) -> PointOutcome:
-    """Track the trajectories at ``start`` and solve the NLP from there."""
+    """Track the trajectories at ``start`` and solve the NLP from there.
+
+    The NLP is first solved with the parameters fixed at ``start`` (a grid
+    point's inner problem). Unless ``fixed``, the parameters are then freed
+    and the NLP solved again from that solution (from the tracked paths
+    where it does not close the chain); the freed solution is kept only where
+    it is feasible and no worse, so a start's result is never worse than the
+    grid's inner problem at its point. Freeing the parameters from the
+    tracked paths directly lets IPOPT move them while the paths are still far
+    from optimal, and it stalls in worse minima of the self-motion (on the
+    paper robot 3.8e-14 against 9.3e-15 rad^2/s^4).
+    """
     begin = time.perf_counter()
     start = np.asarray(start, dtype=float)
     try:
@@ -89,9 +101,27 @@ def solve_point(problem: DesignProblem, start: FloatArray, *, fixed: bool) -> Po
     except IKFailedError as exc:
         return PointOutcome(start, None, None, f"{UNREACHABLE}: {exc}",
                             time.perf_counter() - begin)
-    solution = problem.solve(start, paths, fixed=fixed)
-    return PointOutcome(start, solution, problem.check(solution), solution.status,
-                        time.perf_counter() - begin)
+    solution = problem.solve(start, paths, fixed=True)
+    check = problem.check(solution)
+    if not fixed:
+        solution, check = _freed(problem, solution, check, paths)
+    return PointOutcome(start, solution, check, solution.status, time.perf_counter() - begin)
+
+
+def _freed(problem: DesignProblem, inner: Solution, check: Check,
+           paths: Sequence[FloatArray]) -> tuple[Solution, Check]:
+    """The NLP with free parameters from the fixed-parameter solution ``inner``."""
+    start = inner.paths if check.feasible else paths
+    free = problem.solve(inner.parameters, start, fixed=False)
+    free_check = problem.check(free)
+    totals = {"iterations": inner.iterations + free.iterations,
+              "time_s": inner.time_s + free.time_s}
+    if free_check.feasible and not (check.feasible and free.objective > inner.objective):
+        return replace(free, **totals, status=f"fixed: {inner.status}; free: {free.status}"), \
+            free_check
+    return replace(inner, **totals,
+                   status=f"fixed: {inner.status}; free: {free.status}, not kept "
+                          "(not closing the chain or worse)"), check
 
 
 _PROBLEMS: dict[str, DesignProblem] = {}
