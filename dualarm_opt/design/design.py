@@ -6,8 +6,10 @@ limb's joint paths at once (:mod:`~dualarm_opt.design.problem`). The NLP is
 local, so it is solved from several starts: the first at the mechanism's own
 design (its defaults, clipped into the bounds, or the given ``start``), the
 others drawn uniformly in the bounds from ``seed``. Each start's joint paths
-come from the ``ipopt`` tracker at its design. The best feasible result wins;
-every start's outcome is reported.
+come from the ``ipopt`` tracker at its design; the NLP is solved with the
+parameters fixed there first and then freed from that solution
+(:func:`~dualarm_opt.design.tasks.solve_point`). The best feasible result
+wins; every start's outcome is reported.
 
 The NLP's joint paths are free within the closure, so a redundant limb's
 self-motion is optimised too: its optimum is at most what the standard
