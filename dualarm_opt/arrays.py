@@ -10,6 +10,8 @@ from dualarm_opt.exceptions import InvalidInputError
 #: A numpy array of float64 values (the library's numeric arrays: joints, poses, loads).
 FloatArray = NDArray[np.float64]
 
+_IDENTITY = np.eye(3)
+
 
 def as_array(values: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray:
     """Convert ``values`` to a finite float array of exactly ``shape``.
@@ -21,14 +23,14 @@ def as_array(values: ArrayLike, shape: tuple[int, ...], name: str) -> FloatArray
         array = np.asarray(values, dtype=float)
     except (TypeError, ValueError, OverflowError) as exc:
         raise InvalidInputError(f"{name} is not numeric: {exc}") from exc
-    if array.ndim != len(shape) or any(
+    if array.shape != shape and (array.ndim != len(shape) or any(
         want not in (-1, got) for want, got in zip(shape, array.shape, strict=True)
-    ):
+    )):
         want_text = "x".join("N" if s == -1 else str(s) for s in shape)
         raise InvalidInputError(
             f"{name} must have shape ({want_text}), got {array.shape}"
         )
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise InvalidInputError(f"{name} contains NaN or infinite values")
     return array
 
@@ -39,8 +41,17 @@ def as_rotations(values: ArrayLike, n: int, name: str) -> FloatArray:
     Raises :class:`.InvalidInputError` naming ``name`` and the first bad index
     when a matrix is not orthonormal with determinant +1 (tolerance 1e-9).
     """
-    r = as_array(values, (n, 3, 3), name)
-    error = np.abs(r @ np.swapaxes(r, 1, 2) - np.eye(3)).max(axis=(1, 2), initial=0.0)
+    return checked_rotations(as_array(values, (n, 3, 3), name), name)
+
+
+def checked_rotations(r: FloatArray, name: str) -> FloatArray:
+    """``r`` (n, 3, 3), a finite float array, if every matrix in it is a rotation.
+
+    Raises :class:`.InvalidInputError` as :func:`as_rotations` does.
+    """
+    gram = r @ np.swapaxes(r, 1, 2)
+    gram -= _IDENTITY
+    error = np.abs(gram).reshape(r.shape[0], 9).max(axis=1, initial=0.0)
     bad = np.flatnonzero((error > 1e-9) | (np.linalg.det(r) <= 0))
     if bad.size:
         raise InvalidInputError(f"{name} {bad[0]} is not a rotation matrix")

@@ -17,11 +17,10 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
-from dualarm_opt.arrays import FloatArray, as_array, as_rotations
+from dualarm_opt.arrays import FloatArray, as_array, as_rotations, checked_rotations
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.kinematics import BatchEvaluator
-from dualarm_opt.rotations import rotation_angles
 
 #: Default acceptance tolerances of the exact solvers (ipopt, qp).
 EXACT_POSITION_TOL_MM = 1e-10
@@ -161,7 +160,7 @@ class IKSolver(ABC):
             )
         #: The limb's kinematics.
         self.limb = limb
-        self._tip_batches: dict[int, BatchEvaluator] = {}  # the FK of m solutions, by m
+        self._tip_batches: dict[int, BatchEvaluator] = {}  # the pose errors of m solutions
         self.position_tol_mm = positive_float(
             "position_tol_mm",
             self.default_position_tol_mm if position_tol_mm is None else position_tol_mm,
@@ -299,14 +298,16 @@ class IKSolver(ABC):
             raise InvalidInputError(f"seeds: one seed per target is needed, got {len(seeds)} "
                                     f"for {k} targets")
         seeds = [positive_int("seed", s, minimum=0) for s in seeds]
-        refs = np.clip(
-            as_array(q_refs, (k, self.limb.n_joints), "q_ref"),
-            self.limb.lower_limits_rad, self.limb.upper_limits_rad,
-        )
-        raws, elapsed = self._solve_many(p, r, refs, seeds, cold=cold)
+        refs = self.clip(as_array(q_refs, (k, self.limb.n_joints), "q_ref"))
+        return self._checked(p, r, refs, seeds, cold)
+
+    def _checked(self, positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray,
+                 seeds: list[int], cold: bool) -> list[IKResult]:
+        """:meth:`.solve_many` on valid input: the back-end's solutions, clipped and measured."""
+        raws, elapsed = self._solve_many(positions_mm, rotations, q_refs, seeds, cold=cold)
         qs = [self.clip(raw.q_rad) for raw in raws]
-        errors = self.pose_errors(np.array(qs), p, r)
-        return [self.result(q, raw, errs, elapsed / k)
+        errors = self.pose_errors(np.array(qs), positions_mm, rotations)
+        return [self.result(q, raw, errs, elapsed / len(raws))
                 for q, raw, errs in zip(qs, raws, errors, strict=True)]
 
     def clip(self, q: FloatArray) -> FloatArray:
@@ -332,21 +333,18 @@ class IKSolver(ABC):
                     rotations: FloatArray) -> list[tuple[float, float]]:
         """Position error [mm] and geodesic orientation error [rad] of solutions (m, n).
 
-        Measured on the true FK, all in one mapped call; each norm and angle is
-        taken alone, so the numbers do not depend on how many are checked.
+        Measured on the true FK, all in one mapped call of :func:`pose_error_function`;
+        each norm and angle is taken alone, so the numbers do not depend on how
+        many are checked.
         """
         m = q.shape[0]
         if m == 0:
             return []
         if m not in self._tip_batches:
-            joints = ca.SX.sym("q", self.limb.n_joints)
-            pose = ca.Function("tip_pose", [joints], [ca.vertcat(*self.limb.fk_function(joints))])
-            self._tip_batches[m] = BatchEvaluator(pose, m)
-        poses = self._tip_batches[m](q).reshape(m, 12)
-        tips, tip_rotations = poses[:, :3], poses[:, 3:].reshape(m, 3, 3)
-        angles = rotation_angles(tip_rotations, rotations)
-        distances = np.sqrt(np.sum((tips - positions_mm) ** 2, axis=1))
-        return list(zip(distances.tolist(), angles.tolist(), strict=True))
+            self._tip_batches[m] = BatchEvaluator(pose_error_function(self.limb), m)
+        columns = np.concatenate([q, positions_mm, rotations.reshape(m, 9)], axis=1)
+        errors = self._tip_batches[m](columns).reshape(m, 2)
+        return list(zip(errors[:, 0].tolist(), errors[:, 1].tolist(), strict=True))
 
     def solve(
         self, position_mm: ArrayLike, rotation: ArrayLike, q_ref: ArrayLike, *, seed: int = 0
@@ -367,6 +365,25 @@ class IKSolver(ABC):
             a non-negative integer.
         """
         p = as_array(position_mm, (3,), "target position")
-        r = as_array(rotation, (3, 3), "target rotation")
-        q = as_array(q_ref, (self.limb.n_joints,), "q_ref")
-        return self.solve_many(p[None], r[None], q[None], seeds=[seed])[0]
+        r = checked_rotations(as_array(rotation, (3, 3), "target rotation")[None],
+                              "target rotation")
+        q = self.clip(as_array(q_ref, (self.limb.n_joints,), "q_ref"))
+        return self._checked(p[None], r, q[None], [positive_int("seed", seed, minimum=0)],
+                             cold=True)[0]
+
+
+def pose_error_function(limb: LimbKinematics) -> ca.Function:
+    """[q (n); p_t (3) [mm]; R_t (9, by rows)] -> [position error [mm], angle [rad]].
+
+    The distance ``|p(q) - p_t|`` and the geodesic angle
+    ``atan2(|vee(M - M^T)| / 2, (trace M - 1) / 2)`` of ``M = R(q)^T R_t``
+    (as :func:`~dualarm_opt.rotations.rotation_angles`), on the limb's FK.
+    """
+    n = limb.n_joints
+    given = ca.SX.sym("given", n + 12)
+    p, r_rows = limb.fk_function(given[:n])
+    m = ca.reshape(r_rows, 3, 3) @ ca.reshape(given[n + 3:], 3, 3).T  # R^T R_t
+    skew = ca.vertcat(m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1])
+    angle = ca.atan2(ca.sqrt(ca.sumsqr(skew)) / 2, (ca.trace(m) - 1) / 2)
+    return ca.Function("pose_errors", [given],
+                       [ca.vertcat(ca.sqrt(ca.sumsqr(p - given[n: n + 3])), angle)])

@@ -38,7 +38,6 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
-from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.solvers.base import IKSolver, LimbKinematics, RawSolution
 from dualarm_opt.solvers.newton import NewtonTracker
 from dualarm_opt.solvers.restarts import RestartSearch
@@ -248,8 +247,8 @@ class IpoptSolver(IKSolver):
     ) -> RawSolution:
         """Restart search within the budget; with ``polish``, the NLP from the nearest find."""
         deadline = time.perf_counter() + self.budget_ms / 1e3
-        found = self._search.search(position_mm, rotation, q_ref, np.random.default_rng(seed),
-                                    deadline, self.position_tol_mm, self.orientation_tol_rad)
+        found = self._search.search(position_mm, rotation, q_ref, seed, deadline,
+                                    self.position_tol_mm, self.orientation_tol_rad)
         if not found.solutions:
             return RawSolution(q_ref, found.steps, "no solution within the joint limits found "
                                f"in {self.budget_ms:g} ms ({found.starts} starts)")
@@ -259,25 +258,29 @@ class IpoptSolver(IKSolver):
         near = np.linalg.norm(best - q_ref) <= NEAR_RAD
         if not (self.polish or near) or time.perf_counter() >= deadline:
             return RawSolution(best, found.steps, head)
-        q, iterations, how = self._polished(position_mm, rotation, q_ref, best)
-        p, r = self.limb.arm_fk(q)
-        reached = (np.linalg.norm(p - position_mm) <= self.position_tol_mm and
-                   rotation_angles(r[None], rotation[None])[0] <= self.orientation_tol_rad)
+        q, iterations, how, reached = self._polished(position_mm, rotation, q_ref, best)
         steps = found.steps + iterations
         if reached and np.linalg.norm(q - q_ref) < np.linalg.norm(best - q_ref):
             return RawSolution(q, steps, f"{head}; polished ({how})")
         return RawSolution(best, steps, f"{head}; polishing brought it no nearer ({how})")
 
     def _polished(self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
-                  start: FloatArray) -> tuple[FloatArray, int, str]:
-        """From a find ``start``, the solution nearest to ``q_ref``: Newton's, else IPOPT's."""
+                  start: FloatArray) -> tuple[FloatArray, int, str, bool]:
+        """From a find ``start``, the solution nearest to ``q_ref``: Newton's, else IPOPT's.
+
+        Also returns whether it reaches the pose: Newton's convergence test
+        includes the pose within the tolerances; IPOPT's end is measured.
+        """
         if self.newton:
             q, converged, iterations = self._newton.solve(position_mm, rotation, q_ref, start)
             if converged:
-                return q, iterations, f"Newton, {iterations} iterations"
+                return q, iterations, f"Newton, {iterations} iterations", True
         params = _parameters(position_mm[None], rotation[None], q_ref[None])
         polished, stats = self._run(params, start, 1)
-        return polished[0], int(stats.get("iter_count", 0)), str(stats["return_status"])
+        q = self.clip(polished[0])
+        position_error, angle = self.pose_errors(q[None], position_mm[None], rotation[None])[0]
+        reached = position_error <= self.position_tol_mm and angle <= self.orientation_tol_rad
+        return q, int(stats.get("iter_count", 0)), str(stats["return_status"]), reached
 
 
 def _parameters(positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray) -> FloatArray:

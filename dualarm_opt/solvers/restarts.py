@@ -1,16 +1,17 @@
 """Cold-start search: damped least squares from seeded random in-limit starts, batched.
 
 In the spirit of TRAC-IK: when no good start is known, many starts are tried
-until one reaches the pose or a time budget runs out. Each batch holds the
-reference configuration (first batch only) and seeded random configurations
-drawn uniformly within the limits; all of them take damped least-squares
-(Levenberg-Marquardt) steps together, one CasADi call per step for the whole
-batch. The error is the position error over the characteristic length and
-the rotation vector (log map) of ``R_target R^T``: unlike the skew part of
-``R_target^T R``, it vanishes only at the target orientation, never at a
-half turn. The steps are damped (``lambda = 0.002 |e|^2 + 1e-9``), clipped
-to the joint limits, and a joint at a limit that the step would push out is
-held there (an active set), so that the others take over.
+until one reaches the pose or a time budget runs out. The reference
+configuration is tried first, alone (it reaches more than half of random
+Panda targets, at a fifth of a batch's cost); then batches of seeded random
+configurations drawn uniformly within the limits, all of which take damped
+least-squares (Levenberg-Marquardt) steps together. The error is the
+position error over the characteristic length and the rotation vector (log
+map) of ``R_target R^T``: unlike the skew part of ``R_target^T R``, it
+vanishes only at the target orientation, never at a half turn. The steps
+are damped (``lambda = 0.002 |e|^2 + 1e-9``), clipped to the joint limits,
+and a joint at a limit that the step would push out is held there (an
+active set), so that the others take over.
 
 A whole batch, every step of it up to the cap and the test that ends it
 early, is one CasADi function (:func:`batch_function`), compiled to C once
@@ -105,30 +106,39 @@ class RestartSearch:
         return BatchEvaluator(batch_function(self.limb, self.batch_size, self.max_steps), 1,
                               compile=True)
 
+    @cached_property
+    def _reference(self) -> BatchEvaluator:
+        """The same search from one start, the reference configuration."""
+        return BatchEvaluator(batch_function(self.limb, 1, self.max_steps), 1, compile=True)
+
     @property
     def compiled(self) -> bool:
         """Whether a batch runs as compiled C rather than in CasADi's interpreter."""
-        return self._batch.compiled
+        return self._batch.compiled and self._reference.compiled
 
     def search(
-        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
-        rng: np.random.Generator, deadline_s: float, position_tol_mm: float,
-        orientation_tol_rad: float,
+        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, seed: int,
+        deadline_s: float, position_tol_mm: float, orientation_tol_rad: float,
     ) -> SearchResult:
         """Run batches until one reaches the pose or ``time.perf_counter()`` passes the deadline.
 
-        The batch in which the first solution appears runs :data:`EXTRA_STEPS`
-        more steps, so that the starts of it that are about to converge are
-        compared too; the solutions are returned nearest to ``q_ref`` first.
+        ``q_ref`` is tried alone first; then batches of random starts drawn
+        from ``seed`` (at least one, whatever the deadline). The batch in which
+        the first solution appears runs :data:`EXTRA_STEPS` more steps, so that
+        the starts of it that are about to converge are compared too; the
+        solutions are returned nearest to ``q_ref`` first.
         """
-        lower, upper = sampling_bounds(self.limb.lower_limits_rad, self.limb.upper_limits_rad)
         n, size = self.limb.n_joints, self.batch_size
         tolerances = np.array([position_tol_mm, orientation_tol_rad])
-        starts = batches = steps = 0
+        out = self._reference(q_ref, position_mm, rotation.ravel(), tolerances)
+        steps = int(out[-1])
+        if out[n] > 0:
+            return SearchResult((out[:n],), 1, 1, steps)
+        lower, upper = sampling_bounds(self.limb.lower_limits_rad, self.limb.upper_limits_rad)
+        rng = np.random.default_rng(seed)
+        starts = batches = 1
         while True:
             q = rng.uniform(lower, upper, (size, n))
-            if batches == 0:
-                q[0] = q_ref
             batches += 1
             starts += size
             out = self._batch(q, position_mm, rotation.ravel(), tolerances)
