@@ -138,3 +138,11 @@ class IKFailedError(DualArmOptError):
 
 class MechanismFileError(InputFileError):
     """A mechanism file or one of its URDF files is malformed; the message names the key."""
+
+
+class MasslessLimbWarning(UserWarning):
+    """A limb's links carry no mass (no ``<inertial>`` in its URDF, say).
+
+    Its dynamics then hold only the payload, the motors and the rotors; the
+    warning names the limbs, so such forces are never taken for a robot's own.
+    """

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import replace
 
 import casadi as ca
@@ -10,7 +11,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from dualarm_opt import Payload, get_mechanism, make_limb_solvers, select_scheme, solve_trajectory
-from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
+from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, MasslessLimbWarning
 from dualarm_opt.mechanism.joint import Joint, transform_from
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.physics.dynamics import (
@@ -103,7 +104,9 @@ def test_at_rest_without_link_masses_the_forces_are_the_static_loads(name) -> No
                       wrench=(10.0, -20.0, 30.0, 1.0, -2.0, 3.0),
                       inertia_kg_m2=np.diag([1.0, 2.0, 2.5]))  # no rotation: no effect
     q = np.repeat(q0[None], 5, axis=0)
-    dynamics = ChainDynamics(mechanism).scheme_dynamics(schemes, q, np.arange(5) * 0.1, payload)
+    with pytest.warns(MasslessLimbWarning, match="no link masses"):
+        chain = ChainDynamics(mechanism)
+    dynamics = chain.scheme_dynamics(schemes, q, np.arange(5) * 0.1, payload)
     centres, rotations = mechanism.platform_poses(q0[None])
     statics = scheme_statics(mechanism, schemes, q0[None], centres[:, 0], rotations[:, 0],
                              payload)
@@ -421,3 +424,30 @@ def test_the_forces_do_not_depend_on_where_the_mechanism_stands() -> None:
     for a, b in zip(here, there, strict=True):
         np.testing.assert_allclose(b.torques, a.torques, rtol=0,
                                    atol=1e-9 * np.abs(a.torques).max())
+
+
+def test_limbs_without_link_masses_are_named_in_a_warning(capsys, tmp_path) -> None:
+    """A mechanism file whose URDF has no inertials: the forces say they are not the robot's."""
+    import re
+    from importlib import resources
+
+    from dualarm_opt.cli import main
+
+    data = resources.files("dualarm_opt") / "data"
+    urdf = re.sub(r"<inertial>.*?</inertial>", "", (data / "paper_arm.urdf").read_text(),
+                  flags=re.DOTALL)
+    assert "<inertial>" not in urdf
+    (tmp_path / "paper_arm.urdf").write_text(urdf)
+    spec = tmp_path / "massless.toml"
+    spec.write_text((data / "paper.toml").read_text())
+    mechanism = get_mechanism(str(spec))
+    with pytest.warns(MasslessLimbWarning, match=r"limb\(s\) arm1, arm2 have no link masses"):
+        ChainDynamics(mechanism)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MasslessLimbWarning)
+        ChainDynamics(get_mechanism("paper"))  # the built-in states its masses: no warning
+    assert main(["dynamics", "--mechanism", str(spec), "--trajectory", "z0",
+                 "--scheme", "1 2 3 4 9 10 11 14"]) == 0
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if "no link masses" in line]
+    assert len(lines) == 1 and lines[0].startswith("dualarm-opt: warning: mechanism ")

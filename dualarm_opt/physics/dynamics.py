@@ -23,6 +23,7 @@ themselves (:func:`path_rates`).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -31,7 +32,7 @@ from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.checks import positive_float
-from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.exceptions import InvalidInputError, MasslessLimbWarning
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.physics.limb_dynamics import LimbDynamics
@@ -177,6 +178,12 @@ class ChainDynamics:
     def __init__(self, mechanism: Mechanism) -> None:
         self.mechanism = mechanism
         self.limbs = [LimbDynamics(limb) for limb in mechanism.limbs]
+        massless = [limb.name for limb in mechanism.limbs if not limb.has_inertia]
+        if massless:
+            warnings.warn(f"mechanism {mechanism.name}: limb(s) {', '.join(massless)} have no "
+                          "link masses (no <inertial> in their URDF?): their forces hold only "
+                          "the payload, the motors and the rotors",
+                          MasslessLimbWarning, stacklevel=2)
         #: Native units per SI unit of every joint (1000 for a prismatic one).
         self.scale = np.where(mechanism.prismatic, MM_PER_M, 1.0)
 
