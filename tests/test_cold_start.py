@@ -201,3 +201,33 @@ def test_one_batch_function_equals_the_step_by_step_search(mechanism) -> None:
             assert np.array_equal(finds, expected[0])  # bit for bit
         found += expected[1].any()
     assert 5 <= found <= 32  # batches that end early and batches that run to the cap
+
+
+def test_the_reference_is_tried_alone_before_any_random_start() -> None:
+    """A target near q_ref: one start; a far one: q_ref, then batches of random starts."""
+    from dualarm_opt.rotations import rotation_angles
+    from dualarm_opt.solvers.restarts import RestartSearch, sampling_bounds
+
+    mechanism = get_mechanism("dual-panda")
+    model = LimbModel(mechanism, 0)
+    home = mechanism.home_configuration[mechanism.limb_slices[0]]
+    search = RestartSearch(model)
+    near = model.arm_fk(home + 0.05)
+    found = search.search(*near, home, 0, np.inf, 1e-10, 1e-11)
+    assert (found.starts, found.batches) == (1, 1) and len(found.solutions) == 1
+    rng = np.random.default_rng(7)
+    bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    kinds = set()
+    for k in range(30):
+        position, rotation = model.arm_fk(rng.uniform(*bounds))
+        found = search.search(position, rotation, home, k, np.inf, 1e-10, 1e-11)
+        assert found.starts == 1 + (found.batches - 1) * search.batch_size
+        kinds.add(found.batches > 1)
+        for q in found.solutions:  # every find reaches the pose, on an independent FK
+            p, r = numpy_fk(mechanism.limbs[0], q)
+            assert np.linalg.norm(p - position) <= 1e-9
+            assert rotation_angles(r[None], rotation[None])[0] <= 1e-10
+        again = search.search(position, rotation, home, k, np.inf, 1e-10, 1e-11)
+        assert all(np.array_equal(a, b) for a, b in zip(found.solutions, again.solutions,
+                                                        strict=True))  # seeded
+    assert kinds == {False, True}  # both paths taken

@@ -476,3 +476,32 @@ def test_the_former_names_of_the_limb_are_deprecated_aliases(arm) -> None:
         assert solver.robot is solver.limb is arm
     with pytest.deprecated_call():
         assert arm.arm_joints == arm.n_joints == 7
+
+
+@pytest.mark.parametrize("mechanism", ["paper", "dual-panda", "stewart"])
+def test_pose_errors_are_the_distance_and_geodesic_angle_on_the_fk(mechanism) -> None:
+    """One mapped CasADi call equals numpy's distance and rotation_angles on the limb's FK."""
+    from dualarm_opt.mechanism.limb_model import LimbModel
+    from dualarm_opt.rotations import rotation_angles
+    from dualarm_opt.solvers.restarts import sampling_bounds
+
+    model = LimbModel(get_mechanism(mechanism), 0)
+    solver = make_solver("ipopt", model)
+    rng = np.random.default_rng(5)
+    bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    q = rng.uniform(*bounds, (40, model.n_joints))
+    targets = [model.arm_fk(x) for x in rng.uniform(*bounds, (40, model.n_joints))]
+    positions = np.array([t[0] for t in targets])
+    rotations = np.array([t[1] for t in targets])
+    rotations[:5] = [model.arm_fk(x)[1] for x in q[:5]]  # angles near 0
+    rotations[5] = model.arm_fk(q[5])[1] @ np.diag([1.0, -1.0, -1.0])  # a half turn
+    tips = [model.arm_fk(x) for x in q]
+    distances = np.linalg.norm(np.array([t[0] for t in tips]) - positions, axis=1)
+    angles = rotation_angles(np.array([t[1] for t in tips]), rotations)
+    errors = np.array(solver.pose_errors(q, positions, rotations))
+    np.testing.assert_allclose(errors[:, 0], distances, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(errors[:, 1], angles, rtol=0, atol=1e-12)
+    assert errors[5, 1] == pytest.approx(np.pi, abs=1e-9)
+    single = [solver.pose_errors(x[None], p[None], r[None])[0]
+              for x, p, r in zip(q, positions, rotations, strict=True)]
+    assert np.array_equal(np.array(single), errors)  # no dependence on how many are checked
