@@ -114,12 +114,11 @@ def _freed(problem: DesignProblem, inner: Solution, check: Check,
     start = inner.paths if check.feasible else paths
     free = problem.solve(inner.parameters, start, fixed=False)
     free_check = problem.check(free)
-    totals = {"iterations": inner.iterations + free.iterations,
-              "time_s": inner.time_s + free.time_s}
+    iterations, time_s = inner.iterations + free.iterations, inner.time_s + free.time_s
     if free_check.feasible and not (check.feasible and free.objective > inner.objective):
-        return replace(free, **totals, status=f"fixed: {inner.status}; free: {free.status}"), \
-            free_check
-    return replace(inner, **totals,
+        return replace(free, iterations=iterations, time_s=time_s,
+                       status=f"fixed: {inner.status}; free: {free.status}"), free_check
+    return replace(inner, iterations=iterations, time_s=time_s,
                    status=f"fixed: {inner.status}; free: {free.status}, not kept "
                           "(not closing the chain or worse)"), check
 
