@@ -160,7 +160,7 @@ class IKSolver(ABC):
             )
         #: The limb's kinematics.
         self.limb = limb
-        self._tip_batches: dict[int, BatchEvaluator] = {}  # the pose errors of m solutions
+        self._error_batches: dict[int, BatchEvaluator] = {}  # the pose errors of m solutions
         self.position_tol_mm = positive_float(
             "position_tol_mm",
             self.default_position_tol_mm if position_tol_mm is None else position_tol_mm,
@@ -340,10 +340,10 @@ class IKSolver(ABC):
         m = q.shape[0]
         if m == 0:
             return []
-        if m not in self._tip_batches:
-            self._tip_batches[m] = BatchEvaluator(pose_error_function(self.limb), m)
+        if m not in self._error_batches:
+            self._error_batches[m] = BatchEvaluator(pose_error_function(self.limb), m)
         columns = np.concatenate([q, positions_mm, rotations.reshape(m, 9)], axis=1)
-        errors = self._tip_batches[m](columns).reshape(m, 2)
+        errors = self._error_batches[m](columns).reshape(m, 2)
         return list(zip(errors[:, 0].tolist(), errors[:, 1].tolist(), strict=True))
 
     def solve(
