@@ -5,8 +5,10 @@ is and how it is named, :mod:`~dualarm_opt.schemes.screws` holds the screw
 algebra of the closed chain (twists, loop-closure matrix, mobility),
 :mod:`~dualarm_opt.schemes.screening` the tuned rank test of passive sets,
 :mod:`~dualarm_opt.schemes.enumeration` the enumeration of the valid schemes
-at one configuration, and :mod:`~dualarm_opt.schemes.path_check` the check
-of schemes along a path. Their public names are importable from here.
+at one configuration, :mod:`~dualarm_opt.schemes.secular` the smallest
+singular values of many passive blocks without their SVDs, and
+:mod:`~dualarm_opt.schemes.path_check` the check of schemes along a path.
+Their public names are importable from here.
 """
 
 from dualarm_opt.schemes.enumeration import (

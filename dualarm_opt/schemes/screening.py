@@ -16,11 +16,13 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
+
+Result = TypeVar("Result")
 
 #: Passive sets tested per batch (bounds the memory of the batched QR and SVD).
 CHUNK = 4096
@@ -154,8 +156,8 @@ def chunked_conditioning(scaled_k: FloatArray, passive: FloatArray, rtol: float)
 
 
 def on_threads(
-    work: Callable[[np.ndarray[Any, Any]], FloatArray], chunks: Sequence[np.ndarray[Any, Any]]
-) -> list[FloatArray]:
+    work: Callable[[np.ndarray[Any, Any]], Result], chunks: Sequence[np.ndarray[Any, Any]]
+) -> list[Result]:
     """``work`` on every chunk, on one thread per core when there are several chunks."""
     threads = min(len(chunks), os.cpu_count() or 1)
     if threads <= 1:
