@@ -25,6 +25,7 @@ from dualarm_opt.schemes import (
     check_schemes_along,
     conditioning,
     loop_closure,
+    on_threads,
     reference_twists,
     scale_twists,
     scheme_joint_sets,
@@ -54,9 +55,9 @@ def main() -> None:
                      stewart.characteristic_length_mm, stewart.prismatic)
     passive = scheme_joint_sets(stewart, candidates)[1]
 
-    def every_svd() -> np.ndarray:
-        return np.concatenate([conditioning(k, passive[a : a + 1024])
-                               for a in range(0, len(passive), 1024)], axis=1)
+    def every_svd() -> np.ndarray:  # the check before the screen: every block, on threads
+        chunks = [passive[a : a + 1024] for a in range(0, len(passive), 1024)]
+        return np.concatenate(on_threads(lambda c: conditioning(k, c), chunks), axis=1)
 
     screened, svd = [], []
     for _ in range(REPEAT):  # interleaved: both see the same machine

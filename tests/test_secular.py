@@ -11,6 +11,7 @@ from dualarm_opt.schemes import (
     conditioning,
     enumerate_schemes,
     loop_closure,
+    mechanism_chain,
     reference_twists,
     scale_twists,
     scheme_for,
@@ -136,3 +137,16 @@ def test_the_stewart_path_check_is_every_blocks_svd() -> None:
     assert np.all(found[~regular] < 1e-14)
     assert [c.valid_everywhere for c in checks] == regular.tolist()
     assert len(set(every.argmin(axis=0)[regular])) > 1  # the worst point varies
+
+
+def test_the_stewart_enumeration_values_are_the_svds() -> None:
+    """The enumeration's exact values (by the secular iteration) are every block's SVD."""
+    stewart = stewart_mechanism()
+    q = stewart.home_configuration
+    found = enumerate_schemes(stewart, q)
+    schemes = list(found.conditioning)
+    assert len(schemes) == found.valid_count
+    k = mechanism_chain(stewart, q).scaled_loop_closure_matrix
+    expected = conditioning(k[None], scheme_joint_sets(stewart, schemes)[1])[0]
+    np.testing.assert_allclose([found.conditioning[s] for s in schemes], expected, rtol=1e-9)
+    assert np.all(expected > 1e-8)  # every kept scheme is valid by the SVD too

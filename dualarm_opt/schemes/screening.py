@@ -21,6 +21,12 @@ from typing import Any, TypeVar
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
+from dualarm_opt.schemes.secular import (
+    SecularFactors,
+    complement_sets,
+    secular_factors,
+    smallest_singular_values,
+)
 
 Result = TypeVar("Result")
 
@@ -98,7 +104,8 @@ def _pair_bounds(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]) -> Fl
 
 
 def _screened_conditioning(
-    scaled_k: FloatArray, passive_sets: FloatArray, rtol: float, *, screen: bool = True
+    scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any], rtol: float, *, screen: bool = True,
+    factors: SecularFactors | None = None,
 ) -> FloatArray:
     """Conditioning of each passive block, exact wherever it exceeds ``rtol``.
 
@@ -108,50 +115,80 @@ def _screened_conditioning(
     ``|R_kk|``, and a rank-deficient block has a column in the span of the
     ones before it, so ``R_kk`` vanishes there. Blocks whose bound is at most
     ``rtol`` are singular for certain and keep that bound; only the others
-    need an SVD. With
-    ``screen`` False every block gets its SVD: the same decisions and the same
-    values above ``rtol``, cheaper when most blocks are regular.
+    need an exact value (:func:`_exact_conditioning`). With ``screen`` False
+    every block gets its exact value: the same decisions and the same values
+    above ``rtol``, cheaper when most blocks are regular.
     """
     largest = float(np.linalg.norm(scaled_k, ord=2))
     if largest == 0.0:  # no motion at all: every passive set is singular
         return np.zeros(passive_sets.shape[0])
-
-    def blocks(sets: np.ndarray[Any, Any]) -> FloatArray:
-        return np.moveaxis(scaled_k[:, sets], 1, 0)  # (m, rows, rows)
-
     if not screen:
-        return np.asarray(np.linalg.svd(blocks(passive_sets), compute_uv=False)[:, -1] / largest)
+        return _exact_conditioning(scaled_k, passive_sets, largest, factors)
     bound = _pair_bounds(scaled_k, passive_sets) / largest
     open_ = np.flatnonzero(bound > rtol)
     if open_.size:
-        bound[open_] = np.minimum(
-            bound[open_], _r_diagonal(blocks(passive_sets[open_])).min(axis=1) / largest)
+        blocks = np.moveaxis(scaled_k[:, passive_sets[open_]], 1, 0)
+        bound[open_] = np.minimum(bound[open_], _r_diagonal(blocks).min(axis=1) / largest)
     maybe = np.flatnonzero(bound > rtol)
     if maybe.size:
-        bound[maybe] = (np.linalg.svd(blocks(passive_sets[maybe]), compute_uv=False)[:, -1]
-                        / largest)
+        bound[maybe] = _exact_conditioning(scaled_k, passive_sets[maybe], largest, factors)
     return np.asarray(bound)
 
 
-def chunked_conditioning(scaled_k: FloatArray, passive: FloatArray, rtol: float) -> FloatArray:
+def _exact_conditioning(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any],
+                        largest: float, factors: SecularFactors | None) -> FloatArray:
+    """Each block's smallest singular value over ``largest``: by SVD, or the secular iteration.
+
+    ``factors`` (:func:`_secular_factors`) choose the iteration of
+    :func:`~dualarm_opt.schemes.secular.smallest_singular_values`: the SVD's
+    value to rounding (certified to
+    :data:`~dualarm_opt.schemes.secular.CERTIFIED_RTOL`), several times
+    cheaper on the Stewart platform's 30 x 30 blocks.
+    """
+    if factors is None:
+        blocks = np.moveaxis(scaled_k[:, passive_sets], 1, 0)  # (m, rows, rows)
+        return np.asarray(np.linalg.svd(blocks, compute_uv=False)[:, -1] / largest)
+    actuated = complement_sets(passive_sets, scaled_k.shape[1])
+    return np.asarray(smallest_singular_values(scaled_k, factors, actuated,
+                                               passive_sets).value / largest)
+
+
+def _secular_factors(scaled_k: FloatArray, passive_count: int) -> SecularFactors | None:
+    """:func:`~dualarm_opt.schemes.secular.secular_factors` where they pay, else None.
+
+    They do where the blocks are square and larger than the secular test's
+    ``a x a`` (fewer actuated joints than passive ones), and ``K`` has full
+    row rank.
+    """
+    rows, joints = scaled_k.shape
+    if passive_count != rows or joints - rows >= rows:
+        return None
+    factors = secular_factors(scaled_k)
+    return factors if factors.full_rank else None
+
+
+def chunked_conditioning(
+    scaled_k: FloatArray, passive: np.ndarray[Any, Any], rtol: float
+) -> FloatArray:
     """``_screened_conditioning`` over batches of :data:`CHUNK` passive sets.
 
     Up to one batch is screened at once. Beyond that, the first
     :data:`PILOT` sets are screened; when more than
     :data:`SCREEN_PAYS_BELOW` of them turn out valid (the Stewart platform's
     93 %), the screen costs more than it saves and the other sets go straight
-    to the SVD (the results are the same either way). Their batches run on
-    threads, one per core: numpy's batched QR and SVD release the GIL, and
-    each batch's result does not depend on the others.
+    to their exact values (the results are the same either way). Their
+    batches run on threads, one per core: numpy's batched QR and SVD release
+    the GIL, and each batch's result does not depend on the others.
     """
+    factors = _secular_factors(scaled_k, passive.shape[1])
     if passive.shape[0] <= CHUNK:
-        return _screened_conditioning(scaled_k, passive, rtol)
-    first = _screened_conditioning(scaled_k, passive[:PILOT], rtol)
+        return _screened_conditioning(scaled_k, passive, rtol, factors=factors)
+    first = _screened_conditioning(scaled_k, passive[:PILOT], rtol, factors=factors)
     screen = float(np.mean(first > rtol)) <= SCREEN_PAYS_BELOW
     rest = passive[PILOT:]
     chunks = [rest[a : a + CHUNK] for a in range(0, rest.shape[0], CHUNK)]
-    parts = on_threads(lambda c: _screened_conditioning(scaled_k, c, rtol, screen=screen),
-                       chunks)
+    parts = on_threads(lambda c: _screened_conditioning(scaled_k, c, rtol, screen=screen,
+                                                        factors=factors), chunks)
     return np.concatenate([first, *parts])
 
 

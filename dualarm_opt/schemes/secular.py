@@ -86,6 +86,13 @@ def secular_factors(k: FloatArray) -> SecularFactors:
     return SecularFactors(sigma, np.ascontiguousarray(vt[:rows].T), null @ null.T)
 
 
+def complement_sets(passive: IndexArray, n: int) -> IndexArray:
+    """The other columns of ``range(n)`` for each row of ``passive`` (m, r), sorted: (m, n - r)."""
+    mask = np.ones((passive.shape[0], n), dtype=bool)
+    mask[np.arange(passive.shape[0])[:, None], passive] = False
+    return np.nonzero(mask)[1].reshape(passive.shape[0], n - passive.shape[1])
+
+
 @dataclass(frozen=True)
 class _Blocks:
     """The ``a x a`` pieces of ``T`` for a batch of actuated sets ``A`` (shape (m, a))."""
