@@ -27,7 +27,13 @@ from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.exceptions import InvalidInputError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.schemes.scheme import InputScheme, scheme_joint_sets
-from dualarm_opt.schemes.screening import CHUNK, conditioning, on_threads
+from dualarm_opt.schemes.screening import (
+    CHUNK,
+    SECULAR_BATCH,
+    batches,
+    conditioning,
+    on_threads,
+)
 from dualarm_opt.schemes.screws import DEFAULT_RTOL, loop_closure, reference_twists, scale_twists
 from dualarm_opt.schemes.secular import (
     IndexArray,
@@ -127,10 +133,9 @@ def _worst_along(scaled: FloatArray, actuated: IndexArray, passive: IndexArray) 
     if not (actuated.shape[1] < passive.shape[1] and factors and all(f.full_rank
                                                                        for f in factors)):
         return _svd_worst(scaled, passive)
-    chunks = [np.arange(a, min(a + CHUNK, passive.shape[0]))
-              for a in range(0, passive.shape[0], CHUNK)]
     parts = on_threads(lambda rows: _screened_worst(scaled, factors, actuated[rows],
-                                                    passive[rows]), chunks)
+                                                    passive[rows]),
+                       batches(passive.shape[0], SECULAR_BATCH))
     return _Worst(np.concatenate([p.value for p in parts]),
                   np.concatenate([p.where for p in parts]))
 

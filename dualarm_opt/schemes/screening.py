@@ -32,6 +32,9 @@ Result = TypeVar("Result")
 
 #: Passive sets tested per batch (bounds the memory of the batched QR and SVD).
 CHUNK = 4096
+#: Passive sets per batch of the secular iteration: long vectors keep the interpreter's share
+#: small (it runs on many small numpy calls), at about 50 MB per (sets, a, r) array.
+SECULAR_BATCH = 32768
 #: Passive sets screened first, to decide whether the screen pays.
 PILOT = 512
 #: The QR screen is kept while at most this fraction of the pilot sets are valid.
@@ -186,10 +189,21 @@ def chunked_conditioning(
     first = _screened_conditioning(scaled_k, passive[:PILOT], rtol, factors=factors)
     screen = float(np.mean(first > rtol)) <= SCREEN_PAYS_BELOW
     rest = passive[PILOT:]
-    chunks = [rest[a : a + CHUNK] for a in range(0, rest.shape[0], CHUNK)]
-    parts = on_threads(lambda c: _screened_conditioning(scaled_k, c, rtol, screen=screen,
-                                                        factors=factors), chunks)
+    size = CHUNK if screen or factors is None else SECULAR_BATCH
+    parts = on_threads(lambda c: _screened_conditioning(scaled_k, rest[c], rtol, screen=screen,
+                                                        factors=factors),
+                       batches(rest.shape[0], size))
     return np.concatenate([first, *parts])
+
+
+def batches(count: int, largest: int) -> list[np.ndarray[Any, np.dtype[np.intp]]]:
+    """Indices ``range(count)`` in consecutive batches of at most ``largest``, one a core at least.
+
+    Equal batches, as few as that allows: every batch's numpy calls then work
+    on long vectors, and the threads of :func:`on_threads` share the work evenly.
+    """
+    pieces = max(os.cpu_count() or 1, -(-count // largest))
+    return [part for part in np.array_split(np.arange(count), pieces) if part.size]
 
 
 def on_threads(
