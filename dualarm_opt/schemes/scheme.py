@@ -153,12 +153,16 @@ def scheme_joint_sets(
     n = mechanism.n_joints
     n_passive = passive_count(mechanism)
     n_actuated = n - n_passive
-    if any(len(s.positions) != n_actuated or len(set(s.positions)) != n_actuated
-           or max(s.positions, default=-1) >= n for s in schemes):
-        raise InvalidInputError(f"every scheme must actuate exactly {n_actuated} "
-                                f"of the {n} joints")
-    actuated = np.array([s.positions for s in schemes], dtype=np.intp).reshape(len(schemes),
-                                                                           n_actuated)
+    wrong = InvalidInputError(f"every scheme must actuate exactly {n_actuated} of the {n} "
+                              "joints")
+    joints = [s.joints for s in schemes]
+    if any(len(j) != n_actuated for j in joints):
+        raise wrong
+    actuated = np.array(joints, dtype=np.intp).reshape(len(schemes), n_actuated) - 1
+    ordered = np.sort(actuated, axis=1)
+    if actuated.size and (ordered[:, 0].min() < 0 or ordered[:, -1].max() >= n
+                          or (np.diff(ordered, axis=1) == 0).any()):
+        raise wrong  # a joint twice, or one the mechanism does not have
     mask = np.ones((len(schemes), n), dtype=bool)
     mask[np.arange(len(schemes))[:, None], actuated] = False
     return actuated, np.nonzero(mask)[1].reshape(len(schemes), n_passive)

@@ -68,37 +68,35 @@ class SchemeScore:
         return tuple(s for s in self.tie_group if s != self.scheme)
 
 
-def _ties(a: float, b: float, rtol: float) -> bool:
-    """Whether two sorted costs ``a <= b`` tie: equal, or within ``rtol`` of the larger."""
-    if a == b:
-        return True
-    if not (np.isfinite(a) and np.isfinite(b)):
-        return False
-    return b - a <= rtol * max(abs(a), abs(b), 1e-300)
+def _ties(a: ArrayLike, b: ArrayLike, rtol: float) -> np.ndarray:
+    """Whether sorted costs ``a <= b`` tie, elementwise: equal, or within ``rtol`` of the larger."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    with np.errstate(invalid="ignore"):
+        near = b - a <= rtol * np.maximum(np.maximum(np.abs(a), np.abs(b)), 1e-300)
+    return np.asarray((a == b) | (np.isfinite(a) & np.isfinite(b) & near), dtype=bool)
 
 
 def strictly_less(a: FloatArray, b: FloatArray, rtol: float) -> np.ndarray:
     """Elementwise ``a < b`` beyond a tie: ``_ties`` does not hold (broadcasting)."""
-    with np.errstate(invalid="ignore"):
-        tie = (a == b) | (np.isfinite(a) & np.isfinite(b)
-                          & (b - a <= rtol * np.maximum(np.abs(a), np.abs(b))))
-    return np.asarray((a < b) & ~tie, dtype=bool)
+    return np.asarray((np.asarray(a) < np.asarray(b)) & ~_ties(a, b, rtol), dtype=bool)
 
 
 def tie_groups(costs: Sequence[float], keys: Sequence[Any], rtol: float) -> list[list[int]]:
     """Indices sorted by cost (then ``keys``), best first, grouped into ties.
 
     Neighbours in the sorted order tie when ``_ties`` says so; groups are
-    transitive along that order.
+    transitive along that order. Vectorised but for the sort of ``keys``
+    (any comparable objects, such as Table 2 keys).
     """
-    order = sorted(range(len(costs)), key=lambda k: (costs[k], keys[k]))
-    groups: list[list[int]] = []
-    for k in order:
-        if groups and _ties(costs[groups[-1][-1]], costs[k], rtol):
-            groups[-1].append(k)
-        else:
-            groups.append([k])
-    return groups
+    values = np.asarray(costs, dtype=float).reshape(-1)
+    if values.size == 0:
+        return []
+    by_key = np.empty(values.size, dtype=np.intp)
+    by_key[sorted(range(values.size), key=keys.__getitem__)] = np.arange(values.size)
+    order = np.lexsort((by_key, values))
+    sorted_values = values[order]
+    starts = np.flatnonzero(~_ties(sorted_values[:-1], sorted_values[1:], rtol)) + 1
+    return [group.tolist() for group in np.split(order, starts)]
 
 
 def ranked(costs: Sequence[float], candidates: Sequence[InputScheme],
