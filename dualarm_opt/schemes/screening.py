@@ -28,6 +28,7 @@ from dualarm_opt.schemes.secular import (
     smallest_singular_values,
 )
 
+#: What the work of :func:`on_threads` returns for one chunk.
 Result = TypeVar("Result")
 
 #: Passive sets tested per batch (bounds the memory of the batched QR and SVD).
