@@ -9,6 +9,8 @@ from dualarm_opt.exceptions import InvalidInputError
 
 #: A numpy array of float64 values (the library's numeric arrays: joints, poses, loads).
 FloatArray = NDArray[np.float64]
+#: Orthonormality tolerance of a rotation matrix: the largest entry of ``|R R^T - I|``.
+ROTATION_TOL = 1e-9
 
 _IDENTITY = np.eye(3)
 
@@ -52,7 +54,7 @@ def checked_rotations(r: FloatArray, name: str) -> FloatArray:
     gram = r @ np.swapaxes(r, 1, 2)
     gram -= _IDENTITY
     error = np.abs(gram).reshape(r.shape[0], 9).max(axis=1, initial=0.0)
-    bad = np.flatnonzero((error > 1e-9) | (np.linalg.det(r) <= 0))
+    bad = np.flatnonzero((error > ROTATION_TOL) | (np.linalg.det(r) <= 0))
     if bad.size:
         raise InvalidInputError(f"{name} {bad[0]} is not a rotation matrix")
     return r

@@ -10,6 +10,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from dualarm_opt.cli import main
+from dualarm_opt.exceptions import InvalidInputError
 from dualarm_opt.mechanism import get_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.paper.trajectories import paper_trajectory
@@ -231,3 +232,46 @@ def test_the_reference_is_tried_alone_before_any_random_start() -> None:
         assert all(np.array_equal(a, b) for a, b in zip(found.solutions, again.solutions,
                                                         strict=True))  # seeded
     assert kinds == {False, True}  # both paths taken
+
+
+@pytest.mark.parametrize("mechanism", ["dual-panda", "paper"])
+def test_the_one_call_first_try_is_the_general_paths_result(mechanism) -> None:
+    """``solve`` answers from one compiled call where q_ref's own try settles the target.
+
+    Its result is the general path's (``solve_many``, the search, the common checks): the
+    same joints, status and success, the errors to round-off, and true poses on numpy's FK.
+    """
+    built = get_mechanism(mechanism)
+    model = LimbModel(built, 0)
+    solver = make_solver("ipopt", model)
+    home = built.home_configuration[built.limb_slices[0]]
+    rng = np.random.default_rng(8)
+    quick = 0
+    for k in range(60):
+        position, rotation = model.arm_fk(rng.uniform(model.lower_limits_rad,
+                                                      model.upper_limits_rad))
+        quick += solver._first_try(position, rotation, solver.clip(home)) is not None
+        one = solver.solve(position, rotation, home, seed=k)
+        general = solver.solve_many(position[None], rotation[None], home[None], seeds=[k])[0]
+        np.testing.assert_array_equal(one.q_rad, general.q_rad)
+        assert (one.status, one.success, one.iterations) == (
+            general.status, general.success, general.iterations)
+        assert one.position_error_mm == pytest.approx(general.position_error_mm, abs=1e-12)
+        assert one.orientation_error_rad == pytest.approx(general.orientation_error_rad,
+                                                          abs=1e-14)
+        tip, turned = numpy_fk(built.limbs[0], one.q_rad)
+        assert one.success and np.linalg.norm(tip - position) < 1e-9
+        assert np.allclose(turned, rotation, atol=1e-9)
+    assert 10 < quick < 60  # both paths were taken
+
+
+def test_the_first_try_refuses_what_checked_rotations_refuses() -> None:
+    built = get_mechanism("dual-panda")
+    solver = make_solver("ipopt", LimbModel(built, 0))
+    home = built.home_configuration[built.limb_slices[0]]
+    position, rotation = LimbModel(built, 0).arm_fk(home)
+    for bad in (rotation * (1 + 2e-9), -rotation, rotation[[1, 0, 2]]):
+        with pytest.raises(InvalidInputError, match="target rotation 0 is not a rotation matrix"):
+            solver.solve(position, bad, home)
+    near = rotation * (1 + 2e-10)  # within the tolerance: accepted, as before
+    assert solver.solve(position, near, home).success

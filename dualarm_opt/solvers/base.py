@@ -365,11 +365,24 @@ class IKSolver(ABC):
             a non-negative integer.
         """
         p = as_array(position_mm, (3,), "target position")
-        r = checked_rotations(as_array(rotation, (3, 3), "target rotation")[None],
-                              "target rotation")
+        r = as_array(rotation, (3, 3), "target rotation")
         q = self.clip(as_array(q_ref, (self.limb.n_joints,), "q_ref"))
-        return self._checked(p[None], r, q[None], [positive_int("seed", seed, minimum=0)],
-                             cold=True)[0]
+        checked_seed = positive_int("seed", seed, minimum=0)
+        quick = self._first_try(p, r, q)
+        if quick is not None:
+            return quick
+        return self._checked(p[None], checked_rotations(r[None], "target rotation"), q[None],
+                             [checked_seed], cold=True)[0]
+
+    def _first_try(self, position_mm: FloatArray, rotation: FloatArray,
+                   q_ref: FloatArray) -> IKResult | None:
+        """:meth:`solve`'s result from one compiled call where the back-end has one, else None.
+
+        A back-end that answers here checks the rotation too, raising as
+        :func:`~dualarm_opt.arrays.checked_rotations` does; its result must be
+        the general path's. None (the default): the general path.
+        """
+        return None
 
 
 def pose_error_function(limb: LimbKinematics) -> ca.Function:

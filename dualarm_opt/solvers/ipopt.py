@@ -38,7 +38,8 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
-from dualarm_opt.solvers.base import IKSolver, LimbKinematics, RawSolution
+from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.solvers.base import IKResult, IKSolver, LimbKinematics, RawSolution
 from dualarm_opt.solvers.newton import NewtonTracker
 from dualarm_opt.solvers.restarts import RestartSearch
 
@@ -242,6 +243,29 @@ class IpoptSolver(IKSolver):
                             self.limb.upper_limits_rad)
         return raws, elapsed
 
+    def _first_try(self, position_mm: FloatArray, rotation: FloatArray,
+                   q_ref: FloatArray) -> IKResult | None:
+        """A cold start that ``q_ref``'s own try settles, far from it: one compiled call.
+
+        That is the search's first try (:meth:`.RestartSearch.first_try`) with
+        the pose errors and the rotation's check in the same call, and what
+        :meth:`_cold` and the common checks would return for it (a find within
+        :data:`NEAR_RAD` of ``q_ref``, or any with ``polish``, is polished
+        there instead: None).
+        """
+        start = time.perf_counter()
+        first = self._search.first_try(position_mm, rotation, q_ref, self.position_tol_mm,
+                                       self.orientation_tol_rad)
+        elapsed = time.perf_counter() - start
+        if not first.rotation_valid:
+            raise InvalidInputError("target rotation 0 is not a rotation matrix")
+        if (not first.reached or self.polish
+                or np.linalg.norm(first.find - q_ref) <= NEAR_RAD):
+            return None
+        raw = RawSolution(first.find, first.steps, _search_head(1, 1, first.steps))
+        return self.result(first.find, raw,
+                           (first.position_error_mm, first.orientation_error_rad), elapsed)
+
     def _cold(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, seed: int
     ) -> RawSolution:
@@ -253,8 +277,7 @@ class IpoptSolver(IKSolver):
             return RawSolution(q_ref, found.steps, "no solution within the joint limits found "
                                f"in {self.budget_ms:g} ms ({found.starts} starts)")
         best = found.solutions[0]
-        head = (f"restart search: {len(found.solutions)} of {found.starts} starts reached the "
-                f"pose in {found.steps} steps")
+        head = _search_head(len(found.solutions), found.starts, found.steps)
         near = np.linalg.norm(best - q_ref) <= NEAR_RAD
         if not (self.polish or near) or time.perf_counter() >= deadline:
             return RawSolution(best, found.steps, head)
@@ -281,6 +304,11 @@ class IpoptSolver(IKSolver):
         position_error, angle = self.pose_errors(q[None], position_mm[None], rotation[None])[0]
         reached = position_error <= self.position_tol_mm and angle <= self.orientation_tol_rad
         return q, int(stats.get("iter_count", 0)), str(stats["return_status"]), reached
+
+
+def _search_head(found: int, starts: int, steps: int) -> str:
+    """The status of a cold start's search: how many of its starts reached the pose."""
+    return f"restart search: {found} of {starts} starts reached the pose in {steps} steps"
 
 
 def _parameters(positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray) -> FloatArray:

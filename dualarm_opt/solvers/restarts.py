@@ -26,16 +26,13 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
 
-from dualarm_opt.arrays import FloatArray
+from dualarm_opt.arrays import ROTATION_TOL, FloatArray
 from dualarm_opt.kinematics import BatchEvaluator
-
-if TYPE_CHECKING:
-    from dualarm_opt.solvers.base import LimbKinematics
+from dualarm_opt.solvers.base import LimbKinematics, pose_error_function
 
 #: Damping ``lambda = DAMPING_SCALE |e|^2 + DAMPING_BIAS`` of the least-squares steps
 #: (e: the scaled pose error): about 1e-9 near a solution, where the steps are Gauss-Newton
@@ -47,6 +44,36 @@ DAMPING_SCALE = 0.002
 DAMPING_BIAS = 1e-9
 #: Steps a batch goes on after its first start reaches the pose, so others can too.
 EXTRA_STEPS = 3
+
+
+
+@dataclass(frozen=True)
+class FirstTry:
+    """The reference configuration's own try, checked, from one compiled call.
+
+    Attributes
+    ----------
+    find
+        Where it ended, clipped into the limits: the solution when ``reached``.
+    reached
+        Whether it reached the pose within the tolerances.
+    steps
+        Least-squares steps taken.
+    position_error_mm, orientation_error_rad
+        The pose errors of ``find`` on the limb's FK (as
+        :func:`~dualarm_opt.solvers.base.pose_error_function`).
+    rotation_valid
+        Whether the target rotation passed the test of
+        :func:`~dualarm_opt.arrays.checked_rotations` (orthonormal to 1e-9,
+        determinant +1).
+    """
+
+    find: FloatArray
+    reached: bool
+    steps: int
+    position_error_mm: float
+    orientation_error_rad: float
+    rotation_valid: bool
 
 
 @dataclass(frozen=True)
@@ -107,14 +134,27 @@ class RestartSearch:
                               compile=True)
 
     @cached_property
-    def _reference(self) -> BatchEvaluator:
-        """The same search from one start, the reference configuration."""
-        return BatchEvaluator(batch_function(self.limb, 1, self.max_steps), 1, compile=True)
+    def _first(self) -> BatchEvaluator:
+        """The reference configuration's search alone, checked (:func:`first_try_function`)."""
+        return BatchEvaluator(first_try_function(self.limb, self.max_steps), 1, compile=True)
 
     @property
     def compiled(self) -> bool:
         """Whether a batch runs as compiled C rather than in CasADi's interpreter."""
-        return self._batch.compiled and self._reference.compiled
+        return self._batch.compiled and self._first.compiled
+
+    def first_try(self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
+                  position_tol_mm: float, orientation_tol_rad: float) -> FirstTry:
+        """The search from ``q_ref`` alone (clipped into the limits), checked: one compiled call.
+
+        With the find's pose errors and the target rotation's validity, and no
+        other Python around it.
+        """
+        n = self.limb.n_joints
+        out = self._first(q_ref, position_mm, rotation.ravel(),
+                          np.array([position_tol_mm, orientation_tol_rad]))
+        return FirstTry(out[:n], bool(out[n] > 0), int(out[n + 1]), float(out[n + 2]),
+                        float(out[n + 3]), bool(out[n + 4] <= ROTATION_TOL and out[n + 5] > 0))
 
     def search(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, seed: int,
@@ -130,10 +170,11 @@ class RestartSearch:
         """
         n, size = self.limb.n_joints, self.batch_size
         tolerances = np.array([position_tol_mm, orientation_tol_rad])
-        out = self._reference(q_ref, position_mm, rotation.ravel(), tolerances)
-        steps = int(out[-1])
-        if out[n] > 0:
-            return SearchResult((out[:n],), 1, 1, steps)
+        first = self.first_try(position_mm, rotation, q_ref, position_tol_mm,
+                               orientation_tol_rad)
+        steps = first.steps
+        if first.reached:
+            return SearchResult((first.find,), 1, 1, steps)
         lower, upper = sampling_bounds(self.limb.lower_limits_rad, self.limb.upper_limits_rad)
         rng = np.random.default_rng(seed)
         starts = batches = 1
@@ -150,6 +191,32 @@ class RestartSearch:
                 return SearchResult(tuple(found[order]), starts, batches, steps)
             if time.perf_counter() >= deadline_s:
                 return SearchResult((), starts, batches, steps)
+
+
+def first_try_function(limb: LimbKinematics, max_steps: int) -> ca.Function:
+    """The reference configuration's try, checked: [q_ref, p_t, R_t (9, by rows), tolerances].
+
+    ``q_ref`` is clipped into the limits and searched from alone
+    (:func:`batch_function` of one start); the output, one column: the find
+    clipped into the limits (n), 1 or 0 for whether it reached the pose, the
+    steps, its position error [mm] and orientation error [rad]
+    (:func:`~dualarm_opt.solvers.base.pose_error_function`), and the largest
+    entry of ``|R_t R_t^T - I|`` and ``det R_t`` (the test of
+    :func:`~dualarm_opt.arrays.checked_rotations`).
+    """
+    n = limb.n_joints
+    q_ref, p_t = ca.MX.sym("q_ref", n), ca.MX.sym("p_t", 3)
+    r_t, tolerances = ca.MX.sym("r_t", 9), ca.MX.sym("tolerances", 2)
+    lower, upper = ca.DM(limb.lower_limits_rad), ca.DM(limb.upper_limits_rad)
+    out = batch_function(limb, 1, max_steps)(ca.fmin(ca.fmax(q_ref, lower), upper), p_t, r_t,
+                                             tolerances)
+    find = ca.fmin(ca.fmax(out[:n], lower), upper)
+    errors = pose_error_function(limb)(ca.vertcat(find, p_t, r_t))
+    rotation = ca.reshape(r_t, 3, 3).T  # by rows
+    gram = rotation @ rotation.T - ca.DM.eye(3)
+    return ca.Function("first_try", [q_ref, p_t, r_t, tolerances],
+                       [ca.vertcat(find, out[n], out[n + 1], errors, ca.mmax(ca.fabs(gram)),
+                                   ca.det(rotation))])
 
 
 def batch_function(limb: LimbKinematics, batch_size: int, max_steps: int) -> ca.Function:
