@@ -11,7 +11,7 @@ Pinocchio's, at 1e-6 m and 1e-5 rad (the peer's accuracy) and at this
 library's tolerances (1e-13 m, 1e-11 rad).
 
 Printed: solve rates, false successes (a solver's own success that misses
-the pose), median and 99th percentile times, and the ratio of the medians
+the pose), median, mean and 99th percentile times, and the ratio of the medians
 (ours / ik_LM; target <= 1.0). The peer is a benchmark-only extra:
 ``pip install ".[bench]"``.
 
@@ -111,7 +111,7 @@ def main() -> None:
         print(f"{name:>6}: solved {100 * solved[name, 'loose'] / args.n:.2f} % at 1e-6 m, "
               f"{100 * solved[name, 'tight'] / args.n:.2f} % at 1e-13 m; "
               f"{false[name]} false successes; median {np.median(values):.3f} ms, "
-              f"p99 {np.percentile(values, 99):.3f} ms")
+              f"mean {np.mean(values):.3f} ms, p99 {np.percentile(values, 99):.3f} ms")
     ratio = float(np.median(times["ours"]) / np.median(times["ik_LM"]))
     print(f"median ours / ik_LM: {ratio:.2f} (target <= 1.0)")
     record("cold start median, ours / ik_LM (Panda)", ratio, "", 1.0)
