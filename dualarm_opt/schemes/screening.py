@@ -34,8 +34,12 @@ Result = TypeVar("Result")
 #: Passive sets tested per batch (bounds the memory of the batched QR and SVD).
 CHUNK = 4096
 #: Passive sets per batch of the secular iteration: long vectors keep the interpreter's share
-#: small (it runs on many small numpy calls), at about 50 MB per (sets, a, r) array.
+#: small (it runs on many small numpy calls), at about 50 MB per (sets, a, r) array and
+#: 160 MB at the peak of a Stewart-sized batch; over all cores at most
+#: :data:`SECULAR_IN_FLIGHT` sets are worked on at once.
 SECULAR_BATCH = 32768
+#: Passive sets in the secular iteration at once, over all threads (bounds the memory).
+SECULAR_IN_FLIGHT = 65536
 #: Passive sets screened first, to decide whether the screen pays.
 PILOT = 512
 #: The QR screen is kept while at most this fraction of the pilot sets are valid.
@@ -198,12 +202,16 @@ def chunked_conditioning(
 
 
 def batches(count: int, largest: int) -> list[np.ndarray[Any, np.dtype[np.intp]]]:
-    """Indices ``range(count)`` in consecutive batches of at most ``largest``, one a core at least.
+    """Indices ``range(count)`` in consecutive batches, one a core at least.
 
-    Equal batches, as few as that allows: every batch's numpy calls then work
-    on long vectors, and the threads of :func:`on_threads` share the work evenly.
+    Each holds at most ``largest``, and all cores' batches together at most
+    :data:`SECULAR_IN_FLIGHT`; equal batches, as few as that allows: every
+    batch's numpy calls then work on long vectors, and the threads of
+    :func:`on_threads` share the work evenly.
     """
-    pieces = max(os.cpu_count() or 1, -(-count // largest))
+    cores = os.cpu_count() or 1
+    largest = max(1, min(largest, SECULAR_IN_FLIGHT // cores))
+    pieces = max(cores, -(-count // largest))
     return [part for part in np.array_split(np.arange(count), pieces) if part.size]
 
 

@@ -142,7 +142,7 @@ def _ldl(t: FloatArray, guard: bool) -> tuple[list[list[FloatArray]], list[Float
     """
     low = _entries(t)
     a = len(low)
-    tiny = np.finfo(float).eps * np.maximum(np.abs(t).max(axis=(1, 2)), np.finfo(float).tiny)
+    tiny = np.finfo(float).eps * np.maximum(np.abs(t).max(axis=(1, 2)), 1.0)  # T's scale: 1
     pivots: list[FloatArray] = []
     for k in range(a):
         d = low[k][k]
@@ -227,7 +227,7 @@ def _solve(t: FloatArray, b: FloatArray) -> FloatArray:
 
 
 def _shifted_solve(blocks: _Blocks, rho: FloatArray, x: FloatArray) -> FloatArray:
-    """``(K_P K_P^T - rho)^-1 x`` in the coordinates of ``V_r`` (Woodbury through ``T(rho)``).
+    """``(K_P K_P^T - rho)^-1 x`` in the coordinates of ``U`` (Woodbury through ``T(rho)``).
 
     With ``E = (D - rho)^-1`` and ``Z = diag(sigma) W^T``, the inverse is
     ``E + E Z T(rho)^-1 Z^T E``.
@@ -252,8 +252,9 @@ def _images(factors: SecularFactors, actuated: IndexArray, x: FloatArray) -> Flo
 
 
 def _unit(x: FloatArray) -> FloatArray:
-    """Rows of ``x`` scaled to unit length."""
-    return np.asarray(x / np.linalg.norm(x, axis=1, keepdims=True))
+    """Rows of ``x`` scaled to unit length (zero rows stay zero: their blocks get the SVD)."""
+    norm = np.linalg.norm(x, axis=1, keepdims=True)
+    return np.asarray(x / np.where(norm > 0.0, norm, 1.0))
 
 
 def _start(blocks: _Blocks, vectors: FloatArray | None) -> FloatArray:
@@ -283,7 +284,7 @@ def _offset(rho: FloatArray, blocks: _Blocks) -> FloatArray:
 
 
 def _rayleigh(blocks: _Blocks, actuated: IndexArray, vectors: FloatArray | None) -> FloatArray:
-    """Each block's unit vector ``x`` (coordinates of ``V_r``) after Rayleigh quotient iteration."""
+    """Each block's unit vector ``x`` (coordinates of ``U``) after Rayleigh quotient iteration."""
     x = _start(blocks, vectors)
     for _ in range(RAYLEIGH_STEPS):
         image = _images(blocks.factors, actuated, x)
@@ -335,8 +336,9 @@ def smallest_singular_values(
     (m, a) and ``passive`` (m, r) the complementary column sets; ``vectors``
     (m, n), optional, joint-space guesses of the singular vectors (from a
     nearby configuration) shorten the iteration. Each value is the SVD's to
-    within :data:`CERTIFIED_RTOL` (relative), proved by bounds on both sides,
-    and in practice to rounding; blocks that cannot be certified
+    within :data:`CERTIFIED_RTOL` (relative), proved by bounds on both sides
+    (the rounding of ``T`` and the backward error of the SVD of ``k`` included),
+    and in practice to 1e-10 or better; blocks that cannot be certified
     (near-singular ones, or an iteration that found another singular value)
     get their SVD.
     """
@@ -346,7 +348,11 @@ def smallest_singular_values(
     value = np.linalg.norm(image, axis=1)
     vector = image / np.where(value > 0.0, value, 1.0)[:, None]
     slack = _slack(blocks, x, value**2)
-    narrow = slack <= CERTIFIED_RTOL
+    # The factors are exact for a K within `backward` of it (the SVD's backward error),
+    # which moves both bounds by as much.
+    backward = _ROUNDING * factors.row_space.shape[0] * np.finfo(float).eps * factors.largest
+    with np.errstate(divide="ignore"):
+        narrow = slack / 2.0 + 2.0 * backward / value <= CERTIFIED_RTOL
     certified = narrow & _exceeds(blocks, np.where(narrow, value**2 * (1.0 - slack), 0.0))
     doubtful = np.flatnonzero(~certified)
     if doubtful.size:

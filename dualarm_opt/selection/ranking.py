@@ -71,7 +71,7 @@ class SchemeScore:
 def _ties(a: ArrayLike, b: ArrayLike, rtol: float) -> np.ndarray:
     """Whether sorted costs ``a <= b`` tie, elementwise: equal, or within ``rtol`` of the larger."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", over="ignore"):  # inf - inf; a difference beyond 1e308
         near = b - a <= rtol * np.maximum(np.maximum(np.abs(a), np.abs(b)), 1e-300)
     return np.asarray((a == b) | (np.isfinite(a) & np.isfinite(b) & near), dtype=bool)
 
