@@ -8,10 +8,12 @@ them. Where the actuated joints are fewer than the passive ones (the
 Stewart platform: 6 against 30), the secular test of
 :mod:`~dualarm_opt.schemes.secular` screens the configurations: a scheme's
 value is found at the configuration with the smallest block volume
-(:func:`~dualarm_opt.schemes.secular.log_volumes`), every other one is
-tested against it (:func:`~dualarm_opt.schemes.secular.exceeds`, a 6 x 6
-Cholesky), and only those the test cannot clear get their own value, until
-none is left. Otherwise every block gets its SVD, which is then as cheap.
+(:func:`~dualarm_opt.schemes.secular.log_volumes`); then, round by round,
+a configuration its singular vector shows lower is evaluated next (the
+farthest first), or, where none is, every other one is tested against it
+(:func:`~dualarm_opt.schemes.secular.exceeds`, a 6 x 6 factorisation) and
+only those the test cannot clear are, until none is left. Otherwise every
+block gets its SVD, which is then as cheap.
 """
 
 from __future__ import annotations

@@ -46,7 +46,6 @@ DAMPING_BIAS = 1e-9
 EXTRA_STEPS = 3
 
 
-
 @dataclass(frozen=True)
 class FirstTry:
     """The reference configuration's own try, checked, from one compiled call.
