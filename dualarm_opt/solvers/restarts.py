@@ -18,7 +18,9 @@ early, is one CasADi function (:func:`batch_function`), compiled to C once
 per limb chain when the machine has a C compiler
 (:func:`~dualarm_opt.compiled.compiled`: the same bits as the interpreted
 function, which stays the fallback). One call then runs a batch with no
-Python between the steps.
+Python between the steps. The reference's try, with the pose errors of its
+find and the test that the target rotation is one, is a single such call
+(:func:`first_try_function`): a cold start it settles needs no other.
 """
 
 from __future__ import annotations
