@@ -19,11 +19,12 @@ def check_candidates(candidates: Sequence[InputScheme],
     schemes = tuple(candidates)
     if not schemes:
         raise InvalidInputError("candidates: at least one candidate scheme is needed")
+    numbers = set(range(1, n_joints + 1))
     for scheme in schemes:
         if not isinstance(scheme, InputScheme):
             raise InvalidInputError(f"candidates must be InputScheme objects, got {scheme!r}")
-        if len(set(scheme.joints)) != n_actuated or not set(scheme.joints) <= set(
-                range(1, n_joints + 1)):
+        joints = set(scheme.joints)
+        if len(joints) != n_actuated or not joints <= numbers:
             raise InvalidInputError(
                 f"candidate {scheme}: a scheme actuates {n_actuated} distinct joints "
                 f"of 1-{n_joints}"

@@ -81,22 +81,48 @@ def strictly_less(a: FloatArray, b: FloatArray, rtol: float) -> np.ndarray:
     return np.asarray((np.asarray(a) < np.asarray(b)) & ~_ties(a, b, rtol), dtype=bool)
 
 
-def tie_groups(costs: Sequence[float], keys: Sequence[Any], rtol: float) -> list[list[int]]:
+def tie_groups(costs: Sequence[float], keys: Sequence[Any] | np.ndarray,
+               rtol: float) -> list[list[int]]:
     """Indices sorted by cost (then ``keys``), best first, grouped into ties.
 
     Neighbours in the sorted order tie when ``_ties`` says so; groups are
-    transitive along that order. Vectorised but for the sort of ``keys``
-    (any comparable objects, such as Table 2 keys).
+    transitive along that order. ``keys`` are any comparable objects (sorted
+    by Python), or numbers in a numpy array (such as :func:`table_positions`);
+    the rest is vectorised.
     """
     values = np.asarray(costs, dtype=float).reshape(-1)
     if values.size == 0:
         return []
-    by_key = np.empty(values.size, dtype=np.intp)
-    by_key[sorted(range(values.size), key=keys.__getitem__)] = np.arange(values.size)
+    if isinstance(keys, np.ndarray):
+        by_key = keys
+    else:
+        by_key = np.empty(values.size, dtype=np.intp)
+        by_key[sorted(range(values.size), key=keys.__getitem__)] = np.arange(values.size)
     order = np.lexsort((by_key, values))
     sorted_values = values[order]
     starts = np.flatnonzero(~_ties(sorted_values[:-1], sorted_values[1:], rtol)) + 1
     return [group.tolist() for group in np.split(order, starts)]
+
+
+def table_positions(candidates: Sequence[InputScheme]) -> np.ndarray:
+    """Each candidate's position in Table 2 order (:meth:`.InputScheme.table_key`), shape (m,).
+
+    Sorted by numpy where the schemes actuate equally many joints (a
+    mechanism's candidates do), else by their keys.
+    """
+    sizes = {len(c.joints) for c in candidates}
+    if len(sizes) > 1:
+        keys = [c.table_key() for c in candidates]
+        order = np.array(sorted(range(len(keys)), key=keys.__getitem__), dtype=np.intp)
+    else:
+        joints = np.array([c.joints for c in candidates], dtype=np.intp).reshape(
+            len(candidates), -1)
+        scores = np.array([c.score for c in candidates])
+        order = np.lexsort((*(-joints[:, k] for k in range(joints.shape[1] - 1, -1, -1)),
+                            scores))
+    positions = np.empty(len(candidates), dtype=np.intp)
+    positions[order] = np.arange(len(candidates))
+    return positions
 
 
 def ranked(costs: Sequence[float], candidates: Sequence[InputScheme],
@@ -108,7 +134,7 @@ def ranked(costs: Sequence[float], candidates: Sequence[InputScheme],
     """
     out: list[tuple[int, int, tuple[InputScheme, ...]]] = []
     rank = 1
-    for group in tie_groups(costs, [c.table_key() for c in candidates], rtol):
+    for group in tie_groups(costs, table_positions(candidates), rtol):
         members = tuple(candidates[j] for j in group)
         out.extend((k, rank, members) for k in group)
         rank += len(group)
