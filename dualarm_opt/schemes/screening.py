@@ -5,9 +5,12 @@ regular; its conditioning is the block's smallest singular value relative to
 the largest of K (:func:`conditioning`). Enumerations test many sets, so
 :func:`chunked_conditioning` first bounds each block's smallest singular
 value from above, by column pairs and by the diagonal of a QR
-factorisation, and gives an SVD only to the blocks the bounds leave open
-(exact wherever a set is valid). It runs over batches of :data:`CHUNK` sets
-on threads (:func:`on_threads`), and skips the screen when a pilot batch of
+factorisation, and gives an exact value only to the blocks the bounds
+leave open (exact wherever a set is valid): an SVD, or where the blocks are
+larger than the secular test's, the iteration of
+:mod:`~dualarm_opt.schemes.secular`. It runs over batches of :data:`CHUNK`
+sets (:data:`SECULAR_BATCH` for the iteration) on threads
+(:func:`on_threads`), and skips the screen when a pilot batch of
 :data:`PILOT` sets shows that it does not pay (:data:`SCREEN_PAYS_BELOW`).
 """
 
