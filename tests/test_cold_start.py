@@ -15,6 +15,7 @@ from dualarm_opt.mechanism import get_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.solvers import make_limb_solvers, make_solver, solve_trajectory
+from dualarm_opt.solvers.ipopt import NEAR_RAD
 from dualarm_opt.solvers.solve_rate import measure_solve_rate
 
 
@@ -250,7 +251,9 @@ def test_the_one_call_first_try_is_the_general_paths_result(mechanism) -> None:
     for k in range(60):
         position, rotation = model.arm_fk(rng.uniform(model.lower_limits_rad,
                                                       model.upper_limits_rad))
-        quick += solver._first_try(position, rotation, solver.clip(home)) is not None
+        first = solver._search.first_try(position, rotation, solver.clip(home),
+                                         solver.position_tol_mm, solver.orientation_tol_rad)
+        quick += first.reached and np.linalg.norm(first.find - solver.clip(home)) > NEAR_RAD
         one = solver.solve(position, rotation, home, seed=k)
         general = solver.solve_many(position[None], rotation[None], home[None], seeds=[k])[0]
         np.testing.assert_array_equal(one.q_rad, general.q_rad)

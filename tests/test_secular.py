@@ -130,7 +130,10 @@ def test_the_stewart_path_check_is_every_blocks_svd() -> None:
     every = conditioning(k, scheme_joint_sets(stewart, schemes)[1])  # (points, schemes)
     worst = every.min(axis=0)
     found = np.array([c.worst_conditioning for c in checks])
-    assert [c.worst_index for c in checks] == every.argmin(axis=0).tolist()
+    where = np.array([c.worst_index for c in checks])
+    other = np.flatnonzero(where != every.argmin(axis=0))  # only where two points tie
+    assert np.all(every[where[other], other] <= worst[other] * (1.0 + 1e-9))
+    assert other.size <= 3
     regular = worst > 1e-8
     assert (~regular).sum() == 3
     np.testing.assert_allclose(found[regular], worst[regular], rtol=1e-9)

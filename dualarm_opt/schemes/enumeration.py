@@ -29,7 +29,7 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import is_integer
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.mechanism import Mechanism, check_mechanism
-from dualarm_opt.schemes.scheme import InputScheme, split_text
+from dualarm_opt.schemes.scheme import InputScheme, split_text, table_order
 from dualarm_opt.schemes.screening import chunked_conditioning
 from dualarm_opt.schemes.screws import DEFAULT_RTOL, ClosedChain, mechanism_chain
 
@@ -393,8 +393,7 @@ def _valid_rows(
     starts = np.cumsum((0, *chain.limb_sizes))[:-1]
     is_balanced = np.all(np.add.reduceat(actuated, starts, axis=1) == np.array(per_limb), axis=1)
     joints = np.nonzero(actuated)[1].reshape(m, chain.n_joints - chain.n_passive) + 1
-    # Table 2 order (InputScheme.table_key: score, then joints descending), sorted in numpy.
-    order = np.lexsort((*(-joints[:, k] for k in range(joints.shape[1] - 1, -1, -1)), scores))
+    order = table_order(joints, scores)
     sizes = chain.limb_sizes
     return [
         (InputScheme(tuple(j), int(score), sizes), float(c), bool(b))

@@ -35,6 +35,7 @@ from dualarm_opt.schemes.screening import (
     batches,
     conditioning,
     on_threads,
+    paying_factors,
 )
 from dualarm_opt.schemes.screws import DEFAULT_RTOL, loop_closure, reference_twists, scale_twists
 from dualarm_opt.schemes.secular import (
@@ -43,7 +44,6 @@ from dualarm_opt.schemes.secular import (
     exceeds,
     log_volumes,
     rayleigh_bounds,
-    secular_factors,
     smallest_singular_values,
 )
 
@@ -130,10 +130,9 @@ class _Search(_Worst):
 
 def _worst_along(scaled: FloatArray, actuated: IndexArray, passive: IndexArray) -> _Worst:
     """Each scheme's worst conditioning over the configurations of ``scaled`` (n, rows, joints)."""
-    square = scaled.shape[1] == passive.shape[1]
-    factors = [secular_factors(k) for k in scaled] if square else []
-    if not (actuated.shape[1] < passive.shape[1] and factors and all(f.full_rank
-                                                                       for f in factors)):
+    found = [paying_factors(k, passive.shape[1]) for k in scaled]
+    factors = [f for f in found if f is not None]
+    if len(factors) < len(found):  # the blocks are small, or K loses rank somewhere
         return _svd_worst(scaled, passive)
     parts = on_threads(lambda rows: _screened_worst(scaled, factors, actuated[rows],
                                                     passive[rows]),

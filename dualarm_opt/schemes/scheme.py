@@ -22,6 +22,7 @@ import numpy as np
 from dualarm_opt.exceptions import InvalidInputError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.schemes.screws import passive_count
+from dualarm_opt.schemes.secular import complement_sets
 
 
 def limb_and_joint(joint: int, limb_sizes: Sequence[int]) -> tuple[int, int]:
@@ -163,6 +164,13 @@ def scheme_joint_sets(
     if actuated.size and (ordered[:, 0].min() < 0 or ordered[:, -1].max() >= n
                           or (np.diff(ordered, axis=1) == 0).any()):
         raise wrong  # a joint twice, or one the mechanism does not have
-    mask = np.ones((len(schemes), n), dtype=bool)
-    mask[np.arange(len(schemes))[:, None], actuated] = False
-    return actuated, np.nonzero(mask)[1].reshape(len(schemes), n_passive)
+    return actuated, complement_sets(actuated, n)
+
+
+def table_order(joints: np.ndarray[Any, Any], scores: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
+    """The order of schemes, given as rows of joints (m, k) and scores (m,), in Table 2's.
+
+    That of :meth:`InputScheme.table_key` (by score, then joints descending),
+    sorted by numpy.
+    """
+    return np.lexsort((*(-joints[:, k] for k in range(joints.shape[1] - 1, -1, -1)), scores))

@@ -150,7 +150,7 @@ def _exact_conditioning(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]
                         largest: float, factors: SecularFactors | None) -> FloatArray:
     """Each block's smallest singular value over ``largest``: by SVD, or the secular iteration.
 
-    ``factors`` (:func:`_secular_factors`) choose the iteration of
+    ``factors`` (:func:`paying_factors`) choose the iteration of
     :func:`~dualarm_opt.schemes.secular.smallest_singular_values`: the SVD's
     value to rounding (certified to
     :data:`~dualarm_opt.schemes.secular.CERTIFIED_RTOL`), several times
@@ -164,7 +164,7 @@ def _exact_conditioning(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]
                                                passive_sets).value / largest)
 
 
-def _secular_factors(scaled_k: FloatArray, passive_count: int) -> SecularFactors | None:
+def paying_factors(scaled_k: FloatArray, passive_count: int) -> SecularFactors | None:
     """:func:`~dualarm_opt.schemes.secular.secular_factors` where they pay, else None.
 
     They do where the blocks are square and larger than the secular test's
@@ -191,7 +191,7 @@ def chunked_conditioning(
     batches run on threads, one per core: numpy's batched QR and SVD release
     the GIL, and each batch's result does not depend on the others.
     """
-    factors = _secular_factors(scaled_k, passive.shape[1])
+    factors = paying_factors(scaled_k, passive.shape[1])
     if passive.shape[0] <= CHUNK:
         return _screened_conditioning(scaled_k, passive, rtol, factors=factors)
     first = _screened_conditioning(scaled_k, passive[:PILOT], rtol, factors=factors)

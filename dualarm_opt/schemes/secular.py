@@ -93,6 +93,11 @@ def complement_sets(passive: IndexArray, n: int) -> IndexArray:
     return np.nonzero(mask)[1].reshape(passive.shape[0], n - passive.shape[1])
 
 
+def _null_gram(factors: SecularFactors, actuated: IndexArray) -> FloatArray:
+    """``N_A N_A^T`` for each actuated set (m, a), shape (m, a, a): ``T(0)``."""
+    return np.asarray(factors.null_projector[actuated[:, :, None], actuated[:, None, :]])
+
+
 @dataclass(frozen=True)
 class _Blocks:
     """The ``a x a`` pieces of ``T`` for a batch of actuated sets ``A`` (shape (m, a))."""
@@ -104,8 +109,7 @@ class _Blocks:
     @classmethod
     def of(cls, factors: SecularFactors, actuated: IndexArray) -> _Blocks:
         """The pieces for the actuated sets ``actuated``."""
-        gram = factors.null_projector[actuated[:, :, None], actuated[:, None, :]]
-        return cls(factors, factors.row_space[actuated], gram)
+        return cls(factors, factors.row_space[actuated], _null_gram(factors, actuated))
 
     def t_matrix(self, lam: FloatArray) -> tuple[FloatArray, FloatArray]:
         """``T(lambda)`` and ``(D - lambda)^-1`` per block, for ``lambda`` below ``sigma_r^2``."""
@@ -201,7 +205,7 @@ def log_volumes(factors: SecularFactors, actuated: IndexArray) -> FloatArray:
     proxy of its conditioning (``-inf`` for a singular block), from the
     Cholesky pivots of ``N_A N_A^T``.
     """
-    pivots = _cholesky_pivots(_Blocks.of(factors, actuated).null_gram)
+    pivots = _cholesky_pivots(_null_gram(factors, actuated))
     with np.errstate(divide="ignore"):
         return np.asarray(np.log(np.maximum(pivots, 0.0)).sum(axis=1))
 

@@ -20,6 +20,7 @@ from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.physics.motion import scheme_indices
 from dualarm_opt.schemes import InputScheme
+from dualarm_opt.schemes.scheme import table_order
 
 #: Default relative tolerance under which two values (Q or a criterion) tie.
 DEFAULT_TIE_RTOL = 1e-6
@@ -117,9 +118,7 @@ def table_positions(candidates: Sequence[InputScheme]) -> np.ndarray:
     else:
         joints = np.array([c.joints for c in candidates], dtype=np.intp).reshape(
             len(candidates), -1)
-        scores = np.array([c.score for c in candidates])
-        order = np.lexsort((*(-joints[:, k] for k in range(joints.shape[1] - 1, -1, -1)),
-                            scores))
+        order = table_order(joints, np.array([c.score for c in candidates]))
     positions = np.empty(len(candidates), dtype=np.intp)
     positions[order] = np.arange(len(candidates))
     return positions

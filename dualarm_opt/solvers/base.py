@@ -305,6 +305,11 @@ class IKSolver(ABC):
                  seeds: list[int], cold: bool) -> list[IKResult]:
         """:meth:`.solve_many` on valid input: the back-end's solutions, clipped and measured."""
         raws, elapsed = self._solve_many(positions_mm, rotations, q_refs, seeds, cold=cold)
+        return self._measured(raws, elapsed, positions_mm, rotations)
+
+    def _measured(self, raws: Sequence[RawSolution], elapsed: float, positions_mm: FloatArray,
+                  rotations: FloatArray) -> list[IKResult]:
+        """The back-end's solutions to these targets, clipped and measured (``elapsed`` shared)."""
         qs = [self.clip(raw.q_rad) for raw in raws]
         errors = self.pose_errors(np.array(qs), positions_mm, rotations)
         return [self.result(q, raw, errs, elapsed / len(raws))
@@ -367,22 +372,20 @@ class IKSolver(ABC):
         p = as_array(position_mm, (3,), "target position")
         r = as_array(rotation, (3, 3), "target rotation")
         q = self.clip(as_array(q_ref, (self.limb.n_joints,), "q_ref"))
-        checked_seed = positive_int("seed", seed, minimum=0)
-        quick = self._first_try(p, r, q)
-        if quick is not None:
-            return quick
-        return self._checked(p[None], checked_rotations(r[None], "target rotation"), q[None],
-                             [checked_seed], cold=True)[0]
+        return self._solve_one(p, r, q, positive_int("seed", seed, minimum=0))
 
-    def _first_try(self, position_mm: FloatArray, rotation: FloatArray,
-                   q_ref: FloatArray) -> IKResult | None:
-        """:meth:`solve`'s result from one compiled call where the back-end has one, else None.
+    def _solve_one(self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
+                   seed: int) -> IKResult:
+        """:meth:`solve` on input of the right shapes (``q_ref`` clipped, the rotation unchecked).
 
-        A back-end that answers here checks the rotation too, raising as
-        :func:`~dualarm_opt.arrays.checked_rotations` does; its result must be
-        the general path's. None (the default): the general path.
+        The common path: the rotation checked, then :meth:`.solve_many`'s. A
+        back-end may answer more directly, as long as it checks the rotation
+        (raising as :func:`~dualarm_opt.arrays.checked_rotations` does) and
+        gives the common path's result.
         """
-        return None
+        return self._checked(position_mm[None], checked_rotations(rotation[None],
+                                                                  "target rotation"),
+                             q_ref[None], [seed], cold=True)[0]
 
 
 def pose_error_function(limb: LimbKinematics) -> ca.Function:

@@ -41,7 +41,7 @@ from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import InvalidInputError
 from dualarm_opt.solvers.base import IKResult, IKSolver, LimbKinematics, RawSolution
 from dualarm_opt.solvers.newton import NewtonTracker
-from dualarm_opt.solvers.restarts import RestartSearch
+from dualarm_opt.solvers.restarts import FirstTry, RestartSearch
 
 #: A cold-start find this close to ``q_ref`` [rad] is always polished (a few iterations
 #: from there), so that a target near the reference gets the local nearest
@@ -243,36 +243,40 @@ class IpoptSolver(IKSolver):
                             self.limb.upper_limits_rad)
         return raws, elapsed
 
-    def _first_try(self, position_mm: FloatArray, rotation: FloatArray,
-                   q_ref: FloatArray) -> IKResult | None:
-        """A cold start that ``q_ref``'s own try settles, far from it: one compiled call.
+    def _solve_one(self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
+                   seed: int) -> IKResult:
+        """One cold start, from the search's first try (:meth:`.RestartSearch.first_try`).
 
-        That is the search's first try (:meth:`.RestartSearch.first_try`) with
-        the pose errors and the rotation's check in the same call, and what
-        :meth:`_cold` and the common checks would return for it (a find within
-        :data:`NEAR_RAD` of ``q_ref``, or any with ``polish``, is polished
-        there instead: None).
+        That one compiled call also checks the rotation and measures its find.
+        Where the find settles the target far from ``q_ref`` (no polish, see
+        :data:`NEAR_RAD`), it is the answer as it stands; otherwise :meth:`_cold`
+        goes on from it and the common checks follow, as in :meth:`.solve_many`.
         """
         start = time.perf_counter()
         first = self._search.first_try(position_mm, rotation, q_ref, self.position_tol_mm,
                                        self.orientation_tol_rad)
-        elapsed = time.perf_counter() - start
         if not first.rotation_valid:
             raise InvalidInputError("target rotation 0 is not a rotation matrix")
-        if (not first.reached or self.polish
-                or np.linalg.norm(first.find - q_ref) <= NEAR_RAD):
-            return None
-        raw = RawSolution(first.find, first.steps, _search_head(1, 1, first.steps))
-        return self.result(first.find, raw,
-                           (first.position_error_mm, first.orientation_error_rad), elapsed)
+        if first.reached and not self.polish and np.linalg.norm(first.find - q_ref) > NEAR_RAD:
+            raw = RawSolution(first.find, first.steps, _search_head(1, 1, first.steps))
+            return self.result(first.find, raw,
+                               (first.position_error_mm, first.orientation_error_rad),
+                               time.perf_counter() - start)
+        raw = self._cold(position_mm, rotation, q_ref, seed, first)
+        return self._measured([raw], time.perf_counter() - start, position_mm[None],
+                              rotation[None])[0]
 
     def _cold(
-        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, seed: int
+        self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, seed: int,
+        first: FirstTry | None = None,
     ) -> RawSolution:
-        """Restart search within the budget; with ``polish``, the NLP from the nearest find."""
+        """Restart search within the budget; with ``polish``, the NLP from the nearest find.
+
+        ``first``: the search's first try, when it has been made already.
+        """
         deadline = time.perf_counter() + self.budget_ms / 1e3
         found = self._search.search(position_mm, rotation, q_ref, seed, deadline,
-                                    self.position_tol_mm, self.orientation_tol_rad)
+                                    self.position_tol_mm, self.orientation_tol_rad, first)
         if not found.solutions:
             return RawSolution(q_ref, found.steps, "no solution within the joint limits found "
                                f"in {self.budget_ms:g} ms ({found.starts} starts)")

@@ -160,10 +160,12 @@ class RestartSearch:
     def search(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, seed: int,
         deadline_s: float, position_tol_mm: float, orientation_tol_rad: float,
+        first: FirstTry | None = None,
     ) -> SearchResult:
         """Run batches until one reaches the pose or ``time.perf_counter()`` passes the deadline.
 
-        ``q_ref`` is tried alone first; then batches of random starts drawn
+        ``q_ref`` is tried alone first (:meth:`first_try`, unless ``first``
+        is that try, made already); then batches of random starts drawn
         from ``seed`` (at least one, whatever the deadline). The batch in which
         the first solution appears runs :data:`EXTRA_STEPS` more steps, so that
         the starts of it that are about to converge are compared too; the
@@ -171,8 +173,9 @@ class RestartSearch:
         """
         n, size = self.limb.n_joints, self.batch_size
         tolerances = np.array([position_tol_mm, orientation_tol_rad])
-        first = self.first_try(position_mm, rotation, q_ref, position_tol_mm,
-                               orientation_tol_rad)
+        if first is None:
+            first = self.first_try(position_mm, rotation, q_ref, position_tol_mm,
+                                   orientation_tol_rad)
         steps = first.steps
         if first.reached:
             return SearchResult((first.find,), 1, 1, steps)
