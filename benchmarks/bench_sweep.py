@@ -11,7 +11,7 @@ the workers spend exactly the direct time. The fixed costs, cluster start-up
 and the end of the sweep (gathering ``results.parquet`` and drawing the
 maps), are timed apart, and the mean time of a task on its worker is
 printed too: the workers share the IK solvers of the designs' common arm
-chain (:class:`~dualarm_opt.solvers.SolverPool`), which a direct study
+chain (:class:`~dualarm_opt.solvers.SolverCache`), which a direct study
 builds anew. Target (2-core machine): overhead <= 10 % at 2 workers for
 tasks of >= 0.3 s.
 

@@ -121,7 +121,7 @@ def test_limb_mass_and_which_comparison_sees_it() -> None:
     assert not massless.has_inertia and massless.total_mass_kg == 0.0
     assert not _chain_limb((0.0,) * 6).has_inertia
     heavier = _chain_limb((1.0, None, 3.5, None, 0.5, None))
-    # Kinematics only: the IK solvers (SolverPool) share a solver between these limbs ...
+    # Kinematics only: the IK solvers (SolverCache) share a solver between these limbs ...
     assert limb.same_chain(heavier) and limb.same_chain(massless)
     # ... a cache of dynamics must not.
     assert not limb.same_dynamics(heavier) and not limb.same_dynamics(massless)

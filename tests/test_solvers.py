@@ -283,20 +283,20 @@ def test_success_means_the_pose_is_reached(reference, arm, paper) -> None:
     assert traj_result.closure_gap_mm.max() > 1.0  # the object is not held rigidly
 
 
-def test_solver_pool_shares_solvers_across_designs_of_one_chain() -> None:
+def test_solver_cache_shares_solvers_across_designs_of_one_chain() -> None:
     from dualarm_opt.mechanism import build_mechanism
     from dualarm_opt.paper.trajectories import paper_trajectory
-    from dualarm_opt.solvers import SolverPool, make_limb_solvers, solve_trajectory
+    from dualarm_opt.solvers import SolverCache, make_limb_solvers, solve_trajectory
     from dualarm_opt.trajectory import from_poses
 
-    pool = SolverPool()
+    cache = SolverCache()
     narrow = build_mechanism("paper", {"l3_mm": 200.0, "l2_mm": 150.0})
     wide = build_mechanism("paper", {"l3_mm": 300.0, "l2_mm": 200.0})
     longer = build_mechanism("paper", {"l1_mm": 1250.0})
-    a, b, c = (pool.limb_solvers("ipopt", m) for m in (narrow, wide, longer))
+    a, b, c = (cache.limb_solvers("ipopt", m) for m in (narrow, wide, longer))
     assert a.solvers[0] is a.solvers[1] is b.solvers[0]  # bases and grasps moved: one chain
     assert c.solvers[0] is not a.solvers[0]  # a longer link is another chain
-    assert pool.limb_solvers("ipopt", wide, budget_ms=20.0).solvers[0] is not b.solvers[0]
+    assert cache.limb_solvers("ipopt", wide, budget_ms=20.0).solvers[0] is not b.solvers[0]
     path = from_poses(paper_trajectory("z0").centres_mm[:12])
     shared = solve_trajectory(b, path)
     fresh = solve_trajectory(make_limb_solvers("ipopt", wide), path)

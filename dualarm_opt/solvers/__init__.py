@@ -16,7 +16,7 @@ from dualarm_opt.solvers.qp import QpSolver
 from dualarm_opt.solvers.registry import (
     GENERIC_SOLVERS,
     SOLVERS,
-    SolverPool,
+    SolverCache,
     check_solver_for,
     check_solver_options,
     is_stochastic,
@@ -47,7 +47,7 @@ __all__ = [
     "PsoSolver",
     "QpSolver",
     "RawSolution",
-    "SolverPool",
+    "SolverCache",
     "TrajectoryIKResult",
     "check_solver_for",
     "check_solver_options",

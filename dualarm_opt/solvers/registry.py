@@ -118,10 +118,10 @@ def make_limb_solvers(name: str, mechanism: Mechanism, **options: Any) -> LimbSo
     Limbs with the same chain share one solver. For
     :func:`~dualarm_opt.solvers.trajectory_ik.solve_trajectory`.
     """
-    return SolverPool().limb_solvers(name, mechanism, **options)
+    return SolverCache().limb_solvers(name, mechanism, **options)
 
 
-class SolverPool:
+class SolverCache:
     """IK solvers built once and shared by every limb of the same chain, across mechanisms.
 
     A solver works in its limb's base frame, so it serves any limb with the

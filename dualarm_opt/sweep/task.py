@@ -2,7 +2,7 @@
 
 A worker keeps what it builds for the tasks it runs: the last
 :data:`CACHE_SIZE` mechanisms (by recipe), with their CasADi functions, and
-one :class:`~dualarm_opt.solvers.registry.SolverPool`, which shares the IK solvers of
+one :class:`~dualarm_opt.solvers.registry.SolverCache`, which shares the IK solvers of
 equal limb chains across designs (a sweep over base spacing or grasp width
 builds them once per worker).
 """
@@ -18,14 +18,14 @@ from typing import Any
 from dualarm_opt.home import at_found_home
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.selection import CRITERIA, CriteriaResult, select_scheme
-from dualarm_opt.solvers import LimbSolvers, SolverPool
+from dualarm_opt.solvers import LimbSolvers, SolverCache
 from dualarm_opt.sweep.spec import MechanismRecipe, Task
 
 #: Mechanisms a worker keeps built.
 CACHE_SIZE = 8
 
 _MECHANISMS: OrderedDict[MechanismRecipe, Mechanism] = OrderedDict()
-_SOLVERS = SolverPool()
+_SOLVERS = SolverCache()
 
 
 def _built(task: Task) -> tuple[Mechanism, LimbSolvers]:
