@@ -467,16 +467,6 @@ def test_a_mechanism_offers_its_own_solvers_and_no_other_mechanism_does() -> Non
             make_limb_solvers("analytic", mechanism)
 
 
-def test_the_former_names_of_the_limb_are_deprecated_aliases(arm) -> None:
-    from dualarm_opt.solvers import ArmModel, LimbKinematics
-
-    assert ArmModel is LimbKinematics and isinstance(arm, LimbKinematics)
-    solver = make_solver("qp", arm)
-    with pytest.deprecated_call():
-        assert solver.robot is solver.limb is arm
-    with pytest.deprecated_call():
-        assert arm.arm_joints == arm.n_joints == 7
-
 
 @pytest.mark.parametrize("mechanism", ["paper", "dual-panda", "stewart"])
 def test_pose_errors_are_the_distance_and_geodesic_angle_on_the_fk(mechanism) -> None:

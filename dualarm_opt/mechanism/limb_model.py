@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
-
 import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
@@ -47,13 +45,6 @@ class LimbModel:
         self.jacobian_function = ca.Function(
             f"{limb.name}_jacobian", [q], list(limb.jacobian(q, in_world=False)),
             ["q"], ["Jp", "Jw"])
-
-    @property
-    def arm_joints(self) -> int:
-        """Deprecated alias of :attr:`n_joints`."""
-        warnings.warn("LimbModel.arm_joints is deprecated; use LimbModel.n_joints",
-                      DeprecationWarning, stacklevel=2)
-        return self.n_joints
 
     def arm_fk(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Tip position (3,) [mm] and rotation (3, 3) in the limb's base frame."""

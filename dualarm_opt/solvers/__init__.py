@@ -9,7 +9,7 @@
 - :mod:`~dualarm_opt.solvers.solve_rate`: measured cold-start solve rates.
 """
 
-from dualarm_opt.solvers.base import ArmModel, IKResult, IKSolver, LimbKinematics, RawSolution
+from dualarm_opt.solvers.base import IKResult, IKSolver, LimbKinematics, RawSolution
 from dualarm_opt.solvers.ipopt import IpoptSolver
 from dualarm_opt.solvers.pso import PsoSolver
 from dualarm_opt.solvers.qp import QpSolver
@@ -37,7 +37,6 @@ from dualarm_opt.solvers.trajectory_ik import (
 __all__ = [
     "GENERIC_SOLVERS",
     "SOLVERS",
-    "ArmModel",
     "IKResult",
     "IKSolver",
     "IpoptSolver",

@@ -7,7 +7,6 @@ solvers along a trajectory, every limb of a mechanism at every point.
 from __future__ import annotations
 
 import time
-import warnings
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -65,10 +64,6 @@ class LimbKinematics(Protocol):
 
     def arm_fk(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """Numeric tip position (3,) [mm] and rotation (3, 3)."""
-
-
-#: Deprecated alias of :class:`.LimbKinematics`, the protocol's former name.
-ArmModel = LimbKinematics
 
 
 @dataclass(frozen=True)
@@ -168,13 +163,6 @@ class IKSolver(ABC):
         if orientation_tol_rad is None:
             orientation_tol_rad = self.default_orientation_tol_rad
         self.orientation_tol_rad = positive_float("orientation_tol_rad", orientation_tol_rad)
-
-    @property
-    def robot(self) -> LimbKinematics:
-        """Deprecated alias of :attr:`limb`."""
-        warnings.warn("IKSolver.robot is deprecated; use IKSolver.limb", DeprecationWarning,
-                      stacklevel=2)
-        return self.limb
 
     @property
     def pins_orientation(self) -> bool:
