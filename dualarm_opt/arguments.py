@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import warnings
 from collections.abc import Callable
 from typing import Any, NoReturn
 
@@ -76,16 +75,6 @@ def _split(text: str) -> int | tuple[int, ...]:
     if min(counts) < 0:
         raise argparse.ArgumentTypeError(f"counts must be >= 0, got {text}")
     return counts[0] if len(counts) == 1 else counts
-
-
-def per_limb(args: argparse.Namespace) -> int | tuple[int, ...] | None:
-    """``--per-limb``, or the deprecated ``--per-arm`` with a warning."""
-    if args.per_arm is None:
-        return args.per_limb  # type: ignore[no-any-return]
-    if args.per_limb is not None:
-        raise CliError("--per-arm is the old name of --per-limb; give only --per-limb")
-    warnings.warn("--per-arm is deprecated; use --per-limb", FutureWarning, stacklevel=2)
-    return args.per_arm  # type: ignore[no-any-return]
 
 
 def payload_of(args: argparse.Namespace) -> Payload | None:
@@ -358,7 +347,6 @@ def _add_schemes(sub: Any) -> None:
                          help="actuators per limb of a balanced scheme: one count for every "
                               "limb, or one per limb summing to the mobility (4,3) (default: "
                               "the mechanism's, 4 for the paper)")
-    schemes.add_argument("--per-arm", type=_split, help=argparse.SUPPRESS)  # deprecated alias
     listed = schemes.add_mutually_exclusive_group()
     listed.add_argument("--all", action="store_true",
                         help="list every balanced scheme, in Table 2 order (default: the first "

@@ -29,7 +29,6 @@ from dualarm_opt.arguments import (
     motors_of,
     name_list,
     payload_of,
-    per_limb,
     pso_options,
     weights_of,
 )
@@ -119,7 +118,7 @@ def _published(args: argparse.Namespace, mechanism: Mechanism) -> PublishedCount
     """
     builtin = BUILTINS.get(args.mechanism)
     default_run = (args.configuration in (None, mechanism.reference_configuration)
-                   and args.per_limb is None and args.per_arm is None)
+                   and args.per_limb is None)
     return builtin.published if builtin is not None and default_run else None
 
 
@@ -127,7 +126,7 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
     mechanism = _mechanism(args.mechanism)
     result = enumerate_schemes(
         mechanism, schemes_configuration(mechanism, args.configuration),
-        min_score=args.min_score, per_limb=per_limb(args),
+        min_score=args.min_score, per_limb=args.per_limb,
     )
     warning = sensitivity_warning(result)
     if warning is not None:

@@ -72,12 +72,11 @@ MAX_MODULE_LINES = 450
 #: The modules over it today, each held at its present length until the architecture
 #: issue splits it; a new module over the limit, or one of these growing, fails.
 OVERSIZED = {
-    "dualarm_opt/arguments.py": 570,
-    "dualarm_opt/cli.py": 522,
+    "dualarm_opt/arguments.py": 558,
+    "dualarm_opt/cli.py": 521,
     "dualarm_opt/design/problem.py": 555,
     "dualarm_opt/paper/analytic.py": 452,
     "dualarm_opt/physics/dynamics.py": 555,
-    "dualarm_opt/schemes/enumeration.py": 451,
     "dualarm_opt/selection/criteria.py": 495,
     "dualarm_opt/trajectory.py": 713,
 }

@@ -81,8 +81,6 @@ BAD_CLI = [
     ("per-limb-8", {}, ["schemes", "--per-limb", "8"], "allows no balanced scheme"),
     ("per-limb-5-4", {}, ["schemes", "--per-limb", "5,4"], "sum to the mobility 8, e.g. 4,4"),
     ("per-limb-text", {}, ["schemes", "--per-limb", "four"], "a count or comma-separated"),
-    ("per-arm-and-per-limb", {}, ["schemes", "--per-limb", "4", "--per-arm", "4"],
-     "give only --per-limb"),
     ("per-limb-too-many-for-a-limb", {}, ["schemes", "--per-limb", "8,0"],
      "limb 1 has 7 independent joints"),
     ("per-limb-three-counts", {}, ["schemes", "--per-limb", "4,4,0"], "3 counts for 2 limbs"),

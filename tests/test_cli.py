@@ -414,12 +414,6 @@ def test_statics_prints_no_negative_zero(capsys) -> None:
     assert "-0.0," not in out and "-0.0\n" not in out
 
 
-def test_per_arm_is_a_deprecated_alias_of_per_limb(capsys) -> None:
-    code, out, err = run(capsys, "schemes", "--per-arm", "4")
-    assert code == 0 and "balanced (4 per limb):  58" in out
-    assert err == "dualarm-opt: warning: --per-arm is deprecated; use --per-limb\n"
-
-
 def test_a_sensitive_count_gets_one_warning_line(capsys, monkeypatch) -> None:
     from dualarm_opt.schemes import enumeration
 

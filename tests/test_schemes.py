@@ -248,16 +248,6 @@ def test_the_decision_gap_is_exact_near_the_threshold_and_flags_a_near_singular_
     np.testing.assert_allclose(gap.smallest_regular, ratios[ratios > gap.rtol].min(), rtol=1e-6)
 
 
-def test_rank6_count_is_a_deprecated_read_only_alias_of_valid_count(paper) -> None:
-    import dataclasses
-
-    result = enumerate_schemes(paper, paper.configuration("paper-initial"))
-    with pytest.warns(DeprecationWarning, match="use valid_count"):
-        assert result.rank6_count == result.valid_count == 152
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        result.rank6_count = 0  # type: ignore[misc]
-
-
 def test_passive_count_is_six_per_limb_beyond_the_first(paper) -> None:
     from dualarm_opt.schemes import mechanism_chain, passive_count
 
@@ -291,8 +281,6 @@ def test_schemes_of_the_wrong_size_are_refused_along_a_path_and_in_statics(paper
             scheme_statics(paper, [scheme], q0[None], centres, rotations, Payload())
 
 
-def test_index_is_a_deprecated_name_of_positions() -> None:
+def test_positions_are_the_0_based_actuated_joints() -> None:
     scheme = InputScheme((1, 2, 3, 4, 8, 9, 10, 12), 0, (7, 7))
     assert scheme.positions == (0, 1, 2, 3, 7, 8, 9, 11)
-    with pytest.deprecated_call():
-        assert scheme.index == scheme.positions

@@ -15,7 +15,6 @@ candidates, and how clearly the test decided (:class:`.DecisionGap`).
 from __future__ import annotations
 
 import math
-import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -138,13 +137,6 @@ class SchemeEnumeration:
     configuration_rad: FloatArray | None = None
     balanced_only: bool = False
     gap: DecisionGap | None = None
-
-    @property
-    def rank6_count(self) -> int:
-        """Deprecated name of :attr:`valid_count` (the rank is 6 (k - 1), 6 only for two limbs)."""
-        warnings.warn("SchemeEnumeration.rank6_count is deprecated; use valid_count",
-                      DeprecationWarning, stacklevel=2)
-        return self.valid_count
 
 
 #: Up to this many passive sets, every subset is tried; beyond it only the balanced ones.

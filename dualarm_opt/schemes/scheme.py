@@ -12,7 +12,6 @@ actuated and passive joints of several schemes as index arrays.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -86,13 +85,6 @@ class InputScheme:
     def positions(self) -> tuple[int, ...]:
         """0-based positions of the actuated joints among the mechanism's joints."""
         return tuple(j - 1 for j in self.joints)
-
-    @property
-    def index(self) -> tuple[int, ...]:
-        """Deprecated name of :attr:`positions`."""
-        warnings.warn("InputScheme.index is deprecated; use InputScheme.positions",
-                      DeprecationWarning, stacklevel=2)
-        return self.positions
 
     def table_key(self) -> tuple[int, tuple[int, ...]]:
         """Sort key of the paper's Table 2: by score, then joints descending."""
