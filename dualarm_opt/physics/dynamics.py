@@ -77,7 +77,7 @@ from dualarm_opt.schemes import (
     scheme_joint_sets,
     shift_twists,
 )
-from dualarm_opt.schemes.screening import paying_factors
+from dualarm_opt.schemes.screening import secular_factors_if_cheaper
 from dualarm_opt.schemes.secular import complement_sets, exceeds
 from dualarm_opt.units import MM_PER_M
 
@@ -363,7 +363,7 @@ def _low_margins(scaled: FloatArray, passive: np.ndarray) -> FloatArray:
     """
     out = np.full((scaled.shape[0], passive.shape[0]), np.inf)
     for point, k in enumerate(scaled):
-        factors = paying_factors(k, passive.shape[1])
+        factors = secular_factors_if_cheaper(k, passive.shape[1])
         rows = np.arange(passive.shape[0])
         if factors is not None:
             lam = np.full(rows.size, (NEAR_SINGULARITY_MARGIN * factors.largest) ** 2)

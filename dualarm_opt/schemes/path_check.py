@@ -35,7 +35,7 @@ from dualarm_opt.schemes.screening import (
     batches,
     conditioning,
     on_threads,
-    paying_factors,
+    secular_factors_if_cheaper,
 )
 from dualarm_opt.schemes.screws import DEFAULT_RTOL, loop_closure, reference_twists, scale_twists
 from dualarm_opt.schemes.secular import (
@@ -130,7 +130,7 @@ class _Search(_Worst):
 
 def _worst_along(scaled: FloatArray, actuated: IndexArray, passive: IndexArray) -> _Worst:
     """Each scheme's worst conditioning over the configurations of ``scaled`` (n, rows, joints)."""
-    found = [paying_factors(k, passive.shape[1]) for k in scaled]
+    found = [secular_factors_if_cheaper(k, passive.shape[1]) for k in scaled]
     factors = [f for f in found if f is not None]
     if len(factors) < len(found):  # the blocks are small, or K loses rank somewhere
         return _svd_worst(scaled, passive)

@@ -150,7 +150,7 @@ def _exact_conditioning(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]
                         largest: float, factors: SecularFactors | None) -> FloatArray:
     """Each block's smallest singular value over ``largest``: by SVD, or the secular iteration.
 
-    ``factors`` (:func:`paying_factors`) choose the iteration of
+    ``factors`` (:func:`secular_factors_if_cheaper`) choose the iteration of
     :func:`~dualarm_opt.schemes.secular.smallest_singular_values`: the SVD's
     value to rounding (certified to
     :data:`~dualarm_opt.schemes.secular.CERTIFIED_RTOL`), several times
@@ -164,12 +164,12 @@ def _exact_conditioning(scaled_k: FloatArray, passive_sets: np.ndarray[Any, Any]
                                                passive_sets).value / largest)
 
 
-def paying_factors(scaled_k: FloatArray, passive_count: int) -> SecularFactors | None:
-    """:func:`~dualarm_opt.schemes.secular.secular_factors` where they pay, else None.
+def secular_factors_if_cheaper(scaled_k: FloatArray, passive_count: int) -> SecularFactors | None:
+    """:func:`~dualarm_opt.schemes.secular.secular_factors` where the secular iteration is cheaper.
 
-    They do where the blocks are square and larger than the secular test's
+    It is where the blocks are square and larger than the secular test's
     ``a x a`` (fewer actuated joints than passive ones), and ``K`` has full
-    row rank.
+    row rank; elsewhere None (the SVD is used).
     """
     rows, joints = scaled_k.shape
     if passive_count != rows or joints - rows >= rows:
@@ -191,7 +191,7 @@ def chunked_conditioning(
     batches run on threads, one per core: numpy's batched QR and SVD release
     the GIL, and each batch's result does not depend on the others.
     """
-    factors = paying_factors(scaled_k, passive.shape[1])
+    factors = secular_factors_if_cheaper(scaled_k, passive.shape[1])
     if passive.shape[0] <= CHUNK:
         return _screened_conditioning(scaled_k, passive, rtol, factors=factors)
     first = _screened_conditioning(scaled_k, passive[:PILOT], rtol, factors=factors)
