@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 import numbers
-import os
 from collections.abc import Collection, Iterable, Sequence
 from typing import TypeGuard
 
@@ -48,29 +47,6 @@ def key_problem(table: Collection[str], required: Sequence[str],
         return f"unknown key {unknown[0]!r}; keys: {', '.join((*required, *optional))}"
     missing = [k for k in required if k not in table]
     return f"key {missing[0]!r} is missing" if missing else None
-
-
-def usable_cores() -> int:
-    """The CPU cores this process may run on (its affinity), at least 1."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not Linux
-        return os.cpu_count() or 1
-
-
-def max_workers() -> int:
-    """Most worker processes a local pool or cluster may start: the usable cores, at least 2.
-
-    CPU-bound workers beyond the cores only compete for them (and thousands
-    of processes exhaust the open-file limit); 2 are always allowed so that a
-    study runs the same way on a 1-core machine.
-    """
-    return max(2, usable_cores())
-
-
-def worker_count(value: object, name: str = "workers") -> int:
-    """``value`` as a number of worker processes in [1, :func:`max_workers`]."""
-    return positive_int(name, value, maximum=max_workers())
 
 
 def positive_float(name: str, value: object, *, allow_zero: bool = False) -> float:

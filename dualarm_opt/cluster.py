@@ -1,4 +1,7 @@
-"""The Dask cluster a sweep or a design runs on, and its work in chunks.
+"""The worker processes a command may start, and the Dask cluster a sweep or a design runs on.
+
+:func:`worker_count` checks a number of worker processes (a selection's
+process pool, a local Dask cluster) against the cores this process may use.
 
 :func:`connect` gives a client: the one passed in, one connected to a
 scheduler by address (``dask scheduler`` / ``dask worker``, dask-jobqueue on
@@ -12,13 +15,14 @@ chunks that become Dask tasks. A local worker leaves Ctrl-C to the client
 from __future__ import annotations
 
 import logging
+import os
 import signal
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from dualarm_opt.checks import usable_cores, worker_count
+from dualarm_opt.checks import positive_int
 from dualarm_opt.exceptions import DualArmOptError, InvalidParameterError
 
 #: How long to wait for a scheduler given by address [s].
@@ -31,6 +35,29 @@ LOCAL_CLUSTER_CONFIG = {
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.worker.preload": ["dualarm_opt.cluster"],  # workers leave Ctrl-C to us
 }
+
+
+def usable_cores() -> int:
+    """The CPU cores this process may run on (its affinity), at least 1."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def max_workers() -> int:
+    """Most worker processes a local pool or cluster may start: the usable cores, at least 2.
+
+    CPU-bound workers beyond the cores only compete for them (and thousands
+    of processes exhaust the open-file limit); 2 are always allowed so that a
+    study runs the same way on a 1-core machine.
+    """
+    return max(2, usable_cores())
+
+
+def worker_count(value: object, name: str = "workers") -> int:
+    """``value`` as a number of worker processes in [1, :func:`max_workers`]."""
+    return positive_int(name, value, maximum=max_workers())
 
 
 class SchedulerError(DualArmOptError):

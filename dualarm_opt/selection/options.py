@@ -6,7 +6,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
-from dualarm_opt.checks import registered_names, seed_tuple, worker_count
+from dualarm_opt.checks import registered_names, seed_tuple
+from dualarm_opt.cluster import worker_count
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.dynamics import Motors
