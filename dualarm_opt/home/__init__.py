@@ -5,11 +5,11 @@
   (a ``[platform]`` pose or the limbs' homes; both must agree, :func:`.check_platform_agrees`,
   and :func:`.platform_pose_source` says which is used);
 - :mod:`~dualarm_opt.home.result`: what it finds (:class:`.HomeResult`, :class:`.LimbHome`);
-- :mod:`~dualarm_opt.home.placement`: a mechanism at its home (:func:`.with_home`,
+- :mod:`~dualarm_opt.home.at_home`: a mechanism at its home (:func:`.with_home`,
   :func:`.at_found_home`).
 """
 
-from dualarm_opt.home.placement import at_found_home, with_home
+from dualarm_opt.home.at_home import at_found_home, with_home
 from dualarm_opt.home.result import (
     HomeNotFoundError,
     HomeResult,
