@@ -16,7 +16,7 @@ recommended scheme.
 - :mod:`~dualarm_opt.selection.seeds`: a stochastic solver over seeds;
 - :mod:`~dualarm_opt.selection.candidates`: the candidate schemes;
 - :mod:`~dualarm_opt.selection.options`: every option in one checked object;
-- :mod:`~dualarm_opt.selection.pool`: the trajectory solves, over worker processes;
+- :mod:`~dualarm_opt.selection.jobs`: the trajectory solves as jobs, over worker processes;
 - :mod:`~dualarm_opt.selection.select`: the selection and its result;
 - :mod:`~dualarm_opt.selection.rows`: a selection as table rows and labels.
 """

@@ -1,4 +1,4 @@
-"""The trajectory solves of a selection, in this process or over a pool of worker processes.
+"""The trajectory solves of a selection as jobs, run in this process or over worker processes.
 
 Either way the results, and the error of the first failing job in job
 order, do not depend on the number of workers or on which job finishes first.
