@@ -25,8 +25,8 @@ from dualarm_opt.selection.criteria import (
     needs_dynamics,
     needs_statics,
 )
-from dualarm_opt.selection.options import SelectionOptions, selection_options
 from dualarm_opt.selection.jobs import Job, Solved, solve_jobs
+from dualarm_opt.selection.options import SelectionOptions, selection_options
 from dualarm_opt.selection.ranking import DEFAULT_TIE_RTOL, rank_values
 from dualarm_opt.selection.runs import SolverSelection, kendall_tau
 from dualarm_opt.selection.seeds import SeedStudy, seed_study
