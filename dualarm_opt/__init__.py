@@ -22,6 +22,7 @@ with held_during_import():
         InvalidInputError,
         InvalidParameterError,
         OutputPathError,
+        PluginError,
         UnknownNameError,
     )
     from dualarm_opt.home import HomeNotFoundError, HomeResult, LimbHome, find_home, with_home
@@ -35,9 +36,6 @@ with held_during_import():
         get_mechanism,
         load_mechanism,
     )
-
-    # The paper's robot registers itself on import: mechanism, trajectories, analytic solver.
-    from dualarm_opt.paper import RobotParameters, paper_mechanism, paper_trajectory
     from dualarm_opt.physics.dynamics import ChainDynamics, Motors, SchemeDynamics
     from dualarm_opt.physics.motion import (
         MotionProfile,
@@ -92,8 +90,11 @@ with held_during_import():
 __version__ = "0.1.0"
 
 #: Names imported on first use: the paper study draws figures, and matplotlib
-#: alone would double the time of ``import dualarm_opt``.
-_LAZY = {"PaperStudy": "dualarm_opt.paper.study", "run_paper_study": "dualarm_opt.paper.study"}
+#: alone would double the time of ``import dualarm_opt``; the paper's robot is a
+#: plugin (its entry points load it when a registry is first read).
+_LAZY = {"PaperStudy": "dualarm_opt.paper.study", "run_paper_study": "dualarm_opt.paper.study",
+         "RobotParameters": "dualarm_opt.paper", "paper_mechanism": "dualarm_opt.paper",
+         "paper_trajectory": "dualarm_opt.paper"}
 
 
 def __getattr__(name: str) -> Any:
@@ -129,6 +130,7 @@ __all__ = [
     "OutputPathError",
     "PaperStudy",
     "Payload",
+    "PluginError",
     "RobotParameters",
     "SchemeDynamics",
     "SchemeEnumeration",

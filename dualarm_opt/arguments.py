@@ -19,7 +19,7 @@ from dualarm_opt import __version__
 from dualarm_opt.checks import MAX_SEEDS, positive_float
 from dualarm_opt.exceptions import DualArmOptError, InvalidParameterError
 from dualarm_opt.interrupts import PROG
-from dualarm_opt.mechanism.builtins import BUILTINS
+from dualarm_opt.mechanism.builtins import BUILTIN_MECHANISMS
 from dualarm_opt.mechanism.inertia import MAX_INERTIA_KG_M2, MAX_MASS_KG
 from dualarm_opt.physics.dynamics import Motors
 from dualarm_opt.physics.statics import MAX_PAYLOAD_KG, Payload
@@ -299,7 +299,7 @@ def _trajectory_arguments(parser: argparse.ArgumentParser) -> None:
 def _mechanism_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--mechanism", default="paper",
-        help=f"a built-in mechanism ({', '.join(BUILTINS)}) or a mechanism file "
+        help=f"a built-in mechanism ({', '.join(BUILTIN_MECHANISMS)}) or a mechanism file "
              "FILE.toml (default paper)",
     )
 

@@ -48,7 +48,7 @@ from dualarm_opt.interrupts import (
     say,
 )
 from dualarm_opt.mechanism import Mechanism, get_mechanism
-from dualarm_opt.mechanism.builtins import BUILTINS, PublishedCounts
+from dualarm_opt.mechanism.builtins import BUILTIN_MECHANISMS, PublishedCounts
 from dualarm_opt.mechanism.parameters import build_mechanism
 from dualarm_opt.outputs import (
     ResultFolder,
@@ -116,7 +116,7 @@ def _published(args: argparse.Namespace, mechanism: Mechanism) -> PublishedCount
 
     That is the built-in at its reference configuration and default split.
     """
-    builtin = BUILTINS.get(args.mechanism)
+    builtin = BUILTIN_MECHANISMS.get(args.mechanism)
     default_run = (args.configuration in (None, mechanism.reference_configuration)
                    and args.per_limb is None)
     return builtin.published if builtin is not None and default_run else None
@@ -239,7 +239,7 @@ def _cmd_dynamics(args: argparse.Namespace) -> int:
         qd, qdd = path_rates(ik.q_rad, trajectory.times_s)
         files[out] = csv_text(dynamics_rows(results[0], ik.q_rad, qd, qdd))
     if plot is not None:
-        from dualarm_opt.report.dynamics_plots import plot_torque_speed, png_bytes  # matplotlib
+        from dualarm_opt.figures.dynamics import plot_torque_speed, png_bytes  # matplotlib
 
         files[plot] = png_bytes(plot_torque_speed(mechanism, results[0]))
     write_all_atomic(files)

@@ -53,6 +53,36 @@ class UnknownNameError(DualArmOptError, KeyError):
         return (type(self), (self.kind, self.name, self.available))
 
 
+class PluginError(DualArmOptError):
+    """A plugin cannot be used: its entry point fails to load or gives the wrong object.
+
+    Also raised when two distributions offer one name in one entry-point group.
+    The message names the entry points and their distributions.
+
+    Parameters
+    ----------
+    message
+        What went wrong, naming the entry points and distributions.
+    group
+        The entry-point group, for example ``"dualarm_opt.mechanisms"``.
+    name
+        The entry point's name (the mechanism, trajectory or solver name).
+    distributions
+        The distributions concerned, as ``"name version"``.
+    """
+
+    def __init__(self, message: str, group: str, name: str,
+                 distributions: tuple[str, ...]) -> None:
+        super().__init__(message)
+        self.group = group
+        self.name = name
+        self.distributions = distributions
+
+    def __reduce__(self) -> tuple[type[PluginError], tuple[str, str, str, tuple[str, ...]]]:
+        """Pickle with the constructor's arguments (for worker processes)."""
+        return (type(self), (str(self.args[0]), self.group, self.name, self.distributions))
+
+
 class InputFileError(DualArmOptError, ValueError):
     """A configuration or trajectory file is missing or malformed."""
 

@@ -39,6 +39,7 @@ from dualarm_opt.exceptions import (
     UnknownNameError,
 )
 from dualarm_opt.files import number_array, read_csv_rows, read_json
+from dualarm_opt.plugins import Registry, callable_plugin
 from dualarm_opt.rotations import matrices_from_rotvecs
 from dualarm_opt.units import MAX_DISTANCE_MM
 
@@ -456,15 +457,14 @@ def stewart_lift() -> Trajectory:
     return line([0.0, 0.0, 600.0], [50.0, 30.0, 640.0], n_points=21, name="stewart-lift")
 
 
-#: Trajectories by name: the built-in mechanisms' defaults and those registered
-#: (:func:`register_trajectory`; the paper's arcs ``z0`` and ``z1000``).
-NAMED_TRAJECTORIES: dict[str, Callable[[], Trajectory]] = {
-    "panda-arc": panda_arc, "stewart-lift": stewart_lift}
+#: Trajectories by name: group ``dualarm_opt.trajectories``'s entry points (the built-ins'
+#: defaults, the paper's ``z0`` and ``z1000``), loaded on first read; then those registered.
+NAMED_TRAJECTORIES: Registry[Callable[[], Trajectory]] = Registry("trajectory", callable_plugin)
 
 
 def register_trajectory(name: str, build: Callable[[], Trajectory]) -> None:
-    """Make the trajectory ``build()`` available by ``name`` (:func:`get_trajectory`)."""
-    NAMED_TRAJECTORIES[name] = build
+    """Make ``build()`` available by ``name`` in this process; a name taken is refused."""
+    NAMED_TRAJECTORIES.add(name, build, "register_trajectory")
 
 
 #: What a trajectory file holds: centres (n, 3) [mm], rotation vectors (n, 3) [rad] or

@@ -4,9 +4,10 @@ A :class:`.Mechanism` is built from :class:`.Limb` objects (each a chain of
 :class:`.Joint` objects, URDF-like, with mimic joints, each joint carrying its
 child link's :class:`.LinkInertia` if it has mass), from a mechanism file
 (:func:`.load_mechanism`, TOML with URDF limbs) or by name
-(:func:`.get_mechanism`: the built-ins of :mod:`dualarm_opt.mechanism.builtins`
-and those registered elsewhere, such as the paper's robot), with numeric
-parameters changed (:func:`.build_mechanism`, :func:`.mechanism_parameters`).
+(:func:`.get_mechanism`: the built-ins, entry points of group
+``dualarm_opt.mechanisms`` such as those of :mod:`dualarm_opt.mechanism.builtins`
+and the paper's robot), with numeric parameters changed
+(:func:`.build_mechanism`, :func:`.mechanism_parameters`).
 """
 
 from dualarm_opt.mechanism.builtins import (

@@ -21,7 +21,7 @@ import numpy as np
 
 from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
-from dualarm_opt.mechanism.builtins import BUILTINS, mechanism_names
+from dualarm_opt.mechanism.builtins import BUILTIN_MECHANISMS, mechanism_names
 from dualarm_opt.mechanism.file import file_parameters, load_mechanism
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.units import MAX_DISTANCE_MM
@@ -30,8 +30,8 @@ from dualarm_opt.units import MAX_DISTANCE_MM
 def mechanism_parameters(spec: str | Path) -> dict[str, float]:
     """The numeric parameters of a built-in mechanism or mechanism file, with their defaults."""
     name = str(spec)
-    if name in BUILTINS:
-        return BUILTINS[name].parameters()
+    if name in BUILTIN_MECHANISMS:
+        return BUILTIN_MECHANISMS[name].parameters()
     if name.endswith(".toml"):
         return file_parameters(spec)
     raise UnknownNameError("mechanism", name, mechanism_names())
@@ -72,6 +72,6 @@ def build_mechanism(spec: str | Path, parameters: Mapping[str, float] | None = N
     :class:`~dualarm_opt.exceptions.InvalidParameterError`.
     """
     values = check_parameters(spec, parameters or {})
-    if str(spec) in BUILTINS:
-        return BUILTINS[str(spec)].build(values)
+    if str(spec) in BUILTIN_MECHANISMS:
+        return BUILTIN_MECHANISMS[str(spec)].build(values)
     return load_mechanism(spec, values)

@@ -14,11 +14,12 @@ from dualarm_opt.solvers.ipopt import IpoptSolver
 from dualarm_opt.solvers.pso import PsoSolver
 from dualarm_opt.solvers.qp import QpSolver
 from dualarm_opt.solvers.registry import (
-    GENERIC_SOLVERS,
     SOLVERS,
     SolverCache,
+    SolverPlugin,
     check_solver_for,
     check_solver_options,
+    generic_solvers,
     is_stochastic,
     make_limb_solvers,
     make_solver,
@@ -35,7 +36,6 @@ from dualarm_opt.solvers.trajectory_ik import (
 )
 
 __all__ = [
-    "GENERIC_SOLVERS",
     "SOLVERS",
     "IKResult",
     "IKSolver",
@@ -47,9 +47,11 @@ __all__ = [
     "QpSolver",
     "RawSolution",
     "SolverCache",
+    "SolverPlugin",
     "TrajectoryIKResult",
     "check_solver_for",
     "check_solver_options",
+    "generic_solvers",
     "is_stochastic",
     "make_limb_solvers",
     "make_solver",

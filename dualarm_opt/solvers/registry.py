@@ -1,16 +1,18 @@
 """The solver registry: solvers by name, which mechanisms they serve, built once per chain.
 
-``pso``, ``ipopt`` and ``qp`` work on any chain. A solver for one mechanism
-alone (a closed form of its limbs) is registered with ``generic=False`` and
-offered only for the mechanisms that name it in
-``Mechanism.solvers`` (the paper robot's
-``analytic``, registered by :mod:`dualarm_opt.paper`).
+The solvers come from the entry points of group ``dualarm_opt.solvers``
+(:mod:`dualarm_opt.plugins`), each naming a :class:`SolverPlugin`: a solver
+class and whether it is generic. ``pso``, ``ipopt`` and ``qp`` are generic:
+they work on any chain. A solver for one mechanism alone (a closed form of its
+limbs) is not, and is offered only for the mechanisms that name it in
+``Mechanism.solvers`` (the paper robot's ``analytic``, an entry point of
+:mod:`dualarm_opt.paper`). :func:`register_solver` adds one in this process.
 
 >>> from dualarm_opt.mechanism import get_mechanism
 >>> sorted(SOLVERS)
 ['analytic', 'ipopt', 'pso', 'qp']
 >>> solvers_for(get_mechanism("stewart"))
-('pso', 'ipopt', 'qp')
+('ipopt', 'pso', 'qp')
 >>> try:
 ...     make_limb_solvers("analytic", get_mechanism("stewart"))
 ... except InvalidParameterError as exc:
@@ -22,13 +24,15 @@ solver 'analytic' is not offered for mechanism 'stewart' (it
 from __future__ import annotations
 
 import inspect
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.plugins import Registry, what
 from dualarm_opt.solvers.base import IKSolver, LimbKinematics
 from dualarm_opt.solvers.ipopt import IpoptSolver
 from dualarm_opt.solvers.pso import PsoSolver
@@ -37,30 +41,99 @@ from dualarm_opt.solvers.trajectory_ik import (
     LimbSolvers,
 )
 
-#: Registered solver classes by name.
-SOLVERS: dict[str, type[IKSolver]] = {cls.name: cls for cls in (PsoSolver, IpoptSolver, QpSolver)}
-#: Registered solvers that work on any chain (the others only where a mechanism names them).
-GENERIC_SOLVERS: list[str] = list(SOLVERS)
+
+@dataclass(frozen=True)
+class SolverPlugin:
+    """A solver as the registry holds it, and as an entry point of ``dualarm_opt.solvers`` names it.
+
+    Attributes
+    ----------
+    solver
+        The :class:`~dualarm_opt.solvers.base.IKSolver` subclass; its ``name``
+        is the entry point's.
+    generic
+        Whether it works on any chain; if not, it is offered only for the
+        mechanisms that name it in ``Mechanism.solvers``.
+    """
+
+    solver: type[IKSolver]
+    generic: bool = False
+
+
+#: ``pso`` as a plugin (generic): the entry point ``pso`` names it.
+PSO_PLUGIN = SolverPlugin(PsoSolver, generic=True)
+#: ``ipopt`` as a plugin (generic): the entry point ``ipopt`` names it.
+IPOPT_PLUGIN = SolverPlugin(IpoptSolver, generic=True)
+#: ``qp`` as a plugin (generic): the entry point ``qp`` names it.
+QP_PLUGIN = SolverPlugin(QpSolver, generic=True)
+
+
+def solver_plugin(name: str, loaded: object) -> SolverPlugin:
+    """``loaded``, the object of the entry point ``name``, as a registered solver.
+
+    Raises
+    ------
+    TypeError
+        Unless it is a :class:`SolverPlugin` whose solver, an
+        :class:`~dualarm_opt.solvers.base.IKSolver` subclass, is named ``name``.
+    """
+    if not isinstance(loaded, SolverPlugin):
+        raise TypeError(f"it must name a SolverPlugin, got {what(loaded)} (a SolverPlugin "
+                        "holds a solver class and whether it is generic)")
+    if not (isinstance(loaded.solver, type) and issubclass(loaded.solver, IKSolver)):
+        raise TypeError(f"its solver must be an IKSolver subclass, got {loaded.solver!r}")
+    if loaded.solver.name != name:
+        raise TypeError(f"its solver is named {loaded.solver.name!r}, not {name!r}")
+    return loaded
+
+
+#: Every registered solver by name (a read-only mapping): the entry points of group
+#: ``dualarm_opt.solvers``, loaded on first read, then those of :func:`register_solver`.
+SOLVER_PLUGINS: Registry[SolverPlugin] = Registry("solver", solver_plugin)
+
+
+class _SolverClasses(Mapping[str, type[IKSolver]]):
+    """The solver classes of :data:`SOLVER_PLUGINS` by name."""
+
+    def __getitem__(self, name: str) -> type[IKSolver]:
+        return SOLVER_PLUGINS[name].solver
+
+    def __contains__(self, name: object) -> bool:
+        return name in SOLVER_PLUGINS
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(SOLVER_PLUGINS)
+
+    def __len__(self) -> int:
+        return len(SOLVER_PLUGINS)
+
+    def __repr__(self) -> str:
+        return f"<solver classes of {SOLVER_PLUGINS!r}>"
+
+
+#: Registered solver classes by name (a read-only mapping over :data:`SOLVER_PLUGINS`).
+SOLVERS: Mapping[str, type[IKSolver]] = _SolverClasses()
+
+
+def generic_solvers() -> tuple[str, ...]:
+    """The registered solvers that work on any chain, in the registry's order."""
+    return tuple(name for name, plugin in SOLVER_PLUGINS.items() if plugin.generic)
 
 
 def register_solver(cls: type[IKSolver], *, generic: bool = False) -> None:
-    """Register ``cls`` by its :attr:`~dualarm_opt.solvers.base.IKSolver.name`.
+    """Register ``cls`` by its :attr:`~dualarm_opt.solvers.base.IKSolver.name` in this process.
 
     Without ``generic`` it is offered only for the mechanisms that name it in
-    ``Mechanism.solvers``.
+    ``Mechanism.solvers``. A package's solver reaches every process (a
+    sweep's workers, the command line) as an entry point instead (see
+    :mod:`dualarm_opt.plugins`).
 
     Raises
     ------
     ~dualarm_opt.exceptions.InvalidParameterError
         When a solver of that name is registered already.
     """
-    if cls.name in SOLVERS:
-        raise InvalidParameterError(f"a solver named {cls.name!r} is registered already "
-                                    f"({SOLVERS[cls.name].__qualname__}); register the new one "
-                                    "under another name")
-    SOLVERS[cls.name] = cls
-    if generic:
-        GENERIC_SOLVERS.append(cls.name)
+    SOLVER_PLUGINS.add(cls.name, SolverPlugin(cls, generic), f"register_solver({cls.__qualname__})")
 
 
 def is_stochastic(name: str) -> bool:
@@ -87,8 +160,9 @@ def reference_solver(names: Sequence[str]) -> str:
 
 def solvers_for(mechanism: Mechanism) -> tuple[str, ...]:
     """The registered solvers offered for ``mechanism``: the generic ones, then its own."""
-    own = [name for name in mechanism.solvers if name in SOLVERS and name not in GENERIC_SOLVERS]
-    return (*GENERIC_SOLVERS, *own)
+    generic = generic_solvers()
+    own = [name for name in mechanism.solvers if name in SOLVERS and name not in generic]
+    return (*generic, *own)
 
 
 def check_solver_for(name: str, mechanism: Mechanism) -> None:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dualarm_opt.mechanism.builtins.registry import BuiltinMechanism, register_mechanism
+from dualarm_opt.mechanism.builtins.registry import BuiltinMechanism
 from dualarm_opt.mechanism.file import file_parameters, load_mechanism
 from dualarm_opt.mechanism.mechanism import Mechanism
 
@@ -45,4 +45,8 @@ def _parameters() -> dict[str, float]:
         return file_parameters(path)
 
 
-register_mechanism(BuiltinMechanism("dual-panda", dual_panda_mechanism, _parameters))
+#: The dual Panda as a built-in: the entry point ``dual-panda`` of group
+#: ``dualarm_opt.mechanisms`` names it.
+#:
+#: :meta hide-value:
+DUAL_PANDA_PLUGIN = BuiltinMechanism("dual-panda", dual_panda_mechanism, _parameters)

@@ -1,9 +1,13 @@
 """Built-in mechanisms by name, and mechanism files by path.
 
-A built-in registers itself (:func:`register_mechanism`): its name, a builder
-taking numeric parameters (see :mod:`dualarm_opt.mechanism.parameters`),
-their defaults, and optionally the counts its source publishes, which the
-``schemes`` command prints beside the computed ones.
+A built-in is a :class:`BuiltinMechanism`: its name, a builder taking numeric
+parameters (see :mod:`dualarm_opt.mechanism.parameters`), their defaults, and
+optionally the counts its source publishes, which the ``schemes`` command
+prints beside the computed ones. The built-ins come from the entry points of
+group ``dualarm_opt.mechanisms`` (:mod:`dualarm_opt.plugins`), each naming a
+:class:`BuiltinMechanism` of the entry point's name: ``dualarm_opt``'s own
+(``dual-panda``, ``paper``, ``stewart``) and any plugin package's. One of this
+process only is added by :func:`register_mechanism`.
 """
 
 from __future__ import annotations
@@ -12,9 +16,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
+from dualarm_opt.exceptions import UnknownNameError
 from dualarm_opt.mechanism.file import load_mechanism
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.plugins import Registry, what
 
 
 @dataclass(frozen=True)
@@ -68,36 +73,50 @@ class BuiltinMechanism:
     published: PublishedCounts | None = None
 
 
-#: Registered built-ins by name, in registration order.
-BUILTINS: dict[str, BuiltinMechanism] = {}
-#: Built-in mechanisms: name -> builder with default parameters.
-BUILTIN_MECHANISMS: dict[str, Callable[[], Mechanism]] = {}
+def mechanism_plugin(name: str, loaded: object) -> BuiltinMechanism:
+    """``loaded``, the object of the entry point ``name``, as a built-in.
+
+    Raises
+    ------
+    TypeError
+        Unless it is a :class:`BuiltinMechanism` named ``name``.
+    """
+    if not isinstance(loaded, BuiltinMechanism):
+        raise TypeError(f"it must name a BuiltinMechanism, got {what(loaded)}")
+    if loaded.name != name:
+        raise TypeError(f"its BuiltinMechanism is named {loaded.name!r}, not {name!r}")
+    return loaded
+
+
+#: The built-in mechanisms by name (a read-only mapping): the entry points of group
+#: ``dualarm_opt.mechanisms``, loaded on first read, then those of
+#: :func:`register_mechanism`.
+BUILTIN_MECHANISMS: Registry[BuiltinMechanism] = Registry("mechanism", mechanism_plugin)
 
 
 def register_mechanism(builtin: BuiltinMechanism) -> None:
-    """Make ``builtin`` available by name (:func:`.get_mechanism`, sweeps, the CLI).
+    """Make ``builtin`` available by name in this process (:func:`.get_mechanism`, the CLI).
+
+    A package's built-in reaches every process (a sweep's workers, the
+    command line) as an entry point instead (see :mod:`dualarm_opt.plugins`).
 
     Raises
     ------
     ~dualarm_opt.exceptions.InvalidParameterError
         When a built-in of that name is registered already.
     """
-    if builtin.name in BUILTINS:
-        raise InvalidParameterError(f"a built-in mechanism named {builtin.name!r} is registered "
-                                    "already; register the new one under another name")
-    BUILTINS[builtin.name] = builtin
-    BUILTIN_MECHANISMS[builtin.name] = lambda: builtin.build({})
+    BUILTIN_MECHANISMS.add(builtin.name, builtin, "register_mechanism")
 
 
 def mechanism_names() -> list[str]:
     """What a mechanism may be named: the built-ins, then ``FILE.toml``."""
-    return [*BUILTINS, "FILE.toml"]
+    return [*BUILTIN_MECHANISMS, "FILE.toml"]
 
 
 def get_mechanism(spec: str | Path) -> Mechanism:
     """A built-in mechanism by name (see :data:`BUILTIN_MECHANISMS`) or a file ``FILE.toml``."""
-    if str(spec) in BUILTINS:
-        return BUILTINS[str(spec)].build({})
+    if str(spec) in BUILTIN_MECHANISMS:
+        return BUILTIN_MECHANISMS[str(spec)].build({})
     if str(spec).endswith(".toml"):
         return load_mechanism(spec)
     raise UnknownNameError("mechanism", str(spec), mechanism_names())

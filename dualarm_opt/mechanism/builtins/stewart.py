@@ -27,7 +27,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from dualarm_opt.mechanism.builtins.registry import BuiltinMechanism, register_mechanism
+from dualarm_opt.mechanism.builtins.registry import BuiltinMechanism
 from dualarm_opt.mechanism.inertia import LinkInertia
 from dualarm_opt.mechanism.joint import Joint, transform_from
 from dualarm_opt.mechanism.limb import Limb
@@ -122,4 +122,8 @@ def _build(values: Mapping[str, float]) -> Mechanism:
     return stewart_mechanism(**values)
 
 
-register_mechanism(BuiltinMechanism("stewart", _build, _parameters))
+#: The Stewart platform as a built-in: the entry point ``stewart`` of group
+#: ``dualarm_opt.mechanisms`` names it.
+#:
+#: :meta hide-value:
+STEWART_PLUGIN = BuiltinMechanism("stewart", _build, _parameters)
