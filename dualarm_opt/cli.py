@@ -239,7 +239,7 @@ def _cmd_dynamics(args: argparse.Namespace) -> int:
         qd, qdd = path_rates(ik.q_rad, trajectory.times_s)
         files[out] = csv_text(dynamics_rows(results[0], ik.q_rad, qd, qdd))
     if plot is not None:
-        from dualarm_opt.report.dynamics_plots import plot_torque_speed, png_bytes  # matplotlib
+        from dualarm_opt.figures.dynamics import plot_torque_speed, png_bytes  # matplotlib
 
         files[plot] = png_bytes(plot_torque_speed(mechanism, results[0]))
     write_all_atomic(files)

@@ -8,24 +8,24 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.container import ErrorbarContainer
 from mpl_toolkits.mplot3d import Axes3D
 
+from dualarm_opt.figures.selection import (
+    clipped_spread,
+    criterion_label,
+    plot_pareto,
+    plot_scheme_indices,
+)
+from dualarm_opt.figures.trajectory import (
+    numbered_label,
+    plot_joint_motion,
+    plot_planned_vs_solved,
+    plot_robot,
+)
 from dualarm_opt.paper.physics import BEYOND_CRITERIA, report_lines
 from dualarm_opt.paper.published import PAPER_TABLE1
 from dualarm_opt.paper.study import motion_title
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.physics.motion import joint_motion
 from dualarm_opt.physics.statics import Payload
-from dualarm_opt.report.plotting import (
-    numbered_label,
-    plot_joint_motion,
-    plot_planned_vs_solved,
-    plot_robot,
-)
-from dualarm_opt.report.selection_plots import (
-    clipped_spread,
-    criterion_label,
-    plot_pareto,
-    plot_scheme_indices,
-)
 from dualarm_opt.schemes import InputScheme
 from dualarm_opt.selection import CRITERIA, best_labels, select_scheme
 from dualarm_opt.trajectory import from_poses
@@ -249,7 +249,7 @@ def _failing_figure():
 def test_figures_drawn_in_processes_equal_those_drawn_here(selection, paper, tmp_path) -> None:
     from functools import partial
 
-    from dualarm_opt.report.figure_pool import FigureJob, save_figures
+    from dualarm_opt.figures.saving import FigureJob, save_figures
 
     iks = {name: s.ik for name, s in selection.selections.items()}
     draws = [partial(plot_planned_vs_solved, paper, iks), partial(plot_robot, paper, iks["ipopt"]),

@@ -19,6 +19,9 @@ from pathlib import Path
 from typing import Any
 
 from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.figures.saving import FigureJob, save_figures
+from dualarm_opt.figures.selection import plot_pareto, plot_scheme_indices
+from dualarm_opt.figures.trajectory import plot_joint_motion, plot_planned_vs_solved, plot_robot
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.outputs import ResultFolder, csv_text
 from dualarm_opt.paper.dynamics import report_lines as dynamics_lines
@@ -38,9 +41,6 @@ from dualarm_opt.paper.robot import paper_mechanism
 from dualarm_opt.paper.tables import error_rows, joint_rows, scheme_rows, seed_rows, table1_rows
 from dualarm_opt.paper.trajectories import PAPER_TRAJECTORIES, paper_trajectory
 from dualarm_opt.physics.motion import joint_motion
-from dualarm_opt.report.figure_pool import FigureJob, save_figures
-from dualarm_opt.report.plotting import plot_joint_motion, plot_planned_vs_solved, plot_robot
-from dualarm_opt.report.selection_plots import plot_pareto, plot_scheme_indices
 from dualarm_opt.schemes import SchemeEnumeration, enumerate_schemes
 from dualarm_opt.selection import (
     SeedStudy,

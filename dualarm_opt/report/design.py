@@ -16,10 +16,6 @@ from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.outputs import ResultFolder, csv_text, write_atomic
 from dualarm_opt.trajectory import Trajectory
 
-#: Space around the grid in its figure, a fraction of each axis' span: markers at a
-#: corner of the bounds stay whole.
-FIGURE_MARGIN = 0.05
-
 
 def _number(value: float) -> float | None:
     """A JSON number, or null for NaN."""
@@ -89,47 +85,6 @@ def grid_rows(grid: GridResult, names: Sequence[str]) -> list[dict[str, Any]]:
             for p, v, s in zip(grid.points, grid.objective, grid.status, strict=True)]
 
 
-def grid_figure(grid: GridResult, result: DesignResult, default: dict[str, float]) -> Any:
-    """Contours of the grid's criterion (log scale) over its first two parameters.
-
-    The optimum, the best grid point and the mechanism's own design are
-    marked above the contours and unclipped, inside margins of
-    :data:`FIGURE_MARGIN` of each axis' span: an optimum at a corner of the
-    bounds (where it often is) stays in sight.
-    """
-    from matplotlib.figure import Figure
-
-    x_name, y_name = grid.names[:2]
-    x, y = grid.axes[0], grid.axes[1]
-    values = grid.objective.reshape(x.size, y.size).T
-    figure = Figure(figsize=(6.4, 4.8), layout="constrained")
-    axes = figure.subplots()
-    with np.errstate(divide="ignore", invalid="ignore"):
-        shown = np.log10(values)
-    if np.isfinite(shown).sum() >= 4:
-        filled = axes.contourf(x, y, np.ma.masked_invalid(shown), levels=12, cmap="viridis")
-        figure.colorbar(filled, ax=axes, label=f"log10 {result.objective_name} [{result.unit}]")
-    best = _grid_best(grid)
-    if best is not None:
-        point = grid.values(best)
-        axes.plot(point[x_name], point[y_name], "ks", fillstyle="none", markersize=12,
-                  markeredgewidth=1.5, label="best grid point", zorder=4, clip_on=False)
-    if x_name in default and y_name in default:
-        axes.plot(default[x_name], default[y_name], "wo", markeredgecolor="k",
-                  label="mechanism's own design", zorder=5, clip_on=False)
-    axes.plot(result.parameters[x_name], result.parameters[y_name], "r*", markersize=14,
-              markeredgecolor="k", label="optimum (NLP)", zorder=6, clip_on=False)
-    for set_limits, name, values_on_axis in ((axes.set_xlim, x_name, x),
-                                             (axes.set_ylim, y_name, y)):
-        marked = [result.parameters[name], *([default[name]] if name in default else [])]
-        low, high = min(values_on_axis.min(), *marked), max(values_on_axis.max(), *marked)
-        pad = FIGURE_MARGIN * float(high - low)
-        set_limits(float(low) - pad, float(high) + pad)
-    axes.set(xlabel=x_name, ylabel=y_name, title=f"{len(grid.status)} fixed-design NLPs")
-    axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, fontsize="small")
-    return figure
-
-
 def write_design(folder: ResultFolder, mechanism: Mechanism, spec: DesignSpec,
                  result: DesignResult, grid: GridResult | None,
                  candidates: Sequence[CandidateDesign], defaults: dict[str, float]) -> None:
@@ -140,6 +95,8 @@ def write_design(folder: ResultFolder, mechanism: Mechanism, spec: DesignSpec,
                  csv_text(path_rows(mechanism, spec.trajectories, result.paths)))
     if grid is not None:
         write_atomic(folder.path("grid.csv"), csv_text(grid_rows(grid, grid.all_names)))
+        from dualarm_opt.figures.design import grid_figure  # matplotlib: only with a grid
+
         grid_figure(grid, result, defaults).savefig(folder.path("grid.png"), dpi=100)
 
 

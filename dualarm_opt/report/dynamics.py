@@ -22,6 +22,7 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.dynamics import PathSingularity, SchemeDynamics, check_regular
 from dualarm_opt.report.schemes import json_number, scheme_table
+from dualarm_opt.schemes import actuator_names
 
 #: Most schemes one ``dualarm-opt dynamics`` report lists (every candidate, without
 #: ``--scheme``): the Stewart platform's 44,868 candidates would take about 90 MB of
@@ -29,13 +30,6 @@ from dualarm_opt.report.schemes import json_number, scheme_table
 MAX_REPORTED_SCHEMES = 5000
 #: Schemes a warning names before it counts the rest.
 NAMED_IN_WARNING = 3
-
-
-def actuator_names(mechanism: Mechanism, joints: Sequence[int]) -> list[str]:
-    """``LIMB/JOINT`` of each 1-based joint number."""
-    names = [f"{limb.name}/{joint.name}" for limb in mechanism.limbs
-             for joint in limb.independent_joints]
-    return [names[j - 1] for j in joints]
 
 
 def singularity_json(found: PathSingularity | None) -> dict[str, Any] | None:

@@ -26,6 +26,7 @@ from dualarm_opt.schemes.path_check import SchemePathCheck, check_schemes_along
 from dualarm_opt.schemes.scheme import (
     InputScheme,
     actuated_by_limb,
+    actuator_names,
     joint_label,
     limb_and_joint,
     scheme_for,
@@ -68,6 +69,7 @@ __all__ = [
     "SchemeEnumeration",
     "SchemePathCheck",
     "actuated_by_limb",
+    "actuator_names",
     "check_schemes_along",
     "chunked_conditioning",
     "conditioning",

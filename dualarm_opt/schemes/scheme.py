@@ -4,8 +4,9 @@ An :class:`.InputScheme` is a set of actuated joints, given as 1-based joint
 numbers across the whole mechanism (limb after limb), with its
 base-proximity score. Its joints are labelled as the paper's ``S11``-``S27``
 (:func:`joint_label`), listed by limb and joint name
-(:func:`actuated_by_limb`), and a per-limb split of actuators is written as
-``"4"`` or ``"4+3"`` (:func:`split_text`). :func:`scheme_for` builds the
+(:func:`actuated_by_limb`) or named ``LIMB/JOINT`` (:func:`actuator_names`),
+and a per-limb split of actuators is written as ``"4"`` or ``"4+3"``
+(:func:`split_text`). :func:`scheme_for` builds the
 scheme of a mechanism from its joint numbers, :func:`scheme_joint_sets` the
 actuated and passive joints of several schemes as index arrays.
 """
@@ -124,6 +125,13 @@ def actuated_by_limb(mechanism: Mechanism, scheme: InputScheme) -> dict[str, lis
         limb, joint = names[j - 1]
         out[limb].append(joint)
     return out
+
+
+def actuator_names(mechanism: Mechanism, joints: Sequence[int]) -> list[str]:
+    """``LIMB/JOINT`` of each 1-based joint number."""
+    names = [f"{limb.name}/{joint.name}" for limb in mechanism.limbs
+             for joint in limb.independent_joints]
+    return [names[j - 1] for j in joints]
 
 
 def scheme_joint_sets(

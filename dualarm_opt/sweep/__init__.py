@@ -6,7 +6,7 @@ tasks are their Cartesian product, each an enumeration, IK and selection
 (:mod:`dualarm_opt.sweep.task`), run on a local or remote Dask cluster
 (:mod:`dualarm_opt.sweep.run`) and stored task by task
 (:mod:`dualarm_opt.sweep.store`), with maps of the best scheme over two axes
-(:mod:`dualarm_opt.sweep.maps`). Importing ``dualarm_opt`` does not import
+(:func:`~dualarm_opt.sweep.run.map_figures`). Importing ``dualarm_opt`` does not import
 Dask; this package does.
 """
 

@@ -6,23 +6,29 @@ it at the end. With ``scheduler="tcp://HOST:PORT"`` it connects to that
 cluster (``dask scheduler`` / ``dask worker``, dask-jobqueue on SLURM or PBS,
 Kubernetes) and only closes its own connection. Dask does the scheduling:
 tasks of a lost worker are run again elsewhere. Each result is stored the
-moment it arrives (:class:`~dualarm_opt.sweep.store.SweepStore`).
+moment it arrives (:class:`~dualarm_opt.sweep.store.SweepStore`); at the end come the
+maps of the best scheme over the axes (:func:`map_figures`, drawn by
+:func:`~dualarm_opt.figures.sweep.plot_sweep_map`).
 """
 
 from __future__ import annotations
 
 import io
+import itertools
+import re
 import time
 import uuid
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from matplotlib.figure import Figure
+
 from dualarm_opt.cluster import chunk_ranges, connect, local_workers
 from dualarm_opt.exceptions import InvalidParameterError
+from dualarm_opt.figures.sweep import plot_sweep_map
 from dualarm_opt.outputs import write_atomic
-from dualarm_opt.sweep.maps import map_figures
 from dualarm_opt.sweep.spec import SweepSpec, Task
 from dualarm_opt.sweep.spec_file import load_sweep_spec
 from dualarm_opt.sweep.store import RESULTS, SUMMARY, SweepStore
@@ -163,6 +169,33 @@ def _write_maps(spec: SweepSpec, summary: list[dict[str, Any]], out: Path) -> li
         figure.savefig(buffer, format="png", dpi=100)
         paths.append(write_atomic(out / name, buffer.getvalue()))
     return paths
+
+
+def map_figures(spec: SweepSpec, summary: Sequence[Mapping[str, Any]],
+                labels: Mapping[str, str]) -> dict[str, Figure]:
+    """Every map a sweep writes, by file name.
+
+    For each pair of axes (each axis alone when there is one), trajectory,
+    solver and criterion, with the first seed and every other axis at its
+    first value.
+    """
+    names = spec.axis_names
+    pairs: list[tuple[str, str | None]] = (list(itertools.combinations(names, 2))
+                                           if len(names) > 1 else [(n, None) for n in names])
+    first = {name: values[0] for name, values in spec.axes}
+    figures = {}
+    for (x, y), trajectory, solver, criterion in itertools.product(
+            pairs, spec.trajectories, spec.solvers, spec.criteria):
+        select = {"trajectory": trajectory.name, "solver": solver, "seed": spec.seeds[0],
+                  **{k: v for k, v in first.items() if k not in (x, y)}}
+        stem = "_".join(_safe(p) for p in ("map", x, y or "", criterion, trajectory.name, solver)
+                        if p)
+        figures[f"{stem}.png"] = plot_sweep_map(summary, x, y, criterion, select, labels)
+    return figures
+
+
+def _safe(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "-", text)
 
 
 def store_labels(out: Path) -> dict[str, str]:

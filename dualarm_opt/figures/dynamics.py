@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.dynamics import SchemeDynamics, check_regular
-from dualarm_opt.report.dynamics import actuator_names
+from dualarm_opt.schemes import actuator_names
 
 
 def plot_torque_speed(mechanism: Mechanism, result: SchemeDynamics) -> Figure:

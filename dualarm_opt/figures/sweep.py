@@ -1,9 +1,7 @@
-"""Maps of a sweep over two axes: the best scheme (categorical) and the best criterion value."""
+"""The map of a sweep over two axes: the best scheme (categorical) and the best criterion value."""
 
 from __future__ import annotations
 
-import itertools
-import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -13,7 +11,6 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from dualarm_opt.selection import CRITERION_UNITS
-from dualarm_opt.sweep.spec import SweepSpec
 
 #: One colour per distinct best scheme; beyond 20 the colours repeat.
 _COLOURS = [f"C{k}" for k in range(10)] + ["#aec7e8", "#ffbb78", "#98df8a", "#ff9896",
@@ -105,30 +102,3 @@ def _edges(values: Sequence[float]) -> np.ndarray:
         return np.array([v[0] - 0.5, v[0] + 0.5])
     middle = (v[1:] + v[:-1]) / 2
     return np.concatenate([[2 * v[0] - middle[0]], middle, [2 * v[-1] - middle[-1]]])
-
-
-def map_figures(spec: SweepSpec, summary: Sequence[Mapping[str, Any]],
-                labels: Mapping[str, str]) -> dict[str, Figure]:
-    """Every map a sweep writes, by file name.
-
-    For each pair of axes (each axis alone when there is one), trajectory,
-    solver and criterion, with the first seed and every other axis at its
-    first value.
-    """
-    names = spec.axis_names
-    pairs: list[tuple[str, str | None]] = (list(itertools.combinations(names, 2))
-                                           if len(names) > 1 else [(n, None) for n in names])
-    first = {name: values[0] for name, values in spec.axes}
-    figures = {}
-    for (x, y), trajectory, solver, criterion in itertools.product(
-            pairs, spec.trajectories, spec.solvers, spec.criteria):
-        select = {"trajectory": trajectory.name, "solver": solver, "seed": spec.seeds[0],
-                  **{k: v for k, v in first.items() if k not in (x, y)}}
-        stem = "_".join(_safe(p) for p in ("map", x, y or "", criterion, trajectory.name, solver)
-                        if p)
-        figures[f"{stem}.png"] = plot_sweep_map(summary, x, y, criterion, select, labels)
-    return figures
-
-
-def _safe(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.-]+", "-", text)

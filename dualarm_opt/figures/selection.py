@@ -12,7 +12,7 @@ from matplotlib.container import BarContainer, ErrorbarContainer
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator, ScalarFormatter
 
-from dualarm_opt.report.plotting import IntArray
+from dualarm_opt.figures.trajectory import IntArray
 from dualarm_opt.schemes import InputScheme
 from dualarm_opt.selection import (
     CRITERIA,
