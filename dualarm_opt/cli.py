@@ -443,8 +443,7 @@ def _cmd_cache(args: argparse.Namespace) -> int:
 
 def _cmd_paper(args: argparse.Namespace) -> int:
     # The study draws figures: matplotlib is imported only for this command.
-    from dualarm_opt.paper.report import paper_text
-    from dualarm_opt.paper.study import run_paper_study
+    from dualarm_opt.paper.study import paper_text, run_paper_study
     from dualarm_opt.paper.trajectories import PAPER_POINTS, PAPER_TRAJECTORIES
 
     solvers = ("pso", "ipopt")

@@ -9,11 +9,6 @@ import pytest
 from importlinter.cli import lint_imports
 
 ROOT = Path(__file__).resolve().parent.parent
-#: Import cycles that the architecture issue removes (type-checking imports only); a new
-#: cycle fails.
-KNOWN_CYCLES = [["dualarm_opt.paper.report", "dualarm_opt.paper.study"]]
-
-
 def test_the_layers_contract_is_kept(monkeypatch: pytest.MonkeyPatch) -> None:
     """Each layer imports only those below it (docs/architecture.md)."""
     monkeypatch.chdir(ROOT)  # the contract is read from the project's pyproject.toml
@@ -54,10 +49,8 @@ def _cycles(graph: grimp.ImportGraph) -> list[list[str]]:
 
 
 def test_no_module_imports_itself_through_others() -> None:
-    graph = grimp.build_graph("dualarm_opt", cache_dir=None)
-    assert _cycles(graph) == KNOWN_CYCLES
-    runtime = grimp.build_graph("dualarm_opt", cache_dir=None, exclude_type_checking_imports=True)
-    assert _cycles(runtime) == []
+    """No import cycle between modules, type-checking imports included."""
+    assert _cycles(grimp.build_graph("dualarm_opt", cache_dir=None)) == []
 
 
 def test_the_cycle_finder_finds_a_cycle() -> None:

@@ -20,14 +20,16 @@ from dualarm_opt.figures.trajectory import (
     plot_planned_vs_solved,
     plot_robot,
 )
-from dualarm_opt.paper.physics import BEYOND_CRITERIA, report_lines
+from dualarm_opt.paper.figures import motion_title
+from dualarm_opt.paper.physics import BEYOND_CRITERIA
 from dualarm_opt.paper.published import PAPER_TABLE1
-from dualarm_opt.paper.study import motion_title
+from dualarm_opt.paper.report.beyond import beyond_section
+from dualarm_opt.paper.tables import best_labels
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.physics.motion import joint_motion
 from dualarm_opt.physics.statics import Payload
 from dualarm_opt.schemes import InputScheme
-from dualarm_opt.selection import CRITERIA, best_labels, select_scheme
+from dualarm_opt.selection import CRITERIA, select_scheme
 from dualarm_opt.trajectory import from_poses
 
 #: Joints per limb of the paper robot, for the schemes' labels.
@@ -237,7 +239,7 @@ def test_motion_title_names_the_ranking_and_the_seed_drawn(selection) -> None:
 
 
 def test_report_states_the_tie_rule_and_writes_units_one_way(physics) -> None:
-    text = "\n".join(report_lines({"short": physics}))
+    text = "\n".join(beyond_section({"short": physics}))
     assert "relative to the larger of the two (|a - b| <= 1e-6 max(|a|, |b|))" in text
     assert "rad^2" not in text and "rad2/s4" not in text
 

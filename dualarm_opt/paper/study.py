@@ -1,12 +1,15 @@
 """The paper's whole study as one job: ``dualarm-opt paper``.
 
 Enumerates the schemes (Table 2), solves both paper trajectories with each
-solver, ranks the candidates (Table 1) and writes tables, figures and a
-report that sets the paper's published numbers beside the measured ones.
-Every argument and the output folder are checked before anything is solved;
-the folder is written all at once (:class:`~dualarm_opt.outputs.ResultFolder`).
-Every file except the timing and version lines of the report depends only on
-the settings and seeds, not on the number of worker processes.
+solver, ranks the candidates (Table 1) and writes tables
+(:mod:`~dualarm_opt.paper.tables`), figures (:mod:`~dualarm_opt.paper.figures`)
+and a report that sets the paper's published numbers beside the measured
+ones (:mod:`dualarm_opt.paper.report`); :func:`paper_text` sums it up on the
+command line. Every argument and the output folder are checked before
+anything is solved; the folder is written all at once
+(:class:`~dualarm_opt.outputs.ResultFolder`). Every file except the timing
+and version lines of the report depends only on the settings and seeds, not
+on the number of worker processes.
 """
 
 from __future__ import annotations
@@ -14,49 +17,36 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from functools import partial
 from pathlib import Path
 from typing import Any
 
 from dualarm_opt.exceptions import InvalidParameterError
-from dualarm_opt.figures.saving import FigureJob, save_figures
-from dualarm_opt.figures.selection import plot_pareto, plot_scheme_indices
-from dualarm_opt.figures.trajectory import plot_joint_motion, plot_planned_vs_solved, plot_robot
+from dualarm_opt.figures.saving import save_figures
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.outputs import ResultFolder, csv_text
-from dualarm_opt.paper.dynamics import report_lines as dynamics_lines
-from dualarm_opt.paper.dynamics import scheme_forces
-from dualarm_opt.paper.physics import (
-    BEYOND_CRITERIA,
-    PAPER_PAYLOAD,
-    PARETO_PANELS,
-    physics_criteria,
-    physics_rows,
-)
+from dualarm_opt.paper.figures import figure_jobs
+from dualarm_opt.paper.physics import BEYOND_CRITERIA, PAPER_PAYLOAD, scheme_forces
 from dualarm_opt.paper.published import (
-    PAPER_TABLE1,
+    PAPER_BALANCED_COUNT,
+    PAPER_CANDIDATE_COUNT,
+    PAPER_RANK6_COUNT,
 )
-from dualarm_opt.paper.report import report_text
+from dualarm_opt.paper.report.document import report_text
+from dualarm_opt.paper.report.dynamics import dynamics_section
 from dualarm_opt.paper.robot import paper_mechanism
-from dualarm_opt.paper.tables import error_rows, joint_rows, scheme_rows, seed_rows, table1_rows
+from dualarm_opt.paper.tables import (
+    error_rows,
+    joint_rows,
+    physics_rows,
+    scheme_rows,
+    seed_rows,
+    selection_rows,
+    table1_rows,
+)
 from dualarm_opt.paper.trajectories import PAPER_TRAJECTORIES, paper_trajectory
-from dualarm_opt.physics.motion import joint_motion
 from dualarm_opt.schemes import SchemeEnumeration, enumerate_schemes
-from dualarm_opt.selection import (
-    SeedStudy,
-    SelectionOptions,
-    SelectionResult,
-    SolverSelection,
-    best_labels,
-    q_table,
-    select_schemes,
-)
-from dualarm_opt.solvers import (
-    is_stochastic,
-)
-
-#: Captions of the paper's Table 1 schemes in the figures.
-PAPER_MARKS = {f"paper {traj}": scheme for traj, scheme in PAPER_TABLE1.items()}
+from dualarm_opt.selection import SelectionOptions, SelectionResult, select_schemes
+from dualarm_opt.solvers import is_stochastic
 
 
 @dataclass(frozen=True)
@@ -118,76 +108,8 @@ def _write_tables(folder: ResultFolder, traj: str, result: SelectionResult) -> N
         study = result.seed_studies.get(name)
         if study is not None:
             folder.path(f"{traj}_seeds_{name}.csv").write_text(csv_text(seed_rows(study.runs)))
-    folder.path(f"{traj}_selection.csv").write_text(csv_text(q_table(result)))
+    folder.path(f"{traj}_selection.csv").write_text(csv_text(selection_rows(result)))
     folder.path(f"{traj}_physics.csv").write_text(csv_text(physics_rows(result)))
-
-
-def motion_title(arm: int, traj: str, selection: SolverSelection,
-                 study: SeedStudy | None = None) -> str:
-    """Title of a joint-motion figure: whose curves, and which ranking chose the bold scheme.
-
-    Parameters
-    ----------
-    arm
-        1-based arm (limb) number.
-    traj
-        Trajectory name.
-    selection
-        The run whose joint curves the figure draws (for a stochastic solver
-        its first seed).
-    study
-        For a stochastic solver, the runs over every seed: the bold scheme is
-        then the best by Q averaged over the seeds, which need not be the
-        drawn seed's own best (the title names both).
-
-    Returns
-    -------
-    str
-        The arm, trajectory, solver (and seed); on the next line the bold
-        scheme and the ranking that chose it, with ties counted; for a
-        stochastic solver a third line with the drawn seed's own best.
-    """
-    if study is None:
-        best, ranking = selection.best, "by Q of this run"
-        head = f"Arm {arm}, trajectory {traj}, solver {selection.solver}"
-        own = ""
-    else:
-        best = study.mean_best
-        seeds = ", ".join(str(run.seed) for run in study.runs)
-        ranking = f"by Q averaged over the {len(study.runs)} seeds ({seeds})"
-        head = (f"Arm {arm}, trajectory {traj}, solver {selection.solver}: the joint curves "
-                f"of seed {selection.seed}")
-        own = f"\n(seed {selection.seed}'s own best: {best_labels(selection)})"
-    tied = f" (the first of {len(best)} tied)" if len(best) > 1 else ""
-    return f"{head}\nbold: {best[0].label}, the best scheme {ranking}{tied}{own}"
-
-
-def _figures(folder: ResultFolder, mechanism: Mechanism, traj: str,
-             result: SelectionResult) -> list[FigureJob]:
-    """One trajectory's figures, to be drawn by :func:`save_figures`."""
-    iks = {name: s.ik for name, s in result.selections.items()}
-    reference = result.reference
-    jobs = [FigureJob(partial(plot_planned_vs_solved, mechanism, iks),
-                      folder.path(f"{traj}_fig4_planned_vs_solved.png")),
-            FigureJob(partial(plot_robot, mechanism, reference.ik),
-                      folder.path(f"{traj}_robot.png"))]
-    for name, selection in result.selections.items():
-        profile = joint_motion(selection.ik.q_rad, result.trajectory)
-        study = result.seed_studies.get(name)
-        chosen = result.best_of(name)[0]
-        for arm in (1, 2):
-            title = motion_title(arm, traj, selection, study)
-            jobs.append(FigureJob(partial(plot_joint_motion, profile, mechanism, arm, title,
-                                          chosen),
-                                  folder.path(f"{traj}_motion_{name}_arm{arm}.png")))
-    jobs.append(FigureJob(partial(plot_scheme_indices, result, PAPER_MARKS),
-                          folder.path(f"{traj}_q_per_scheme.png")))
-    solver, criteria = physics_criteria(result)
-    title = (f"Trajectory {traj}, {solver}, {PAPER_PAYLOAD.mass_kg:g} kg at the platform "
-             "centre (blue rings: the paper's schemes)")
-    jobs.append(FigureJob(partial(plot_pareto, criteria, PARETO_PANELS, PAPER_MARKS, title),
-                          folder.path(f"{traj}_pareto.png")))
-    return jobs
 
 
 def run_paper_study(
@@ -249,11 +171,27 @@ def run_paper_study(
         for traj, result in selections.items():
             _write_tables(folder, traj, result)
         save_figures([job for traj, result in selections.items()
-                      for job in _figures(folder, mechanism, traj, result)], workers)
+                      for job in figure_jobs(folder, mechanism, traj, result)], workers)
         folder.path("table1.csv").write_text(csv_text(table1_rows(selections)))
-        dynamics = dynamics_lines(selections, scheme_forces(mechanism, selections))
+        dynamics = dynamics_section(selections, scheme_forces(mechanism, selections))
         run_time = time.perf_counter() - start
         folder.path("report.md").write_text(
             report_text(enumeration, selections, seeds, workers, run_time, dynamics))
     files = tuple(folder.final_path(name) for name in paper_file_names(solvers))
     return PaperStudy(folder.out, enumeration, selections, files, run_time)
+
+
+def paper_text(study: PaperStudy) -> list[str]:
+    """The counts beside the paper's, each solver's best scheme per trajectory, the files."""
+    enumeration = study.enumeration
+    lines = [f"rank-6 passive sets {enumeration.valid_count} (paper {PAPER_RANK6_COUNT}), "
+             f"balanced {len(enumeration.balanced)} (paper {PAPER_BALANCED_COUNT}), "
+             f"candidates {len(enumeration.candidates)} (paper {PAPER_CANDIDATE_COUNT})"]
+    for traj, result in study.selections.items():
+        for name in result.selections:
+            how = " (mean over seeds)" if name in result.seed_studies else ""
+            lines.append(f"{traj} {name:>5}: best "
+                         f"{' = '.join(s.label for s in result.best_of(name))}{how}")
+    lines.append(f"{len(study.files)} files written to {study.out_dir} in "
+                 f"{study.run_time_s:.1f} s; see {study.out_dir / 'report.md'}")
+    return lines

@@ -1,4 +1,4 @@
-"""The paper study's CSV tables: schemes, Table 1, seeds, joint paths and IK errors."""
+"""The paper study's CSV tables: schemes, Table 1, Q and physics per candidate, seeds, paths."""
 
 from __future__ import annotations
 
@@ -7,16 +7,13 @@ from typing import Any
 
 import numpy as np
 
+from dualarm_opt.paper.physics import reference_criteria
 from dualarm_opt.paper.published import (
     PAPER_TABLE1,
     paper_table2,
 )
 from dualarm_opt.schemes import InputScheme, SchemeEnumeration
-from dualarm_opt.selection import (
-    SelectionResult,
-    SolverSelection,
-    best_labels,
-)
+from dualarm_opt.selection import CRITERION_UNITS, SelectionResult, SolverSelection
 from dualarm_opt.solvers import TrajectoryIKResult
 
 
@@ -67,6 +64,64 @@ def table1_rows(selections: Mapping[str, SelectionResult]) -> list[dict[str, Any
                                           else selection.score_of(paper)).rank
             rows.append(row)
     return rows
+
+
+def selection_rows(result: SelectionResult) -> list[dict[str, Any]]:
+    """One row per candidate: joints, score, Q and rank per solver, conditioning.
+
+    For a stochastic solver, Q and rank are those of its first seed, followed
+    by the mean and standard deviation of Q over the seeds and the rank by mean.
+    """
+    rows = []
+    checks = {c.scheme: c for c in result.path_checks}
+    for scheme in result.candidates:
+        row: dict[str, Any] = {"joints": scheme.joints_text, "labels": scheme.label,
+                               "score": scheme.score}
+        for name, selection in result.selections.items():
+            score = selection.score_of(scheme)
+            row[f"Q_{name}_rad2_s4"] = score.q_index
+            row[f"rank_{name}"] = score.rank
+            row[f"tied_{name}"] = len(score.tie_group) - 1
+            study = result.seed_studies.get(name)
+            if study is not None:
+                row[f"Q_{name}_mean_rad2_s4"] = study.mean_score_of(scheme).q_index
+                row[f"Q_{name}_std_rad2_s4"] = study.q_std[scheme]
+                row[f"rank_{name}_mean"] = study.mean_score_of(scheme).rank
+        row["worst_conditioning"] = checks[scheme].worst_conditioning
+        row["valid_along_path"] = checks[scheme].valid_everywhere
+        rows.append(row)
+    return rows
+
+
+def physics_rows(result: SelectionResult) -> list[dict[str, Any]]:
+    """One row per candidate: every criterion, the rms load, transmission and power, Pareto."""
+    solver = result.reference.solver
+    criteria = reference_criteria(result)
+    rows = []
+    for scheme, statics in zip(criteria.candidates, criteria.statics, strict=True):
+        row: dict[str, Any] = {"joints": scheme.joints_text,
+                               "labels": scheme.label, "solver": solver}
+        for name in criteria.criteria:
+            row[f"{name}_{_unit_suffix(name)}"] = criteria.value(scheme, name)
+        row["rms_torque_N_m"] = statics.rms_torque
+        row["min_transmission"] = statics.min_transmission
+        row["peak_speed_rad_s"] = statics.peak_speed
+        row["peak_power_W"] = statics.peak_power
+        for k, peak in enumerate(statics.peak_torque_per_actuator):
+            row[f"peak_torque_actuator{k + 1}_N_m"] = float(peak)
+        row["pareto"] = scheme in criteria.pareto
+        row["recommended"] = scheme == criteria.recommended
+        rows.append(row)
+    return rows
+
+
+def _unit_suffix(name: str) -> str:
+    return CRITERION_UNITS[name].replace("^", "").replace("/", "_").replace(" ", "_")
+
+
+def best_labels(selection: SolverSelection) -> str:
+    """The best scheme(s) as paper labels, ties joined by ' = '."""
+    return " = ".join(s.label for s in selection.best)
 
 
 def seed_rows(runs: Sequence[SolverSelection]) -> list[dict[str, Any]]:

@@ -17,8 +17,7 @@ recommended scheme.
 - :mod:`~dualarm_opt.selection.candidates`: the candidate schemes;
 - :mod:`~dualarm_opt.selection.options`: every option in one checked object;
 - :mod:`~dualarm_opt.selection.jobs`: the trajectory solves as jobs, over worker processes;
-- :mod:`~dualarm_opt.selection.select`: the selection and its result;
-- :mod:`~dualarm_opt.selection.rows`: a selection as table rows and labels.
+- :mod:`~dualarm_opt.selection.select`: the selection and its result.
 """
 
 from dualarm_opt.selection.candidates import (
@@ -53,7 +52,6 @@ from dualarm_opt.selection.ranking import (
     rank_values,
     tie_groups,
 )
-from dualarm_opt.selection.rows import best_labels, q_table
 from dualarm_opt.selection.runs import SolverSelection, kendall_tau
 from dualarm_opt.selection.seeds import SeedStudy, seed_study
 from dualarm_opt.selection.select import SelectionResult, select_scheme, select_schemes
@@ -73,7 +71,6 @@ __all__ = [
     "SelectionOptions",
     "SelectionResult",
     "SolverSelection",
-    "best_labels",
     "check_candidates",
     "check_criteria",
     "check_payload_needed",
@@ -86,7 +83,6 @@ __all__ = [
     "kendall_tau",
     "needs_statics",
     "pareto_set",
-    "q_table",
     "rank_schemes",
     "rank_values",
     "recommend",

@@ -1,34 +1,23 @@
 """The paper study's section "Dynamics": the candidates' actuator forces with masses and motors.
 
 The paper gives no masses; the model's stated mass model (aluminium tubes,
-wrist point masses: ``docs/model.md``) and motors of :data:`PAPER_MOTORS`
-on every actuated joint give each candidate's actuator forces along each
-trajectory, under the exact solver's path, with the payload of the physics
-section. The section sets the dynamic peak and RMS torque beside Q and the
-static peak torque, names the best scheme by each, and says in words how
-closely Q ranks the schemes as the dynamic RMS torque does (Kendall's tau).
+wrist point masses: ``docs/model.md``) and motors of
+:data:`~dualarm_opt.paper.physics.PAPER_MOTORS` on every actuated joint give
+each candidate's actuator forces along each trajectory, under the exact
+solver's path, with the payload of the section "Beyond the paper"
+(:func:`~dualarm_opt.paper.physics.scheme_forces`). The section sets the
+dynamic peak and RMS torque beside Q and the static peak torque, names the
+best scheme by each, and says in words how closely Q ranks the schemes as
+the dynamic RMS torque does (Kendall's tau).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
-from dualarm_opt.mechanism import Mechanism
-from dualarm_opt.paper.physics import PAPER_PAYLOAD
-from dualarm_opt.physics.dynamics import ChainDynamics, Motors, SchemeDynamics
+from dualarm_opt.paper.physics import PAPER_MOTORS, PAPER_PAYLOAD
+from dualarm_opt.physics.dynamics import SchemeDynamics
 from dualarm_opt.selection import SelectionResult
-
-#: The motors of the section: 3 kg on every actuated joint, no rotor inertia.
-PAPER_MOTORS = Motors(mass_kg=3.0)
-
-
-def scheme_forces(mechanism: Mechanism,
-                  selections: Mapping[str, SelectionResult]) -> dict[str, list[SchemeDynamics]]:
-    """Per trajectory, every candidate's dynamics along the exact solver's path."""
-    chain = ChainDynamics(mechanism)
-    return {traj: chain.scheme_dynamics(result.candidates, result.reference.ik.q_rad,
-                                        result.trajectory.times_s, PAPER_PAYLOAD, PAPER_MOTORS)
-            for traj, result in selections.items()}
 
 
 def agreement(tau: float) -> str:
@@ -44,9 +33,9 @@ def agreement(tau: float) -> str:
     return "disagree"
 
 
-def report_lines(selections: Mapping[str, SelectionResult],
-                 forces: Mapping[str, list[SchemeDynamics]]) -> list[str]:
-    """The report's section "Dynamics"."""
+def dynamics_section(selections: Mapping[str, SelectionResult],
+                     forces: Mapping[str, list[SchemeDynamics]]) -> list[str]:
+    """The report's section "Dynamics", as lines, from :func:`.scheme_forces`' ``forces``."""
     from scipy.stats import kendalltau  # 0.3 s to import: only for the report
 
     lines = ["## Dynamics: actuator forces with the links' masses and motors", "",

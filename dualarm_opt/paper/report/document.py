@@ -1,14 +1,18 @@
-"""The paper study's report (``report.md``) and its summary on the command line."""
+"""The paper study's report, ``report.md``, as a whole.
+
+Its summary and glossary, the sections on the paper's own results (input
+schemes, inverse kinematics, Table 1), those beyond the paper
+(:mod:`~dualarm_opt.paper.report.beyond`, :mod:`~dualarm_opt.paper.report.dynamics`),
+the deviations from the paper and the run.
+"""
 
 from __future__ import annotations
 
 import platform
 from collections.abc import Mapping, Sequence
 from importlib import metadata
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-from dualarm_opt.paper.physics import report_lines as beyond_lines
-from dualarm_opt.paper.physics import tie_rule
 from dualarm_opt.paper.published import (
     DEVIATIONS,
     PAPER_BALANCED_COUNT,
@@ -18,13 +22,11 @@ from dualarm_opt.paper.published import (
     PAPER_TABLE1,
     paper_table2,
 )
-from dualarm_opt.paper.tables import table1_rows
+from dualarm_opt.paper.report.beyond import beyond_section, tie_rule
+from dualarm_opt.paper.tables import best_labels, table1_rows
 from dualarm_opt.schemes import SchemeEnumeration
-from dualarm_opt.selection import SelectionResult, best_labels
+from dualarm_opt.selection import SelectionResult
 from dualarm_opt.solvers import is_stochastic
-
-if TYPE_CHECKING:
-    from dualarm_opt.paper.study import PaperStudy
 
 #: Terms of the report, defined once at its top.
 GLOSSARY = (
@@ -269,7 +271,7 @@ def report_text(enumeration: SchemeEnumeration, selections: Mapping[str, Selecti
         *_report_schemes(enumeration),
         *_report_ik(selections),
         *_report_table1(selections),
-        *beyond_lines(selections),
+        *beyond_section(selections),
         *dynamics,
         "## Deviations from the paper", "",
         *[f"- {d}" for d in _deviations(bool(dynamics))],
@@ -290,19 +292,3 @@ def _deviations(with_dynamics: bool) -> list[str]:
            "*Beyond the paper* (the payload alone)" if with_dynamics else
            "no result of this report uses them")
     return [*DEVIATIONS[:-1], f"{DEVIATIONS[-1]}; {use}."]
-
-
-def paper_text(study: PaperStudy) -> list[str]:
-    """The counts beside the paper's, each solver's best scheme per trajectory, the files."""
-    enumeration = study.enumeration
-    lines = [f"rank-6 passive sets {enumeration.valid_count} (paper {PAPER_RANK6_COUNT}), "
-             f"balanced {len(enumeration.balanced)} (paper {PAPER_BALANCED_COUNT}), "
-             f"candidates {len(enumeration.candidates)} (paper {PAPER_CANDIDATE_COUNT})"]
-    for traj, result in study.selections.items():
-        for name in result.selections:
-            how = " (mean over seeds)" if name in result.seed_studies else ""
-            lines.append(f"{traj} {name:>5}: best "
-                         f"{' = '.join(s.label for s in result.best_of(name))}{how}")
-    lines.append(f"{len(study.files)} files written to {study.out_dir} in "
-                 f"{study.run_time_s:.1f} s; see {study.out_dir / 'report.md'}")
-    return lines
