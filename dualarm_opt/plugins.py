@@ -11,7 +11,7 @@ worker, which imports the package fresh, loads them at its first lookup too.
 Order: ``dualarm_opt``'s entry points first, then the other distributions' by
 distribution name, each distribution's in the order of its metadata
 (alphabetical, as setuptools writes them). A name is registered once: two
-distributions offering it, or a :func:`Registry.add` of a name taken, are
+distributions offering it, or a :meth:`Registry.add` of a name taken, are
 refused. An entry point that fails to load, or gives an object its group does
 not take, raises :class:`~dualarm_opt.exceptions.PluginError` naming the entry
 point and its distribution.
@@ -42,25 +42,25 @@ OWN_DISTRIBUTION = "dualarm-opt"
 _LOCK = threading.RLock()
 
 
-def distribution_name(entry_point: EntryPoint) -> str:
+def _distribution_name(entry_point: EntryPoint) -> str:
     """The normalised name of the distribution that declares ``entry_point`` (PEP 503)."""
     dist = entry_point.dist
     return "" if dist is None else re.sub(r"[-_.]+", "-", dist.name).lower()
 
 
-def source(entry_point: EntryPoint) -> str:
+def _source(entry_point: EntryPoint) -> str:
     """The distribution that declares ``entry_point``, as ``"name version"``."""
     dist = entry_point.dist
     return "no known distribution" if dist is None else f"{dist.name} {dist.version}"
 
 
-def describe(entry_point: EntryPoint) -> str:
+def _describe(entry_point: EntryPoint) -> str:
     """``entry_point`` as the errors name it: its line and its distribution."""
     return (f"entry point '{entry_point.name} = {entry_point.value}' of distribution "
-            f"'{source(entry_point)}'")
+            f"'{_source(entry_point)}'")
 
 
-def group_entry_points(group: str) -> list[EntryPoint]:
+def _group_entry_points(group: str) -> list[EntryPoint]:
     """The entry points of ``group`` in the registries' order (see the module).
 
     Raises
@@ -72,9 +72,9 @@ def group_entry_points(group: str) -> list[EntryPoint]:
     from importlib.metadata import entry_points  # 20 ms: imported on first use only
 
     found = sorted(entry_points(group=group),
-                   key=lambda ep: (distribution_name(ep) != OWN_DISTRIBUTION,
-                                   distribution_name(ep)))
-    if not any(distribution_name(ep) == OWN_DISTRIBUTION for ep in found):
+                   key=lambda ep: (_distribution_name(ep) != OWN_DISTRIBUTION,
+                                   _distribution_name(ep)))
+    if not any(_distribution_name(ep) == OWN_DISTRIBUTION for ep in found):
         raise PluginError(
             f"dualarm_opt declares no entry point of group {group!r}: its metadata is missing "
             "or out of date; install the package (pip install -e . in a checkout)",
@@ -85,8 +85,8 @@ def group_entry_points(group: str) -> list[EntryPoint]:
         if first is not entry_point:
             raise PluginError(
                 f"two distributions offer {entry_point.name!r} in group {group!r}: "
-                f"{describe(first)} and {describe(entry_point)}; uninstall one of them",
-                group, entry_point.name, (source(first), source(entry_point)))
+                f"{_describe(first)} and {_describe(entry_point)}; uninstall one of them",
+                group, entry_point.name, (_source(first), _source(entry_point)))
     return found
 
 
@@ -175,7 +175,7 @@ class Registry(Mapping[str, T]):
         ------
         ~dualarm_opt.exceptions.PluginError
             When an entry point fails to load or gives an object the group does
-            not take, or as :func:`group_entry_points`.
+            not take, or when two distributions offer one name.
         """
         if self._loaded:
             return
@@ -185,7 +185,7 @@ class Registry(Mapping[str, T]):
             self._loading = True
             before = (dict(self._entries), dict(self._origins))
             try:
-                self._add_all(group_entry_points(self.group))
+                self._add_all(_group_entry_points(self.group))
             except BaseException:
                 self._entries, self._origins = before
                 raise
@@ -198,11 +198,11 @@ class Registry(Mapping[str, T]):
             value = self._load_one(entry_point)
             if entry_point.name in self._entries:
                 raise PluginError(
-                    f"{describe(entry_point)} offers the {self.kind} {entry_point.name!r}, "
+                    f"{_describe(entry_point)} offers the {self.kind} {entry_point.name!r}, "
                     f"registered already ({self._origins[entry_point.name]})",
-                    self.group, entry_point.name, (source(entry_point),))
+                    self.group, entry_point.name, (_source(entry_point),))
             self._entries[entry_point.name] = value
-            self._origins[entry_point.name] = describe(entry_point)
+            self._origins[entry_point.name] = _describe(entry_point)
 
     def _load_one(self, entry_point: EntryPoint) -> T:
         """The registry's value of one entry point."""
@@ -210,15 +210,15 @@ class Registry(Mapping[str, T]):
             loaded = entry_point.load()
         except Exception as exc:
             raise PluginError(
-                f"{describe(entry_point)} (group {self.group!r}) failed to load: "
+                f"{_describe(entry_point)} (group {self.group!r}) failed to load: "
                 f"{type(exc).__name__}: {exc}",
-                self.group, entry_point.name, (source(entry_point),)) from exc
+                self.group, entry_point.name, (_source(entry_point),)) from exc
         try:
             return self._check(entry_point.name, loaded)
         except TypeError as exc:
             raise PluginError(
-                f"{describe(entry_point)} (group {self.group!r}) is not a {self.kind} "
-                f"plugin: {exc}", self.group, entry_point.name, (source(entry_point),)) from exc
+                f"{_describe(entry_point)} (group {self.group!r}) is not a {self.kind} "
+                f"plugin: {exc}", self.group, entry_point.name, (_source(entry_point),)) from exc
 
 
 def what(loaded: object) -> str:

@@ -253,14 +253,14 @@ def test_without_the_package_s_own_entry_points_nothing_is_silently_empty() -> N
 def test_many_threads_load_a_registry_once(monkeypatch: pytest.MonkeyPatch,
                                            unloaded: None) -> None:
     calls = []
-    real = dualarm_opt.plugins.group_entry_points
+    real = dualarm_opt.plugins._group_entry_points
 
     def slow(group: str):
         calls.append(group)
         time.sleep(0.05)  # every thread arrives while the first one loads
         return real(group)
 
-    monkeypatch.setattr(dualarm_opt.plugins, "group_entry_points", slow)
+    monkeypatch.setattr(dualarm_opt.plugins, "_group_entry_points", slow)
     seen: list[list[str]] = []
     threads = [threading.Thread(target=lambda: seen.append(list(NAMED_TRAJECTORIES)))
                for _ in range(8)]
