@@ -25,7 +25,7 @@ does not try again; ``dualarm-opt cache --clear`` empties the folder.
 in the cache gets:
 
 - ``background`` (the default): compile where it pays, without waiting. A
-  :class:`~dualarm_opt.kinematics.BatchEvaluator` interprets until its calls
+  :class:`~dualarm_opt.kinematics.batch.BatchEvaluator` interprets until its calls
   have taken :data:`COMPILE_AFTER_S`, so that a command with little work never
   touches the compiler or the cache; then it loads the library from the cache
   or starts its build in a separate process, the interpreter serving until
@@ -69,7 +69,7 @@ COMPILE_TIMEOUT_S = 120.0
 #: Shortest time between two looks for a library being built in the background [s].
 POLL_S = 0.2
 #: Evaluation time in the interpreter [s] after which an evaluator looks for its
-#: compiled code (:class:`~dualarm_opt.kinematics.BatchEvaluator`): a command that
+#: compiled code (:class:`~dualarm_opt.kinematics.batch.BatchEvaluator`): a command that
 #: evaluates a function for less never generates, loads or builds its library.
 COMPILE_AFTER_S = 0.1
 #: Environment variable that moves the cache folder (``off`` or empty: no cache).

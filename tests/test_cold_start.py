@@ -11,6 +11,7 @@ from scipy.spatial.transform import Rotation
 
 from dualarm_opt.cli import main
 from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.kinematics import PoseProblem
 from dualarm_opt.mechanism import get_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.paper.trajectories import paper_trajectory
@@ -163,11 +164,11 @@ def _step_by_step(model, q, position, rotation, tolerances, max_steps):
     from dualarm_opt.solvers.restarts import EXTRA_STEPS, step_function
 
     size, n = q.shape
-    q, step = q.copy(), BatchEvaluator(step_function(model), size)
+    q, step = q.copy(), BatchEvaluator(step_function(PoseProblem(model)), size)
     state = np.concatenate([q, np.zeros_like(q)], axis=1)
     reached, extra, taken = np.zeros(size, dtype=bool), -1, 0
     for taken in range(max_steps + 1):  # noqa: B007 - the count is compared
-        out = step(state, position, rotation.ravel()).reshape(size, 2 * n + 2)
+        out = step(state, np.concatenate([position, rotation.ravel()])).reshape(size, 2 * n + 2)
         now = (out[:, 2 * n] <= tolerances[0]) & (out[:, 2 * n + 1] <= tolerances[1]) & ~reached
         q[now], reached = state[now, :n], reached | now
         extra = EXTRA_STEPS if reached.any() and extra < 0 else extra
@@ -184,8 +185,8 @@ def test_one_batch_function_equals_the_step_by_step_search(mechanism) -> None:
     from dualarm_opt.solvers.restarts import RestartSearch, batch_function, sampling_bounds
 
     model = LimbModel(get_mechanism(mechanism), 0)
-    search = RestartSearch(model, batch_size=4, max_steps=12)
-    interpreted = BatchEvaluator(batch_function(model, 4, 12), 1)
+    search = RestartSearch(PoseProblem(model), batch_size=4, max_steps=12)
+    interpreted = BatchEvaluator(batch_function(PoseProblem(model), 4, 12), 1)
     rng = np.random.default_rng(3)
     bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
     tolerances = np.array([1e-10, 1e-11])
@@ -196,7 +197,7 @@ def test_one_batch_function_equals_the_step_by_step_search(mechanism) -> None:
         starts = rng.uniform(*bounds, (4, model.n_joints))
         expected = _step_by_step(model, starts, position, rotation, tolerances, 12)
         for evaluate in (search._batch, interpreted):  # compiled (with a compiler) and not
-            out = evaluate(starts, position, rotation.ravel(), tolerances)
+            out = evaluate(starts, np.concatenate([position, rotation.ravel()]), tolerances)
             reached = out[4 * model.n_joints: 4 * model.n_joints + 4] > 0
             finds = out[: 4 * model.n_joints].reshape(4, model.n_joints)[reached]
             assert np.array_equal(reached, expected[1]) and int(out[-1]) == expected[2]
@@ -213,7 +214,7 @@ def test_the_reference_is_tried_alone_before_any_random_start() -> None:
     mechanism = get_mechanism("dual-panda")
     model = LimbModel(mechanism, 0)
     home = mechanism.home_configuration[mechanism.limb_slices[0]]
-    search = RestartSearch(model)
+    search = RestartSearch(PoseProblem(model))
     near = model.arm_fk(home + 0.05)
     found = search.search(*near, home, 0, np.inf, 1e-10, 1e-11)
     assert (found.starts, found.batches) == (1, 1) and len(found.solutions) == 1

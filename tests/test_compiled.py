@@ -234,7 +234,7 @@ def test_the_cache_turned_off_compiles_as_before(tmp_path: Path,
 def test_in_the_background_the_interpreter_serves_until_the_library_is_ready(
         cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv(COMPILE_VARIABLE, "background")
-    monkeypatch.setattr("dualarm_opt.kinematics.COMPILE_AFTER_S", 0.0)  # the first call pays
+    monkeypatch.setattr("dualarm_opt.kinematics.batch.COMPILE_AFTER_S", 0.0)  # the first call pays
     function = _function()
     evaluator = BatchEvaluator(function, 20, compile=True)
     rng = np.random.default_rng(5)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from dualarm_opt.kinematics import PoseProblem
 from dualarm_opt.mechanism import get_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.solvers import make_limb_solvers, make_solver, solve_trajectory
@@ -29,7 +30,7 @@ def test_the_tracker_follows_ipopts_paths(mechanism, trajectory) -> None:
 def test_held_joints_match_ipopts_bound_solutions() -> None:
     """Targets whose nearest solution from q_ref keeps a joint at its limit (the active set)."""
     model = LimbModel(get_mechanism("dual-panda"), 0)
-    tracker = NewtonTracker(model, 1e-10, 1e-11)
+    tracker = NewtonTracker(PoseProblem(model), 1e-10, 1e-11)
     ipopt = make_solver("ipopt", model, newton=False)
     lower, upper = model.lower_limits_rad, model.upper_limits_rad
     rng = np.random.default_rng(5)

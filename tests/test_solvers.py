@@ -182,7 +182,7 @@ def test_pso_swarm_objective_is_eq_12(reference, arm, solvers) -> None:
     swarm = rng.uniform(arm.lower_limits_rad, arm.upper_limits_rad, (pso.n_particles, 7))
     q_ref = arm.home_configuration
     entries = [4, 7, 8]
-    got = pso._cost(swarm, p, r.ravel()[entries], q_ref)
+    got = pso._cost(swarm, np.concatenate([p, r.ravel()]), q_ref)
     fk_p, fk_r = reference.arm_fk_many(swarm)
     want = (np.linalg.norm(fk_p - p, axis=1)
             + 1e3 * np.linalg.norm(fk_r.reshape(-1, 9)[:, entries] - r.ravel()[entries], axis=1)

@@ -42,6 +42,7 @@ from dualarm_opt.design.objectives import DESIGN_OBJECTIVES, PathTerms
 from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
 from dualarm_opt.design.refine import Refiner
 from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.kinematics import pose_residual, twist_scaling
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.statics import Payload, scheme_statics
 from dualarm_opt.rotations import rotation_angles
@@ -254,11 +255,8 @@ class DesignProblem:
                                                      strict=True):
             qi = ca.SX.sym("qi", limb.n_independent)
             tip_p, tip_r = limb.tip_pose(qi, placement=placement)
-            target_r = rotation @ ca.DM(limb.grasp[:3, :3])
-            relative = target_r.T @ tip_r
-            skew = ca.vertcat(relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0],
-                              relative[1, 0] - relative[0, 1]) / 2
-            residual = ca.vertcat((tip_p - (c + rotation @ grasp_mm)) / length, skew)
+            residual = pose_residual(tip_p, tip_r, c + rotation @ grasp_mm,
+                                     rotation @ ca.DM(limb.grasp[:3, :3]), length)
             self._closure.append(ca.Function(f"closure_{limb.name}", [qi, p, c, r_rows],
                                              [residual]))
             linear, angular = limb.jacobian(q[cols], placement=placement)
@@ -279,9 +277,7 @@ class DesignProblem:
         j1 = ca.horzcat(*[t if limb1.start <= i < limb1.stop else ca.SX.zeros(6)
                           for i, t in enumerate(twists)])
         g_native = j1[:, actuated] + j1[:, passive] @ rates
-        rows_si = ca.DM([1.0, 1.0, 1.0, 1 / MM_PER_M, 1 / MM_PER_M, 1 / MM_PER_M])
-        cols_si = ca.DM(np.where(m.prismatic[actuated], MM_PER_M, 1.0))
-        g_si = ca.diag(rows_si) @ g_native @ ca.diag(cols_si)
+        g_si = twist_scaling(MM_PER_M, m.prismatic[actuated]).scale(g_native)
         wrench = ca.SX.sym("w", 6)
         return ca.Function("loads", [q, p, c, r_rows, wrench], [-g_si.T @ wrench])
 
@@ -290,10 +286,7 @@ class DesignProblem:
         """The margin bound ``||K_P^-1||_F^2 ||K||_F^2`` at one point (built when needed)."""
         m, (q, p, c, r_rows, _, k_matrix, placements) = self.reference, self._point
         length = self._characteristic_length(p, placements)
-        block: list[Any] = [1.0, 1.0, 1.0, 1 / length, 1 / length, 1 / length]
-        rows = ca.vertcat(*(block * (len(m.limbs) - 1)))
-        cols = ca.vertcat(*[length if prismatic else 1.0 for prismatic in m.prismatic])
-        scaled = ca.diag(rows) @ k_matrix @ ca.diag(cols)
+        scaled = twist_scaling(length, m.prismatic).scale(k_matrix)
         _, passive = (list(a[0]) for a in scheme_joint_sets(m, [self.scheme]))
         inverse = ca.inv(scaled[:, passive])
         bound = ca.sumsqr(inverse) * ca.sumsqr(scaled)

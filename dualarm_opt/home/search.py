@@ -58,7 +58,7 @@ from dualarm_opt.home.result import (
     limb_conditioning,
     limit_margins,
 )
-from dualarm_opt.kinematics import BatchEvaluator
+from dualarm_opt.kinematics import TARGET_SIZE, BatchEvaluator, PoseProblem
 from dualarm_opt.mechanism import Mechanism, check_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.physics.statics import CLOSURE_TOL_MM, CLOSURE_TOL_RAD, closed_platform_pose
@@ -105,20 +105,22 @@ class _LimbSearch:
 
     def __init__(self, model: LimbModel, starts: int) -> None:
         self.model = model
+        self.problem = PoseProblem(model)
         self.starts = starts
-        self.step = BatchEvaluator(step_function(model), starts)
+        self.step = BatchEvaluator(step_function(self.problem), starts)
         q = ca.SX.sym("q", model.n_joints)
-        target = ca.SX.sym("target", 3 + 9 + 3)  # tip position, rotation rows, platform centre
-        f = _objective(model, q, target[12:])
+        target = ca.SX.sym("target", TARGET_SIZE + 3)  # the tip's target, the platform centre
+        f = _objective(self.problem, q, target[TARGET_SIZE:])
         #: (q, target) -> the objective, for one configuration ...
         self.objective_function = ca.Function("home_objective", [q, target], [f])
         #: ... and for a batch of ``starts``.
         self.objective = BatchEvaluator(self.objective_function, starts)
-        self.nlp = _nlp(model, q, target, f)
+        self.nlp = _nlp(self.problem, q, target, f, f"home_{model.name}")
 
 
-def _objective(model: LimbModel, q: ca.SX, centre: ca.SX) -> ca.SX:
+def _objective(problem: PoseProblem, q: ca.SX, centre: ca.SX) -> ca.SX:
     """The search's objective (module docstring): limit term plus isotropy term, both >= 0."""
+    model = problem.limb
     lower, upper = model.lower_limits_rad, model.upper_limits_rad
     finite = np.flatnonzero(np.isfinite(lower) & np.isfinite(upper))
     limits = ca.SX(0)
@@ -127,31 +129,24 @@ def _objective(model: LimbModel, q: ca.SX, centre: ca.SX) -> ca.SX:
         limits = -ca.sum1(ca.log(4 * s * (1 - s))) / finite.size
     p, _ = model.fk_function(q)
     jp, jw = model.jacobian_function(q)
-    length = model.characteristic_length_mm
-    units = ca.DM(np.where(np.asarray(model.prismatic, dtype=bool), length, 1.0))
     arm = centre - p
     linear = jp + ca.vertcat(jw[1, :] * arm[2] - jw[2, :] * arm[1],
                              jw[2, :] * arm[0] - jw[0, :] * arm[2],
                              jw[0, :] * arm[1] - jw[1, :] * arm[0])  # omega x (c - p)
-    scaled = ca.vertcat(jw, linear / length) @ ca.diag(units)
+    scaled: ca.SX = problem.scaling.scale(ca.vertcat(jw, linear))
     m = scaled @ scaled.T
     isotropy = ca.log(ca.det(m)) / 6 - ca.log(ca.trace(m) / 6)
     return limits - isotropy
 
 
-def _nlp(model: LimbModel, q: ca.SX, target: ca.SX, f: ca.SX) -> ca.Function:
+def _nlp(problem: PoseProblem, q: ca.SX, target: ca.SX, f: ca.SX, name: str) -> ca.Function:
     """IPOPT: minimise ``f`` on the limb's solutions reaching the target, within the limits."""
-    p_t, r_t = target[:3], ca.reshape(target[3:12], 3, 3).T
-    p, r_rows = model.fk_function(q)
-    relative = r_t.T @ ca.reshape(r_rows, 3, 3).T
-    skew = ca.vertcat(relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0],
-                      relative[1, 0] - relative[0, 1]) / 2
-    g = ca.vertcat((p - p_t) / model.characteristic_length_mm, skew)
+    g = problem.residual(q, target[:TARGET_SIZE])
     options: dict[str, Any] = {
         "print_time": False, "calc_lam_p": False, "show_eval_warnings": False,
         "ipopt": {"print_level": 0, "sb": "yes", "max_iter": 200, "tol": 1e-10,
                   "constr_viol_tol": 1e-14, "bound_relax_factor": 0.0}}
-    return ca.nlpsol(f"home_{model.name}", "ipopt", {"x": q, "p": target, "f": f, "g": g},
+    return ca.nlpsol(name, "ipopt", {"x": q, "p": target, "f": f, "g": g},
                      options)
 
 
@@ -311,10 +306,10 @@ def _limb_home(
     q = rng.uniform(lower, upper, (search.starts, n))
     q[0] = own_home
     state = np.concatenate([q, np.zeros_like(q)], axis=1)  # joints, then held-at-limit flags
-    p_t, r_t = target[:3], target[3:12]
+    pose = target[:TARGET_SIZE]
     for _ in range(DLS_STEPS):
-        state = search.step(state, p_t, r_t).reshape(search.starts, 2 * n + 2)[:, : 2 * n]
-    errors = search.step(state, p_t, r_t).reshape(search.starts, 2 * n + 2)[:, 2 * n:]
+        state = search.step(state, pose).reshape(search.starts, 2 * n + 2)[:, : 2 * n]
+    errors = search.step(state, pose).reshape(search.starts, 2 * n + 2)[:, 2 * n:]
     finds = state[:, :n][(errors[:, 0] <= FIND_TOL_MM) & (errors[:, 1] <= FIND_TOL_RAD)]
     if not len(finds):
         return None
@@ -354,11 +349,10 @@ def _polish(search: _LimbSearch, start: FloatArray, target: FloatArray) -> Float
     return np.asarray(np.clip(q, model.lower_limits_rad, model.upper_limits_rad))
 
 
-def _errors(model: LimbModel, q: FloatArray, target: FloatArray) -> tuple[float, float]:
-    """Tip position error [mm] and orientation error [rad] of ``q`` (base-frame FK)."""
-    p, r = model.arm_fk(q)
-    angle = rotation_angles(r[None], target[3:12].reshape(1, 3, 3))[0]
-    return float(np.linalg.norm(p - target[:3])), float(angle)
+def _errors(search: _LimbSearch, q: FloatArray, target: FloatArray) -> tuple[float, float]:
+    """Tip position error [mm] and orientation error [rad] of ``q`` (the pose problem's)."""
+    errors = search.problem.error_function(np.concatenate([q, target[:TARGET_SIZE]]))
+    return float(errors[0]), float(errors[1])
 
 
 def _value_if_reached(search: _LimbSearch, q: FloatArray, target: FloatArray) -> float:
@@ -368,7 +362,7 @@ def _value_if_reached(search: _LimbSearch, q: FloatArray, target: FloatArray) ->
     (at a limit or a singular configuration) gets the largest float: chosen
     only when nothing else reaches the target.
     """
-    position, angle = _errors(search.model, q, target)
+    position, angle = _errors(search, q, target)
     if position > POSITION_TOL_MM or angle > ORIENTATION_TOL_RAD:
         return np.inf
     value = _objective_at(search, q, target)
@@ -378,7 +372,7 @@ def _value_if_reached(search: _LimbSearch, q: FloatArray, target: FloatArray) ->
 def _figures(search: _LimbSearch, name: str, q: FloatArray, target: FloatArray) -> LimbHome:
     """A limb's home with its margins, errors, conditioning and objective."""
     model = search.model
-    position, angle = _errors(model, q, target)
+    position, angle = _errors(search, q, target)
     value = _objective_at(search, q, target)
     return LimbHome(name, q, limit_margins(q, model.lower_limits_rad, model.upper_limits_rad),
                     position, angle, limb_conditioning(model, q, target[12:]), value)

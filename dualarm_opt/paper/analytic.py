@@ -42,9 +42,9 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.compiled import compiled
 from dualarm_opt.exceptions import InvalidParameterError
-from dualarm_opt.kinematics import BatchEvaluator
+from dualarm_opt.kinematics import BatchEvaluator, LimbKinematics
 from dualarm_opt.rotations import rot_y, rot_z
-from dualarm_opt.solvers.base import IKSolver, LimbKinematics, RawSolution
+from dualarm_opt.solvers.base import IKSolver, RawSolution
 
 #: Most Newton steps of the planar problem, and the step [rad] below which they stop.
 NEWTON_STEPS = 30

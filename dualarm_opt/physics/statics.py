@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike
 from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
+from dualarm_opt.kinematics import twist_scaling
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.mechanism.inertia import MAX_MASS_KG, LinkInertia
 from dualarm_opt.physics.motion import joint_motion
@@ -287,8 +288,7 @@ def holding_loads(g: FloatArray, prismatic: np.ndarray, payload: Payload, centre
     (:func:`platform_jacobians`) and ``prismatic`` (m, n_A) which actuators
     are prismatic; ``centres`` and ``rotations`` are the platform poses.
     """
-    si_rows = np.array([1.0, 1.0, 1.0, 1 / MM_PER_M, 1 / MM_PER_M, 1 / MM_PER_M])
-    g_si = si_rows[:, None] * g * np.where(prismatic, MM_PER_M, 1.0)[None, :, None, :]
+    g_si = twist_scaling(MM_PER_M, prismatic).scale(g)  # mm to m
     wrench = payload.wrenches(centres, rotations)  # (n, 6), moments about the world origin
     wrench[:, :3] -= np.cross(centres / MM_PER_M, wrench[:, 3:])  # about the centres
     return np.asarray(-np.einsum("nmra,nr->nma", g_si, wrench))
@@ -297,8 +297,7 @@ def holding_loads(g: FloatArray, prismatic: np.ndarray, payload: Payload, centre
 def _transmission(g: FloatArray, prismatic: np.ndarray, singular: np.ndarray,
                   length_mm: float) -> tuple[FloatArray, FloatArray]:
     """The scaled map's smallest singular value (0 where singular) and its condition number."""
-    scaled = (np.array([1.0, 1.0, 1.0, 1 / length_mm, 1 / length_mm, 1 / length_mm])[:, None]
-              * g * np.where(prismatic, length_mm, 1.0)[None, :, None, :])
+    scaled = twist_scaling(length_mm, prismatic).scale(g)
     smallest, largest = singular_value_extremes(scaled)
     transmission = np.where(singular, 0.0, smallest)
     with np.errstate(divide="ignore"):

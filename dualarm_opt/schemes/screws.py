@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
+from dualarm_opt.kinematics import twist_scaling
 from dualarm_opt.mechanism import Mechanism, check_mechanism
 
 #: Default relative tolerance of the rank test (smallest / largest singular value).
@@ -86,20 +87,15 @@ def scale_twists(
            [0. , 0. ],
            [0. , 1. ]])
     """
-    t = np.array(twists, dtype=float, order="C")  # C order: ``blocks`` below is a view
+    t = np.asarray(twists, dtype=float)
     if t.ndim < 2 or t.shape[-2] % 6:
         raise InvalidInputError(f"twists need 6 (k - 1) rows, got shape {t.shape}")
-    blocks = t.reshape(*t.shape[:-2], t.shape[-2] // 6, 6, t.shape[-1])  # a view of t
-    if prismatic is None:
-        blocks[..., 3:6, :] /= length_mm
-        return t
-    mask = np.asarray(prismatic, dtype=bool)
+    mask = np.zeros(t.shape[-1], dtype=bool) if prismatic is None else np.asarray(
+        prismatic, dtype=bool)
     if mask.shape != (t.shape[-1],):
         raise InvalidInputError(f"prismatic needs one flag per column ({t.shape[-1]}), got "
                                 f"shape {mask.shape}")
-    blocks[..., 3:6, np.flatnonzero(~mask)] /= length_mm
-    blocks[..., 0:3, np.flatnonzero(mask)] *= length_mm
-    return t
+    return np.asarray(twist_scaling(length_mm, mask).scale(t))
 
 
 def shift_twists(twists: ArrayLike, points_mm: ArrayLike) -> FloatArray:

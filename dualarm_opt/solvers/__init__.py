@@ -9,7 +9,8 @@
 - :mod:`~dualarm_opt.solvers.solve_rate`: measured cold-start solve rates.
 """
 
-from dualarm_opt.solvers.base import IKResult, IKSolver, LimbKinematics, RawSolution
+from dualarm_opt.kinematics import LimbKinematics
+from dualarm_opt.solvers.base import IKResult, IKSolver, RawSolution
 from dualarm_opt.solvers.ipopt import IpoptSolver
 from dualarm_opt.solvers.pso import PsoSolver
 from dualarm_opt.solvers.qp import QpSolver

@@ -10,60 +10,19 @@ import time
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar, Protocol, runtime_checkable
+from typing import Any, ClassVar
 
-import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray, as_array, as_rotations, checked_rotations
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
-from dualarm_opt.kinematics import BatchEvaluator
+from dualarm_opt.kinematics import BatchEvaluator, LimbKinematics, PoseProblem, pack_targets
 
 #: Default acceptance tolerances of the exact solvers (ipopt, qp).
 EXACT_POSITION_TOL_MM = 1e-10
 EXACT_ORIENTATION_TOL_RAD = 1e-11
-
-
-@runtime_checkable
-class LimbKinematics(Protocol):
-    """What an IK solver needs of the limb it solves: a serial chain, in its base frame.
-
-    :class:`~dualarm_opt.mechanism.limb_model.LimbModel` is the library's
-    (one limb of any mechanism); any object with these members will do.
-    """
-
-    @property
-    def n_joints(self) -> int:
-        """Independent joints of the chain."""
-
-    @property
-    def lower_limits_rad(self) -> FloatArray:
-        """Lower joint limits [rad, or mm for a prismatic joint], shape (n_joints,)."""
-
-    @property
-    def upper_limits_rad(self) -> FloatArray:
-        """Upper joint limits [rad, or mm for a prismatic joint], shape (n_joints,)."""
-
-    @property
-    def prismatic(self) -> np.ndarray[Any, np.dtype[np.bool_]]:
-        """Per joint, whether it is prismatic (its values in mm, not rad)."""
-
-    @property
-    def characteristic_length_mm(self) -> float:
-        """Length that scales position errors against orientation errors [mm]."""
-
-    @property
-    def fk_function(self) -> Any:
-        """CasADi function q -> tip position (3) [mm] and rotation (9, row by row)."""
-
-    @property
-    def jacobian_function(self) -> Any:
-        """CasADi function q -> dp/dq (3 x n) and the angular Jacobian (3 x n)."""
-
-    def arm_fk(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """Numeric tip position (3,) [mm] and rotation (3, 3)."""
 
 
 @dataclass(frozen=True)
@@ -155,6 +114,8 @@ class IKSolver(ABC):
             )
         #: The limb's kinematics.
         self.limb = limb
+        #: Its pose problem, which the back-ends solve.
+        self.problem = PoseProblem(limb)
         self._error_batches: dict[int, BatchEvaluator] = {}  # the pose errors of m solutions
         self.position_tol_mm = positive_float(
             "position_tol_mm",
@@ -326,7 +287,8 @@ class IKSolver(ABC):
                     rotations: FloatArray) -> list[tuple[float, float]]:
         """Position error [mm] and geodesic orientation error [rad] of solutions (m, n).
 
-        Measured on the true FK, all in one mapped call of :func:`pose_error_function`;
+        Measured on the true FK, all in one mapped call of the pose problem's
+        :attr:`~dualarm_opt.kinematics.pose_problem.PoseProblem.error_function`;
         each norm and angle is taken alone, so the numbers do not depend on how
         many are checked.
         """
@@ -334,8 +296,8 @@ class IKSolver(ABC):
         if m == 0:
             return []
         if m not in self._error_batches:
-            self._error_batches[m] = BatchEvaluator(pose_error_function(self.limb), m)
-        columns = np.concatenate([q, positions_mm, rotations.reshape(m, 9)], axis=1)
+            self._error_batches[m] = BatchEvaluator(self.problem.error_function, m)
+        columns = np.concatenate([q, pack_targets(positions_mm, rotations)], axis=1)
         errors = self._error_batches[m](columns).reshape(m, 2)
         return list(zip(errors[:, 0].tolist(), errors[:, 1].tolist(), strict=True))
 
@@ -374,20 +336,3 @@ class IKSolver(ABC):
         return self._checked(position_mm[None], checked_rotations(rotation[None],
                                                                   "target rotation"),
                              q_ref[None], [seed], cold=True)[0]
-
-
-def pose_error_function(limb: LimbKinematics) -> ca.Function:
-    """[q (n); p_t (3) [mm]; R_t (9, by rows)] -> [position error [mm], angle [rad]].
-
-    The distance ``|p(q) - p_t|`` and the geodesic angle
-    ``atan2(|vee(M - M^T)| / 2, (trace M - 1) / 2)`` of ``M = R(q)^T R_t``
-    (as :func:`~dualarm_opt.rotations.rotation_angles`), on the limb's FK.
-    """
-    n = limb.n_joints
-    given = ca.SX.sym("given", n + 12)
-    p, r_rows = limb.fk_function(given[:n])
-    m = ca.reshape(r_rows, 3, 3) @ ca.reshape(given[n + 3:], 3, 3).T  # R^T R_t
-    skew = ca.vertcat(m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1])
-    angle = ca.atan2(ca.sqrt(ca.sumsqr(skew)) / 2, (ca.trace(m) - 1) / 2)
-    return ca.Function("pose_errors", [given],
-                       [ca.vertcat(ca.sqrt(ca.sumsqr(p - given[n: n + 3])), angle)])

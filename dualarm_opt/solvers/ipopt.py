@@ -39,7 +39,8 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import InvalidInputError
-from dualarm_opt.solvers.base import IKResult, IKSolver, LimbKinematics, RawSolution
+from dualarm_opt.kinematics import TARGET_SIZE, LimbKinematics, pack_targets
+from dualarm_opt.solvers.base import IKResult, IKSolver, RawSolution
 from dualarm_opt.solvers.newton import NewtonTracker
 from dualarm_opt.solvers.restarts import FirstTry, RestartSearch
 
@@ -101,8 +102,9 @@ class IpoptSolver(IKSolver):
         self.budget_ms = positive_float("budget_ms", budget_ms)
         self.polish = bool(polish)
         self.newton = bool(newton)
-        self._newton = NewtonTracker(limb, self.position_tol_mm, self.orientation_tol_rad)
-        self._search = RestartSearch(limb, batch_size=positive_int("batch_size", batch_size))
+        self._newton = NewtonTracker(self.problem, self.position_tol_mm, self.orientation_tol_rad)
+        self._search = RestartSearch(self.problem,
+                                     batch_size=positive_int("batch_size", batch_size))
         # Built (and compiled to C, about a second once per process and chain) now, so that
         # no solve's time includes it.
         self._search.compiled, self._newton.compiled  # noqa: B018
@@ -113,22 +115,15 @@ class IpoptSolver(IKSolver):
         """The NLP of ``n_arms`` independent arms, built once and cached."""
         if n_arms in self._nlps:
             return self._nlps[n_arms]
-        limb = self.limb
-        length = limb.characteristic_length_mm
-        n = limb.n_joints
+        n = self.problem.n_joints
         qs, params, costs, constraints = [], [], [], []
         for _ in range(n_arms):
             q = ca.SX.sym("q", n)
-            target = ca.SX.sym("target", 3 + 9 + n)
-            p_t, r_t, q_ref = target[:3], ca.reshape(target[3:12], 3, 3).T, target[12:]
-            p, r_rows = limb.fk_function(q)
-            relative = r_t.T @ ca.reshape(r_rows, 3, 3).T
-            skew = ca.vertcat(relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0],
-                              relative[1, 0] - relative[0, 1]) / 2
+            target = ca.SX.sym("target", TARGET_SIZE + n)  # the pose, then q_ref
             qs.append(q)
             params.append(target)
-            costs.append(ca.sumsqr(q - q_ref))
-            constraints += [(p - p_t) / length, skew]
+            costs.append(ca.sumsqr(q - target[TARGET_SIZE:]))
+            constraints.append(self.problem.residual(q, target[:TARGET_SIZE]))
         nlp = {"x": ca.vertcat(*qs), "p": ca.vertcat(*params), "f": sum(costs),
                "g": ca.vertcat(*constraints)}
         options: dict[str, Any] = {
@@ -194,7 +189,7 @@ class IpoptSolver(IKSolver):
             return self._tracked(positions_mm, rotations, q_refs, seeds)
         k = positions_mm.shape[0]
         self._nlp_for(k)  # built before the clock starts
-        params = _parameters(positions_mm, rotations, q_refs)
+        params = pack_targets(positions_mm, rotations, q_refs).ravel()
         start = time.perf_counter()
         q, stats = self._run(params, q_refs, k)
         elapsed = time.perf_counter() - start
@@ -302,7 +297,7 @@ class IpoptSolver(IKSolver):
             q, converged, iterations = self._newton.solve(position_mm, rotation, q_ref, start)
             if converged:
                 return q, iterations, f"Newton, {iterations} iterations", True
-        params = _parameters(position_mm[None], rotation[None], q_ref[None])
+        params = pack_targets(position_mm[None], rotation[None], q_ref[None]).ravel()
         polished, stats = self._run(params, start, 1)
         q = self.clip(polished[0])
         position_error, angle = self.pose_errors(q[None], position_mm[None], rotation[None])[0]
@@ -313,9 +308,3 @@ class IpoptSolver(IKSolver):
 def _search_head(found: int, starts: int, steps: int) -> str:
     """The status of a cold start's search: how many of its starts reached the pose."""
     return f"restart search: {found} of {starts} starts reached the pose in {steps} steps"
-
-
-def _parameters(positions_mm: FloatArray, rotations: FloatArray, q_refs: FloatArray) -> FloatArray:
-    """The NLP's parameter vector: per limb the target position, rotation and ``q_ref``."""
-    return np.concatenate([np.concatenate([p, r.ravel(), q]) for p, r, q in
-                           zip(positions_mm, rotations, q_refs, strict=True)])

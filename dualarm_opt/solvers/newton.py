@@ -32,16 +32,12 @@ system, a start too far away), the caller falls back to IPOPT.
 from __future__ import annotations
 
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
-from dualarm_opt.kinematics import BatchEvaluator
-
-if TYPE_CHECKING:
-    from dualarm_opt.solvers.base import LimbKinematics
+from dualarm_opt.kinematics import TARGET_SIZE, BatchEvaluator, PoseProblem
 
 #: Newton iterations per point at most.
 MAX_ITERATIONS = 12
@@ -51,24 +47,24 @@ STEP_TOL = 1e-10
 
 
 class NewtonTracker:
-    """The compiled Newton iteration of one limb chain, built at its first use.
+    """The compiled Newton iteration of one limb's pose problem, built at its first use.
 
     Parameters
     ----------
-    limb
-        The limb's kinematics.
+    problem
+        The limb's pose problem.
     position_tol_mm, orientation_tol_rad
         The pose a converged point must reach (the solver's acceptance tolerances).
     """
 
-    def __init__(self, limb: LimbKinematics, position_tol_mm: float,
+    def __init__(self, problem: PoseProblem, position_tol_mm: float,
                  orientation_tol_rad: float) -> None:
-        self.limb = limb
+        self.problem = problem
         self.tolerances = np.array([position_tol_mm, orientation_tol_rad])
 
     @cached_property
     def _point(self) -> BatchEvaluator:
-        return BatchEvaluator(point_function(self.limb), 1, compile=True)
+        return BatchEvaluator(point_function(self.problem), 1, compile=True)
 
     @property
     def compiled(self) -> bool:
@@ -81,28 +77,28 @@ class NewtonTracker:
 
         Returns the joints, whether the iteration converged, and its iterations.
         """
-        n = self.limb.n_joints
+        n = self.problem.n_joints
         start = q_ref if q_start is None else q_start
         out = self._point(np.concatenate([start, q_ref, position_mm, rotation.ravel()]),
                           self.tolerances)
         return out[:n], bool(out[n] > 0), int(out[n + 1])
 
 
-def point_function(limb: LimbKinematics) -> ca.Function:
-    """[q_start; q_ref (n each); p_t (3); R_t (9, by rows)], tolerances -> [q; converged; its].
+def point_function(problem: PoseProblem) -> ca.Function:
+    """[q_start; q_ref (n each); packed target (12)], tolerances -> [q; converged; its].
 
     Newton's iteration from ``q_start`` (module docstring), at most
     :data:`MAX_ITERATIONS` times; ``converged`` is 1 or 0. The tolerances are
     ``[position_mm, orientation_rad]``.
     """
-    n = limb.n_joints
-    given, tolerances = ca.MX.sym("given", 2 * n + 12), ca.MX.sym("tolerances", 2)
-    target = ca.MX.sym("target", n + 12)  # q_ref, p_t, R_t: the body's symbol for given[n:]
+    n = problem.n_joints
+    given, tolerances = ca.MX.sym("given", 2 * n + TARGET_SIZE), ca.MX.sym("tolerances", 2)
+    target = ca.MX.sym("target", n + TARGET_SIZE)  # q_ref, then the pose: given[n:]
     # The state: joints, constraint multipliers (6), held flags (n: -1 lower, +1 upper,
     # 0 free), then [iterations, converged, finished].
     state = ca.MX.sym("state", 2 * n + 9)
     arguments = [state, target, tolerances]
-    step = ca.Function("newton_body", arguments, [_iteration(limb, state, target, tolerances)])
+    step = ca.Function("newton_body", arguments, [_iteration(problem, state, target, tolerances)])
     # A switch on the finished flag (its inputs explicit, as in the restart search).
     step_or_keep = ca.Function.conditional("newton_step_or_keep", [step],
                                            ca.Function("newton_keep", arguments, [state]))
@@ -113,30 +109,25 @@ def point_function(limb: LimbKinematics) -> ca.Function:
                        [ca.vertcat(current[:n], current[-2], current[-3])])
 
 
-def _iteration(limb: LimbKinematics, state: ca.MX, target: ca.MX, tolerances: ca.MX) -> ca.MX:
+def _iteration(problem: PoseProblem, state: ca.MX, target: ca.MX, tolerances: ca.MX) -> ca.MX:
     """One Newton iteration of :func:`point_function`'s state, through an SX function."""
-    n = limb.n_joints
-    sx_state, sx_target = ca.SX.sym("state", 2 * n + 9), ca.SX.sym("target", n + 12)
+    n = problem.n_joints
+    sx_state = ca.SX.sym("state", 2 * n + 9)
+    sx_target = ca.SX.sym("target", n + TARGET_SIZE)
     sx_tolerances = ca.SX.sym("tolerances", 2)
     update = ca.Function("newton_iteration", [sx_state, sx_target, sx_tolerances],
-                         [_newton_update(limb, sx_state, sx_target, sx_tolerances)])
+                         [_newton_update(problem, sx_state, sx_target, sx_tolerances)])
     return update(state, target, tolerances)
 
 
-def _newton_update(limb: LimbKinematics, state: ca.SX, target: ca.SX,
+def _newton_update(problem: PoseProblem, state: ca.SX, target: ca.SX,
                    tolerances: ca.SX) -> ca.SX:
     """The next state: the Newton step on the free joints, then the active set's update."""
-    n = limb.n_joints
-    length = limb.characteristic_length_mm
+    n, limb = problem.n_joints, problem.limb
     q, lam, held = state[:n], state[n:n + 6], state[n + 6:2 * n + 6]
     iterations = state[2 * n + 6]
-    q_ref, p_t = target[:n], target[n:n + 3]
-    r_t = ca.reshape(target[n + 3:n + 12], 3, 3).T
-    p, r_rows = limb.fk_function(q)
-    relative = r_t.T @ ca.reshape(r_rows, 3, 3).T
-    skew = ca.vertcat(relative[2, 1] - relative[1, 2], relative[0, 2] - relative[2, 0],
-                      relative[1, 0] - relative[0, 1]) / 2
-    c = ca.vertcat((p - p_t) / length, skew)
+    q_ref, pose = target[:n], target[n:]
+    c = problem.residual(q, pose)
     jacobian = ca.jacobian(c, q)
     hessian = ca.SX.eye(n) + ca.hessian(ca.dot(lam, c), q)[0]
     free = 1 - held * held  # held is -1, 0 or +1
@@ -159,11 +150,10 @@ def _newton_update(limb: LimbKinematics, state: ca.SX, target: ca.SX,
     stay_upper = ca.logic_and(held > 0, gradient <= 0)
     held_next = ca.if_else(stepped < lower, -1, ca.if_else(stepped > upper, 1,
                            ca.if_else(stay_lower, -1, ca.if_else(stay_upper, 1, 0))))
-    units = ca.DM(np.where(np.asarray(limb.prismatic, dtype=bool), length, 1.0))
-    small = ca.mmax(ca.fabs(dq) / units) <= STEP_TOL
+    small = ca.mmax(ca.fabs(dq) / ca.DM(problem.joint_units)) <= STEP_TOL
     unchanged = ca.sumsqr(held_next - held) == 0
-    angle = ca.atan2(ca.norm_2(skew), (ca.trace(relative) - 1) / 2)
-    reached = ca.logic_and(ca.norm_2(p - p_t) <= tolerances[0], angle <= tolerances[1])
+    errors = problem.errors(q, pose)
+    reached = ca.logic_and(errors[0] <= tolerances[0], errors[1] <= tolerances[1])
     converged = ca.logic_and(ca.logic_and(small, unchanged), reached)
     finite = ca.sumsqr(solution) < 1e300  # false for NaN and infinity: a singular system
     finished = ca.logic_or(converged, ca.logic_not(finite))

@@ -33,8 +33,14 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import UnknownNameError
-from dualarm_opt.kinematics import BatchEvaluator
-from dualarm_opt.solvers.base import IKSolver, LimbKinematics, RawSolution
+from dualarm_opt.kinematics import (
+    TARGET_SIZE,
+    BatchEvaluator,
+    LimbKinematics,
+    pack_targets,
+    unpack_target,
+)
+from dualarm_opt.solvers.base import IKSolver, RawSolution
 
 #: Entries of R in the paper's objective: R22, R32, R33 (1-based) as row-major indices.
 PAPER_ROTATION_ENTRIES = (4, 7, 8)
@@ -172,19 +178,20 @@ class PsoSolver(IKSolver):
         self._optimizer: Any = None
 
     def _build_cost(self, entries: tuple[int, ...]) -> ca.Function:
-        n = self.limb.n_joints
-        q = ca.SX.sym("q", n)
-        p_t = ca.SX.sym("p_t", 3)
-        r_t = ca.SX.sym("r_t", len(entries))
-        q_ref = ca.SX.sym("q_ref", n)
-        p, r_rows = self.limb.fk_function(q)
-        selected = ca.vertcat(*[r_rows[k] for k in entries])
+        """The objective of the module docstring on the pose problem's packed target."""
+        n = self.problem.n_joints
+        q, q_ref = ca.SX.sym("q", n), ca.SX.sym("q_ref", n)
+        target = ca.SX.sym("target", TARGET_SIZE)
+        p_t, r_t = unpack_target(target)
+        p, r = self.problem.tip(q)
+        selected = ca.vertcat(*[r[k // 3, k % 3] for k in entries])  # row-major entries
+        selected_t = ca.vertcat(*[r_t[k // 3, k % 3] for k in entries])
         cost = (
             ca.norm_2(p - p_t)
-            + self.alpha * ca.norm_2(selected - r_t)
+            + self.alpha * ca.norm_2(selected - selected_t)
             + self.alpha * ca.norm_2(q - q_ref)
         )
-        return ca.Function("pso_cost", [q, p_t, r_t, q_ref], [cost])
+        return ca.Function("pso_cost", [q, target, q_ref], [cost])
 
     @property
     def pins_orientation(self) -> bool:
@@ -226,11 +233,11 @@ class PsoSolver(IKSolver):
     def _solve(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
     ) -> RawSolution:
-        r_t = rotation.ravel()[list(OBJECTIVES[self.objective])]
+        target = pack_targets(position_mm[None], rotation[None])[0]
         lower, upper = self.limb.lower_limits_rad, self.limb.upper_limits_rad
 
         def swarm_cost(x: FloatArray) -> FloatArray:
-            return self._cost(x, position_mm, r_t, q_ref)
+            return self._cost(x, target, q_ref)
 
         rng = np.random.default_rng(seed)
         if self.init_spread_rad is None:

@@ -5,8 +5,10 @@ Each step solves::
     minimise   |J du - e|^2 + damping |du|^2
     subject to (q_lower - q) / s <= du <= (q_upper - q) / s,  |du_j| <= step_cap_j / s
 
-for the normalised increment du = dq / (s d), where e is the pose error
-(position scaled by the characteristic length L, rotation vector of
+for the normalised increment du = dq / (s d), where e and J are the pose
+problem's log-map error and scaled Jacobian
+(:meth:`~dualarm_opt.kinematics.pose_problem.PoseProblem.log_error`:
+position scaled by the characteristic length L, rotation vector of
 R_target R^T), ``s = |e|`` and d is 1 for a revolute joint [rad] and L for a
 prismatic one [mm], so that every column of J has the same scale.
 Normalising keeps the QP data of order one however small the error gets, so
@@ -25,8 +27,8 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_float, positive_int
 from dualarm_opt.exceptions import UnknownNameError
-from dualarm_opt.rotations import rotvecs_from_matrices
-from dualarm_opt.solvers.base import IKSolver, LimbKinematics, RawSolution
+from dualarm_opt.kinematics import LimbKinematics, pack_targets
+from dualarm_opt.solvers.base import IKSolver, RawSolution
 
 
 class QpSolver(IKSolver):
@@ -73,7 +75,7 @@ class QpSolver(IKSolver):
         prismatic = np.asarray(limb.prismatic, dtype=bool)
         self._step_caps = np.where(prismatic, self.max_step_mm, self.max_step_rad)
         #: Per joint, the unit of the increment: 1 rad, or L mm for a prismatic joint.
-        self._units = np.where(prismatic, limb.characteristic_length_mm, 1.0)
+        self._units = self.problem.joint_units
         self.max_iterations = positive_int("max_iterations", max_iterations)
         import cvxpy as cp  # 0.2 s to import: only when a QP solver is built
 
@@ -91,7 +93,6 @@ class QpSolver(IKSolver):
         self._problem = cp.Problem(
             cp.Minimize(objective), [self._du >= self._lower, self._du <= self._upper]
         )
-        self._length = limb.characteristic_length_mm
 
     def options(self) -> dict[str, Any]:
         """Settings for reports."""
@@ -99,30 +100,29 @@ class QpSolver(IKSolver):
                 "max_step_mm": self.max_step_mm, "max_iterations": self.max_iterations,
                 "solver": self.solver}
 
-    def _pose_error(self, q: FloatArray, position_mm: FloatArray,
-                    rotation: FloatArray) -> tuple[FloatArray, float, float]:
-        p, r = self.limb.arm_fk(q)
-        rotvec = rotvecs_from_matrices(rotation @ r.T)
-        error = np.concatenate([(position_mm - p) / self._length, rotvec])
-        return error, float(np.linalg.norm(position_mm - p)), float(np.linalg.norm(rotvec))
+    def _pose_error(self, q: FloatArray,
+                    target: FloatArray) -> tuple[FloatArray, FloatArray, float, float]:
+        """The pose problem's log-map error, scaled Jacobian, distance [mm] and angle [rad]."""
+        error, jacobian, distance, angle = self.problem.log_error_function(q, target)
+        return (np.asarray(error, dtype=float).ravel(), np.asarray(jacobian, dtype=float),
+                float(distance), float(angle))
 
     def _solve(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
     ) -> RawSolution:
         lower, upper = self.limb.lower_limits_rad, self.limb.upper_limits_rad
         q = q_ref.copy()
+        target = pack_targets(position_mm[None], rotation[None])[0]
         for step in range(self.max_iterations + 1):
-            error, pos_err, rot_err = self._pose_error(q, position_mm, rotation)
+            error, jacobian, pos_err, rot_err = self._pose_error(q, target)
             if pos_err <= self.position_tol_mm and rot_err <= self.orientation_tol_rad:
                 return RawSolution(q, step, f"converged in {step} steps")
             if step == self.max_iterations:
                 break
-            jp, jw = self.limb.jacobian_function(q)
             scale = float(np.linalg.norm(error))
             units = scale * self._units
             cap = np.minimum(self._step_caps / units, self._normalised_cap)
-            jacobian = np.vstack([np.asarray(jp) / self._length, np.asarray(jw)])
-            self._jacobian.value = jacobian * self._units
+            self._jacobian.value = jacobian
             self._error.value = error / scale
             self._lower.value = np.maximum((lower - q) / units, -cap)
             self._upper.value = np.minimum((upper - q) / units, cap)

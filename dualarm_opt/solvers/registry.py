@@ -29,11 +29,12 @@ from dataclasses import dataclass
 from typing import Any
 
 from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
+from dualarm_opt.kinematics import LimbKinematics
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.plugins import Registry, what
-from dualarm_opt.solvers.base import IKSolver, LimbKinematics
+from dualarm_opt.solvers.base import IKSolver
 from dualarm_opt.solvers.ipopt import IpoptSolver
 from dualarm_opt.solvers.pso import PsoSolver
 from dualarm_opt.solvers.qp import QpSolver

@@ -33,8 +33,7 @@ import casadi as ca
 import numpy as np
 
 from dualarm_opt.arrays import ROTATION_TOL, FloatArray
-from dualarm_opt.kinematics import BatchEvaluator
-from dualarm_opt.solvers.base import LimbKinematics, pose_error_function
+from dualarm_opt.kinematics import TARGET_SIZE, BatchEvaluator, PoseProblem, unpack_target
 
 #: Damping ``lambda = DAMPING_SCALE |e|^2 + DAMPING_BIAS`` of the least-squares steps
 #: (e: the scaled pose error): about 1e-9 near a solution, where the steps are Gauss-Newton
@@ -62,7 +61,7 @@ class FirstTry:
         Least-squares steps taken.
     position_error_mm, orientation_error_rad
         The pose errors of ``find`` on the limb's FK (as
-        :func:`~dualarm_opt.solvers.base.pose_error_function`).
+        :attr:`~dualarm_opt.kinematics.pose_problem.PoseProblem.error_function`).
     rotation_valid
         Whether the target rotation passed the test of
         :func:`~dualarm_opt.arrays.checked_rotations` (orthonormal to 1e-9,
@@ -110,34 +109,34 @@ def sampling_bounds(lower: FloatArray, upper: FloatArray) -> tuple[FloatArray, F
 
 
 class RestartSearch:
-    """Batched damped least squares for one limb model, built once, run many times.
+    """Batched damped least squares on one limb's pose problem, built once, run many times.
 
     Parameters
     ----------
-    limb
-        The limb's kinematics (FK and Jacobian as CasADi functions).
+    problem
+        The limb's pose problem.
     batch_size
         Starts per batch.
     max_steps
         Steps per batch.
     """
 
-    def __init__(self, limb: LimbKinematics, *, batch_size: int = 8,
+    def __init__(self, problem: PoseProblem, *, batch_size: int = 8,
                  max_steps: int = 20) -> None:
-        self.limb = limb
+        self.problem = problem
         self.batch_size = batch_size
         self.max_steps = max_steps
 
     @cached_property
     def _batch(self) -> BatchEvaluator:
         """The batch function, built (and compiled, about 0.5 s) at its first use."""
-        return BatchEvaluator(batch_function(self.limb, self.batch_size, self.max_steps), 1,
+        return BatchEvaluator(batch_function(self.problem, self.batch_size, self.max_steps), 1,
                               compile=True)
 
     @cached_property
     def _first(self) -> BatchEvaluator:
         """The reference configuration's search alone, checked (:func:`first_try_function`)."""
-        return BatchEvaluator(first_try_function(self.limb, self.max_steps), 1, compile=True)
+        return BatchEvaluator(first_try_function(self.problem, self.max_steps), 1, compile=True)
 
     @property
     def compiled(self) -> bool:
@@ -151,8 +150,8 @@ class RestartSearch:
         With the find's pose errors and the target rotation's validity, and no
         other Python around it.
         """
-        n = self.limb.n_joints
-        out = self._first(q_ref, position_mm, rotation.ravel(),
+        n = self.problem.n_joints
+        out = self._first(q_ref, np.concatenate([position_mm, rotation.ravel()]),
                           np.array([position_tol_mm, orientation_tol_rad]))
         return FirstTry(out[:n], bool(out[n] > 0), int(out[n + 1]), float(out[n + 2]),
                         float(out[n + 3]), bool(out[n + 4] <= ROTATION_TOL and out[n + 5] > 0))
@@ -171,7 +170,7 @@ class RestartSearch:
         the starts of it that are about to converge are compared too; the
         solutions are returned nearest to ``q_ref`` first.
         """
-        n, size = self.limb.n_joints, self.batch_size
+        n, size = self.problem.n_joints, self.batch_size
         tolerances = np.array([position_tol_mm, orientation_tol_rad])
         if first is None:
             first = self.first_try(position_mm, rotation, q_ref, position_tol_mm,
@@ -179,14 +178,15 @@ class RestartSearch:
         steps = first.steps
         if first.reached:
             return SearchResult((first.find,), 1, 1, steps)
-        lower, upper = sampling_bounds(self.limb.lower_limits_rad, self.limb.upper_limits_rad)
+        limb = self.problem.limb
+        lower, upper = sampling_bounds(limb.lower_limits_rad, limb.upper_limits_rad)
         rng = np.random.default_rng(seed)
         starts = batches = 1
         while True:
             q = rng.uniform(lower, upper, (size, n))
             batches += 1
             starts += size
-            out = self._batch(q, position_mm, rotation.ravel(), tolerances)
+            out = self._batch(q, np.concatenate([position_mm, rotation.ravel()]), tolerances)
             found, reached = out[: size * n].reshape(size, n), out[size * n: size * (n + 1)] > 0
             steps += int(out[-1])
             if reached.any():
@@ -197,36 +197,36 @@ class RestartSearch:
                 return SearchResult((), starts, batches, steps)
 
 
-def first_try_function(limb: LimbKinematics, max_steps: int) -> ca.Function:
-    """The reference configuration's try, checked: [q_ref, p_t, R_t (9, by rows), tolerances].
+def first_try_function(problem: PoseProblem, max_steps: int) -> ca.Function:
+    """The reference configuration's try, checked: [q_ref, packed target, tolerances].
 
     ``q_ref`` is clipped into the limits and searched from alone
     (:func:`batch_function` of one start); the output, one column: the find
     clipped into the limits (n), 1 or 0 for whether it reached the pose, the
     steps, its position error [mm] and orientation error [rad]
-    (:func:`~dualarm_opt.solvers.base.pose_error_function`), and the largest
+    (:attr:`~dualarm_opt.kinematics.pose_problem.PoseProblem.error_function`), and the largest
     entry of ``|R_t R_t^T - I|`` and ``det R_t`` (the test of
     :func:`~dualarm_opt.arrays.checked_rotations`).
     """
-    n = limb.n_joints
-    q_ref, p_t = ca.MX.sym("q_ref", n), ca.MX.sym("p_t", 3)
-    r_t, tolerances = ca.MX.sym("r_t", 9), ca.MX.sym("tolerances", 2)
-    lower, upper = ca.DM(limb.lower_limits_rad), ca.DM(limb.upper_limits_rad)
-    out = batch_function(limb, 1, max_steps)(ca.fmin(ca.fmax(q_ref, lower), upper), p_t, r_t,
-                                             tolerances)
+    n = problem.n_joints
+    q_ref, target = ca.MX.sym("q_ref", n), ca.MX.sym("target", TARGET_SIZE)
+    tolerances = ca.MX.sym("tolerances", 2)
+    lower, upper = ca.DM(problem.limb.lower_limits_rad), ca.DM(problem.limb.upper_limits_rad)
+    out = batch_function(problem, 1, max_steps)(ca.fmin(ca.fmax(q_ref, lower), upper), target,
+                                                tolerances)
     find = ca.fmin(ca.fmax(out[:n], lower), upper)
-    errors = pose_error_function(limb)(ca.vertcat(find, p_t, r_t))
-    rotation = ca.reshape(r_t, 3, 3).T  # by rows
+    errors = problem.error_function(ca.vertcat(find, target))
+    _, rotation = unpack_target(target)
     gram = rotation @ rotation.T - ca.DM.eye(3)
-    return ca.Function("first_try", [q_ref, p_t, r_t, tolerances],
+    return ca.Function("first_try", [q_ref, target, tolerances],
                        [ca.vertcat(find, out[n], out[n + 1], errors, ca.mmax(ca.fabs(gram)),
                                    ca.det(rotation))])
 
 
-def batch_function(limb: LimbKinematics, batch_size: int, max_steps: int) -> ca.Function:
+def batch_function(problem: PoseProblem, batch_size: int, max_steps: int) -> ca.Function:
     """One batch of the search: starts (batch_size x n, row by row), target, tolerances -> finds.
 
-    Inputs: the starts, the target position [mm], its rotation (9, row by
+    Inputs: the starts, the packed target (position [mm], rotation row by
     row) and the tolerances ``[position_mm, orientation_rad]``. Every start
     takes :func:`step_function` steps together until every start has reached
     the pose, or :data:`EXTRA_STEPS` steps after the first one has, or after
@@ -237,17 +237,17 @@ def batch_function(limb: LimbKinematics, batch_size: int, max_steps: int) -> ca.
     steps taken. The steps after the end are skipped, not computed
     (short-circuiting conditionals).
     """
-    n = limb.n_joints
-    step = step_function(limb).map(batch_size)
+    n = problem.n_joints
+    step = step_function(problem).map(batch_size)
     starts = ca.MX.sym("starts", n * batch_size)
-    p_t, r_t, tolerances = ca.MX.sym("p_t", 3), ca.MX.sym("r_t", 9), ca.MX.sym("tolerances", 2)
+    target, tolerances = ca.MX.sym("target", TARGET_SIZE), ca.MX.sym("tolerances", 2)
     # The state: joints and held flags (2n x batch), finds (n x batch), reached (1 x batch),
     # then [steps left after the first find (-1: none yet), steps taken after the first
     # (the count the search reports), finished].
     state = ca.MX.sym("state", 3 * n * batch_size + batch_size + 3)
-    arguments = [state, p_t, r_t, tolerances]
+    arguments = [state, target, tolerances]
     body = ca.Function("restart_body", arguments,
-                       [_batch_step(step, state, p_t, r_t, tolerances, n, batch_size)])
+                       [_batch_step(step, state, target, tolerances, n, batch_size)])
     # A switch on the finished flag: the step while it is 0, else the state as it is. (Its
     # inputs are explicit: an if_else of expressions would nest every earlier step in it.)
     step_or_keep = ca.Function.conditional("restart_step_or_keep", [body],
@@ -256,21 +256,21 @@ def batch_function(limb: LimbKinematics, batch_size: int, max_steps: int) -> ca.
     current = ca.vertcat(ca.vec(ca.vertcat(q0, ca.MX.zeros(n, batch_size))), ca.vec(q0),
                          ca.MX.zeros(batch_size), -1, -1, 0)
     for _ in range(max_steps + 1):
-        current = step_or_keep(current[-1], current, p_t, r_t, tolerances)
+        current = step_or_keep(current[-1], current, target, tolerances)
     finds = current[2 * n * batch_size: 3 * n * batch_size]
     reached = current[3 * n * batch_size: 3 * n * batch_size + batch_size]
-    return ca.Function("restart_batch", [starts, p_t, r_t, tolerances],
+    return ca.Function("restart_batch", [starts, target, tolerances],
                        [ca.vertcat(finds, reached, current[-2])])
 
 
-def _batch_step(step: ca.Function, state: ca.MX, p_t: ca.MX, r_t: ca.MX, tolerances: ca.MX,
-                n: int, size: int) -> ca.MX:
+def _batch_step(step: ca.Function, state: ca.MX, target: ca.MX, tolerances: ca.MX, n: int,
+                size: int) -> ca.MX:
     """One step of every start and the bookkeeping of :func:`batch_function`'s state."""
     joints = ca.reshape(state[: 2 * n * size], 2 * n, size)
     finds = ca.reshape(state[2 * n * size: 3 * n * size], n, size)
     reached = state[3 * n * size: 3 * n * size + size].T
     extra, taken = state[-3], state[-2]
-    out = step(joints, p_t, r_t)
+    out = step(joints, target)
     now = ca.logic_and(ca.logic_and(out[2 * n, :] <= tolerances[0],
                                     out[2 * n + 1, :] <= tolerances[1]), 1 - reached)
     finds = ca.if_else(ca.repmat(now, n, 1), joints[:n, :], finds)  # exact: no arithmetic
@@ -282,47 +282,36 @@ def _batch_step(step: ca.Function, state: ca.MX, p_t: ca.MX, r_t: ca.MX, toleran
                       finished)
 
 
-def step_function(limb: LimbKinematics) -> ca.Function:
-    """(q, held), target position [mm], rotation (9, row by row) -> next (q, held), errors.
+def step_function(problem: PoseProblem) -> ca.Function:
+    """(q, held), packed target -> next (q, held), errors.
 
     One damped least-squares step ``dq = D A^T (A A^T + lambda I)^-1 e`` (the
-    6 x 6 form, regular for a redundant limb too) with
-    ``A = [J_p / L; J_w] D H``, ``e = [(p_t - p) / L; log(R_t R^T)]``,
-    ``lambda`` (:data:`DAMPING_SCALE`, :data:`DAMPING_BIAS`), ``D`` the joint units (1, or L for a
-    prismatic joint) and ``H`` zero for the joints held at a limit (their
-    columns drop out, so their step is zero). The next q is clipped to the
-    limits, and a joint ends up held when it is at a limit and the descent
-    direction ``D J^T e`` points out of the limits. The errors are those of
-    the input q: position [mm] and angle [rad]. The angle comes from
-    ``atan2`` of the skew part's norm and ``(trace - 1) / 2``, so it is pi,
-    not 0, at a half turn.
+    6 x 6 form, regular for a redundant limb too) on the pose problem's
+    log-map error ``e`` and scaled Jacobian ``J``
+    (:meth:`~dualarm_opt.kinematics.pose_problem.PoseProblem.log_error`), with
+    ``A = J H``, ``lambda`` (:data:`DAMPING_SCALE`, :data:`DAMPING_BIAS`), ``D``
+    the joint units (1, or L for a prismatic joint) and ``H`` zero for the
+    joints held at a limit (their columns drop out, so their step is zero).
+    The next q is clipped to the limits, and a joint ends up held when it is
+    at a limit and the descent direction ``D J^T e`` points out of the
+    limits. The errors are those of the input q: position [mm] and angle
+    [rad] (pi, not 0, at a half turn).
     """
-    n = limb.n_joints
-    length = limb.characteristic_length_mm
-    units = ca.DM(np.where(np.asarray(limb.prismatic, dtype=bool), length, 1.0))
+    n, limb = problem.n_joints, problem.limb
     state = ca.SX.sym("state", 2 * n)  # the joints, then 1 for each joint held at its limit
     q, held = state[:n], state[n:]
-    p_t = ca.SX.sym("p_t", 3)
-    r_t_rows = ca.SX.sym("r_t", 9)
-    r_t = ca.reshape(r_t_rows, 3, 3).T
-    p, r_rows = limb.fk_function(q)
-    jp, jw = limb.jacobian_function(q)
-    e_r = r_t @ ca.reshape(r_rows, 3, 3)  # R_t R^T: the reshape of R's rows is R^T
-    skew = ca.vertcat(e_r[2, 1] - e_r[1, 2], e_r[0, 2] - e_r[2, 0], e_r[1, 0] - e_r[0, 1]) / 2
-    sine = ca.norm_2(skew)
-    angle = ca.atan2(sine, (ca.trace(e_r) - 1) / 2)
-    rotvec = skew * angle / ca.fmax(sine, 1e-300)
-    error = ca.vertcat((p_t - p) / length, rotvec)
-    scaled = ca.vertcat(jp / length, jw) @ ca.diag(units)
+    target = ca.SX.sym("target", TARGET_SIZE)
+    pose = problem.log_error(q, target)
+    error, scaled = pose.error, pose.jacobian
     descent = scaled.T @ error
     jacobian = scaled @ ca.diag(1 - held)
     damping = DAMPING_SCALE * ca.sumsqr(error) + DAMPING_BIAS
     step = jacobian.T @ ca.solve(jacobian @ jacobian.T + damping * ca.SX.eye(6), error)
     lower, upper = ca.DM(limb.lower_limits_rad), ca.DM(limb.upper_limits_rad)
-    q_next = ca.fmin(ca.fmax(q + units * step, lower), upper)
+    q_next = ca.fmin(ca.fmax(q + ca.DM(problem.joint_units) * step, lower), upper)
     # Active set: a joint at a limit whose descent direction points out of the limits is
     # held there at the next step, so the other joints take over its share.
     held_next = ca.logic_or(ca.logic_and(q_next <= lower, descent < 0),
                             ca.logic_and(q_next >= upper, descent > 0))
-    out = ca.vertcat(q_next, held_next, ca.norm_2(p_t - p), angle)
-    return ca.Function("restart_step", [state, p_t, r_t_rows], [out])
+    out = ca.vertcat(q_next, held_next, pose.distance_mm, pose.angle_rad)
+    return ca.Function("restart_step", [state, target], [out])
