@@ -305,8 +305,8 @@ def _mechanism_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def _solver_argument(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--solver", default="ipopt", choices=sorted(SOLVERS),
-                        help="IK solver (default ipopt)")
+    parser.add_argument("--solver", default="exact", choices=sorted(SOLVERS), help="IK solver "
+                        "(default exact; ipopt: IPOPT on every point, see the docs' Solvers)")
 
 
 def _output_arguments(parser: argparse.ArgumentParser, metavar: str, out_help: str,
@@ -405,7 +405,7 @@ def _add_solve_rate(sub: Any) -> None:
                       help=f"number of random targets (default 10000, at most {MAX_TARGETS:,})")
     rate.add_argument("--seed", type=_int_in(0), default=0, help="seed of the targets")
     rate.add_argument("--budget-ms", type=_finite(), default=50.0,
-                      help="ipopt's cold-start time budget per target [ms] (default 50)")
+                      help="cold-start time budget per target of exact, ipopt [ms] (default 50)")
     _output_arguments(rate, "FILE.csv", "write one row per target")
 
 

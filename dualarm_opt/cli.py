@@ -87,6 +87,7 @@ from dualarm_opt.selection import (
     select_scheme,
 )
 from dualarm_opt.solvers import is_stochastic, make_limb_solvers, make_solver, solve_trajectory
+from dualarm_opt.solvers.registry import solver_option_names
 from dualarm_opt.solvers.solve_rate import limb_index, measure_solve_rate
 
 if TYPE_CHECKING:  # the design modules are imported by the design command only
@@ -199,7 +200,7 @@ def _dynamics_schemes(args: argparse.Namespace, mechanism: Mechanism) -> tuple[I
             f"{mechanism.name} has {len(schemes):,} candidate schemes, more than the "
             f"{MAX_REPORTED_SCHEMES:,} one dynamics report lists: give one with --scheme "
             "\"J1 J2 ...\", or rank them all by their forces with 'dualarm-opt select "
-            f"--mechanism {args.mechanism} --solvers ipopt --criteria dyn_peak_torque'")
+            f"--mechanism {args.mechanism} --solvers exact --criteria dyn_peak_torque'")
     for option in ("out", "plot"):
         if getattr(args, option) is not None and len(schemes) > 1:
             raise CliError(f"--{option} writes one scheme: give --scheme (there are "
@@ -256,7 +257,8 @@ def _cmd_solve_rate(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
     mechanism = _mechanism(args.mechanism)
     limb_index(mechanism, args.limb)  # an unknown limb fails before anything is built
-    options = {"budget_ms": args.budget_ms} if args.solver == "ipopt" else {}
+    options = ({"budget_ms": args.budget_ms} if "budget_ms" in solver_option_names(args.solver)
+               else {})
     with progress_bar(args.n, f"{args.solver} solve rate") as step:
         result = measure_solve_rate(
             mechanism, lambda model: make_solver(args.solver, model, **options),

@@ -107,7 +107,7 @@ def statics_configuration(mechanism: Mechanism, spec: str | None) -> tuple[Float
     """The configuration for a static analysis and its description: a closed one.
 
     The one named; without a name, ``home`` if it closes the loop, else the
-    exact solution (ipopt) at the first point of the mechanism's default
+    exact solution (the exact solver) at the first point of the mechanism's default
     trajectory (a mechanism's own named poses need not close it).
     """
     if spec is not None:
@@ -121,5 +121,5 @@ def statics_configuration(mechanism: Mechanism, spec: str | None) -> tuple[Float
         return home, "home"
     except DualArmOptError:
         trajectory = mechanism_trajectory(mechanism, None)
-        ik = solve_trajectory(make_limb_solvers("ipopt", mechanism), trajectory)
-        return ik.q_rad[0], f"start of trajectory {trajectory.name} (solved by ipopt)"
+        ik = solve_trajectory(make_limb_solvers("exact", mechanism), trajectory)
+        return ik.q_rad[0], f"start of trajectory {trajectory.name} (solved by exact)"

@@ -16,7 +16,7 @@ from dualarm_opt.mechanism import get_mechanism
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.solvers import make_limb_solvers, make_solver, solve_trajectory
-from dualarm_opt.solvers.ipopt import NEAR_RAD
+from dualarm_opt.solvers.exact import NEAR_RAD
 from dualarm_opt.solvers.solve_rate import measure_solve_rate
 
 

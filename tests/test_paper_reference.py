@@ -14,8 +14,11 @@ with its defaults. The comparison does not depend on the CPU:
   round-off rather than quantities (a pose residual of 1e-13 mm, a load of
   1e-12 N m on a joint the payload does not load) are compared against the
   scale of their column instead: within 1e-9 times the largest magnitude of
-  the column, and the residual columns (``*error*``, ``closure_*``, in mm or
-  rad) within 1e-9 absolute.
+  the column; the residual columns (``*error*``, ``closure_*``, in mm or
+  rad) within 1e-9 absolute, an exact 0 too (IPOPT ends 6e-14 mm from a
+  target that Newton's iteration reaches exactly); and the IPOPT joint
+  paths (``*_joints_ipopt.csv``) within 1e-12 rad (or mm) absolute, where a
+  joint that the symmetric paths leave at 0 carries round-off of 1e-33 rad.
 
 LAPACK's SVD and QR return different last bits on different CPUs, so the
 conditioning values, singularity margins and loads move by about 1e-14
@@ -43,6 +46,7 @@ from dualarm_opt.paper.study import run_paper_study
 REFERENCE = Path(__file__).parent / "data" / "paper_reference"
 RTOL = 1e-9
 RESIDUAL_ATOL = 1e-9  # mm or rad
+JOINT_ATOL = 1e-12  # rad or mm
 _INTEGER = re.compile(r"^[+-]?\d+$")
 _RESIDUAL = re.compile(r"error|^closure_")
 
@@ -64,14 +68,19 @@ def _is_float_column(cells: list[str]) -> bool:
     return all(map(_is_number, cells)) and any(not _INTEGER.match(c) for c in cells)
 
 
-def _float_mismatch(ref: str, new: str, name: str, scale: float) -> str | None:
-    """Why ``new`` is not ``ref`` within the tolerance of its column, or None."""
+def _float_mismatch(ref: str, new: str, name: str, scale: float,
+                    floor: float = 0.0) -> str | None:
+    """Why ``new`` is not ``ref`` within the tolerance of its column, or None.
+
+    ``floor``: an absolute tolerance of the whole file's columns (its joints').
+    """
     a, b = float(ref), float(new)
     if a == b or (math.isnan(a) and math.isnan(b)):
         return None
-    if a == 0.0:
+    residual = _RESIDUAL.search(name) is not None
+    if a == 0.0 and not (residual or floor):
         return "an exact zero moved"
-    floor = RESIDUAL_ATOL if _RESIDUAL.search(name) else RTOL * scale
+    floor = max(floor, RESIDUAL_ATOL if residual else RTOL * scale)
     if math.isfinite(a) and math.isfinite(b) and abs(a - b) <= max(
             RTOL * max(abs(a), abs(b)), floor):
         return None
@@ -86,6 +95,7 @@ def compare_csv(name: str, reference: str, written: str) -> list[str]:
     if len(ref) != len(new):
         return [f"{name}: {len(new) - 1} rows instead of {len(ref) - 1}"]
     exact = name.endswith("_joints_pso.csv")
+    floor = JOINT_ATOL if name.endswith("_joints_ipopt.csv") else 0.0
     problems = []
     for j, column in enumerate(ref[0]):
         cells = [row[j] for row in ref[1:]]
@@ -95,7 +105,7 @@ def compare_csv(name: str, reference: str, written: str) -> list[str]:
         for i, (a, b) in enumerate(zip(cells, (row[j] for row in new[1:]), strict=True)):
             if a == b:
                 continue
-            why = _float_mismatch(a, b, column, scale) if numeric and _is_number(b) \
+            why = _float_mismatch(a, b, column, scale, floor) if numeric and _is_number(b) \
                 else "differs"
             if why:
                 problems.append(f"{name} row {i + 1} ({ref[0][0]} {ref[i + 1][0]}) {column}: "
@@ -109,6 +119,13 @@ def test_the_comparison_finds_a_moved_value_and_ignores_round_off() -> None:
     assert compare_csv("x.csv", text, text.replace("500.0", "500.0000000000003")) == []
     assert compare_csv("x.csv", text, text.replace("1e-12", "3e-12")) == []  # round-off load
     assert compare_csv("x.csv", text, text.replace("1e-13", "4e-13")) == []  # residual, mm
+    assert compare_csv("x.csv", text, text.replace("300.0,0,2", "300.0,6e-14,2")) == []
+    assert compare_csv("x.csv", text, text.replace("300.0,0,2", "300.0,2e-9,2"))
+    joints = "point,q1_rad,q7_rad\n0,1.5,1e-33\n1,1.25,-2e-34\n"
+    assert compare_csv("z_joints_ipopt.csv", joints, joints.replace("1e-33", "-3e-34")) == []
+    assert compare_csv("z_joints_ipopt.csv", joints, joints.replace("1e-33", "2e-12"))
+    assert compare_csv("z_joints_ipopt.csv", joints, joints.replace("1.5,", "1.5000001,"))
+    assert compare_csv("z_joints_other.csv", joints, joints.replace("1e-33", "-3e-34"))
     moved = compare_csv("x.csv", text, text.replace("500.0", "500.001"))
     assert len(moved) == 1 and "peak_N_m: 500.0 -> 500.001" in moved[0]
     assert compare_csv("x.csv", text, text.replace("1.0,0,0", "1.0,1e-20,0"))  # exact zero

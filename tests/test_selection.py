@@ -160,7 +160,7 @@ def test_bad_arguments_fail_before_solving(paper) -> None:
     from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
 
     traj = paper_trajectory("z0")
-    with pytest.raises(UnknownNameError, match="available: analytic, ipopt, pso, qp"):
+    with pytest.raises(UnknownNameError, match="available: analytic, exact, ipopt, pso, qp"):
         select_scheme(paper, traj, solvers=("ipopt", "lbfgs"))
     with pytest.raises(UnknownNameError, match="difference method"):
         select_scheme(paper, traj, solvers=("ipopt",), difference="spline")

@@ -98,7 +98,7 @@ def test_contract_bad_input(reference, arm, solvers, name) -> None:
 
 
 def test_unknown_solver_lists_available(arm) -> None:
-    with pytest.raises(UnknownNameError, match="available: analytic, ipopt, pso, qp"):
+    with pytest.raises(UnknownNameError, match="available: analytic, exact, ipopt, pso, qp"):
         make_solver("newton", arm)
 
 

@@ -6,7 +6,7 @@ limb's joint paths at once (:mod:`~dualarm_opt.design.problem`). The NLP is
 local, so it is solved from several starts: the first at the mechanism's own
 design (its defaults, clipped into the bounds, or the given ``start``), the
 others drawn uniformly in the bounds from ``seed``. Each start's joint paths
-come from the ``ipopt`` tracker at its design; the NLP is solved with the
+come from the ``exact`` tracker at its design; the NLP is solved with the
 parameters fixed there first and then freed from that solution
 (:func:`~dualarm_opt.design.tasks.solve_point`). The best feasible result
 wins; every start's outcome is reported.
@@ -14,7 +14,7 @@ wins; every start's outcome is reported.
 The NLP's joint paths are free within the closure, so a redundant limb's
 self-motion is optimised too: its optimum is at most what the standard
 pipeline reaches at the same design. The result therefore also carries the
-design re-evaluated through that pipeline (the ``ipopt`` tracker and the
+design re-evaluated through that pipeline (the ``exact`` tracker and the
 selection's criterion) and the same NLP with the parameters fixed at the
 mechanism's own design.
 """
@@ -103,7 +103,7 @@ class DesignResult:
         (NaN when its limbs cannot follow the trajectories there).
     reevaluated
         The criterion of the optimal design through the standard pipeline
-        (``ipopt`` tracker, selection), NaN when the tracker fails there.
+        (``exact`` tracker, selection), NaN when the tracker fails there.
     objective_name, unit
         The criterion and its unit.
     status
@@ -354,19 +354,19 @@ def check_scheme_valid(problem: DesignProblem, parameters: FloatArray) -> None:
 def reevaluate(problem: DesignProblem, parameters: FloatArray) -> float:
     """The criterion of the design at ``parameters`` through the standard pipeline.
 
-    The ``ipopt`` tracker and the selection's criterion of the same name,
+    The ``exact`` tracker and the selection's criterion of the same name,
     summed over the trajectories; NaN when the tracker fails at this design.
     """
     setup = problem.setup
     payload = setup.payload if not setup.payload.is_zero else None
     try:
         results = select_schemes(problem.parametric.build(parameters), setup.trajectories,
-                                 solvers=("ipopt",), candidates=[problem.scheme],
+                                 solvers=("exact",), candidates=[problem.scheme],
                                  criteria=(setup.objective,), payload=payload,
                                  difference=setup.difference)
     except DualArmOptError:  # the tracker fails there, or the selection refuses the paths
         return math.nan
-    return float(sum(r.selections["ipopt"].criteria.values[0, 0]  # type: ignore[union-attr]
+    return float(sum(r.selections["exact"].criteria.values[0, 0]  # type: ignore[union-attr]
                      for r in results.values()))
 
 

@@ -1,7 +1,7 @@
 """The grid baseline of a design: the same NLP with the parameters fixed on a grid.
 
 Each grid point is the inner problem of a design: the parameters fixed, the
-joint paths free within the closure (started from the ``ipopt`` tracker at
+joint paths free within the closure (started from the ``exact`` tracker at
 that design). The best grid point is what a brute-force sweep of the design
 finds; :func:`~dualarm_opt.design.design` should do at least as well.
 

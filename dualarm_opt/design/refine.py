@@ -1,7 +1,7 @@
 """Second-order refinement of a design solution whose criterion is a quadratic of the paths.
 
 With the joint paths free, Q (``q_paper``) has saddle points on the closure:
-the ``ipopt`` tracker's least-displacement paths of a symmetric design are
+the ``exact`` tracker's least-displacement paths of a symmetric design are
 one (the gradient along the limbs' self-motion vanishes there, and the
 curvature along it is negative, about -1e-7 rad^2/s^4 per rad^2, where Q
 itself is about 1e-9). IPOPT's Hessian regularisation, sized in its own

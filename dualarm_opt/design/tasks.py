@@ -3,7 +3,7 @@
 A start (a multi-start's point, or a grid point with the parameters fixed) is
 initialised the way the rest of the library solves a mechanism: the numeric
 mechanism is built at the start's parameters and every trajectory is tracked
-with the ``ipopt`` tracker; those joint paths start the NLP, first with the
+with the ``exact`` tracker; those joint paths start the NLP, first with the
 parameters fixed, then (a design's start) free. A start whose
 trajectory the limbs cannot reach there is reported as unreachable, with the
 tracker's message. Every result is checked independently
@@ -77,7 +77,7 @@ def tracked_paths(problem: DesignProblem, parameters: FloatArray) -> list[FloatA
     Raises :class:`~dualarm_opt.exceptions.IKFailedError` when a limb cannot
     follow a trajectory there.
     """
-    solvers = make_limb_solvers("ipopt", problem.parametric.build(parameters))
+    solvers = make_limb_solvers("exact", problem.parametric.build(parameters))
     return [solve_trajectory(solvers, t).q_rad for t in problem.setup.trajectories]
 
 

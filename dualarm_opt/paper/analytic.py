@@ -422,8 +422,8 @@ class AnalyticSolver(IKSolver):
     ) -> RawSolution:
         out = self._ik(q_ref, position_mm, rotation)
         if out[7] == 0.0:
-            return RawSolution(q_ref.copy(), 0, _UNSOLVED)
-        return RawSolution(out[:7], 1, _SOLVED)
+            return RawSolution(q_ref.copy(), 0, _UNSOLVED, self.name)
+        return RawSolution(out[:7], 1, _SOLVED, self.name)
 
     def _tracker(self, m: int) -> ca.Function:
         """``(q_start, p (3, m), R (9, m)) -> (q (7, m), found (1, m))``, built once per ``m``."""
@@ -448,5 +448,5 @@ class AnalyticSolver(IKSolver):
         q, found = self._tracker(m)(q_start, positions_mm.T, rotations.reshape(m, 9).T)
         elapsed = time.perf_counter() - start
         qs, solved = np.asarray(q).T, np.asarray(found).ravel() != 0.0
-        return [RawSolution(q_i, 1, _SOLVED) if ok else RawSolution(q_i, 0, _UNSOLVED)
+        return [RawSolution(q_i, int(ok), _SOLVED if ok else _UNSOLVED, self.name)
                 for q_i, ok in zip(qs, solved, strict=True)], elapsed

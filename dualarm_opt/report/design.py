@@ -106,7 +106,7 @@ def design_text(result: DesignResult, grid: GridResult | None = None) -> list[st
     Every design criterion is minimised, so each comparison says whether the
     optimum is lower (better) and by what factor: against the same NLP at the
     mechanism's own design (both with the NLP's optimised paths) and against
-    the grid's best. The value through the ipopt tracker stands apart: its
+    the grid's best. The value through the exact tracker stands apart: its
     paths are not optimised, so it compares with neither.
     """
     shown = ", ".join(f"{n} = {v:.3f}" for n, v in result.parameters.items())
@@ -119,7 +119,7 @@ def design_text(result: DesignResult, grid: GridResult | None = None) -> list[st
              f"{result.time_s:.1f} s)",
              f"{result.objective_name} [{result.unit}], lower is better; with the NLP's "
              f"optimised paths: {result.objective:.6g} at the optimum{own}",
-             f"the optimum through the ipopt tracker's paths (not optimised): "
+             f"the optimum through the exact tracker's paths (not optimised): "
              f"{result.reevaluated:.6g}",
              f"closure {result.check.closure_mm:.1e} mm, margin {result.check.min_margin:.3g}"]
     if grid is not None:

@@ -28,6 +28,7 @@ def ik_summary(result: TrajectoryIKResult) -> dict[str, Any]:
         "pose_reached": int(result.success.sum()),
         "position_reached": int(result.position_reached.sum()),
         "orientation_enforced": result.pins_orientation,
+        "arm_points_by_method": result.method_counts(),
         "position_error_mm": _stats(result.position_error_mm),
         "orientation_error_rad": _stats(result.orientation_error_rad),
         "closure_gap_mm": _stats(result.closure_gap_mm),
@@ -56,7 +57,9 @@ def ik_text(summary: Mapping[str, Any]) -> list[str]:
             ("closure angle", "closure_angle_rad", "rad"),
             ("platform vs plan", "platform_error_mm", "mm"),
             ("platform angle", "platform_angle_rad", "rad")]
-    lines = [head]
+    lines = [head, f"{'methods':<18}" + ", ".join(
+        f"{count} arm-points by {method}" for method, count in
+        summary["arm_points_by_method"].items())]
     for label, key, unit in rows:
         lines.append(f"{label:<18}max {summary[key]['max']:.3e} {unit:<4} "
                      f"median {summary[key]['median']:.3e} {unit}")
@@ -73,7 +76,7 @@ def ik_rows(mechanism: Mechanism, result: TrajectoryIKResult,
     Columns ``point``, ``t_s`` (the arrival time [s], only for a trajectory
     with explicit times: a file's ``t_s``, or ``--duration-s``),
     ``LIMB.JOINT_rad`` (``_mm`` for a prismatic joint), and with ``errors``
-    those of :meth:`~dualarm_opt.solvers.trajectory_ik.TrajectoryIKResult.error_rows` by limb
+    those of :meth:`~dualarm_opt.solvers.trajectory_result.TrajectoryIKResult.error_rows` by limb
     name.
     """
     columns = [f"{limb.name}.{joint.name}_{'mm' if joint.kind == 'prismatic' else 'rad'}"

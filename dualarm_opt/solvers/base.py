@@ -46,6 +46,8 @@ class IKResult:
     status
         Solver status text; it says so when the objective does not pin the
         orientation and the orientation was not reached.
+    method
+        The method that produced ``q_rad`` (:attr:`RawSolution.method`).
     solve_time_s
         Wall-clock time of the solve [s]; when several limbs are solved in one
         call (:meth:`IKSolver.solve_many`), this limb's equal share of it.
@@ -57,6 +59,7 @@ class IKResult:
     success: bool
     iterations: int
     status: str
+    method: str
     solve_time_s: float
 
 
@@ -66,11 +69,16 @@ class RawSolution:
 
     There is no "converged" flag: success is decided on the true pose errors
     only, never on the back-end's own status (which goes into ``status``).
+    ``method`` names the method that produced ``q_rad``: ``"ipopt"``,
+    ``"newton"`` (:mod:`~dualarm_opt.solvers.newton`), ``"restarts"`` (the
+    restart search's find, :mod:`~dualarm_opt.solvers.restarts`), ``"pso"``,
+    ``"qp"``, or a plugin solver's own name.
     """
 
     q_rad: FloatArray
     iterations: int
     status: str
+    method: str
 
 
 class IKSolver(ABC):
@@ -281,7 +289,7 @@ class IKSolver(ABC):
             status += (f"; orientation not enforced by the {self.name} objective "
                        f"(error {rot_err:.3g} rad)")
         ok = pos_err <= self.position_tol_mm and orientation_ok
-        return IKResult(q, pos_err, rot_err, ok, raw.iterations, status, time_s)
+        return IKResult(q, pos_err, rot_err, ok, raw.iterations, status, raw.method, time_s)
 
     def pose_errors(self, q: FloatArray, positions_mm: FloatArray,
                     rotations: FloatArray) -> list[tuple[float, float]]:

@@ -1,6 +1,6 @@
 """Exact tracking: Newton's method on the optimality conditions of the ``ipopt`` problem, compiled.
 
-The problem is the one :class:`~dualarm_opt.solvers.ipopt.IpoptSolver` gives
+The problem is the one :class:`~dualarm_opt.solvers.exact.ExactSolver` gives
 IPOPT, for a warm start ``q_ref`` near the solution::
 
     minimise   |q - q_ref|^2 / 2

@@ -265,4 +265,4 @@ class PsoSolver(IKSolver):
             f"{'converged (ftol)' if stopped else 'iteration cap'} after {iterations} "
             f"iterations, best cost {best_cost:.6g}"
         )
-        return RawSolution(np.asarray(best_pos, dtype=float), iterations, status)
+        return RawSolution(np.asarray(best_pos, dtype=float), iterations, status, self.name)

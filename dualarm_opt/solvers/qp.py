@@ -116,7 +116,7 @@ class QpSolver(IKSolver):
         for step in range(self.max_iterations + 1):
             error, jacobian, pos_err, rot_err = self._pose_error(q, target)
             if pos_err <= self.position_tol_mm and rot_err <= self.orientation_tol_rad:
-                return RawSolution(q, step, f"converged in {step} steps")
+                return RawSolution(q, step, f"converged in {step} steps", self.name)
             if step == self.max_iterations:
                 break
             scale = float(np.linalg.norm(error))
@@ -131,10 +131,12 @@ class QpSolver(IKSolver):
                 self._problem.solve(solver=self.solver)
             solved = self._problem.status in ("optimal", "optimal_inaccurate")
             if self._du.value is None or not solved:
-                return RawSolution(q, step, f"QP {self._problem.status} at step {step}")
+                return RawSolution(q, step, f"QP {self._problem.status} at step {step}",
+                                   self.name)
             q = np.clip(q + units * np.asarray(self._du.value), lower, upper)
         return RawSolution(
             q, self.max_iterations,
             f"no convergence in {self.max_iterations} steps "
             f"(position error {pos_err:.3g} mm, orientation error {rot_err:.3g} rad)",
+            self.name,
         )

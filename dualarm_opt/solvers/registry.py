@@ -2,17 +2,17 @@
 
 The solvers come from the entry points of group ``dualarm_opt.solvers``
 (:mod:`dualarm_opt.plugins`), each naming a :class:`SolverPlugin`: a solver
-class and whether it is generic. ``pso``, ``ipopt`` and ``qp`` are generic:
-they work on any chain. A solver for one mechanism alone (a closed form of its
+class and whether it is generic. ``pso``, ``ipopt``, ``exact`` and ``qp`` are
+generic: they work on any chain. A solver for one mechanism alone (a closed form of its
 limbs) is not, and is offered only for the mechanisms that name it in
 ``Mechanism.solvers`` (the paper robot's ``analytic``, an entry point of
 :mod:`dualarm_opt.paper`). :func:`register_solver` adds one in this process.
 
 >>> from dualarm_opt.mechanism import get_mechanism
 >>> sorted(SOLVERS)
-['analytic', 'ipopt', 'pso', 'qp']
+['analytic', 'exact', 'ipopt', 'pso', 'qp']
 >>> solvers_for(get_mechanism("stewart"))
-('ipopt', 'pso', 'qp')
+('exact', 'ipopt', 'pso', 'qp')
 >>> try:
 ...     make_limb_solvers("analytic", get_mechanism("stewart"))
 ... except InvalidParameterError as exc:
@@ -35,6 +35,7 @@ from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.plugins import Registry, what
 from dualarm_opt.solvers.base import IKSolver
+from dualarm_opt.solvers.exact import ExactSolver
 from dualarm_opt.solvers.ipopt import IpoptSolver
 from dualarm_opt.solvers.pso import PsoSolver
 from dualarm_opt.solvers.qp import QpSolver
@@ -65,6 +66,8 @@ class SolverPlugin:
 PSO_PLUGIN = SolverPlugin(PsoSolver, generic=True)
 #: ``ipopt`` as a plugin (generic): the entry point ``ipopt`` names it.
 IPOPT_PLUGIN = SolverPlugin(IpoptSolver, generic=True)
+#: ``exact`` as a plugin (generic): the entry point ``exact`` names it.
+EXACT_PLUGIN = SolverPlugin(ExactSolver, generic=True)
 #: ``qp`` as a plugin (generic): the entry point ``qp`` names it.
 QP_PLUGIN = SolverPlugin(QpSolver, generic=True)
 

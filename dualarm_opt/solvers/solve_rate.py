@@ -131,7 +131,7 @@ def measure_solve_rate(
         The mechanism.
     make
         Builds the solver for the limb's model (for example
-        ``lambda model: make_solver("ipopt", model, budget_ms=50)``).
+        ``lambda model: make_solver("exact", model, budget_ms=50)``).
     limb
         The limb's name (default the first limb).
     n

@@ -9,7 +9,7 @@ example)::
                                #   { builder = "line", start_mm = [...], end_mm = [...] }
     duration_s = 60.0          # optional: retime every trajectory over 60 s, quintic time law
                                #   (default: a file's t_s times, else 100 mm/s)
-    solvers = ["ipopt"]        # registered solver names
+    solvers = ["exact"]        # registered solver names
     seeds = [0]                # seeds (a deterministic solver runs once, with the first)
     criteria = ["q_paper"]     # criteria, in lexicographic order (docs: Selection on physics)
     payload_kg = 50.0          # optional: the payload's mass [kg] (needed by load criteria)

@@ -193,8 +193,8 @@ def _report_ik(selections: Mapping[str, SelectionResult]) -> list[str]:
         "their platform orientations): a rigid object needs both to be 0.", "",
         "| trajectory | solver | max position error [mm] | max orientation error [rad] "
         "| max platform error vs planned [mm] | max closure gap [mm] | max closure angle [rad] "
-        "| pose reached (arm-points) | total solve time [s] |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| pose reached (arm-points) | arm-points by method | total solve time [s] |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for traj, result in selections.items():
         for name, selection in result.selections.items():
@@ -203,7 +203,8 @@ def _report_ik(selections: Mapping[str, SelectionResult]) -> list[str]:
                 f"| {traj} | {name} | {ik.position_error_mm.max():.3e} | "
                 f"{ik.orientation_error_rad.max():.3e} | {ik.platform_error_mm.max():.3e} | "
                 f"{ik.closure_gap_mm.max():.3e} | {ik.closure_angle_rad.max():.3e} | "
-                f"{int(ik.success.sum())} of {ik.success.size} | {ik.solve_time_s.sum():.3f} |")
+                f"{int(ik.success.sum())} of {ik.success.size} | {ik.methods_text()} | "
+                f"{ik.solve_time_s.sum():.3f} |")
     lines.append("")
     if any(not s.ik.pins_orientation for r in selections.values() for s in r.selections.values()):
         lines += ["The paper's PSO objective (eq. 12) constrains only three entries of R and "
