@@ -39,14 +39,7 @@ from dualarm_opt.configurations import (
 )
 from dualarm_opt.exceptions import DesignInfeasibleError, DualArmOptError, IKFailedError
 from dualarm_opt.home import at_found_home, find_home, home_platform_pose
-from dualarm_opt.interrupts import (
-    EXIT_CODES,
-    PROG,
-    Terminated,
-    check,
-    handling_signals,
-    say,
-)
+from dualarm_opt.interrupts import EXIT_CODES, PROG, Terminated, check, handling_signals, say
 from dualarm_opt.mechanism import Mechanism, get_mechanism
 from dualarm_opt.mechanism.builtins import BUILTIN_MECHANISMS, PublishedCounts
 from dualarm_opt.mechanism.parameters import build_mechanism
@@ -59,7 +52,7 @@ from dualarm_opt.outputs import (
 )
 from dualarm_opt.physics.dynamics import ChainDynamics, check_regular, path_rates
 from dualarm_opt.physics.motion import DIFFERENCES
-from dualarm_opt.physics.statics import closed_platform_pose, scheme_statics
+from dualarm_opt.physics.statics import scheme_statics
 from dualarm_opt.report.dynamics import (
     MAX_REPORTED_SCHEMES,
     dynamics_json,
@@ -296,7 +289,7 @@ def _cmd_statics(args: argparse.Namespace) -> int:
     if payload is None:
         raise CliError("statics needs --payload-kg")
     q, where = statics_configuration(mechanism, args.configuration)
-    centre, rotation = closed_platform_pose(mechanism, q)
+    centre, rotation = mechanism.closure.closed_pose(q)
     schemes = default_candidates(mechanism)
     statics = scheme_statics(mechanism, schemes, q[None], centre[None], rotation[None], payload)
     print(json.dumps(statics_report_json(mechanism, where, q, centre, payload, statics), indent=2)

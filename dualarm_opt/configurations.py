@@ -17,7 +17,6 @@ from dualarm_opt.exceptions import (
     UnknownNameError,
 )
 from dualarm_opt.mechanism import Mechanism
-from dualarm_opt.physics.statics import closed_platform_pose
 from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
 from dualarm_opt.timing import retimed
 from dualarm_opt.trajectory import MIN_POINTS, Trajectory, get_trajectory
@@ -53,7 +52,7 @@ def closing(mechanism: Mechanism, q: FloatArray, what: str) -> FloatArray:
                                 f"its limits [{mechanism.lower_limits_rad[k]:.6g}, "
                                 f"{mechanism.upper_limits_rad[k]:.6g}] (rad, or mm if prismatic)")
     try:
-        closed_platform_pose(mechanism, q)
+        mechanism.closure.closed_pose(q)
     except DualArmOptError as exc:
         raise InvalidInputError(f"{what}: {exc}; {CLOSE_HINT}") from None
     return q
@@ -117,7 +116,7 @@ def statics_configuration(mechanism: Mechanism, spec: str | None) -> tuple[Float
     if mechanism.default_trajectory is None:
         return closing(mechanism, home, "the home configuration"), "home"
     try:
-        closed_platform_pose(mechanism, home)
+        mechanism.closure.closed_pose(home)
         return home, "home"
     except DualArmOptError:
         trajectory = mechanism_trajectory(mechanism, None)

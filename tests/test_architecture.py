@@ -66,10 +66,10 @@ MAX_MODULE_LINES = 450
 #: issue splits it; a new module over the limit, or one of these growing, fails.
 OVERSIZED = {
     "dualarm_opt/arguments.py": 558,
-    "dualarm_opt/cli.py": 520,
-    "dualarm_opt/design/problem.py": 555,
+    "dualarm_opt/cli.py": 515,
+    "dualarm_opt/design/problem.py": 532,
     "dualarm_opt/paper/analytic.py": 452,
-    "dualarm_opt/physics/dynamics.py": 555,
+    "dualarm_opt/physics/dynamics.py": 554,
     "dualarm_opt/selection/criteria.py": 495,
     "dualarm_opt/trajectory.py": 713,
 }

@@ -379,7 +379,7 @@ def test_with_masses_the_forces_solve_the_constrained_equations_of_motion() -> N
     that overdetermined system in numpy is independent of the passive-rate map
     the library uses.
     """
-    from dualarm_opt.schemes import loop_closure
+    from dualarm_opt.mechanism.closure import loop_closure
 
     paper = get_mechanism("paper")  # revolute joints only: native and SI rates agree
     trajectory = arc(z_mm=0.0, n_points=21, speed_mm_s=400.0, name="fast")

@@ -21,6 +21,7 @@ from dualarm_opt import Payload, get_mechanism, make_limb_solvers, select_scheme
 from dualarm_opt.arguments import NEGATIVE_NUMBERS, build_parser
 from dualarm_opt.cli import main
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, MechanismFileError
+from dualarm_opt.mechanism.closure import loop_closure
 from dualarm_opt.mechanism.inertia import MAX_INERTIA_KG_M2, MAX_MASS_KG, LinkInertia
 from dualarm_opt.physics.dynamics import (
     NEAR_SINGULARITY_MARGIN,
@@ -32,7 +33,7 @@ from dualarm_opt.physics.dynamics import (
 )
 from dualarm_opt.physics.statics import MAX_PAYLOAD_KG, scheme_statics
 from dualarm_opt.report.dynamics import dynamics_json, dynamics_text, singularity_warning
-from dualarm_opt.schemes import DEFAULT_RTOL, loop_closure, scheme_for, scheme_joint_sets
+from dualarm_opt.schemes import DEFAULT_RTOL, scheme_for, scheme_joint_sets
 from dualarm_opt.selection import default_candidates, evaluate_criteria
 from dualarm_opt.trajectory import arc, panda_arc
 

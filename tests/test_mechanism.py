@@ -682,7 +682,7 @@ def test_stewart_rank_decisions_agree_with_a_scale_free_test(stewart_home) -> No
     """
     from itertools import product
 
-    from dualarm_opt.schemes import loop_closure
+    from dualarm_opt.mechanism.closure import loop_closure
 
     stewart, result = stewart_home
     twists = stewart.twists(stewart.home_configuration)

@@ -44,7 +44,7 @@ REGISTRIES = (BUILTIN_MECHANISMS, NAMED_TRAJECTORIES, SOLVER_PLUGINS)
 BUILT_INS = {
     "dualarm_opt.mechanisms": {"dual-panda", "paper", "stewart"},
     "dualarm_opt.trajectories": {"panda-arc", "stewart-lift", "z0", "z1000"},
-    "dualarm_opt.solvers": {"analytic", "ipopt", "pso", "qp"},
+    "dualarm_opt.solvers": {"analytic", "exact", "ipopt", "pso", "qp"},
 }
 
 #: A third-party plugin package: a mechanism, its trajectory and a generic solver.
@@ -133,7 +133,7 @@ def test_the_built_ins_are_entry_points_of_dualarm_opt() -> None:
         assert get_trajectory(name).name == name
     for name in BUILT_INS["dualarm_opt.solvers"]:
         assert SOLVERS[name] is entry_points(group="dualarm_opt.solvers")[name].load().solver
-    assert generic_solvers() == ("ipopt", "pso", "qp")
+    assert generic_solvers() == ("exact", "ipopt", "pso", "qp")
     assert "analytic" in solvers_for(get_mechanism("paper"))
     assert "analytic" not in solvers_for(get_mechanism("stewart"))
 
@@ -172,7 +172,7 @@ def test_a_plugin_package_is_offered_by_name(installed, capsys: pytest.CaptureFi
     assert mechanism_parameters("tiny") == {"height_mm": 400.0}
     assert build_mechanism("tiny", {"height_mm": 450.0}).name == "tiny"
     assert get_trajectory("tiny-lift").n_points == 5
-    assert generic_solvers() == ("ipopt", "pso", "qp", "tiny-ipopt")
+    assert generic_solvers() == ("exact", "ipopt", "pso", "qp", "tiny-ipopt")
     assert solvers_for(tiny)[-1] == "tiny-ipopt"
     assert not is_stochastic("tiny-ipopt")
     assert make_limb_solvers("tiny-ipopt", tiny).solvers[0].name == "tiny-ipopt"

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from dualarm_opt.mechanism import stewart_mechanism
+from dualarm_opt.mechanism.closure import loop_closure
 from dualarm_opt.schemes import (
     check_schemes_along,
     conditioning,
     enumerate_schemes,
-    loop_closure,
     mechanism_chain,
     reference_twists,
     scale_twists,

@@ -7,6 +7,7 @@ import pytest
 
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.mechanism import get_mechanism
+from dualarm_opt.mechanism.closure import loop_closure
 from dualarm_opt.physics.statics import (
     GRAVITY_M_S2,
     MM_PER_M,
@@ -14,7 +15,7 @@ from dualarm_opt.physics.statics import (
     actuator_rates,
     scheme_statics,
 )
-from dualarm_opt.schemes import enumerate_schemes, loop_closure
+from dualarm_opt.schemes import enumerate_schemes
 
 PAYLOAD = Payload(mass_kg=50.0, com_mm=(30.0, -20.0, 10.0), wrench=(5.0, -3.0, 2.0, 1.0, 0.5, -2.0))
 

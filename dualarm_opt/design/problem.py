@@ -42,7 +42,7 @@ from dualarm_opt.design.objectives import DESIGN_OBJECTIVES, PathTerms
 from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
 from dualarm_opt.design.refine import Refiner
 from dualarm_opt.exceptions import InvalidInputError
-from dualarm_opt.kinematics import pose_residual, twist_scaling
+from dualarm_opt.kinematics import twist_scaling
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.statics import Payload, scheme_statics
 from dualarm_opt.rotations import rotation_angles
@@ -246,17 +246,16 @@ class DesignProblem:
     def _limb_functions(self, p: ca.SX, placements: list[Any]) -> None:
         """Per limb its closure residual, and the loads and margin functions of one point."""
         m = self.reference
-        length = m.characteristic_length_mm
         c, r_rows, q = ca.SX.sym("c", 3), ca.SX.sym("r", 9), ca.SX.sym("q", m.n_joints)
         rotation = ca.reshape(r_rows, 3, 3).T
         self._closure = []
         twists = []
-        for limb, cols, (placement, grasp_mm) in zip(m.limbs, m.limb_slices, placements,
-                                                     strict=True):
+        for index, (limb, cols, (placement, grasp_mm)) in enumerate(
+                zip(m.limbs, m.limb_slices, placements, strict=True)):
             qi = ca.SX.sym("qi", limb.n_independent)
             tip_p, tip_r = limb.tip_pose(qi, placement=placement)
-            residual = pose_residual(tip_p, tip_r, c + rotation @ grasp_mm,
-                                     rotation @ ca.DM(limb.grasp[:3, :3]), length)
+            residual = m.closure.grasp_residual(index, tip_p, tip_r, c, rotation,
+                                                grasp_mm=grasp_mm)
             self._closure.append(ca.Function(f"closure_{limb.name}", [qi, p, c, r_rows],
                                              [residual]))
             linear, angular = limb.jacobian(q[cols], placement=placement)
@@ -264,7 +263,7 @@ class DesignProblem:
             for j in range(limb.n_independent):
                 omega = angular[:, j]
                 twists.append(ca.vertcat(omega, linear[:, j] + ca.cross(omega, offset)))
-        self._point = _PointSymbols(q, p, c, r_rows, twists, _loop_closure(twists, m),
+        self._point = _PointSymbols(q, p, c, r_rows, twists, m.closure.matrix(twists),
                                     placements)
 
     @functools.cached_property
@@ -514,21 +513,6 @@ def _tips(mechanism: Mechanism, q: FloatArray) -> tuple[FloatArray, FloatArray]:
     positions = np.stack([np.asarray(p).T for p in out[::2]], axis=1)
     rotations = np.stack([np.asarray(r).T.reshape(-1, 3, 3) for r in out[1::2]], axis=1)
     return positions, rotations
-
-
-def _loop_closure(twists: list[ca.SX], mechanism: Mechanism) -> ca.SX:
-    """The loop-closure matrix K (6 (k - 1), n_joints) of symbolic twists.
-
-    Block row i is ``J_1 ... -J_{i+1}``, as :func:`~dualarm_opt.schemes.screws.loop_closure`.
-    """
-    slices = mechanism.limb_slices
-    blocks = [ca.horzcat(*twists[s]) for s in slices]
-    rows = []
-    for i in range(1, len(slices)):
-        row = [blocks[0]] + [(-blocks[j] if j == i else ca.SX.zeros(6, blocks[j].shape[1]))
-                             for j in range(1, len(slices))]
-        rows.append(ca.horzcat(*row))
-    return ca.vertcat(*rows)
 
 
 _IPOPT_OPTIONS: dict[str, Any] = {

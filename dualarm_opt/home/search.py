@@ -60,8 +60,8 @@ from dualarm_opt.home.result import (
 )
 from dualarm_opt.kinematics import TARGET_SIZE, BatchEvaluator, PoseProblem
 from dualarm_opt.mechanism import Mechanism, check_mechanism
+from dualarm_opt.mechanism.closure import CLOSURE_TOL_MM, CLOSURE_TOL_RAD
 from dualarm_opt.mechanism.limb_model import LimbModel
-from dualarm_opt.physics.statics import CLOSURE_TOL_MM, CLOSURE_TOL_RAD, closed_platform_pose
 from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.solvers.restarts import sampling_bounds, step_function
 
@@ -180,11 +180,11 @@ def check_platform_agrees(mechanism: Mechanism) -> None:
     ------
     ~dualarm_opt.exceptions.InvalidInputError
         When the limbs' homes hold the platform farther than
-        :data:`~dualarm_opt.physics.statics.CLOSURE_TOL_MM` or
-        :data:`~dualarm_opt.physics.statics.CLOSURE_TOL_RAD` from the
+        :data:`~dualarm_opt.mechanism.closure.CLOSURE_TOL_MM` or
+        :data:`~dualarm_opt.mechanism.closure.CLOSURE_TOL_RAD` from the
         ``[platform]`` pose, with both distances.
     """
-    centre, rotation = closed_platform_pose(mechanism, mechanism.home_configuration)
+    centre, rotation = mechanism.closure.closed_pose(mechanism.home_configuration)
     declared = np.asarray(mechanism.platform_home)
     gap = float(np.linalg.norm(centre - declared[:3, 3]))
     angle = float(rotation_angles(rotation[None], declared[None, :3, :3])[0])
@@ -221,7 +221,7 @@ def home_platform_pose(mechanism: Mechanism) -> tuple[FloatArray, FloatArray]:
             "home = [...] to every limb, or a [platform] table with home_xyz (m) and "
             "home_rpy (rad)")
     try:
-        return closed_platform_pose(mechanism, mechanism.home_configuration)
+        return mechanism.closure.closed_pose(mechanism.home_configuration)
     except DualArmOptError as exc:
         raise HomeNotFoundError(f"mechanism {mechanism.name!r}: its limbs' homes give no "
                                 f"platform pose ({exc}); give one in a [platform] table "

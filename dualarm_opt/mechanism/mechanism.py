@@ -24,6 +24,7 @@ from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.exceptions import InputFileError, InvalidParameterError, UnknownNameError
 from dualarm_opt.files import number_array, read_json
 from dualarm_opt.kinematics import MappedFunctions, angular_jacobian, rows
+from dualarm_opt.mechanism.closure import Closure
 from dualarm_opt.mechanism.limb import Limb
 
 #: Most limbs a mechanism may have. The loop-closure matrix has 6 (k - 1) rows for k limbs
@@ -171,6 +172,11 @@ class Mechanism:
     def joint_scores(self) -> tuple[int, ...]:
         """Base-proximity score of every independent joint."""
         return tuple(s for limb in self.limbs for s in (limb.scores or ()))
+
+    @cached_property
+    def closure(self) -> Closure:
+        """The loop-closure constraints of its limbs (:class:`~.closure.Closure`)."""
+        return Closure(self)
 
     @cached_property
     def characteristic_length_mm(self) -> float:

@@ -71,7 +71,6 @@ from dualarm_opt.schemes import (
     InputScheme,
     check_schemes_along,
     conditioning,
-    loop_closure,
     scale_twists,
     scheme_for,
     scheme_joint_sets,
@@ -485,7 +484,7 @@ class ChainDynamics:
         actuated, passive = scheme_joint_sets(mechanism, chosen)
         centres, rotations = mechanism.platform_poses(qs)
         twists = shift_twists(mechanism.twists_many(qs), centres[:, 0])  # about the centres
-        scaled = scale_twists(loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices]),
+        scaled = scale_twists(mechanism.closure.matrix(twists),
                               mechanism.characteristic_length_mm, mechanism.prismatic)
         basis = _oriented_null_basis(scaled) * self._si_per_scaled[None, :, None]
         base, per_motor = self._projected_forces(basis, qs, qd, qdd, payload, twists, centres,

@@ -34,25 +34,16 @@ from dualarm_opt.kinematics import twist_scaling
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.mechanism.inertia import MAX_MASS_KG, LinkInertia
 from dualarm_opt.physics.motion import joint_motion
-from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.schemes import (
     DEFAULT_RTOL,
     InputScheme,
     conditioning,
-    loop_closure,
     scale_twists,
     scheme_joint_sets,
     shift_twists,
 )
 from dualarm_opt.trajectory import Trajectory
 from dualarm_opt.units import GRAVITY_M_S2, MM_PER_M
-
-#: Largest gap [mm] and angle [rad] between the platform poses the limbs imply
-#: at a configuration that counts as closing the loop.
-CLOSURE_TOL_MM = 1e-3
-#: The same in angle [rad].
-CLOSURE_TOL_RAD = 1e-6
-
 
 #: Bounds of a payload: 1,000 t, its centre of mass within 1 km of the platform
 #: centre, an extra wrench within 1e10 N and N m. Beyond them the loads overflow
@@ -263,7 +254,7 @@ def platform_jacobians(mechanism: Mechanism, qs: FloatArray, centres: FloatArray
     with the passive block replaced).
     """
     twists = shift_twists(mechanism.twists_many(qs), centres)  # (n, 6, N) about the centres
-    k = loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices])
+    k = mechanism.closure.matrix(twists)
     length = mechanism.characteristic_length_mm
     margin = conditioning(scale_twists(k, length, mechanism.prismatic), passive)  # (n, m)
     singular = margin <= rtol
@@ -330,28 +321,6 @@ def singular_value_extremes(matrices: FloatArray) -> tuple[FloatArray, FloatArra
         exact = np.linalg.svd(matrices[unsure], compute_uv=False)
         smallest[unsure], largest[unsure] = exact[..., -1], exact[..., 0]
     return smallest, largest
-
-
-def closed_platform_pose(mechanism: Mechanism, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
-    """The platform pose (centre [mm], rotation) at a configuration that closes the loop.
-
-    Every limb must imply the same platform pose to within
-    :data:`CLOSURE_TOL_MM` and :data:`CLOSURE_TOL_RAD`; otherwise the loads
-    would be those of a mechanism that does not exist, and
-    :class:`~dualarm_opt.exceptions.InvalidInputError` names the limb that
-    misses and by how much.
-    """
-    qs = mechanism.check_configuration(q)[None]
-    centres, rotations = mechanism.platform_poses(qs)
-    for k in range(1, len(mechanism.limbs)):
-        gap = float(np.linalg.norm(centres[0, k] - centres[0, 0]))
-        angle = float(rotation_angles(rotations[:, 0], rotations[:, k])[0])
-        if gap > CLOSURE_TOL_MM or angle > CLOSURE_TOL_RAD:
-            raise InvalidInputError(
-                f"the configuration does not close the loop: limb {mechanism.limbs[k].name!r} "
-                f"puts the platform {gap:.4g} mm and {angle:.3g} rad from where limb "
-                f"{mechanism.limbs[0].name!r} does")
-    return centres[0, 0], rotations[0, 0]
 
 
 def path_statics(

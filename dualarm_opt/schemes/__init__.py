@@ -44,7 +44,6 @@ from dualarm_opt.schemes.screening import (
 from dualarm_opt.schemes.screws import (
     DEFAULT_RTOL,
     ClosedChain,
-    loop_closure,
     mechanism_chain,
     mobility,
     passive_count,
@@ -77,7 +76,6 @@ __all__ = [
     "enumerate_schemes",
     "joint_label",
     "limb_and_joint",
-    "loop_closure",
     "mechanism_chain",
     "mobility",
     "on_threads",

@@ -37,7 +37,7 @@ from dualarm_opt.schemes.screening import (
     on_threads,
     secular_factors_if_cheaper,
 )
-from dualarm_opt.schemes.screws import DEFAULT_RTOL, loop_closure, reference_twists, scale_twists
+from dualarm_opt.schemes.screws import DEFAULT_RTOL, reference_twists, scale_twists
 from dualarm_opt.schemes.secular import (
     IndexArray,
     SecularFactors,
@@ -89,7 +89,7 @@ def check_schemes_along(
     if not scheme_list:
         return []
     twists = reference_twists(mechanism, qs)
-    k = loop_closure([twists[:, :, cols] for cols in mechanism.limb_slices])
+    k = mechanism.closure.matrix(twists)
     scaled = scale_twists(k, mechanism.characteristic_length_mm, mechanism.prismatic)
     actuated, passive = scheme_joint_sets(mechanism, scheme_list)
     worst = _worst_along(scaled, actuated, passive)

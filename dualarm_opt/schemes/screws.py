@@ -2,19 +2,19 @@
 
 A closed chain is given as limbs of joint twists that all move one platform
 with 6 DoF (:class:`.ClosedChain`, :func:`mechanism_chain`). Its loop-closure
-matrix K (:func:`loop_closure`) has 6 (k - 1) rows for k limbs, the number
-of passive joints a scheme leaves (:func:`passive_count`). The twists are
-made dimensionless with a characteristic length L (:func:`scale_twists`): a
-revolute joint's column ``(omega; v)`` [rad/rad; mm/rad] becomes
-``(omega; v / L)``, a prismatic joint's, whose variable is then counted in
-units of L, ``(L omega; v)``, for a pure translation ``(0; d)`` with d its
-unit direction. The singular values then compare rotations and translations
-on one scale, and do not depend on the unit of length.
+matrix K (:func:`~dualarm_opt.mechanism.closure.loop_closure`) has 6 (k - 1)
+rows for k limbs, the number of passive joints a scheme leaves
+(:func:`passive_count`). The twists are made dimensionless with a
+characteristic length L (:func:`scale_twists`): a revolute joint's column
+``(omega; v)`` [rad/rad; mm/rad] becomes ``(omega; v / L)``, a prismatic
+joint's, whose variable is then counted in units of L, ``(L omega; v)``, for
+a pure translation ``(0; d)`` with d its unit direction. The singular values
+then compare rotations and translations on one scale, and do not depend on
+the unit of length.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -26,6 +26,7 @@ from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.kinematics import twist_scaling
 from dualarm_opt.mechanism import Mechanism, check_mechanism
+from dualarm_opt.mechanism.closure import loop_closure
 
 #: Default relative tolerance of the rank test (smallest / largest singular value).
 DEFAULT_RTOL = 1e-8
@@ -131,32 +132,6 @@ def reference_twists(mechanism: Mechanism, configurations: ArrayLike) -> FloatAr
     return shift_twists(mechanism.twists_many(qs), points)
 
 
-def loop_closure(limbs: Sequence[ArrayLike]) -> FloatArray:
-    """Loop-closure matrix of limbs that move one platform.
-
-    Parameters
-    ----------
-    limbs
-        Joint twists of each limb, shape (..., 6, n_i); leading axes (for
-        example one per configuration) broadcast.
-
-    Returns
-    -------
-    K of shape (..., 6 (k - 1), sum n_i): block row i states
-    ``J_1 qdot_1 = J_{i+1} qdot_{i+1}``, so for two limbs ``K = [J1, -J2]``.
-    """
-    arrays = [np.asarray(limb, dtype=float) for limb in limbs]
-    k = len(arrays)
-    batch = np.broadcast_shapes(*(a.shape[:-2] for a in arrays))
-    starts = np.cumsum((0, *(a.shape[-1] for a in arrays)))
-    matrix = np.zeros((*batch, 6 * (k - 1), int(starts[-1])))
-    for i in range(1, k):
-        rows = slice(6 * (i - 1), 6 * i)
-        matrix[..., rows, : starts[1]] = arrays[0]
-        matrix[..., rows, starts[i] : starts[i + 1]] = -arrays[i]
-    return matrix
-
-
 def passive_count(chain: Mechanism | ClosedChain) -> int:
     """Passive joints of a valid scheme: 6 (k - 1) for k limbs on one 6-DoF platform.
 
@@ -215,8 +190,8 @@ class ClosedChain:
 
     @cached_property
     def loop_closure_matrix(self) -> FloatArray:
-        """Loop-closure matrix K with K qdot = 0 (see :func:`loop_closure`)."""
-        return loop_closure(self.limbs)
+        """Loop-closure matrix K with K qdot = 0 (:func:`~.closure.loop_closure`)."""
+        return np.asarray(loop_closure(self.limbs))
 
     @property
     def n_passive(self) -> int:

@@ -7,7 +7,6 @@ from collections.abc import Sequence
 
 from dualarm_opt.exceptions import InvalidInputError
 from dualarm_opt.mechanism import Mechanism
-from dualarm_opt.physics.statics import closed_platform_pose
 from dualarm_opt.schemes import InputScheme, enumerate_schemes, passive_count
 
 
@@ -57,7 +56,7 @@ def check_reference_closes(mechanism: Mechanism) -> None:
     if mechanism.reference_configuration != "home":
         return
     try:
-        closed_platform_pose(mechanism, mechanism.home_configuration)
+        mechanism.closure.closed_pose(mechanism.home_configuration)
     except InvalidInputError as exc:
         raise InvalidInputError(
             f"mechanism {mechanism.name!r}: its home configuration does not close the chain "

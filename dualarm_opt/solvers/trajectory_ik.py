@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_int
 from dualarm_opt.exceptions import IKFailedError, InvalidParameterError
+from dualarm_opt.mechanism.closure import closure_gaps
 from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.rotations import rotation_angles
 from dualarm_opt.solvers.base import IKResult, IKSolver, RawSolution
@@ -336,7 +337,5 @@ def closure_errors(
     platform_error = np.linalg.norm(centres - planned_c[:, None], axis=2)
     platform_angle = np.stack(
         [rotation_angles(rotations[:, a], planned_r) for a in range(k)], axis=1)
-    gap = np.linalg.norm(centres[:, 1:] - centres[:, :1], axis=2).max(axis=1)
-    angle = np.stack([rotation_angles(rotations[:, 0], rotations[:, a]) for a in range(1, k)],
-                     axis=1).max(axis=1)
-    return platform_error, platform_angle, gap, angle
+    gaps = closure_gaps(centres, rotations)
+    return platform_error, platform_angle, gaps.gap_mm.max(axis=1), gaps.angle_rad.max(axis=1)
