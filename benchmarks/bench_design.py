@@ -5,7 +5,7 @@ The paper robot, scheme 1 2 3 4 9 11 13 14, trajectory z0, objective
 issue's case; ``--four`` frees ``l1_mm`` and ``m_mm`` too, with a 7^4 grid).
 The NLP (:func:`~dualarm_opt.design.design`, 8 starts) and the grid (the
 same NLP with the parameters fixed at every grid point, started from the
-``ipopt`` tracker there) run on the same local Dask cluster of ``--workers``
+``exact`` tracker there) run on the same local Dask cluster of ``--workers``
 processes. Printed: each one's best objective and wall-clock time, the
 objective ratio (NLP / grid best; target <= 1 + 1e-6) and the time ratio
 (NLP / grid; target <= 0.1).
@@ -59,7 +59,7 @@ def main() -> None:
     print(f"grid: {grid.objective[best]:.6e} rad^2/s^4 at {grid_shown} in {grid.time_s:.1f} s "
           f"({feasible} of {len(grid.status)} points feasible)")
     print(f"own design (l2 = 200, l3 = 250 mm): {result.objective_default:.6e} with the NLP's "
-          f"paths, re-evaluated optimum {result.reevaluated:.6e} (ipopt tracker)")
+          f"paths, re-evaluated optimum {result.reevaluated:.6e} (exact tracker)")
     objective_ratio = result.objective / grid.objective[best]
     time_ratio = result.time_s / grid.time_s
     label = "4 lengths" if args.four else "l2, l3"

@@ -69,7 +69,7 @@ def bench_study(repeat: int) -> None:
     """Every dynamic criterion of the paper's 26 candidates along z0, after IK."""
     paper = get_mechanism("paper")
     path = paper_trajectory("z0")
-    ik = solve_trajectory(make_limb_solvers("ipopt", paper), path)
+    ik = solve_trajectory(make_limb_solvers("exact", paper), path)
     candidates = enumerate_schemes(
         paper, paper.configuration(paper.reference_configuration)).candidates
     q_values = scheme_indices(joint_motion(ik.q_rad, path).acceleration_variance, candidates)

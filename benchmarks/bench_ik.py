@@ -4,10 +4,12 @@ For each solver: build time, per-point median solve time (one arm, one point)
 and the total of the paper study, 2 trajectories x 91 points x 2 arms = 364
 solves (the median of 5 runs, one run for pso), with the accuracy reached and
 the closure gap between the two arms' platforms. Targets (2-core machine),
-per arm-point through ``solve_trajectory`` with every check: ipopt <= 0.25 ms,
-analytic <= 0.05 ms. Then the exact tracker on the dual Panda's panda-arc:
-``ipopt`` (Newton's iteration, IPOPT where it fails) against ``ipopt`` with
-``newton=False`` (IPOPT alone), interleaved; target <= 0.1 ms per arm-point.
+per arm-point through ``solve_trajectory`` with every check: exact <= 0.25 ms,
+analytic <= 0.05 ms (``ipopt``, IPOPT at every point, is the cross-check, with no
+target). Then the exact tracker on the dual Panda's panda-arc: ``exact``
+(Newton's iteration, IPOPT where it fails) against ``exact`` with
+``newton=False`` (IPOPT alone) and ``ipopt`` (IPOPT on every point from Newton's),
+interleaved; target <= 0.1 ms per arm-point.
 
 Usage: ``python benchmarks/bench_ik.py [solver ...]``
 """
@@ -28,7 +30,7 @@ from dualarm_opt.trajectory import from_poses, get_trajectory
 
 VARIANTS = {"pso-full-pose": ("pso", {"objective": "full-pose"})}
 #: Targets per arm-point through solve_trajectory [ms].
-TARGETS_MS = {"ipopt": 0.25, "analytic": 0.05}
+TARGETS_MS = {"exact": 0.25, "analytic": 0.05}
 
 
 def bench(name: str, robot: Mechanism) -> None:
@@ -71,7 +73,7 @@ def bench(name: str, robot: Mechanism) -> None:
 
 def bench_single_arm(robot: Mechanism) -> None:
     """Median time of one single-arm ``solve`` call along z0, each warm-started."""
-    solver = make_limb_solvers("ipopt", robot).solvers[0]
+    solver = make_limb_solvers("exact", robot).solvers[0]
     traj = paper_trajectory("z0")
     targets_p, targets_r = robot.limb_targets(traj.centres_mm, traj.rotations)
     q = robot.limbs[0].home_rad
@@ -80,15 +82,16 @@ def bench_single_arm(robot: Mechanism) -> None:
         result = solver.solve(p, r, q)
         times.append(result.solve_time_s)
         q = result.q_rad
-    print(f"ipopt single-arm solve(): median {np.median(times) * 1e3:.3f} ms "
+    print(f"exact single-arm solve(): median {np.median(times) * 1e3:.3f} ms "
           f"(the trajectory call solves both arms in one NLP per point)")
 
 
 def bench_exact_tracker(repeat: int = 5) -> None:
     """The dual Panda along panda-arc: the Newton tracker against IPOPT alone, interleaved."""
     panda, path = get_mechanism("dual-panda"), get_trajectory("panda-arc")
-    solvers = {"newton": make_limb_solvers("ipopt", panda),
-               "IPOPT alone": make_limb_solvers("ipopt", panda, newton=False)}
+    solvers = {"newton": make_limb_solvers("exact", panda),
+               "IPOPT alone": make_limb_solvers("exact", panda, newton=False),
+               "ipopt": make_limb_solvers("ipopt", panda)}
     times: dict[str, list[float]] = {name: [] for name in solvers}
     paths = {}
     for _ in range(repeat):
@@ -101,8 +104,10 @@ def bench_exact_tracker(repeat: int = 5) -> None:
     record("exact tracker per arm-point (dual Panda)", per["newton"], "ms", 0.1)
     print(f"dual Panda panda-arc, {arm_points} arm-points, median of {repeat}: Newton tracker "
           f"{per['newton']:.3f} ms per arm-point, IPOPT alone {per['IPOPT alone']:.3f} ms "
-          f"(ratio {per['newton'] / per['IPOPT alone']:.3f}); paths equal to "
-          f"{np.abs(paths['newton'] - paths['IPOPT alone']).max():.1e} rad")
+          f"(ratio {per['newton'] / per['IPOPT alone']:.3f}), ipopt {per['ipopt']:.3f} ms "
+          f"(ratio {per['newton'] / per['ipopt']:.3f}); paths equal to "
+          f"{np.abs(paths['newton'] - paths['IPOPT alone']).max():.1e} rad and "
+          f"{np.abs(paths['newton'] - paths['ipopt']).max():.1e} rad")
 
 
 def main() -> None:

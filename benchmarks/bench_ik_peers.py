@@ -2,7 +2,7 @@
 
 The same seeded random reachable targets of the Panda (configurations drawn
 uniformly within the joint limits, their forward kinematics as targets),
-solved from the home configuration by this library's ``ipopt`` solver (its
+solved from the home configuration by this library's ``exact`` solver (its
 compiled restart search) and by ``roboticstoolbox-python``'s ``ik_LM`` (C++,
 ``tol=5e-13``, its default 100 restarts, joint limits on), both loading the
 same URDF, interleaved target by target (the order alternating), in one
@@ -82,7 +82,7 @@ def main() -> None:
     peer = robot.ets(end=TIP)  # built once: the peer's fastest call, as ours is built once
     mechanism = get_mechanism("dual-panda")
     model = LimbModel(mechanism, 0)
-    ours = make_solver("ipopt", model)
+    ours = make_solver("exact", model)
     home = mechanism.home_configuration[mechanism.limb_slices[0]]
     rng = np.random.default_rng(args.seed)
     bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)

@@ -3,11 +3,11 @@
 For each limb: ``n`` configurations drawn uniformly within its limits, their FK
 as targets, each solved from the limb's home configuration (what
 ``dualarm-opt solve-rate`` does). Prints the solve rate, time percentiles and
-the error percentiles of the successes. Targets for ``ipopt`` (2-core
+the error percentiles of the successes. Targets for ``exact`` (2-core
 machine): solve rate >= 99.5 %, errors <= 1e-9 mm and 1e-10 rad, median
 <= 0.15 ms, 99th percentile <= 2 ms. Then the PSO with the paper objective and
 with the full pose on fewer targets (it takes about 90 ms a solve), and
-``ipopt`` on unreachable targets (beyond the reach, and within reach but only
+``exact`` on unreachable targets (beyond the reach, and within reach but only
 outside the limits), which must all fail within the budget.
 
 Usage: ``python benchmarks/bench_ik_random.py [--n N] [--pso-n N] [--budget-ms B]``
@@ -33,7 +33,7 @@ from dualarm_opt.solvers.solve_rate import measure_solve_rate
 def unreachable(budget_ms: float, n: int) -> None:
     """Paper arm: targets beyond the reach and targets reachable only outside the limits."""
     model = LimbModel(get_mechanism("paper"), 0)
-    solver = make_solver("ipopt", model, budget_ms=budget_ms)
+    solver = make_solver("exact", model, budget_ms=budget_ms)
     rng = np.random.default_rng(1)
     _, rotation = model.arm_fk(model.home_configuration)
     cases = {"beyond the reach": [], "outside the limits": []}
@@ -64,14 +64,14 @@ def main() -> None:
         mechanism = get_mechanism(name)
         for limb in mechanism.limbs:
             result = measure_solve_rate(
-                mechanism, lambda m: make_solver("ipopt", m, budget_ms=args.budget_ms),
+                mechanism, lambda m: make_solver("exact", m, budget_ms=args.budget_ms),
                 limb=limb.name, n=args.n)
             summary = result.summary()
-            record(f"ipopt cold-start solve rate, {name} {limb.name}",
+            record(f"exact cold-start solve rate, {name} {limb.name}",
                    100 * summary["solve_rate"], "%", 99.5, larger_is_better=True)
-            record(f"ipopt cold-start median time, {name} {limb.name}",
+            record(f"exact cold-start median time, {name} {limb.name}",
                    summary["time_ms"]["p50"], "ms", 0.15)
-            record(f"ipopt cold-start p99 time, {name} {limb.name}",
+            record(f"exact cold-start p99 time, {name} {limb.name}",
                    summary["time_ms"]["p99"], "ms", 2.0)
             print(f"[{name}] " + " | ".join(solve_rate_text(summary)))
     for objective in ("paper", "full-pose"):

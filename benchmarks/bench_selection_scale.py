@@ -1,11 +1,11 @@
 """Benchmark of the selection at scale: the Stewart platform on a 5-point path.
 
 Its 44,868 candidates (every 6-joint actuation, one joint a leg, that is
-valid at home) are checked along the path the ``ipopt`` tracker finds: the
+valid at home) are checked along the path the ``exact`` tracker finds: the
 secular screen (:func:`~dualarm_opt.schemes.check_schemes_along`) against
 every block's SVD at every point (the check before it), interleaved in one
 run, with the same results required (worst points equal, values to 1e-9).
-Then the whole :func:`~dualarm_opt.selection.select_scheme` (one ``ipopt``
+Then the whole :func:`~dualarm_opt.selection.select_scheme` (one ``exact``
 run, one worker), for the record.
 
 Target (2-core machine): the check <= 2 s (it took 7 s by SVD).
@@ -46,7 +46,7 @@ def timed(call: Callable[[], object]) -> tuple[float, object]:
 def main() -> None:
     stewart = stewart_mechanism()
     path = line([0.0, 0.0, 600.0], [50.0, 30.0, 640.0], n_points=5, name="stewart-lift-5")
-    selections = [timed(lambda: select_scheme(stewart, path, solvers=("ipopt",), workers=1))
+    selections = [timed(lambda: select_scheme(stewart, path, solvers=("exact",), workers=1))
                   for _ in range(REPEAT)]
     result = selections[0][1]
     candidates, q = result.candidates, result.reference.ik.q_rad
@@ -75,7 +75,7 @@ def main() -> None:
     print(f"  check, secular screen: median {t_screen:.2f} s (target <= 2 s)")
     print(f"  every block's SVD:     median {t_svd:.2f} s; ratio {t_screen / t_svd:.3f}")
     print(f"  same worst points: {same_points}; largest relative difference {deviation:.1e}")
-    print(f"  whole selection (ipopt, one worker): median {t_select:.2f} s")
+    print(f"  whole selection (exact, one worker): median {t_select:.2f} s")
     record("Stewart check of the candidates along 5 points", t_screen, "s", 2.0)
     record("Stewart check, ratio to every block's SVD", t_screen / t_svd, "", None)
     record("Stewart selection on the 5-point path", t_select, "s", None)

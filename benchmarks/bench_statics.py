@@ -37,7 +37,7 @@ def main() -> None:
     print(f"{date.today()}, {platform.machine()}, {platform.python_version()}")
     paper = paper_mechanism()
     path = paper_trajectory("z0")
-    ik = solve_trajectory(make_limb_solvers("ipopt", paper), path)
+    ik = solve_trajectory(make_limb_solvers("exact", paper), path)
     candidates = enumerate_schemes(paper, paper.configuration("paper-initial")).candidates
     static = tuple(n for n, c in CRITERION_REGISTRY.items() if not c.needs_dynamics)
     q_values = scheme_indices(joint_motion(ik.q_rad, path).acceleration_variance, candidates)

@@ -1,7 +1,7 @@
 """Benchmark of design sweeps on Dask: throughput and overhead against direct studies.
 
 A 16-task sweep (the paper robot, ``l3_mm`` x ``l2_mm`` on a 4 x 4 grid,
-trajectory z0, ipopt, criterion Q) runs on a local cluster of 1 and of 2
+trajectory z0, exact, criterion Q) runs on a local cluster of 1 and of 2
 worker processes. The same 16 studies also run directly, one after the
 other, in this process (``select_scheme`` on a freshly built mechanism, as a
 sweep task does). Printed per worker count: tasks per second and the
@@ -49,7 +49,7 @@ from dualarm_opt.sweep import run_sweep, sweep_spec
 from dualarm_opt.sweep.task import TaskResult
 
 AXES = {"l3_mm": [200.0, 250.0, 300.0, 350.0], "l2_mm": [150.0, 175.0, 200.0, 225.0]}
-SPEC = {"mechanism": "paper", "trajectories": ["z0"], "solvers": ["ipopt"], "seeds": [0],
+SPEC = {"mechanism": "paper", "trajectories": ["z0"], "solvers": ["exact"], "seeds": [0],
         "criteria": ["q_paper"], "axes": AXES}
 
 
@@ -62,7 +62,7 @@ def studies(designs: list[tuple[float, float]]) -> None:
     trajectory = paper_trajectory("z0")
     for l3, l2 in designs:
         select_scheme(build_mechanism("paper", {"l3_mm": l3, "l2_mm": l2}), trajectory,
-                      solvers=("ipopt",))
+                      solvers=("exact",))
 
 
 def direct_s() -> float:
