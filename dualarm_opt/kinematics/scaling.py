@@ -81,14 +81,11 @@ def twist_scaling(length_mm: Any, prismatic: ArrayLike) -> TwistScaling:
 
     Examples
     --------
-    >>> twist_scaling(1000.0, [False, True]).scale(
-    ...     [[0, 0], [0, 0], [1, 0], [500, 0], [0, 0], [0, 1]])
-    array([[0. , 0. ],
-           [0. , 0. ],
-           [1. , 0. ],
-           [0.5, 0. ],
-           [0. , 0. ],
-           [0. , 1. ]])
+    >>> scaling = twist_scaling(1000.0, [False, True])
+    >>> scaling.units
+    array([   1., 1000.])
+    >>> scaling.scale([[0, 0], [0, 0], [1, 0], [500, 0], [0, 0], [0, 1]])[:, 0]
+    array([0. , 0. , 1. , 0.5, 0. , 0. ])
     """
     flags = np.asarray(prismatic, dtype=bool)
     if isinstance(length_mm, _SYMBOLIC):

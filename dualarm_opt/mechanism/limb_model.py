@@ -14,7 +14,7 @@ from dualarm_opt.mechanism.mechanism import Mechanism
 class LimbModel:
     """Limb ``index`` of ``mechanism``, compiled into the functions an IK solver needs.
 
-    It satisfies :class:`~dualarm_opt.solvers.base.LimbKinematics`: the tip pose in
+    It satisfies :class:`~dualarm_opt.kinematics.pose_problem.LimbKinematics`: the tip pose in
     the limb's base frame as a CasADi function of the limb's independent
     joints, its position and angular Jacobians, the limits and the
     mechanism's characteristic length. Working in the base frame lets limbs

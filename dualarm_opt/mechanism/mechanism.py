@@ -175,7 +175,7 @@ class Mechanism:
 
     @cached_property
     def closure(self) -> Closure:
-        """The loop-closure constraints of its limbs (:class:`~.closure.Closure`)."""
+        """Its limbs' loop-closure constraints (:class:`~dualarm_opt.mechanism.closure.Closure`)."""
         return Closure(self)
 
     @cached_property

@@ -190,7 +190,7 @@ class ClosedChain:
 
     @cached_property
     def loop_closure_matrix(self) -> FloatArray:
-        """Loop-closure matrix K with K qdot = 0 (:func:`~.closure.loop_closure`)."""
+        """Loop-closure matrix K with K qdot = 0 (see the module docstring)."""
         return np.asarray(loop_closure(self.limbs))
 
     @property

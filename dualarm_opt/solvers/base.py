@@ -47,7 +47,7 @@ class IKResult:
         Solver status text; it says so when the objective does not pin the
         orientation and the orientation was not reached.
     method
-        The method that produced ``q_rad`` (:attr:`RawSolution.method`).
+        The method that produced ``q_rad`` (as :class:`RawSolution` says).
     solve_time_s
         Wall-clock time of the solve [s]; when several limbs are solved in one
         call (:meth:`IKSolver.solve_many`), this limb's equal share of it.

@@ -59,7 +59,7 @@ NEAR_RAD = 0.5
 
 @dataclass(frozen=True)
 class Polished:
-    """A find moved along the solution set towards ``q_ref`` (:meth:`ExactSolver._polished`).
+    """A find moved along the solution set towards ``q_ref``, by Newton's method or IPOPT.
 
     Attributes
     ----------
