@@ -13,8 +13,11 @@ only. Importing it registers nothing (see :mod:`dualarm_opt.plugins`).
 - :mod:`~dualarm_opt.paper.trajectories`: its two arcs;
 - :mod:`~dualarm_opt.paper.analytic`: its closed-form IK;
 - :mod:`~dualarm_opt.paper.published`: what the paper publishes, and where the model departs;
-- :mod:`~dualarm_opt.paper.study` and :mod:`~dualarm_opt.paper.physics`: the whole study
-  (``dualarm-opt paper``), imported on first use because it draws figures.
+- :mod:`~dualarm_opt.paper.study`: the whole study (``dualarm-opt paper``), imported on
+  first use because it draws figures, with what it computes beyond the paper
+  (:mod:`~dualarm_opt.paper.physics`), its tables (:mod:`~dualarm_opt.paper.tables`), its
+  figures (:mod:`~dualarm_opt.paper.figures`) and its report, section by section
+  (:mod:`~dualarm_opt.paper.report`).
 """
 
 from __future__ import annotations
