@@ -170,7 +170,8 @@ def selection_text(result: SelectionResult, top: int | None = None) -> str:
         study = result.seed_studies.get(name)
         how = "" if study is None else f" by mean Q over {len(study.runs)} seeds"
         lines.append(f"best under {name}{how}: "
-                     f"{' = '.join(s.label for s in result.best_of(name))}")
+                     f"{' = '.join(s.label for s in result.best_of(name))} (arm-points of its "
+                     f"joint paths: {result.selections[name].ik.methods_text()})")
     if len(result.selections) > 1:
         lines.append(f"solvers agree on a best scheme (first run of each): "
                      f"{'yes' if result.best_agree else 'no'}")
