@@ -109,13 +109,14 @@ def retimed(trajectory: Trajectory, duration_s: float) -> Trajectory:
     Parameters
     ----------
     trajectory
-        The poses (a :class:`~dualarm_opt.trajectory.Trajectory`;
+        The poses (a :class:`~dualarm_opt.trajectory.trajectory.Trajectory`;
         :func:`~dualarm_opt.trajectory.get_trajectory` gives one by name).
     duration_s
-        The duration [s], from :data:`~dualarm_opt.trajectory.MIN_TIME_STEP_S`
-        (1e-6 s) to :data:`~dualarm_opt.trajectory.MAX_DURATION_S` (1e8 s,
-        about 3.2 years), and long enough that every time step lasts at least
-        1e-6 s (the time resolution).
+        The duration [s], from
+        :data:`~dualarm_opt.trajectory.bounds.MIN_TIME_STEP_S` (1e-6 s) to
+        :data:`~dualarm_opt.trajectory.bounds.MAX_DURATION_S` (1e8 s, about
+        3.2 years), and long enough that every time step lasts at least 1e-6 s
+        (the time resolution).
 
     Raises
     ------

@@ -71,7 +71,6 @@ OVERSIZED = {
     "dualarm_opt/paper/analytic.py": 452,
     "dualarm_opt/physics/dynamics.py": 554,
     "dualarm_opt/selection/criteria.py": 495,
-    "dualarm_opt/trajectory.py": 713,
 }
 
 

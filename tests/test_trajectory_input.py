@@ -16,7 +16,7 @@ import pytest
 from cli_run import cli
 
 import dualarm_opt
-import dualarm_opt.trajectory as trajectory_module
+import dualarm_opt.trajectory.file as trajectory_file
 from dualarm_opt.exceptions import (
     DualArmOptError,
     InputFileError,
@@ -131,8 +131,8 @@ def _no_parsing(monkeypatch) -> None:
     def refuse(*_args, **_kwargs):
         raise AssertionError("the file was parsed before its size was checked")
 
-    monkeypatch.setattr(trajectory_module, "read_csv_rows", refuse)
-    monkeypatch.setattr(trajectory_module, "read_json", refuse)
+    monkeypatch.setattr(trajectory_file, "read_csv_rows", refuse)
+    monkeypatch.setattr(trajectory_file, "read_json", refuse)
 
 
 def test_too_many_csv_lines_are_refused_before_parsing(tmp_path, monkeypatch) -> None:

@@ -5,8 +5,9 @@ Forward differences follow eq. (14) exactly: with ``t_i = |P_{i+1} - P_i| / v``:
     omega_i = (theta_{i+1} - theta_i) / t_i          (n - 1 values)
     a_i     = (omega_{i+1} - omega_i) / t_i          (n - 2 values)
 
-A trajectory with explicit times (:attr:`~dualarm_opt.trajectory.Trajectory.explicit_times_s`,
-for example retimed by a quintic law) has steps t_i = T_{i+1} - T_i that vary from
+A trajectory with explicit times
+(:attr:`~dualarm_opt.trajectory.trajectory.Trajectory.explicit_times_s`, for example
+retimed by a quintic law) has steps t_i = T_{i+1} - T_i that vary from
 one to the next, and there ``omega_i``, the mean rate over segment i, belongs to
 the segment's middle: the acceleration divides by the time between two
 middles, ``a_i = (omega_{i+1} - omega_i) / ((t_i + t_{i+1}) / 2)``, exact for a

@@ -36,8 +36,8 @@ The mechanism parameters are those of
 quoted names such as ``"left.base_y_mm"``). ``duration_s`` retimes every
 trajectory (:func:`~dualarm_opt.timing.retimed`), so its times enter the task
 keys; it lies from 1e-6 s to 1e8 s (about 3.2 years,
-:func:`~dualarm_opt.trajectory.check_duration`) and must leave every time step
-at least 1e-6 s long (the time resolution). The tasks are the Cartesian
+:func:`~dualarm_opt.trajectory.bounds.check_duration`) and must leave every
+time step at least 1e-6 s long (the time resolution). The tasks are the Cartesian
 product of the axes, the trajectories, the solvers and the seeds (a
 deterministic solver takes the first seed only); each has a stable key, a
 hash of everything its result depends on.
