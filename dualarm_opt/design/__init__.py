@@ -10,7 +10,9 @@ from dualarm_opt.design.design import (
 )
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES
 from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
-from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup, Solution
+from dualarm_opt.design.problem import DesignProblem
+from dualarm_opt.design.setup import DesignSetup
+from dualarm_opt.design.solution import Check, Solution
 from dualarm_opt.exceptions import DesignInfeasibleError
 
 __all__ = [

@@ -34,7 +34,9 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import is_real
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES
 from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
-from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup
+from dualarm_opt.design.problem import DesignProblem
+from dualarm_opt.design.setup import DesignSetup
+from dualarm_opt.design.solution import Check
 from dualarm_opt.design.spec import MAX_STARTS
 from dualarm_opt.design.tasks import PointOutcome, solve_point, solve_points, tracked_paths
 from dualarm_opt.exceptions import (
@@ -272,7 +274,7 @@ def design_setup(mechanism: str | Path, trajectories: Sequence[Trajectory],
                  parameters: Mapping[str, tuple[float, float]] | None, *,
                  min_margin: float | None = None, limit_margin: float = 0.0,
                  payload: Payload | None = None) -> DesignSetup:
-    """The checked :class:`~dualarm_opt.design.problem.DesignSetup` of the arguments."""
+    """The checked :class:`~dualarm_opt.design.setup.DesignSetup` of the arguments."""
     if not isinstance(objective, str) or objective not in DESIGN_OBJECTIVES:
         raise UnknownNameError("design objective", str(objective), list(DESIGN_OBJECTIVES))
     if DESIGN_OBJECTIVES[objective].needs_payload and (payload is None or payload.is_zero):

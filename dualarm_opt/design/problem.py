@@ -23,6 +23,13 @@ The joint paths are free within the closure, so the redundancy of the limbs
 fixed-design problem of a grid point: the parameters' bounds are then equal
 (IPOPT makes fixed variables parameters). The NLP is built once per
 :class:`.DesignSetup`; every start and grid point is one ``solve``.
+
+The functions of one path point are its parts': the closure residuals, twists
+and K (:mod:`~dualarm_opt.design.point`), the loads
+(:mod:`~dualarm_opt.design.loads`) and the margin bound
+(:mod:`~dualarm_opt.design.margin`); a solve gives a
+:class:`~dualarm_opt.design.solution.Solution`, checked into a
+:class:`~dualarm_opt.design.solution.Check`.
 """
 
 from __future__ import annotations
@@ -30,139 +37,36 @@ from __future__ import annotations
 import functools
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
+from dualarm_opt.design.loads import LoadFunctions
+from dualarm_opt.design.margin import MarginFunctions
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES, PathTerms
 from dualarm_opt.design.parametric import DesignParameterError, ParametricMechanism
 from dualarm_opt.design.refine import Refiner
+from dualarm_opt.design.setup import DesignSetup
+from dualarm_opt.design.solution import (
+    BOUND_TOL,
+    DESIGN_CLOSURE_MM,
+    DESIGN_CLOSURE_RAD,
+    Check,
+    Solution,
+)
 from dualarm_opt.exceptions import InvalidInputError
-from dualarm_opt.kinematics import twist_scaling
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.statics import Payload, scheme_statics
 from dualarm_opt.rotations import rotation_angles
-from dualarm_opt.schemes import InputScheme, scheme_for, scheme_joint_sets
-from dualarm_opt.trajectory import Trajectory
-from dualarm_opt.units import MM_PER_M
+from dualarm_opt.schemes import InputScheme, scheme_for
 
-#: Largest gap [mm] and angle [rad] between a limb's tip and its planned pose in a
-#: design that counts as closing the chain.
-DESIGN_CLOSURE_MM = 1e-8
-#: The same in angle [rad].
-DESIGN_CLOSURE_RAD = 1e-10
-#: Slack [rad] or [mm] of the joint limits and [1] of the margin bound in the check of a result.
-BOUND_TOL = 1e-9
 #: IPOPT iterations per solve.
 MAX_ITER = 500
 
 
-@dataclass(frozen=True)
-class DesignSetup:
-    """Everything that defines one design problem (picklable: it travels to workers).
-
-    Attributes
-    ----------
-    mechanism
-        A built-in mechanism's name or a mechanism file.
-    bounds
-        Per design parameter, ``(lower, upper)`` in its unit, in order.
-    trajectories
-        The planned trajectories.
-    scheme
-        The actuated joints, 1-based across the mechanism.
-    objective
-        A name in :data:`~dualarm_opt.design.objectives.DESIGN_OBJECTIVES`.
-    min_margin
-        Least singularity margin at every point, or None.
-    limit_margin
-        Distance kept from every joint limit [rad] or [mm].
-    payload
-        What the platform carries (the load objectives).
-    difference
-        The difference method of ``q_paper``.
-    """
-
-    mechanism: str | Path
-    bounds: tuple[tuple[str, tuple[float, float]], ...]
-    trajectories: tuple[Trajectory, ...]
-    scheme: tuple[int, ...]
-    objective: str = "q_paper"
-    min_margin: float | None = None
-    limit_margin: float = 0.0
-    payload: Payload = field(default_factory=Payload)
-    difference: str = "forward"
-
-
-@dataclass(frozen=True)
-class Solution:
-    """One solve of the design NLP.
-
-    Attributes
-    ----------
-    parameters
-        The design parameters p, in the setup's order.
-    paths
-        Per trajectory, the joint paths (n_points, n_joints) [rad] or [mm].
-    objective
-        The criterion at the solution (summed over trajectories), unscaled.
-    status
-        IPOPT's return status.
-    iterations
-        IPOPT iterations.
-    time_s
-        Wall-clock time of the solve [s].
-    """
-
-    parameters: FloatArray
-    paths: tuple[FloatArray, ...]
-    objective: float
-    status: str
-    iterations: int
-    time_s: float
-
-
-@dataclass(frozen=True)
-class Check:
-    """An independent check of a solution on the numeric mechanism at its parameters.
-
-    Attributes
-    ----------
-    closure_mm, closure_rad
-        Largest gap and angle between a limb's tip and its planned pose.
-    limit_violation
-        Largest excess over the (shrunk) joint limits [rad] or [mm] (0 inside).
-    min_margin
-        The smallest singularity margin along the paths, as the library reports it.
-    feasible
-        Whether the chain closes within :data:`DESIGN_CLOSURE_MM` and
-        :data:`DESIGN_CLOSURE_RAD`, the limits hold and the margin bound holds.
-    """
-
-    closure_mm: float
-    closure_rad: float
-    limit_violation: float
-    min_margin: float
-    feasible: bool
-
-
-class _PointSymbols(NamedTuple):
-    """The symbols of one path point and the chain's twists and K there."""
-
-    q: ca.SX
-    p: ca.SX
-    c: ca.SX
-    r_rows: ca.SX
-    twists: list[ca.SX]
-    k_matrix: ca.SX
-    placements: list[Any]
-
-
-class DesignProblem:
+class DesignProblem(LoadFunctions, MarginFunctions):
     """The design NLP of a :class:`.DesignSetup`, built once and solved many times."""
 
     def __init__(self, setup: DesignSetup) -> None:
@@ -242,128 +146,6 @@ class DesignProblem:
                "g": ca.vertcat(*g)}
         self._solver = ca.nlpsol("design", "ipopt", nlp, _IPOPT_OPTIONS)
         self._x_bounds()
-
-    def _limb_functions(self, p: ca.SX, placements: list[Any]) -> None:
-        """Per limb its closure residual, and the loads and margin functions of one point."""
-        m = self.reference
-        c, r_rows, q = ca.SX.sym("c", 3), ca.SX.sym("r", 9), ca.SX.sym("q", m.n_joints)
-        rotation = ca.reshape(r_rows, 3, 3).T
-        self._closure = []
-        twists = []
-        for index, (limb, cols, (placement, grasp_mm)) in enumerate(
-                zip(m.limbs, m.limb_slices, placements, strict=True)):
-            qi = ca.SX.sym("qi", limb.n_independent)
-            tip_p, tip_r = limb.tip_pose(qi, placement=placement)
-            residual = m.closure.grasp_residual(index, tip_p, tip_r, c, rotation,
-                                                grasp_mm=grasp_mm)
-            self._closure.append(ca.Function(f"closure_{limb.name}", [qi, p, c, r_rows],
-                                             [residual]))
-            linear, angular = limb.jacobian(q[cols], placement=placement)
-            offset = -(rotation @ grasp_mm)  # centre minus tip at the closed pose [mm]
-            for j in range(limb.n_independent):
-                omega = angular[:, j]
-                twists.append(ca.vertcat(omega, linear[:, j] + ca.cross(omega, offset)))
-        self._point = _PointSymbols(q, p, c, r_rows, twists, m.closure.matrix(twists),
-                                    placements)
-
-    @functools.cached_property
-    def _loads(self) -> ca.Function:
-        """The actuator loads [N m] or [N] at one point holding a wrench (built when needed)."""
-        m, (q, p, c, r_rows, twists, k_matrix, _) = self.reference, self._point
-        actuated, passive = (list(a[0]) for a in scheme_joint_sets(m, [self.scheme]))
-        rates = -ca.solve(k_matrix[:, passive], k_matrix[:, actuated])
-        limb1 = m.limb_slices[0]
-        j1 = ca.horzcat(*[t if limb1.start <= i < limb1.stop else ca.SX.zeros(6)
-                          for i, t in enumerate(twists)])
-        g_native = j1[:, actuated] + j1[:, passive] @ rates
-        g_si = twist_scaling(MM_PER_M, m.prismatic[actuated]).scale(g_native)
-        wrench = ca.SX.sym("w", 6)
-        return ca.Function("loads", [q, p, c, r_rows, wrench], [-g_si.T @ wrench])
-
-    @functools.cached_property
-    def _margin_function(self) -> ca.Function:
-        """The margin bound ``||K_P^-1||_F^2 ||K||_F^2`` at one point (built when needed)."""
-        m, (q, p, c, r_rows, _, k_matrix, placements) = self.reference, self._point
-        length = self._characteristic_length(p, placements)
-        scaled = twist_scaling(length, m.prismatic).scale(k_matrix)
-        _, passive = (list(a[0]) for a in scheme_joint_sets(m, [self.scheme]))
-        inverse = ca.inv(scaled[:, passive])
-        bound = ca.sumsqr(inverse) * ca.sumsqr(scaled)
-        return ca.Function("margin_bound", [q, p, c, r_rows], [bound])
-
-    def _characteristic_length(self, p: ca.SX, placements: list[Any]) -> ca.SX:
-        """The longest limb's reach [mm] (:attr:`~dualarm_opt.mechanism.Limb.reach_mm`) at p."""
-        lower, upper = self.parametric.limits(p)
-        reaches, start = [], 0
-        for limb, (placement, _) in zip(self.reference.limbs, placements, strict=True):
-            reach = sum((ca.norm_2(o) for o in placement.origins_mm), ca.SX(0))
-            for k, joint in enumerate(limb.independent_joints):
-                if joint.kind == "prismatic":
-                    reach += ca.fmax(ca.fabs(lower[start + k]), ca.fabs(upper[start + k]))
-            start += limb.n_independent
-            reaches.append(reach)
-        longest = reaches[0]
-        for reach in reaches[1:]:
-            longest = ca.fmax(longest, reach)
-        return longest
-
-    def _wrenches(self, trajectory: Trajectory) -> FloatArray:
-        """The payload's wrench (6, n_points) along ``trajectory``, moment about the centre."""
-        wrench = self.setup.payload.wrenches(trajectory.centres_mm, trajectory.rotations)
-        wrench[:, :3] -= np.cross(trajectory.centres_mm / MM_PER_M, wrench[:, 3:])
-        return np.asarray(wrench.T)
-
-    def _loads_of(self, q: ca.SX, p: ca.SX, trajectory: Trajectory) -> Any:
-        """A function giving the loads (n_A, n_points) along ``trajectory``, built when asked."""
-        def loads() -> ca.SX:
-            c = ca.DM(trajectory.centres_mm.T)
-            r = ca.DM(trajectory.rotations.reshape(-1, 9).T)
-            return self._loads.map(trajectory.n_points)(q, p, c, r,
-                                                        ca.DM(self._wrenches(trajectory)))
-        return loads
-
-    def _linear_loads(self, terms: PathTerms, p: ca.SX,
-                      k: int) -> tuple[PathTerms, ca.SX, ca.SX, ca.SX]:
-        """The loads through auxiliary variables instead of a symbolic inverse of K_P.
-
-        With ``K_P^T y = J_P^T w`` at every point (y: n_P per point, the
-        passive joints' dual), the loads are ``-(J_A^T w - K_A^T y)`` in SI
-        units: linear in y, so the NLP's derivatives stay short. The wrench
-        enters divided by its largest entry along the path, so y is of order
-        one. Returns the NLP's terms, y, y's value at given paths, and the
-        balance residuals (= 0).
-        """
-        trajectory, q = terms.trajectory, terms.q
-        wrench = self._wrenches(trajectory)
-        size = max(float(np.abs(wrench).max()), 1.0)
-        c, r = ca.DM(trajectory.centres_mm.T), ca.DM(trajectory.rotations.reshape(-1, 9).T)
-        balance, loads, start = self._dual_functions
-        n = trajectory.n_points
-        dual = ca.SX.sym(f"y_{k}", balance.size1_in(5), n)
-        w_hat = ca.DM(wrench / size)
-        nlp_loads = size * loads.map(n)(q, p, c, r, w_hat, dual)
-        nlp = PathTerms(trajectory, q, terms.actuated, lambda: nlp_loads, terms.difference)
-        return (nlp, dual, start.map(n)(q, p, c, r, w_hat),
-                ca.vec(balance.map(n)(q, p, c, r, w_hat, dual)))
-
-    @functools.cached_property
-    def _dual_functions(self) -> tuple[ca.Function, ca.Function, ca.Function]:
-        """Per point: the balance ``K_P^T y - J_P^T w``, the loads of y, and y itself."""
-        m, (q, p, c, r_rows, twists, k_matrix, _) = self.reference, self._point
-        actuated, passive = (list(a[0]) for a in scheme_joint_sets(m, [self.scheme]))
-        limb1 = m.limb_slices[0]
-        j1 = ca.horzcat(*[t if limb1.start <= i < limb1.stop else ca.SX.zeros(6)
-                          for i, t in enumerate(twists)])
-        rows_si = ca.DM([1.0, 1.0, 1.0, 1 / MM_PER_M, 1 / MM_PER_M, 1 / MM_PER_M])
-        cols_si = ca.DM(np.where(m.prismatic[actuated], MM_PER_M, 1.0))
-        wrench, dual = ca.SX.sym("w", 6), ca.SX.sym("y", len(passive))
-        pulled = j1.T @ (rows_si * wrench)  # J^T w in native units, every joint
-        balance = k_matrix[:, passive].T @ dual - pulled[passive]
-        loads = -cols_si * (pulled[actuated] - k_matrix[:, actuated].T @ dual)
-        inputs = [q, p, c, r_rows, wrench]
-        return (ca.Function("balance", [*inputs, dual], [balance]),
-                ca.Function("dual_loads", [*inputs, dual], [loads]),
-                ca.Function("dual", inputs, [ca.solve(k_matrix[:, passive].T, pulled[passive])]))
 
     def _moving_limits(self, q: ca.SX, p: ca.SX) -> list[ca.SX]:
         """Distances (>= the limit margin) to the limits that a parameter moves."""

@@ -28,7 +28,9 @@ from typing import Any
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
-from dualarm_opt.design.problem import Check, DesignProblem, DesignSetup, Solution
+from dualarm_opt.design.problem import DesignProblem
+from dualarm_opt.design.setup import DesignSetup
+from dualarm_opt.design.solution import Check, Solution
 from dualarm_opt.exceptions import IKFailedError
 from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
 
