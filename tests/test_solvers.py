@@ -416,7 +416,7 @@ def test_a_back_end_following_the_points_alone_equals_the_point_by_point_driver(
 
 def test_analytic_solver_restarts_newton_where_it_diverges_from_the_reference(arm) -> None:
     """From a reference far from the solutions Newton's method diverges; the restart solves it."""
-    from dualarm_opt.paper.analytic import _converged, _newton, _newton_step
+    from dualarm_opt.paper.closed_form import _converged, _newton, _newton_step
 
     solver = make_solver("analytic", arm)
     q = np.array([0.077, 0.674, -1.988, 0.255, 0.53, -0.639, 0.126])

@@ -11,7 +11,8 @@ only. Importing it registers nothing (see :mod:`dualarm_opt.plugins`).
 
 - :mod:`~dualarm_opt.paper.robot`: the robot as a mechanism described by data;
 - :mod:`~dualarm_opt.paper.trajectories`: its two arcs;
-- :mod:`~dualarm_opt.paper.analytic`: its closed-form IK;
+- :mod:`~dualarm_opt.paper.analytic`: its closed-form IK solver, and
+  :mod:`~dualarm_opt.paper.closed_form` the closed form it runs;
 - :mod:`~dualarm_opt.paper.published`: what the paper publishes, and where the model departs;
 - :mod:`~dualarm_opt.paper.study`: the whole study (``dualarm-opt paper``), imported on
   first use because it draws figures, with what it computes beyond the paper
