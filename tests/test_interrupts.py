@@ -187,8 +187,9 @@ def _signal_runs(command: Sequence[str], files: Sequence[Path], delays_s: Sequen
 
     The delays count from the moment the interpreter reaches the package.
     SIGINT and SIGTERM alternate. A run stopped by the signal exits 130 or 143
-    with one line on stderr and leaves every file as it was; a run that ended
-    first exits 0 with every file complete. Returns how many runs ended each way.
+    with one line on stderr and leaves every file as it was (or, when the
+    signal came after its last rename, every file complete, never a mix); a
+    run that ended first exits 0 with every file complete. Returns how many runs ended each way.
     """
     script = Path(sys.executable).with_name("dualarm-opt")
     start_s = _interpreter_start_s(tmp_path)
@@ -214,7 +215,10 @@ def _signal_runs(command: Sequence[str], files: Sequence[Path], delays_s: Sequen
             expected = {signal.SIGINT: (130, "interrupted"), signal.SIGTERM: (143, "terminated")}
             assert (code, stderr) == (expected[signum][0],
                                       f"dualarm-opt: {expected[signum][1]}\n"), where
-            assert all(file.read_text() == "old" for file in files), where
+            # All or none: every file as it was, or (a signal after the last rename,
+            # while the command ends) every file complete; never a mix.
+            kept = [file.read_bytes() == b"old" for file in files]
+            assert all(kept) or (not any(kept) and all(complete(f) for f in files)), where
         leftovers = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
         assert leftovers == [], where
     return outcomes
