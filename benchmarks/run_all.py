@@ -24,7 +24,7 @@ from figures import FIGURES_FILE
 HERE = Path(__file__).parent
 BENCHMARKS = ("bench_import", "bench_cli", "bench_schemes", "bench_mechanisms", "bench_statics",
               "bench_dynamics", "bench_ik", "bench_ik_random", "bench_ik_peers", "bench_sweep",
-              "bench_selection_scale", "bench_design",
+              "bench_selection_scale", "bench_matroid", "bench_design",
               "bench_paper")
 
 
