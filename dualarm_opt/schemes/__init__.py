@@ -8,9 +8,21 @@ algebra of the closed chain (twists, loop-closure matrix, mobility),
 at one configuration, :mod:`~dualarm_opt.schemes.secular` the smallest
 singular values of many passive blocks without their SVDs, and
 :mod:`~dualarm_opt.schemes.path_check` the check of schemes along a path.
-Their public names are importable from here.
+Without enumeration: :mod:`~dualarm_opt.schemes.matroid` holds the linear
+matroid whose bases are the valid actuated sets and its greedy algorithm,
+:mod:`~dualarm_opt.schemes.intersection` the intersection with the limbs'
+partition matroid (per-limb counts), :mod:`~dualarm_opt.schemes.best` the k
+best schemes (Lawler-Murty ranking) and :mod:`~dualarm_opt.schemes.sampling`
+counts estimated from random sets. Their public names are importable from
+here.
 """
 
+from dualarm_opt.schemes.best import (
+    RankedSchemes,
+    lawler_murty,
+    rank_bases,
+    rank_schemes,
+)
 from dualarm_opt.schemes.enumeration import (
     MAX_ALL_SUBSETS,
     MAX_PASSIVE_SETS,
@@ -27,7 +39,6 @@ from dualarm_opt.schemes.matroid import (
     Decisions,
     LinearMatroid,
     RowSpan,
-    exact_weights,
     greedy_basis,
     null_space_matroid,
     row_matroid,
@@ -35,12 +46,6 @@ from dualarm_opt.schemes.matroid import (
     tie_keys,
 )
 from dualarm_opt.schemes.path_check import SchemePathCheck, check_schemes_along
-from dualarm_opt.schemes.ranking import (
-    RankedSchemes,
-    lawler_murty,
-    rank_bases,
-    rank_schemes,
-)
 from dualarm_opt.schemes.sampling import (
     DEFAULT_SAMPLES,
     SchemeCountEstimate,
@@ -107,7 +112,6 @@ __all__ = [
     "enumerate_schemes",
     "estimate_basis_count",
     "estimate_scheme_count",
-    "exact_weights",
     "greedy_basis",
     "joint_label",
     "lawler_murty",

@@ -9,7 +9,8 @@ builds that matroid (:func:`null_space_matroid`, :func:`scheme_matroid`, or
 :func:`row_matroid` from any row matrix, for another model's rows), tests
 sets (:meth:`LinearMatroid.is_basis`, batched
 :meth:`LinearMatroid.smallest_singular_values`), grows an independent set
-one row at a time by Gram-Schmidt (:class:`RowSpan`, O(r^2) a test) and
+one row at a time by Gram-Schmidt (:class:`RowSpan`, O(m^2) a test for the
+mobility m) and
 finds a maximum-weight basis by the greedy algorithm (:func:`greedy_basis`).
 Weights become exact integer keys with the Table 2 tie rule built in
 (:func:`tie_keys`), so every maximum is unique and equals the exhaustive
@@ -217,8 +218,8 @@ class RowSpan:
 
     Keeps an orthonormal basis of the chosen rows (classical Gram-Schmidt,
     run twice for orthogonality to rounding): testing and adding an element
-    costs O(t r) for t chosen rows of rank r, so a greedy pass over n
-    elements costs O(n r^2).
+    costs O(t m) for t chosen rows of a matroid of rank m, so a greedy pass
+    over n elements costs O(n m^2).
     """
 
     def __init__(self, matroid: LinearMatroid, decisions: Decisions | None = None) -> None:
@@ -275,27 +276,27 @@ def greedy_basis(
     return tuple(sorted(span.members)) if span.full else None
 
 
-def exact_weights(weights: Sequence[float | Fraction]) -> tuple[Fraction, ...]:
-    """Each weight as the exact rational number it is (a float is a binary fraction)."""
-    values = list(weights)
-    if not all(is_real(w) and math.isfinite(w) for w in values):
-        raise InvalidInputError("weights must be finite real numbers, one per joint")
-    return tuple(Fraction(w) for w in values)
-
-
-def tie_keys(weights: Sequence[float | Fraction]) -> tuple[int, ...]:
+def tie_keys(weights: Sequence[float]) -> tuple[int, ...]:
     """Exact integer keys ordering sets by weight, ties in Table 2 order.
 
     Key ``j`` (0-based, of n) is ``W_j 2^n - 2^(n - 1 - j)`` with ``W_j`` the
-    weights scaled to integers by their common denominator. For two sets of
-    one size the sums of keys compare as their weights, and where those are
-    equal the set holding the smallest joint of their symmetric difference
-    has the smaller sum: it comes later, as Table 2's order (by score, then
-    joints descending: :meth:`~dualarm_opt.schemes.scheme.InputScheme.table_key`)
+    weights scaled to integers by their common denominator (a float is a
+    binary fraction, so the keys are exact). For two sets of one size the
+    sums of keys compare as their weights, and where those are equal the
+    set holding the smallest joint of their symmetric difference has the
+    smaller sum: it comes later, as Table 2's order (by score, then joints
+    descending: :meth:`~dualarm_opt.schemes.scheme.InputScheme.table_key`)
     puts it, and as ``--top`` lists ties. Every set has its own sum (the
     powers of two are distinct), so every maximum is unique.
+
+    Examples
+    --------
+    >>> tie_keys([0.5, 0.25])  # 2 and 1 quarters, times 2^2, less 2^1 and 2^0
+    (6, 3)
     """
-    exact = exact_weights(weights)
+    if not all(is_real(w) and math.isfinite(w) for w in weights):
+        raise InvalidInputError("weights must be finite real numbers, one per joint")
+    exact = [Fraction(w) for w in weights]
     scale = math.lcm(*(w.denominator for w in exact)) if exact else 1
     n = len(exact)
     return tuple(int(w * scale) * 2**n - 2 ** (n - 1 - j) for j, w in enumerate(exact))

@@ -14,6 +14,7 @@ joints forced in and out and solves each part the same way.
 from __future__ import annotations
 
 import heapq
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -30,7 +31,6 @@ from dualarm_opt.schemes.intersection import max_weight_common_basis
 from dualarm_opt.schemes.matroid import (
     Decisions,
     LinearMatroid,
-    exact_weights,
     greedy_basis,
     null_space_matroid,
     tie_keys,
@@ -113,10 +113,11 @@ class RankedSchemes:
     schemes
         The schemes, best first: by total weight, the highest first, ties in
         Table 2 order (the ranking ``--top`` prints). Fewer than asked when
-        there are fewer valid schemes.
+        there are fewer valid schemes, none where K is rank deficient at the
+        configuration (``rank_gap`` shows it: no scheme is valid there).
     weights
-        Each scheme's total weight (the sum of its joints' weights, exact,
-        then rounded to a float); the paper's score by default.
+        Each scheme's total weight: the sum of its joints' weights, correctly
+        rounded (``math.fsum``); the paper's score by default.
     conditioning
         Each scheme's conditioning as the enumeration gives it: the
         smallest singular value of the scaled K on its passive joints over
@@ -195,7 +196,7 @@ def rank_schemes(
     if len(chosen) != mechanism.n_joints:
         raise InvalidInputError(f"weights needs {mechanism.n_joints} values, one per joint, got "
                                 f"{len(chosen)}")
-    exact = exact_weights(chosen)
+    keys = tie_keys(chosen)
     counts = None if per_limb is None else per_limb_counts(per_limb, chain)
     matroid = null_space_matroid(chain.scaled_loop_closure_matrix, rtol)
     decisions = Decisions(matroid.rtol)
@@ -203,16 +204,16 @@ def rank_schemes(
     solved = 0
     if matroid.rank == chain.n_joints - chain.n_passive:  # else K is rank deficient: none valid
         limbs = np.repeat(np.arange(len(chain.limb_sizes)), chain.limb_sizes).tolist()
-        bases, solved = rank_bases(matroid, tie_keys(exact), k,
+        bases, solved = rank_bases(matroid, keys, k,
                                    limbs=None if counts is None else limbs, caps=counts,
                                    decisions=decisions)
     schemes = tuple(scheme_for(mechanism, [e + 1 for e in b]) for b in bases)
     return RankedSchemes(
         schemes=schemes,
-        weights=tuple(float(sum(exact[e] for e in b)) for b in bases),
+        weights=tuple(math.fsum(chosen[e] for e in b) for b in bases),
         conditioning=_conditioning(chain.scaled_loop_closure_matrix, bases),
         method="greedy" if counts is None else "intersection",
-        parts_solved=solved, per_limb=counts, joint_weights=tuple(float(w) for w in exact),
+        parts_solved=solved, per_limb=counts, joint_weights=tuple(float(w) for w in chosen),
         rank_gap=matroid.gap, decision_gap=decisions.gap, configuration_rad=q,
     )
 
