@@ -177,6 +177,10 @@ def test_intersection_with_caps_that_only_bound_equals_brute_force() -> None:
         ranked, _ = rank_bases(matroid, keys, 12, limbs=LIMBS, caps=caps)
         assert [tuple(e + 1 for e in b) for b in ranked] == [s.joints
                                                              for s in best_schemes(pool, 12)]
+    with pytest.raises(InvalidInputError, match="one limb index"):
+        max_weight_common_basis(matroid, LIMBS[:13], [4, 4], keys)
+    with pytest.raises(InvalidInputError, match="together"):
+        rank_bases(matroid, keys, 3, limbs=LIMBS)
 
 
 def test_forced_joints_restrict_the_greedy_and_the_intersection() -> None:

@@ -8,7 +8,7 @@ finds the one of largest total key by weighted matroid intersection: grow a
 common independent set one element at a time along a shortest augmenting
 path of the exchange graph (Bellman-Ford on the node lengths, fewest arcs
 among the shortest), each set the heaviest of its size (Schrijver,
-Combinatorial Optimization, Thm 41.7). Polynomial: rank augmentations, each
+Combinatorial Optimization, ch. 41). Polynomial: rank augmentations, each
 an exchange graph of n nodes built with one QR factorisation and searched
 in at most n rounds of an n x n relaxation.
 """
@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from dualarm_opt.exceptions import InvalidInputError
 from dualarm_opt.schemes.matroid import Decisions, LinearMatroid
 
 #: An integer array of the path search: int64 where the keys allow, else Python integers.
@@ -52,6 +53,9 @@ def max_weight_common_basis(
     -------
     The elements ascending, or None when no such basis exists.
     """
+    if len(limbs) != matroid.n_elements or not all(0 <= b < len(caps) for b in limbs):
+        raise InvalidInputError(f"limbs needs one limb index in 0-{len(caps) - 1} per element "
+                                f"({matroid.n_elements})")
     left = list(caps)
     for e in forced_in:
         left[limbs[e]] -= 1
