@@ -19,6 +19,7 @@ with the sampled counts. Targets: best and top 10 within 1 s and 1 GiB.
 from __future__ import annotations
 
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -199,6 +200,8 @@ def three_pandas() -> None:
 
 
 def main() -> None:
+    print("load average (1, 5, 15 min) at the start: " + ", ".join(f"{v:.2f}"
+                                                               for v in os.getloadavg()))
     start = time.perf_counter()
     six = load_mechanism(SIX_PANDA)
     q = six.home_configuration
@@ -215,6 +218,8 @@ def main() -> None:
     record("six Pandas, fresh process peak resident memory", rss, "MiB", 1024.0)
     checks_at_scale(six, q)
     exhaustive_checks()
+    print("load average (1, 5, 15 min) at the end: " + ", ".join(f"{v:.2f}"
+                                                             for v in os.getloadavg()))
 
 
 if __name__ == "__main__":
