@@ -34,11 +34,11 @@ from dualarm_opt.mechanism import Mechanism, get_mechanism, load_mechanism
 from dualarm_opt.report.schemes import best_schemes
 from dualarm_opt.schemes import (
     LinearMatroid,
+    best_by_score,
     enumerate_chain_schemes,
     enumerate_schemes,
     estimate_scheme_count,
     mechanism_chain,
-    rank_schemes,
     scheme_matroid,
     tie_keys,
 )
@@ -53,7 +53,7 @@ FRESH = f"""
 import json, resource, time
 start = time.perf_counter()
 from dualarm_opt.mechanism import load_mechanism
-from dualarm_opt.schemes import rank_schemes
+from dualarm_opt.schemes import best_by_score
 imported = time.perf_counter()
 six = load_mechanism({str(SIX_PANDA)!r})
 q = six.home_configuration
@@ -62,7 +62,7 @@ ranked = {{}}
 for per_limb in (None, 2):
     for k in (1, 10):
         a = time.perf_counter()
-        rank_schemes(six, q, k=k, per_limb=per_limb)
+        best_by_score(six, q, k=k, per_limb=per_limb)
         ranked[f"{{per_limb}}-{{k}}"] = time.perf_counter() - a
 print(json.dumps({{"import": imported - start, "build": built - imported, "ranked": ranked,
                   "maxrss_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}}))
@@ -89,10 +89,10 @@ def warm(six: Mechanism, q: np.ndarray) -> None:
     """Warm medians and tracemalloc peaks of the best and the top 10, both modes."""
     for per_limb, mode in ((None, "every scheme, greedy"), (2, "2 per arm, intersection")):
         for k in (1, 10):
-            seconds = median_time(lambda k=k, p=per_limb: rank_schemes(six, q, k=k, per_limb=p),
+            seconds = median_time(lambda k=k, p=per_limb: best_by_score(six, q, k=k, per_limb=p),
                                   REPEAT)
             tracemalloc.start()
-            result = rank_schemes(six, q, k=k, per_limb=per_limb)
+            result = best_by_score(six, q, k=k, per_limb=per_limb)
             peak = tracemalloc.get_traced_memory()[1] / 2**20
             tracemalloc.stop()
             what = "best" if k == 1 else "top 10"
@@ -146,7 +146,7 @@ def checks_at_scale(six: Mechanism, q: np.ndarray) -> None:
     limbs = np.repeat(np.arange(6), 7).tolist()
     rng = np.random.default_rng(20261224)
     for per_limb in (None, 2):
-        ranked = [s.positions for s in rank_schemes(six, q, k=10, per_limb=per_limb).schemes]
+        ranked = [s.positions for s in best_by_score(six, q, k=10, per_limb=per_limb).schemes]
         swap = one_swap_ok(matroid, keys, ranked, None if per_limb is None else limbs)
         sampled, valid = sampled_ok(matroid, keys, ranked,
                                     None if per_limb is None else [2] * 6, rng)
@@ -168,9 +168,9 @@ def exhaustive_checks() -> None:
         enumerated = median_time(lambda m=m, q=q: enumerate_schemes(m, q), REPEAT)
         for per_limb, pool in ((None, result.valid), (4, result.balanced)):
             ranked = best_schemes(pool, len(pool))
-            found = rank_schemes(m, q, k=10, per_limb=per_limb)
-            whole = rank_schemes(m, q, k=len(pool), per_limb=per_limb)
-            seconds = median_time(lambda m=m, q=q, p=per_limb: rank_schemes(m, q, k=10,
+            found = best_by_score(m, q, k=10, per_limb=per_limb)
+            whole = best_by_score(m, q, k=len(pool), per_limb=per_limb)
+            seconds = median_time(lambda m=m, q=q, p=per_limb: best_by_score(m, q, k=10,
                                                                             per_limb=p), REPEAT)
             same = list(found.schemes) == ranked[:10] and list(whole.schemes) == ranked
             print(f"{name}, {'every scheme' if per_limb is None else '4 per arm'}: top 10 "
@@ -190,7 +190,7 @@ def three_pandas() -> None:
     enumerated = time.perf_counter() - start
     for per_limb, pool in ((None, result.valid), (3, result.balanced)):
         start = time.perf_counter()
-        found = rank_schemes(m, q, k=10, per_limb=per_limb)
+        found = best_by_score(m, q, k=10, per_limb=per_limb)
         seconds = time.perf_counter() - start
         same = list(found.schemes) == best_schemes(pool, 10)
         print(f"three Pandas, {'every scheme' if per_limb is None else '3 per arm'}: top 10 "

@@ -27,6 +27,7 @@ from dualarm_opt.schemes import (
     LinearMatroid,
     RowSpan,
     SchemeEnumeration,
+    best_by_score,
     enumerate_schemes,
     estimate_basis_count,
     estimate_scheme_count,
@@ -36,7 +37,6 @@ from dualarm_opt.schemes import (
     mechanism_chain,
     null_space_matroid,
     rank_bases,
-    rank_schemes,
     row_matroid,
     scheme_matroid,
     tie_keys,
@@ -89,7 +89,7 @@ def test_matroid_validity_is_the_enumerations_for_every_set(name) -> None:
 @pytest.mark.parametrize("name", ["paper", "dual-panda"])
 def test_greedy_best_equals_the_exhaustive_best(name) -> None:
     q, _ = reference(name)
-    best = rank_schemes(mechanism(name), q)
+    best = best_by_score(mechanism(name), q)
     assert best.method == "greedy" and best.parts_solved == 1
     assert best.schemes == (exhaustive(name, None)[0],)
     assert best.weights == (float(best.schemes[0].score),)
@@ -102,7 +102,7 @@ def test_the_paper_robots_best_four_plus_four_by_intersection_is_table_2s_best()
     q, result = reference("paper")
     table = list(paper_table2())
     first = max(table, key=lambda s: s.score)  # the first row of the highest score
-    best = rank_schemes(mechanism("paper"), q, per_limb=4)
+    best = best_by_score(mechanism("paper"), q, per_limb=4)
     assert best.method == "intersection" and best.per_limb == (4, 4)
     assert best.schemes == (first,) and str(first) == "2 3 4 7 8 9 10 11 (48)"
     assert best.conditioning == (result.conditioning[first],)
@@ -114,17 +114,17 @@ def test_the_whole_ranking_equals_the_exhaustive_one(name, split) -> None:
     """Every valid scheme, best first, ties in Table 2 order; k beyond the count stops there."""
     q, result = reference(name)
     ranked = exhaustive(name, split)
-    found = rank_schemes(mechanism(name), q, k=len(ranked) + 3, per_limb=split)
+    found = best_by_score(mechanism(name), q, k=len(ranked) + 3, per_limb=split)
     assert list(found.schemes) == ranked
     assert found.conditioning == tuple(result.conditioning[s] for s in ranked)
     assert found.weights == tuple(float(s.score) for s in ranked)
-    top = rank_schemes(mechanism(name), q, k=10, per_limb=split)
+    top = best_by_score(mechanism(name), q, k=10, per_limb=split)
     assert list(top.schemes) == ranked[:10] and top.parts_solved <= 1 + 9 * 8
 
 
 def test_the_paper_robots_balanced_ranking_is_table_2_ranked() -> None:
     table = list(paper_table2())
-    ranked = rank_schemes(mechanism("paper"), reference("paper")[0], k=58, per_limb=4)
+    ranked = best_by_score(mechanism("paper"), reference("paper")[0], k=58, per_limb=4)
     assert list(ranked.schemes) == sorted(table, key=lambda s: -s.score)  # stable: Table 2's
 
 
@@ -145,7 +145,7 @@ def test_any_weights_rank_as_brute_force_does(seed) -> None:
     for weights in (real, tied):
         exact = [Fraction(w) for w in weights]
         for split, pool in ((None, list(result.valid)), (4, list(result.balanced))):
-            found = rank_schemes(mechanism("dual-panda"), q, k=25, per_limb=split,
+            found = best_by_score(mechanism("dual-panda"), q, k=25, per_limb=split,
                                  weights=weights)
             assert [s.joints for s in found.schemes] == exact_ranking(pool, exact)[:25]
             assert found.joint_weights == tuple(float(w) for w in weights)
@@ -299,13 +299,13 @@ def test_rank_schemes_checks_its_arguments() -> None:
     paper = mechanism("paper")
     q = reference("paper")[0]
     with pytest.raises(InvalidParameterError):
-        rank_schemes(paper, q, k=0)
+        best_by_score(paper, q, k=0)
     with pytest.raises(InvalidInputError, match="14 values"):
-        rank_schemes(paper, q, weights=[1.0] * 13)
+        best_by_score(paper, q, weights=[1.0] * 13)
     with pytest.raises(InvalidParameterError):
-        rank_schemes(paper, q, per_limb=(5, 4))
+        best_by_score(paper, q, per_limb=(5, 4))
     with pytest.raises(InvalidParameterError):
-        rank_schemes(paper, q, rtol=2.0)
+        best_by_score(paper, q, rtol=2.0)
     with pytest.raises(InvalidInputError):
         LinearMatroid(np.eye(3), 1e-8, scheme_matroid(paper, q).gap).is_basis([0, 0, 1])
 
@@ -339,7 +339,7 @@ def test_six_pandas_rank_their_best_and_top_ten_with_a_one_swap_certificate() ->
     keys = tie_keys(six.joint_scores)
     limbs = np.repeat(np.arange(6), 7).tolist()
     for per_limb in (None, 2):
-        top = rank_schemes(six, q, k=10, per_limb=per_limb)
+        top = best_by_score(six, q, k=10, per_limb=per_limb)
         assert len(top.schemes) == 10 and not top.decision_gap.sensitive
         ranked = [s.positions for s in top.schemes]
         assert all(matroid.is_basis(b) for b in ranked)
@@ -347,4 +347,4 @@ def test_six_pandas_rank_their_best_and_top_ten_with_a_one_swap_certificate() ->
             (sum(keys[e] for e in b) for b in ranked), reverse=True)
         assert one_swap_certificate(matroid, keys, ranked,
                                     None if per_limb is None else limbs)
-        assert rank_schemes(six, q, per_limb=per_limb).schemes == top.schemes[:1]
+        assert best_by_score(six, q, per_limb=per_limb).schemes == top.schemes[:1]

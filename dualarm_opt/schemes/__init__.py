@@ -19,9 +19,9 @@ here.
 
 from dualarm_opt.schemes.best import (
     RankedSchemes,
+    best_by_score,
     lawler_murty,
     rank_bases,
-    rank_schemes,
 )
 from dualarm_opt.schemes.enumeration import (
     MAX_ALL_SUBSETS,
@@ -105,6 +105,7 @@ __all__ = [
     "SchemePathCheck",
     "actuated_by_limb",
     "actuator_names",
+    "best_by_score",
     "check_schemes_along",
     "chunked_conditioning",
     "conditioning",
@@ -125,7 +126,6 @@ __all__ = [
     "passive_set_count",
     "per_limb_counts",
     "rank_bases",
-    "rank_schemes",
     "reciprocal_product",
     "reciprocal_screws",
     "reference_twists",

@@ -1,6 +1,6 @@
 """The best input schemes without enumeration: greedy, intersection, Lawler-Murty ranking.
 
-:func:`rank_schemes` finds the k best valid schemes of a mechanism by a
+:func:`best_by_score` finds the k best valid schemes of a mechanism by a
 per-joint weight (default the paper's base-proximity score), ties in Table 2
 order as ``--top`` lists them, without trying every actuated set: the best
 is a maximum-weight basis of the linear matroid of the actuated sets
@@ -156,7 +156,7 @@ class RankedSchemes:
     configuration_rad: FloatArray
 
 
-def rank_schemes(
+def best_by_score(
     mechanism: Mechanism, configuration: ArrayLike, *, k: int = 1,
     per_limb: int | Sequence[int] | None = None, weights: Sequence[float] | None = None,
     rtol: float = DEFAULT_RTOL,
@@ -186,7 +186,7 @@ def rank_schemes(
     >>> from dualarm_opt.mechanism import get_mechanism
     >>> paper = get_mechanism("paper")
     >>> q = paper.configuration(paper.reference_configuration)
-    >>> print(rank_schemes(paper, q, per_limb=4).schemes[0])
+    >>> print(best_by_score(paper, q, per_limb=4).schemes[0])
     2 3 4 7 8 9 10 11 (48)
     """
     q = check_mechanism(mechanism).check_configuration(configuration, "configuration")
