@@ -72,12 +72,12 @@ def bench_study(repeat: int) -> None:
     ik = solve_trajectory(make_limb_solvers("exact", paper), path)
     candidates = enumerate_schemes(
         paper, paper.configuration(paper.reference_configuration)).candidates
-    q_values = scheme_indices(joint_motion(ik.q_rad, path).acceleration_variance, candidates)
+    q_values = scheme_indices(joint_motion(ik.q, path).acceleration_variance, candidates)
     chain = ChainDynamics(paper)
     payload, motors = Payload(mass_kg=50.0), Motors(mass_kg=3.0)
 
     def study() -> None:
-        dynamics = chain.scheme_dynamics(candidates, ik.q_rad, path.times_s, payload, motors)
+        dynamics = chain.scheme_dynamics(candidates, ik.q, path.times_s, payload, motors)
         evaluate_criteria(candidates, DYNAMIC, q_values, dynamics=dynamics)
 
     median_ms = median_time(study, repeat) * 1e3

@@ -76,12 +76,12 @@ def bench_single_arm(robot: Mechanism) -> None:
     solver = make_limb_solvers("exact", robot).solvers[0]
     traj = paper_trajectory("z0")
     targets_p, targets_r = robot.limb_targets(traj.centres_mm, traj.rotations)
-    q = robot.limbs[0].home_rad
+    q = robot.limbs[0].home
     times = []
     for p, r in zip(targets_p[:, 0], targets_r[:, 0], strict=True):
         result = solver.solve(p, r, q)
         times.append(result.solve_time_s)
-        q = result.q_rad
+        q = result.q
     print(f"exact single-arm solve(): median {np.median(times) * 1e3:.3f} ms "
           f"(the trajectory call solves both arms in one NLP per point)")
 
@@ -97,7 +97,7 @@ def bench_exact_tracker(repeat: int = 5) -> None:
     for _ in range(repeat):
         for name, solver in solvers.items():
             start = time.perf_counter()
-            paths[name] = solve_trajectory(solver, path).q_rad
+            paths[name] = solve_trajectory(solver, path).q
             times[name].append(time.perf_counter() - start)
     arm_points = path.n_points * len(panda.limbs)
     per = {name: 1e3 * float(np.median(t)) / arm_points for name, t in times.items()}

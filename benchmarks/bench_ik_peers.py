@@ -85,7 +85,7 @@ def main() -> None:
     ours = make_solver("exact", model)
     home = mechanism.home_configuration[mechanism.limb_slices[0]]
     rng = np.random.default_rng(args.seed)
-    bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    bounds = sampling_bounds(model.lower_limits, model.upper_limits)
     times = {"ours": [], "ik_LM": []}
     solved = {(name, tol): 0 for name in times for tol in ("loose", "tight")}
     false = dict.fromkeys(times, 0)
@@ -99,7 +99,7 @@ def main() -> None:
             start = time.perf_counter()
             out = run()
             times[name].append(1e3 * (time.perf_counter() - start))
-            q, claimed = (out.q_rad, out.success) if name == "ours" else (out.q, out.success)
+            q, claimed = out.q, out.success
             position_error, angle = reference.errors(np.asarray(q), position_mm / 1e3, rotation)
             for tol, (p_tol, r_tol) in (("loose", LOOSE), ("tight", TIGHT)):
                 solved[name, tol] += position_error <= p_tol and angle <= r_tol

@@ -33,7 +33,7 @@ def main() -> None:
     initial = robot.configuration("paper-initial")
     candidates = enumerate_schemes(robot, initial).candidates
     rng = np.random.default_rng(0)
-    lower, upper = robot.lower_limits_rad, robot.upper_limits_rad
+    lower, upper = robot.lower_limits, robot.upper_limits
     path = rng.uniform(lower, upper, size=(91, 14))
     paper = median_ms(lambda: enumerate_schemes(robot, initial))
     general = median_ms(lambda: enumerate_schemes(robot, path[0]))

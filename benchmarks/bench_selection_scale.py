@@ -49,7 +49,7 @@ def main() -> None:
     selections = [timed(lambda: select_scheme(stewart, path, solvers=("exact",), workers=1))
                   for _ in range(REPEAT)]
     result = selections[0][1]
-    candidates, q = result.candidates, result.reference.ik.q_rad
+    candidates, q = result.candidates, result.reference.ik.q
     twists = reference_twists(stewart, q)
     k = scale_twists(loop_closure([twists[:, :, c] for c in stewart.limb_slices]),
                      stewart.characteristic_length_mm, stewart.prismatic)

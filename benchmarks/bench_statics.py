@@ -40,11 +40,11 @@ def main() -> None:
     ik = solve_trajectory(make_limb_solvers("exact", paper), path)
     candidates = enumerate_schemes(paper, paper.configuration("paper-initial")).candidates
     static = tuple(n for n, c in CRITERION_REGISTRY.items() if not c.needs_dynamics)
-    q_values = scheme_indices(joint_motion(ik.q_rad, path).acceleration_variance, candidates)
+    q_values = scheme_indices(joint_motion(ik.q, path).acceleration_variance, candidates)
     times = []
     for _ in range(args.repeat):
         start = time.perf_counter()
-        statics = path_statics(paper, candidates, ik.q_rad, path, Payload(mass_kg=50.0))
+        statics = path_statics(paper, candidates, ik.q, path, Payload(mass_kg=50.0))
         evaluate_criteria(candidates, static, q_values, statics)
         times.append(time.perf_counter() - start)
     record("statics criteria, 26 candidates x 91 points", statistics.median(times) * 1e3, "ms",

@@ -222,7 +222,7 @@ def _cmd_dynamics(args: argparse.Namespace) -> int:
         ik = solve_trajectory(make_limb_solvers(args.solver, mechanism), trajectory,
                               progress=step)
     results = ChainDynamics(mechanism).scheme_dynamics(
-        schemes, ik.q_rad, trajectory.times_s, payload, motors)
+        schemes, ik.q, trajectory.times_s, payload, motors)
     if args.scheme is not None:
         check_regular(results[0])  # a singular scheme: one line, exit 2, nothing written
     warning = singularity_warning(results)
@@ -230,8 +230,8 @@ def _cmd_dynamics(args: argparse.Namespace) -> int:
         warnings.warn(warning, UserWarning, stacklevel=1)
     files: dict[Path, str | bytes] = {}  # written together: both files or neither
     if out is not None:
-        qd, qdd = path_rates(ik.q_rad, trajectory.times_s)
-        files[out] = csv_text(dynamics_rows(results[0], ik.q_rad, qd, qdd))
+        qd, qdd = path_rates(ik.q, trajectory.times_s)
+        files[out] = csv_text(dynamics_rows(results[0], ik.q, qd, qdd))
     if plot is not None:
         from dualarm_opt.figures.dynamics import plot_torque_speed, png_bytes  # matplotlib
 
@@ -305,7 +305,7 @@ def _cmd_home(args: argparse.Namespace) -> int:
     with progress_bar(len(mechanism.limbs), "home search", unit="limb") as step:
         result = find_home(mechanism, seed=args.seed, progress=step)
     if out is not None:
-        write_atomic(out, json.dumps({"q": result.q_rad.tolist()}, indent=2) + "\n")
+        write_atomic(out, json.dumps({"q": result.q.tolist()}, indent=2) + "\n")
     if args.json:
         print(json.dumps(result.as_json(), indent=2))
     else:

@@ -42,15 +42,15 @@ def closing(mechanism: Mechanism, q: FloatArray, what: str) -> FloatArray:
 
     ``what`` names the configuration in the message.
     """
-    outside = np.flatnonzero((q < mechanism.lower_limits_rad - 1e-9)
-                             | (q > mechanism.upper_limits_rad + 1e-9))
+    outside = np.flatnonzero((q < mechanism.lower_limits - 1e-9)
+                             | (q > mechanism.upper_limits + 1e-9))
     if outside.size:
         k = int(outside[0])
         limb, joint = [(limb.name, joint.name) for limb in mechanism.limbs
                        for joint in limb.independent_joints][k]
         raise InvalidInputError(f"{what}: joint {joint} of limb {limb} is {q[k]:.6g}, outside "
-                                f"its limits [{mechanism.lower_limits_rad[k]:.6g}, "
-                                f"{mechanism.upper_limits_rad[k]:.6g}] (rad, or mm if prismatic)")
+                                f"its limits [{mechanism.lower_limits[k]:.6g}, "
+                                f"{mechanism.upper_limits[k]:.6g}] (rad, or mm if prismatic)")
     try:
         mechanism.closure.closed_pose(q)
     except DualArmOptError as exc:
@@ -121,4 +121,4 @@ def statics_configuration(mechanism: Mechanism, spec: str | None) -> tuple[Float
     except DualArmOptError:
         trajectory = mechanism_trajectory(mechanism, None)
         ik = solve_trajectory(make_limb_solvers("exact", mechanism), trajectory)
-        return ik.q_rad[0], f"start of trajectory {trajectory.name} (solved by exact)"
+        return ik.q[0], f"start of trajectory {trajectory.name} (solved by exact)"

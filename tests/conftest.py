@@ -117,4 +117,4 @@ def arm(paper: Mechanism) -> LimbModel:
 def random_configurations(paper: Mechanism) -> np.ndarray:
     """Five random 14-joint configurations inside the joint limits [rad]."""
     rng = np.random.default_rng(20261214)
-    return rng.uniform(paper.lower_limits_rad, paper.upper_limits_rad, size=(5, 14))
+    return rng.uniform(paper.lower_limits, paper.upper_limits, size=(5, 14))

@@ -64,8 +64,8 @@ class DualArmRobot:
 
     def __init__(self, parameters: RobotParameters | None = None) -> None:
         self.parameters = parameters if parameters is not None else RobotParameters()
-        self.lower_limits_rad = np.asarray(self.parameters.lower_limits_rad, dtype=float)
-        self.upper_limits_rad = np.asarray(self.parameters.upper_limits_rad, dtype=float)
+        self.lower_limits = np.asarray(self.parameters.lower_limits_rad, dtype=float)
+        self.upper_limits = np.asarray(self.parameters.upper_limits_rad, dtype=float)
         self.grasp_rotation = np.asarray(self.parameters.grasp_rotation, dtype=float)
         p = self.parameters
         #: Base points A_1, A_2 in the world frame [mm], shape (2, 3).

@@ -285,7 +285,7 @@ def _api_cases(robot: Mechanism):
         ("'foo'", lambda: make_limb_solvers("ipopt", robot, foo=1)),
         ("max_iter", lambda: make_limb_solvers("ipopt", robot, max_iter=-1)),
         ("tol", lambda: make_limb_solvers("ipopt", robot, tol=-1e-9)),
-        ("init_spread_rad", lambda: make_limb_solvers("pso", robot, init_spread_rad=-0.1)),
+        ("init_spread", lambda: make_limb_solvers("pso", robot, init_spread=-0.1)),
         ("alpha", lambda: make_limb_solvers("pso", robot, alpha=float("inf"))),
         ("QP back-end", lambda: make_limb_solvers("qp", robot, solver="NOSUCH")),
         ("at least one target", lambda: solver.solve_many(np.zeros((0, 3)), np.zeros((0, 3, 3)),

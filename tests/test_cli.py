@@ -52,7 +52,7 @@ def test_schemes_from_file(capsys, tmp_path) -> None:
                        str(path), "--json")
     assert code == 0
     data = json.loads(out)
-    assert data["configuration_rad"] == home.tolist()
+    assert data["q"] == home.tolist() and data["joint_units"] == ["rad"] * 14
     assert data["decision_gap"]["sensitive"] is False and data["decision_gap"]["ratio"] > 100
     path.write_text(json.dumps({"q": (home + 0.01).tolist()}))  # the chain opens
     code, out, err = run(capsys, "schemes", "--mechanism", "dual-panda", "--configuration",

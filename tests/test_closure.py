@@ -36,7 +36,7 @@ def test_the_residual_vanishes_where_the_chain_closes_and_k_is_its_jacobian(name
     """At a closed configuration K qdot = 0 and dc/dq qdot = 0 have the same solutions."""
     mechanism = get_mechanism(name)
     q = solve_trajectory(make_limb_solvers("exact", mechanism),
-                         get_trajectory(trajectory)).q_rad[-1]
+                         get_trajectory(trajectory)).q[-1]
     residual, jacobian = (np.asarray(a) for a in _closure_residual(mechanism)(q))
     assert residual.shape == (mechanism.closure.n_constraints, 1)
     assert np.abs(residual).max() < 1e-9

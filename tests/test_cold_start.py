@@ -73,7 +73,7 @@ def test_the_half_turn_that_the_warm_start_returns_is_found_from_cold(arm, ipopt
     """A target where IPOPT from home ends a half turn away (its skew constraint is met there)."""
     rng = np.random.default_rng(4)
     for _ in range(300):
-        p, r = arm.arm_fk(rng.uniform(arm.lower_limits_rad, arm.upper_limits_rad))
+        p, r = arm.arm_fk(rng.uniform(arm.lower_limits, arm.upper_limits))
         warm = ipopt.solve_many(p[None], r[None], arm.home_configuration[None], cold=False)[0]
         if warm.position_error_mm < 1e-6 and warm.orientation_error_rad > 3.0:
             break
@@ -88,17 +88,17 @@ def test_the_half_turn_that_the_warm_start_returns_is_found_from_cold(arm, ipopt
 @pytest.mark.parametrize(("joint", "value"), [(2, 0.0), (0, np.pi / 2), (5, 1e-4), (5, np.pi)])
 def test_targets_on_a_limit_and_at_the_wrist_singularity(arm, ipopt, joint, value) -> None:
     """t3 and t1 on a limit; t6 = 1e-4 and pi: the wrist's gimbal singularity (|sin t6| < 1e-3)."""
-    q = np.clip(np.array([0.3, 0.9, -0.6, 1.0, 0.2, 1.2, -0.4]), arm.lower_limits_rad,
-                arm.upper_limits_rad)
+    q = np.clip(np.array([0.3, 0.9, -0.6, 1.0, 0.2, 1.2, -0.4]), arm.lower_limits,
+                arm.upper_limits)
     q[joint] = value
     p, r = arm.arm_fk(q)
     result = ipopt.solve(p, r, arm.home_configuration)
     assert result.success, result.status
-    fk_p, fk_r = numpy_fk(get_mechanism("paper").limbs[0], result.q_rad)
+    fk_p, fk_r = numpy_fk(get_mechanism("paper").limbs[0], result.q)
     assert np.linalg.norm(fk_p - p) <= 1e-9
     assert Rotation.from_matrix(fk_r.T @ r).magnitude() <= 1e-9
-    assert np.all(result.q_rad >= arm.lower_limits_rad) and np.all(
-        result.q_rad <= arm.upper_limits_rad)
+    assert np.all(result.q >= arm.lower_limits) and np.all(
+        result.q <= arm.upper_limits)
 
 
 def test_unreachable_within_reach_but_outside_the_limits_fails_saying_so(arm, ipopt) -> None:
@@ -111,7 +111,7 @@ def test_unreachable_within_reach_but_outside_the_limits_fails_saying_so(arm, ip
 
 def test_a_trajectory_may_start_far_from_its_reference() -> None:
     paper = get_mechanism("paper")
-    far = paper.lower_limits_rad + 0.05  # nowhere near the first point's solution
+    far = paper.lower_limits + 0.05  # nowhere near the first point's solution
     solvers = make_limb_solvers("ipopt", paper)
     warm = solvers.solvers[0].solve_many(*(a[0] for a in paper.limb_targets(
         paper_trajectory("z0").centres_mm[:1], paper_trajectory("z0").rotations[:1])),
@@ -149,7 +149,7 @@ def test_a_continuous_joint_is_searched_over_one_turn() -> None:
     joints = list(paper_arm_joints(RobotParameters()))
     first = joints[0]
     joints[0] = Joint(first.name, "continuous", first.origin, first.axis)  # no limits
-    limbs = [replace(limb, joints=tuple(joints), home_rad=None)
+    limbs = [replace(limb, joints=tuple(joints), home=None)
              for limb in get_mechanism("paper").limbs]
     mechanism = Mechanism("turning", limbs)
     result = measure_solve_rate(mechanism, lambda m: make_solver("ipopt", m), n=40, seed=2)
@@ -188,7 +188,7 @@ def test_one_batch_function_equals_the_step_by_step_search(mechanism) -> None:
     search = RestartSearch(PoseProblem(model), batch_size=4, max_steps=12)
     interpreted = BatchEvaluator(batch_function(PoseProblem(model), 4, 12), 1)
     rng = np.random.default_rng(3)
-    bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    bounds = sampling_bounds(model.lower_limits, model.upper_limits)
     tolerances = np.array([1e-10, 1e-11])
     found = 0
     for k in range(40):
@@ -219,7 +219,7 @@ def test_the_reference_is_tried_alone_before_any_random_start() -> None:
     found = search.search(*near, home, 0, np.inf, 1e-10, 1e-11)
     assert (found.starts, found.batches) == (1, 1) and len(found.solutions) == 1
     rng = np.random.default_rng(7)
-    bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    bounds = sampling_bounds(model.lower_limits, model.upper_limits)
     kinds = set()
     for k in range(30):
         position, rotation = model.arm_fk(rng.uniform(*bounds))
@@ -250,20 +250,20 @@ def test_the_one_call_first_try_is_the_general_paths_result(mechanism) -> None:
     rng = np.random.default_rng(8)
     quick = 0
     for k in range(60):
-        position, rotation = model.arm_fk(rng.uniform(model.lower_limits_rad,
-                                                      model.upper_limits_rad))
+        position, rotation = model.arm_fk(rng.uniform(model.lower_limits,
+                                                      model.upper_limits))
         first = solver._search.first_try(position, rotation, solver.clip(home),
                                          solver.position_tol_mm, solver.orientation_tol_rad)
         quick += first.reached and np.linalg.norm(first.find - solver.clip(home)) > NEAR_RAD
         one = solver.solve(position, rotation, home, seed=k)
         general = solver.solve_many(position[None], rotation[None], home[None], seeds=[k])[0]
-        np.testing.assert_array_equal(one.q_rad, general.q_rad)
+        np.testing.assert_array_equal(one.q, general.q)
         assert (one.status, one.success, one.iterations) == (
             general.status, general.success, general.iterations)
         assert one.position_error_mm == pytest.approx(general.position_error_mm, abs=1e-12)
         assert one.orientation_error_rad == pytest.approx(general.orientation_error_rad,
                                                           abs=1e-14)
-        tip, turned = numpy_fk(built.limbs[0], one.q_rad)
+        tip, turned = numpy_fk(built.limbs[0], one.q)
         assert one.success and np.linalg.norm(tip - position) < 1e-9
         assert np.allclose(turned, rotation, atol=1e-9)
     assert 10 < quick < 60  # both paths were taken

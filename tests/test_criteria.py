@@ -116,7 +116,7 @@ def test_selection_on_physics_matches_the_statics_point_by_point(paper, physics)
     assert result.criteria == PHYSICS and result.candidates == physics.candidates
     assert ([(s.scheme, s.rank) for s in result.rankings["q_paper"]]
             == [(s.scheme, s.rank) for s in selection.scores])  # the paper's ranking, unchanged
-    q = selection.ik.q_rad
+    q = selection.ik.q
     times = physics.trajectory.times_s
     rates = np.gradient(q, times, axis=0)  # central differences, one-sided at the ends
     centres, rotations = paper.platform_poses(q)

@@ -63,8 +63,8 @@ def test_optimum_closes_the_chain_in_the_reference_model(optimum) -> None:
     assert optimum.check.min_margin >= 0.005 - 1e-9
     q = optimum.paths[0]
     limits = build_mechanism("paper", lengths)
-    assert np.all(q >= limits.lower_limits_rad + 0.01 - 1e-9)
-    assert np.all(q <= limits.upper_limits_rad - 0.01 + 1e-9)
+    assert np.all(q >= limits.lower_limits + 0.01 - 1e-9)
+    assert np.all(q <= limits.upper_limits - 0.01 + 1e-9)
     assert all(lo <= lengths[n] <= hi for n, (lo, hi) in BOUNDS.items())
 
 

@@ -96,7 +96,7 @@ def test_at_rest_without_link_masses_the_forces_are_the_static_loads(name) -> No
     assert not any(limb.has_inertia for limb in mechanism.limbs)
     if mechanism.reference_configuration != "home":  # the paper's drawing pose does not close
         trajectory = arc(z_mm=0.0, n_points=5, name="start")
-        q0 = solve_trajectory(make_limb_solvers("ipopt", mechanism), trajectory).q_rad[0]
+        q0 = solve_trajectory(make_limb_solvers("ipopt", mechanism), trajectory).q[0]
     else:
         q0 = mechanism.home_configuration
     schemes = default_candidates(mechanism)[:6]
@@ -189,7 +189,7 @@ def test_the_actuators_work_is_the_change_of_the_mechanisms_energy() -> None:
     base = arc(z_mm=0.0, n_points=201, speed_mm_s=400.0, name="fast")
     trajectory = from_poses(base.centres_mm, Rotation.from_matrix(rotations).as_rotvec(),
                             speed_mm_s=400.0, name="fast")
-    q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q_rad
+    q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q
     times = trajectory.times_s
     payload = Payload(mass_kg=20.0, com_mm=(0.0, 0.0, 100.0),
                       inertia_kg_m2=np.diag([4.0, 6.0, 8.0]))
@@ -243,7 +243,7 @@ def test_the_dynamic_criteria_are_those_of_the_schemes_dynamics() -> None:
     result = select_scheme(paper, trajectory, solvers=("ipopt",), criteria=criteria,
                            payload=payload, motors=motors)
     run = result.selections["ipopt"]
-    direct = ChainDynamics(paper).scheme_dynamics(result.candidates, run.ik.q_rad,
+    direct = ChainDynamics(paper).scheme_dynamics(result.candidates, run.ik.q,
                                                   trajectory.times_s, payload, motors)
     for scheme, forces in zip(result.candidates, direct, strict=True):
         assert run.criteria.value(scheme, "dyn_rms_torque") == forces.rms_torque
@@ -383,7 +383,7 @@ def test_with_masses_the_forces_solve_the_constrained_equations_of_motion() -> N
 
     paper = get_mechanism("paper")  # revolute joints only: native and SI rates agree
     trajectory = arc(z_mm=0.0, n_points=21, speed_mm_s=400.0, name="fast")
-    q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q_rad
+    q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q
     payload, motors = Payload(mass_kg=20.0, com_mm=(0.0, 0.0, 100.0)), Motors(mass_kg=5.0)
     chain = ChainDynamics(paper)
     schemes = default_candidates(paper)[:4]
@@ -413,7 +413,7 @@ def test_the_forces_do_not_depend_on_where_the_mechanism_stands() -> None:
     """
     paper = get_mechanism("paper")
     trajectory = arc(z_mm=0.0, n_points=21, speed_mm_s=400.0, name="fast")
-    q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q_rad
+    q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q
     move = transform_from(np.array([1234.0, -567.0, 89.0]), _rz(0.7))
     moved = paper.with_limbs([replace(limb, base=move @ limb.base) for limb in paper.limbs])
     payload, motors = Payload(mass_kg=20.0, com_mm=(0.0, 0.0, 100.0)), Motors(mass_kg=5.0)

@@ -69,7 +69,7 @@ def panda_path():
     mechanism = get_mechanism("dual-panda")
     trajectory = panda_arc()
     solvers = make_limb_solvers("ipopt", mechanism)
-    q = solve_trajectory(solvers, trajectory).q_rad
+    q = solve_trajectory(solvers, trajectory).q
     candidates = default_candidates(mechanism)
     results = ChainDynamics(mechanism).scheme_dynamics(candidates, q, trajectory.times_s,
                                                        Payload(mass_kg=5.0))
@@ -123,7 +123,7 @@ def test_a_crossing_is_a_singularity_on_the_path_between_the_points(panda_path) 
     for _ in range(2):
         sub = arc(centre_mm=(400.0, 0.0), angle_rad=step, z_mm=400.0, n_points=11, name="sub",
                   start_mm=(400.0 + 100.0 * np.cos(start), 100.0 * np.sin(start)))
-        q_sub = solve_trajectory(solvers, sub, q_start=q_start).q_rad
+        q_sub = solve_trajectory(solvers, sub, q_start=q_start).q
         refined = chain.scheme_dynamics([scheme], q_sub, sub.times_s, Payload(mass_kg=5.0))[0]
         det, margin = _passive_blocks(mechanism, q_sub, passive[j])
         signs = np.flatnonzero(np.sign(det[:-1]) != np.sign(det[1:]))
@@ -240,7 +240,7 @@ def paper_short():
     """The paper robot on a short arc: mechanism, joint path, times."""
     paper = get_mechanism("paper")
     trajectory = arc(z_mm=0.0, n_points=9, speed_mm_s=200.0, name="short")
-    q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q_rad
+    q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q
     return paper, q, trajectory.times_s
 
 
@@ -287,7 +287,7 @@ def test_a_candidate_singular_at_a_point_is_null_and_flagged(capsys) -> None:
     assert all(s["peak_torque"] is None and s["energy_J"] is None for s in singular)
     assert all(s["peak_torque"] is not None for s in report["schemes"] if s not in singular)
     mechanism = get_mechanism(str(PANDA_AND_SIX))
-    q = solve_trajectory(make_limb_solvers("ipopt", mechanism), panda_arc()).q_rad
+    q = solve_trajectory(make_limb_solvers("ipopt", mechanism), panda_arc()).q
     centres, rotations = mechanism.platform_poses(q)
     schemes = [scheme_for(mechanism, s["joints"]) for s in singular]
     statics = scheme_statics(mechanism, schemes, q, centres[:, 0], rotations[:, 0],

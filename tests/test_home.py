@@ -133,16 +133,16 @@ def urdf_limits(path: Path) -> tuple[np.ndarray, np.ndarray]:
 def test_found_home_closes_by_an_independent_fk_within_the_limits(no_home_file, found) -> None:
     data = tomllib.loads(no_home_file.read_text())["platform"]
     target = _transform(data["home_xyz"], data["home_rpy"])
-    for pose in numpy_platform_poses(no_home_file, found.q_rad):
+    for pose in numpy_platform_poses(no_home_file, found.q):
         assert np.linalg.norm(pose[:3, 3] - target[:3, 3]) < 1e-9  # mm
         cos = (np.trace(target[:3, :3].T @ pose[:3, :3]) - 1) / 2
         assert math.acos(min(1.0, cos)) < 1e-7  # acos near 1 resolves ~1e-8 rad only
         assert np.abs(target[:3, :3].T @ pose[:3, :3] - np.eye(3)).max() < 1e-12
     lower, upper = urdf_limits(no_home_file)
-    assert np.all(found.q_rad >= lower) and np.all(found.q_rad <= upper)
+    assert np.all(found.q >= lower) and np.all(found.q <= upper)
     assert found.closure_error_mm < 1e-9 and found.closure_error_rad < 1e-9
     assert found.min_limit_margin == pytest.approx(
-        limit_margins(found.q_rad, lower, upper).min(), abs=1e-12)
+        limit_margins(found.q, lower, upper).min(), abs=1e-12)
 
 
 def test_found_home_is_far_from_the_limits_and_from_singularity(no_home_file, found) -> None:
@@ -164,7 +164,7 @@ def test_search_is_deterministic_and_leaves_the_global_rng_alone(no_home_file, f
     again = find_home(mechanism)
     after = np.random.get_state()
     assert state[0] == after[0] and np.array_equal(state[1], after[1]) and state[2:] == after[2:]
-    assert np.array_equal(again.q_rad, found.q_rad)
+    assert np.array_equal(again.q, found.q)
     assert again.conditioning == found.conditioning
     other = find_home(mechanism, seed=7)  # another seed: another search, a home all the same
     assert other.closure_error_mm < 1e-9 and other.seed == 7
@@ -180,9 +180,9 @@ def test_home_on_the_dual_panda_at_its_own_platform_pose() -> None:
 
 def test_with_home_and_pickling_keep_the_platform(no_home_file, found) -> None:
     mechanism = load_mechanism(no_home_file)
-    homed = with_home(mechanism, found.q_rad)
+    homed = with_home(mechanism, found.q)
     assert homed.limb_homes_given
-    np.testing.assert_array_equal(homed.configuration("home"), found.q_rad)
+    np.testing.assert_array_equal(homed.configuration("home"), found.q)
     np.testing.assert_array_equal(homed.platform_home, mechanism.platform_home)
     copy = pickle.loads(pickle.dumps(mechanism))
     assert not copy.limb_homes_given
@@ -238,18 +238,18 @@ def test_cli_home_json_out_and_the_other_commands(capsys, tmp_path, no_home_file
     data = json.loads(text)
     assert {"q", "closure_error_mm", "closure_error_rad", "min_limit_margin",
             "conditioning"} <= set(data)
-    assert data["q"] == found.q_rad.tolist()
+    assert data["q"] == found.q.tolist()
     assert data["closure_error_mm"] < 1e-9 and data["min_limit_margin"] > 0.15
-    assert json.loads(out.read_text()) == {"q": found.q_rad.tolist()}
+    assert json.loads(out.read_text()) == {"q": found.q.tolist()}
     # The configuration file is one the other commands read ...
     code, text, err = run(capsys, "schemes", "--mechanism", str(no_home_file),
                           "--configuration", str(out), "--json")
     assert code == 0, err
-    assert json.loads(text)["configuration_rad"] == found.q_rad.tolist()
+    assert json.loads(text)["q"] == found.q.tolist()
     # ... and without it they use the found home too.
     code, text, err = run(capsys, "schemes", "--mechanism", str(no_home_file), "--json")
     assert code == 0, err
-    assert json.loads(text)["configuration_rad"] == found.q_rad.tolist()
+    assert json.loads(text)["q"] == found.q.tolist()
     code, text, err = run(capsys, "statics", "--mechanism", str(no_home_file), "--payload-kg", "5",
                           "--json")
     assert code == 0, err
@@ -286,7 +286,7 @@ def test_a_sweep_task_runs_at_the_found_home(no_home_file, found) -> None:
     result = run_task(load_sweep_spec(spec).tasks()[0])
     assert result.status == "ok", result.error
     homed = at_found_home(load_mechanism(no_home_file))
-    np.testing.assert_array_equal(homed.home_configuration, found.q_rad)
+    np.testing.assert_array_equal(homed.home_configuration, found.q)
     expected = enumerate_schemes(homed, homed.home_configuration).candidates
     assert sorted(row["joints"] for row in result.rows) == sorted(
         " ".join(map(str, s.joints)) for s in expected)

@@ -77,7 +77,7 @@ def test_file_paper_agrees_with_the_python_one(paper, paper_file, random_configu
                     paper.tool_targets(centres, rotations), strict=True):
         np.testing.assert_allclose(a, b, atol=1e-9)
     np.testing.assert_allclose(paper_file.home_configuration, paper.home_configuration)
-    np.testing.assert_allclose(paper_file.lower_limits_rad, paper.lower_limits_rad)
+    np.testing.assert_allclose(paper_file.lower_limits, paper.lower_limits)
     assert paper_file.joint_scores == paper.joint_scores
     assert (paper_file.per_limb, paper_file.min_score) == (4, 44)
 
@@ -114,7 +114,7 @@ def test_schemes_cli_on_a_mechanism_file(capsys, tmp_path, paper_file) -> None:
     assert code == 2 and "does not close the loop" in err
     start = solve_trajectory(make_limb_solvers("ipopt", paper_file), paper_trajectory("z0"))
     path = tmp_path / "start.json"
-    path.write_text(json.dumps({"q": start.q_rad[0].tolist()}))  # a pose that closes
+    path.write_text(json.dumps({"q": start.q[0].tolist()}))  # a pose that closes
     code = main(["schemes", "--mechanism", str(DATA / "paper.toml"), "--configuration",
                  str(path), "--json"])
     data = json.loads(capsys.readouterr().out)
@@ -221,6 +221,18 @@ def stewart_closed_configuration(stewart, centre_mm, rotation) -> np.ndarray:
     return np.array(q)
 
 
+def test_every_joint_says_its_unit() -> None:
+    """rad for a revolute joint, mm for a prismatic one: per limb, per mechanism, per model."""
+    from dualarm_opt.mechanism.limb_model import LimbModel
+
+    stewart = get_mechanism("stewart")
+    leg = ("rad", "rad", "mm", "rad", "rad", "rad")
+    assert stewart.limbs[0].joint_units == leg == LimbModel(stewart, 0).joint_units
+    assert stewart.joint_units == leg * 6
+    assert [u == "mm" for u in stewart.joint_units] == stewart.prismatic.tolist()
+    assert get_mechanism("paper").joint_units == ("rad",) * 14
+
+
 def test_stewart_platform_mobility_and_its_known_scheme() -> None:
     from scipy.spatial.transform import Rotation
 
@@ -263,7 +275,7 @@ def test_panda_urdf_against_yourdfpy() -> None:
     urdf = yourdfpy.URDF.load(str(DATA / "panda_arm.urdf"), load_meshes=False)
     limb = panda.limbs[0]
     rng = np.random.default_rng(3)
-    for q in rng.uniform(panda.lower_limits_rad, panda.upper_limits_rad, (5, 14)):
+    for q in rng.uniform(panda.lower_limits, panda.upper_limits, (5, 14)):
         urdf.update_cfg({j.name: v for j, v in zip(limb.independent_joints, q[:7], strict=True)})
         reference = limb.base @ np.diag([1000.0, 1000.0, 1000.0, 1.0]) @ urdf.get_transform(
             "panda_link8", "panda_link0") @ np.diag([1e-3, 1e-3, 1e-3, 1.0])
@@ -286,7 +298,7 @@ def test_ipopt_on_the_paper_mechanism_follows_the_closed_form_paths(reference, p
             closed = solve_trajectory(LimbSolvers(paper, (closed_form, closed_form)),
                                       trajectory)
             limbs = solve_trajectory(solvers, trajectory)
-            np.testing.assert_allclose(limbs.q_rad, closed.q_rad, atol=1e-10)
+            np.testing.assert_allclose(limbs.q, closed.q, atol=1e-10)
             assert limbs.all_success and limbs.closure_gap_mm.max() < 1e-9
 
 
@@ -300,8 +312,8 @@ def test_ik_along_the_built_in_trajectories(capsys) -> None:
     result = solve_trajectory(make_limb_solvers("ipopt", panda),
                               get_trajectory(panda.default_trajectory))
     assert result.all_success and result.closure_gap_mm.max() < 1e-9
-    assert np.all(result.q_rad >= panda.lower_limits_rad)
-    assert np.all(result.q_rad <= panda.upper_limits_rad)
+    assert np.all(result.q >= panda.lower_limits)
+    assert np.all(result.q <= panda.upper_limits)
     stewart = get_mechanism("stewart")
     lift = get_trajectory(stewart.default_trajectory)
     result = solve_trajectory(make_limb_solvers("ipopt", stewart), lift)
@@ -311,8 +323,8 @@ def test_ik_along_the_built_in_trajectories(capsys) -> None:
     for i in (0, 10, 20):  # each 6-joint limb has one solution near home: the closed form's
         rotation = Rotation.from_matrix(lift.rotations[i]).as_matrix()
         expected = stewart_closed_configuration(stewart, lift.centres_mm[i], rotation)
-        np.testing.assert_allclose(result.q_rad[i], expected, atol=1e-8)
-        np.testing.assert_allclose(tracked.q_rad[i], expected, atol=1e-8)
+        np.testing.assert_allclose(result.q[i], expected, atol=1e-8)
+        np.testing.assert_allclose(tracked.q[i], expected, atol=1e-8)
     code = main(["ik", "--mechanism", "dual-panda", "--json"])
     summary = json.loads(capsys.readouterr().out)
     assert code == 0 and summary["all_success"] and summary["trajectory"] == "panda-arc"
@@ -335,7 +347,7 @@ def test_limb_solvers_must_match_the_mechanism(paper) -> None:
     assert len({id(s) for s in stewart.solvers}) == 6  # six leg geometries
     pso = make_solver("pso", built.solvers[0].limb, n_particles=20, iterations=5)
     p, r = paper.limb_targets(np.array([[3000.0, 400.0, 0.0]]), np.eye(3)[None])
-    assert pso.solve(p[0, 0], r[0, 0], paper.limbs[0].home_rad).q_rad.shape == (7,)
+    assert pso.solve(p[0, 0], r[0, 0], paper.limbs[0].home).q.shape == (7,)
 
 
 def test_selection_on_a_mechanism_does_not_depend_on_the_workers() -> None:
@@ -349,13 +361,13 @@ def test_selection_on_a_mechanism_does_not_depend_on_the_workers() -> None:
     assert len(serial.candidates) == len(enumerate_schemes(
         panda, panda.home_configuration).candidates)
     for name in ("ipopt", "qp"):
-        np.testing.assert_array_equal(serial.selections[name].ik.q_rad,
-                                      pooled.selections[name].ik.q_rad)
+        np.testing.assert_array_equal(serial.selections[name].ik.q,
+                                      pooled.selections[name].ik.q)
         assert serial.selections[name].best == pooled.selections[name].best
-    checks = check_schemes_along(panda, serial.candidates[:5], serial.selections["ipopt"].ik.q_rad)
+    checks = check_schemes_along(panda, serial.candidates[:5], serial.selections["ipopt"].ik.q)
     for check in checks:
         per_point = [enumerate_schemes(panda, q).conditioning[check.scheme]
-                     for q in serial.selections["ipopt"].ik.q_rad]
+                     for q in serial.selections["ipopt"].ik.q]
         assert check.worst_conditioning == pytest.approx(min(per_point), rel=1e-9)
 
 
@@ -389,7 +401,7 @@ def test_frame_jacobian_equals_the_derivative_of_the_tip_pose(name) -> None:
         q = ca.SX.sym("q", model.n_joints)
         p, r = limb.tip_pose(q, in_world=False)
         derived = ca.Function("derived", [q], [ca.jacobian(p, q), angular_jacobian(r, q)])
-        for x in rng.uniform(model.lower_limits_rad, model.upper_limits_rad, (10, q.numel())):
+        for x in rng.uniform(model.lower_limits, model.upper_limits, (10, q.numel())):
             for ours, reference in zip(model.jacobian_function(x), derived(x), strict=True):
                 np.testing.assert_allclose(np.asarray(ours), np.asarray(reference), atol=1e-9)
 

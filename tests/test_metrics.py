@@ -19,9 +19,9 @@ def test_forward_differences_of_eq_14() -> None:
     t = from_poses([[0, 0, 0], [10, 0, 0], [30, 0, 0], [70, 0, 0]], speed_mm_s=10.0)
     q = np.array([[0.0], [1.0], [5.0], [6.0]])
     motion = joint_motion(q, t)
-    np.testing.assert_allclose(motion.velocity_rad_s[:, 0], [1.0, 2.0, 0.25])
+    np.testing.assert_allclose(motion.velocity[:, 0], [1.0, 2.0, 0.25])
     # a_i = (omega_{i+1} - omega_i) / t_i with the same t_i.
-    np.testing.assert_allclose(motion.acceleration_rad_s2[:, 0], [1.0, -0.875])
+    np.testing.assert_allclose(motion.acceleration[:, 0], [1.0, -0.875])
     np.testing.assert_allclose(motion.velocity_times_s, [0.0, 1.0, 3.0])
 
 
@@ -30,7 +30,7 @@ def test_central_differences_are_exact_on_a_parabola() -> None:
     times = t.times_s
     q = (0.5 * 3.0 * times**2)[:, None]
     motion = joint_motion(q, t, method="central")
-    np.testing.assert_allclose(motion.acceleration_rad_s2[2:-2, 0], 3.0, rtol=1e-12)
+    np.testing.assert_allclose(motion.acceleration[2:-2, 0], 3.0, rtol=1e-12)
     with pytest.raises(UnknownNameError, match="central, forward"):
         joint_motion(q, t, method="spline")
 

@@ -22,7 +22,7 @@ def test_the_tracker_follows_ipopts_paths(mechanism, trajectory) -> None:
     newton = solve_trajectory(make_limb_solvers("ipopt", built), path)
     ipopt = solve_trajectory(make_limb_solvers("ipopt", built, newton=False), path)
     assert newton.success.all()
-    np.testing.assert_allclose(newton.q_rad, ipopt.q_rad, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(newton.q, ipopt.q, rtol=0, atol=1e-9)
     assert all(s.startswith("Newton: converged") for row in newton.status[1:] for s in row)
     assert all("Newton" not in s for row in ipopt.status for s in row)
 
@@ -32,7 +32,7 @@ def test_held_joints_match_ipopts_bound_solutions() -> None:
     model = LimbModel(get_mechanism("dual-panda"), 0)
     tracker = NewtonTracker(PoseProblem(model), 1e-10, 1e-11)
     ipopt = make_solver("ipopt", model, newton=False)
-    lower, upper = model.lower_limits_rad, model.upper_limits_rad
+    lower, upper = model.lower_limits, model.upper_limits
     rng = np.random.default_rng(5)
     held = agree = converged = 0
     for k in range(60):
@@ -45,7 +45,7 @@ def test_held_joints_match_ipopts_bound_solutions() -> None:
         if not ok:
             continue
         converged += 1
-        expected = ipopt.solve_many(p[None], r[None], q_ref[None], cold=False)[0].q_rad
+        expected = ipopt.solve_many(p[None], r[None], q_ref[None], cold=False)[0].q
         agree += bool(np.abs(q_newton - expected).max() <= 1e-9)
         held += bool(np.isclose(q_newton, lower, rtol=0, atol=1e-12).any())
         assert np.all(q_newton >= lower) and np.all(q_newton <= upper)

@@ -65,7 +65,7 @@ def test_fig4_has_top_and_side_views_and_a_symlog_error_axis(paper, selection) -
 def test_joint_motion_shows_angles_arm_2_numbers_and_actuated_joints(paper, selection) -> None:
     ik = selection.selections["ipopt"].ik
     scheme = InputScheme((1, 2, 3, 4, 9, 10, 11, 14), 48, PAPER)
-    fig = plot_joint_motion(joint_motion(ik.q_rad, ik.trajectory), paper, 2, "arm 2", scheme)
+    fig = plot_joint_motion(joint_motion(ik.q, ik.trajectory), paper, 2, "arm 2", scheme)
     assert [ax.get_ylabel().split(" [")[0] for ax in fig.axes] == [
         "joint angle", "joint velocity", "joint acceleration"]
     labels = [t.get_text() for t in fig.legends[0].get_texts()]

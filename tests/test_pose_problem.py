@@ -23,7 +23,7 @@ def _problem(name: str) -> PoseProblem:
 
 
 def _random_q(problem: PoseProblem, rng: np.random.Generator) -> np.ndarray:
-    lower, upper = problem.limb.lower_limits_rad, problem.limb.upper_limits_rad
+    lower, upper = problem.limb.lower_limits, problem.limb.upper_limits
     return rng.uniform(np.where(np.isfinite(lower), lower, -np.pi),
                        np.where(np.isfinite(upper), upper, np.pi))
 
@@ -70,7 +70,7 @@ def test_the_jacobians_equal_finite_differences(name) -> None:
                                                       problem.limb.arm_fk(q + 1e-3)))[0])
     near = pack_targets(*(a[None] for a in problem.limb.arm_fk(q)))[0]
     e0 = np.asarray(log_error(q, near)[0]).ravel()
-    units = problem.joint_units
+    units = problem.joint_scales
     fd_log = np.column_stack([(np.asarray(log_error(q + units * h * d, near)[0]).ravel() - e0)
                               / h for d in np.eye(problem.n_joints)])
     np.testing.assert_allclose(-np.asarray(log_error(q, near)[1]), fd_log, atol=1e-5)

@@ -58,5 +58,5 @@ def test_constant_velocity_has_no_acceleration(offset: float, rate: float) -> No
     q = offset + rate * trajectory.times_s[:, None] * np.ones((1, 14))
     for method in ("forward", "central"):
         motion = joint_motion(q, trajectory, method)
-        np.testing.assert_allclose(motion.velocity_rad_s, rate, atol=1e-9)
-        np.testing.assert_allclose(motion.acceleration_rad_s2, 0.0, atol=1e-8)
+        np.testing.assert_allclose(motion.velocity, rate, atol=1e-9)
+        np.testing.assert_allclose(motion.acceleration, 0.0, atol=1e-8)

@@ -118,7 +118,7 @@ def test_the_stewart_path_check_is_every_blocks_svd() -> None:
     """The screened check finds each scheme's worst point and value as SVDs at every point do."""
     stewart = stewart_mechanism()
     path = line([0.0, 0.0, 600.0], [50.0, 30.0, 640.0], n_points=4, name="short")
-    q = solve_trajectory(make_limb_solvers("ipopt", stewart), path).q_rad
+    q = solve_trajectory(make_limb_solvers("ipopt", stewart), path).q
     candidates = enumerate_schemes(stewart, stewart.home_configuration).candidates
     picked = np.random.default_rng(6).choice(len(candidates), 3000, replace=False)
     same_joint = [scheme_for(stewart, [6 * leg + j for leg in range(6)]) for j in range(1, 7)]

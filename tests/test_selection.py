@@ -127,8 +127,8 @@ def test_same_seed_same_ranking(paper, selection) -> None:
     first = [(s.scheme, s.rank) for s in selection.selections["pso"].scores]
     second = [(s.scheme, s.rank) for s in again.selections["pso"].scores]
     assert first == second
-    np.testing.assert_array_equal(selection.selections["pso"].ik.q_rad,
-                                  again.selections["pso"].ik.q_rad)
+    np.testing.assert_array_equal(selection.selections["pso"].ik.q,
+                                  again.selections["pso"].ik.q)
 
 
 def test_workers_do_not_change_results(paper, selection) -> None:
@@ -136,8 +136,8 @@ def test_workers_do_not_change_results(paper, selection) -> None:
     parallel = select_scheme(paper, paper_trajectory("z0"), solvers=("pso", "ipopt", "qp"),
                              seeds=(0, 1), solver_options=fast, workers=2)
     for name in ("pso", "ipopt", "qp"):
-        np.testing.assert_array_equal(parallel.selections[name].ik.q_rad,
-                                      selection.selections[name].ik.q_rad)
+        np.testing.assert_array_equal(parallel.selections[name].ik.q,
+                                      selection.selections[name].ik.q)
         assert parallel.selections[name].scores == selection.selections[name].scores
     assert parallel.selections["pso"].options["n_particles"] == 40
 

@@ -55,14 +55,14 @@ def first_target(robot: DualArmRobot):
 def test_contract_reachable_target(reference, arm, solvers, name) -> None:
     p, r = first_target(reference)
     exact = solvers["ipopt"].solve(p, r, arm.home_configuration)
-    q_ref = exact.q_rad + 0.002  # a nearby reference, so even a short PSO run converges
+    q_ref = exact.q + 0.002  # a nearby reference, so even a short PSO run converges
     result = solvers[name].solve(p, r, q_ref, seed=1)
     assert isinstance(result, IKResult)
     assert result.success, result.status
-    assert result.q_rad.shape == (7,)
-    assert np.all(result.q_rad >= arm.lower_limits_rad)
-    assert np.all(result.q_rad <= arm.upper_limits_rad)
-    fk_p, _ = reference.arm_fk(result.q_rad)
+    assert result.q.shape == (7,)
+    assert np.all(result.q >= arm.lower_limits)
+    assert np.all(result.q <= arm.upper_limits)
+    fk_p, _ = reference.arm_fk(result.q)
     assert result.position_error_mm == pytest.approx(np.linalg.norm(fk_p - p), abs=1e-12)
     assert result.position_error_mm <= solvers[name].position_tol_mm
     assert result.solve_time_s > 0
@@ -82,8 +82,8 @@ def test_contract_unreachable_target(reference, arm, solvers, name, target, leas
     result = solvers[name].solve(np.array(target), r, arm.home_configuration)
     assert not result.success
     assert result.position_error_mm > least_error_mm
-    assert np.all(result.q_rad >= arm.lower_limits_rad)
-    assert np.all(result.q_rad <= arm.upper_limits_rad)
+    assert np.all(result.q >= arm.lower_limits)
+    assert np.all(result.q <= arm.upper_limits)
 
 
 @pytest.mark.parametrize("name", sorted(SOLVERS))
@@ -110,15 +110,15 @@ def test_exact_solvers_reach_the_pose(reference, paper, exact_paper_results, nam
     t = result.trajectory
     target_p, target_r = reference.tool_targets(t.centres_mm, t.rotations)
     for arm in range(2):
-        p, r = reference.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
+        p, r = reference.arm_fk_many(result.q[:, 7 * arm : 7 * arm + 7])
         assert np.abs(p - target_p[:, arm]).max() <= 1e-9  # mm
         # Independent orientation check: the angle from the trace of R_t^T R.
         cos = (np.einsum("nij,nij->n", target_r[:, arm], r) - 1) / 2
         assert np.sqrt(2 * (1 - np.clip(cos, -1, 1))).max() <= 1e-10  # rad (chord ~ angle)
         assert result.orientation_error_rad.max() <= 1e-10
         lower, upper = paper.limbs[arm].lower_limits, paper.limbs[arm].upper_limits
-        assert np.all((result.q_rad[:, 7 * arm : 7 * arm + 7] >= lower) &
-                      (result.q_rad[:, 7 * arm : 7 * arm + 7] <= upper))
+        assert np.all((result.q[:, 7 * arm : 7 * arm + 7] >= lower) &
+                      (result.q[:, 7 * arm : 7 * arm + 7] <= upper))
 
 
 def family_member(robot: DualArmRobot, t2: np.ndarray, p: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -145,19 +145,19 @@ def test_ipopt_is_nearest_on_the_redundancy_family(reference, arm, solvers) -> N
     for k in (0, 45, 90):
         p, r = p_all[k, 0], r_all[k, 0]
         exact = solvers["ipopt"].solve(p, r, arm.home_configuration)
-        q_ref = np.clip(exact.q_rad + rng.normal(0, 0.05, 7),
-                        arm.lower_limits_rad, arm.upper_limits_rad)
+        q_ref = np.clip(exact.q + rng.normal(0, 0.05, 7),
+                        arm.lower_limits, arm.upper_limits)
         result = solvers["ipopt"].solve(p, r, q_ref)
         grid = np.linspace(1e-6, 2 * np.pi / 3 - 1e-6, 400001)
         family = family_member(reference, grid, p, r)
-        inside = np.all((family >= arm.lower_limits_rad) & (family <= arm.upper_limits_rad), 1)
+        inside = np.all((family >= arm.lower_limits) & (family <= arm.upper_limits), 1)
         family = family[inside]
         fk_p, _ = reference.arm_fk_many(family[::5000])
         assert np.abs(fk_p - p).max() < 1e-6  # the scan really is on the solution family
         cost = np.sum((family - q_ref) ** 2, axis=1)
         best = family[np.argmin(cost)]
-        assert np.sum((result.q_rad - q_ref) ** 2) <= cost.min() + 1e-9
-        np.testing.assert_allclose(result.q_rad, best, atol=1e-4)
+        assert np.sum((result.q - q_ref) ** 2) <= cost.min() + 1e-9
+        np.testing.assert_allclose(result.q, best, atol=1e-4)
 
 
 def test_pso_is_reproducible_and_leaves_global_state(reference, arm, solvers) -> None:
@@ -170,8 +170,8 @@ def test_pso_is_reproducible_and_leaves_global_state(reference, arm, solvers) ->
     np.testing.assert_array_equal(after, expected_next)
     b = solvers["pso"].solve(p, r, arm.home_configuration, seed=5)
     c = solvers["pso"].solve(p, r, arm.home_configuration, seed=6)
-    np.testing.assert_array_equal(a.q_rad, b.q_rad)
-    assert not np.array_equal(a.q_rad, c.q_rad)
+    np.testing.assert_array_equal(a.q, b.q)
+    assert not np.array_equal(a.q, c.q)
 
 
 def test_pso_swarm_objective_is_eq_12(reference, arm, solvers) -> None:
@@ -179,7 +179,7 @@ def test_pso_swarm_objective_is_eq_12(reference, arm, solvers) -> None:
     pso = solvers["pso"]
     p, r = first_target(reference)
     rng = np.random.default_rng(0)
-    swarm = rng.uniform(arm.lower_limits_rad, arm.upper_limits_rad, (pso.n_particles, 7))
+    swarm = rng.uniform(arm.lower_limits, arm.upper_limits, (pso.n_particles, 7))
     q_ref = arm.home_configuration
     entries = [4, 7, 8]
     got = pso._cost(swarm, np.concatenate([p, r.ravel()]), q_ref)
@@ -239,7 +239,7 @@ def test_rotating_platform(reference, limb_solvers) -> None:
     for name in ("ipopt", "qp"):
         result = solve_trajectory(limb_solvers[name], path)
         for arm in range(2):
-            p, r = reference.arm_fk_many(result.q_rad[:, 7 * arm : 7 * arm + 7])
+            p, r = reference.arm_fk_many(result.q[:, 7 * arm : 7 * arm + 7])
             assert np.abs(p - target_p[:, arm]).max() <= 1e-9
             assert np.abs(r - target_r[:, arm]).max() <= 1e-10
 
@@ -251,7 +251,7 @@ def test_closure_errors_match_a_closed_form(reference, paper) -> None:
     assert exact.closure_gap_mm.max() < 1e-9 and exact.closure_angle_rad.max() < 1e-12
     assert exact.platform_error_mm.max() < 1e-9 and exact.platform_angle_rad.max() < 1e-12
     d = 0.01
-    turned = exact.q_rad.copy()
+    turned = exact.q.copy()
     turned[:, 7] += d
     platform_error, platform_angle, gap, angle = closure_errors(*paper.platform_poses(turned),
                                                                 traj)
@@ -270,7 +270,7 @@ def test_success_means_the_pose_is_reached(reference, arm, paper) -> None:
     pso = built.solvers[0]
     assert not pso.pins_orientation and make_solver("pso", arm, objective="full-pose",
                                                     n_particles=2).pins_orientation
-    q_ref = exact.q_rad.copy()
+    q_ref = exact.q.copy()
     q_ref[4:] += 0.3  # a wrist far from the exact one: the continuity term keeps it there
     result = pso.solve(p, r, q_ref, seed=0)
     assert result.position_error_mm <= pso.position_tol_mm
@@ -300,7 +300,7 @@ def test_solver_cache_shares_solvers_across_designs_of_one_chain() -> None:
     path = from_poses(paper_trajectory("z0").centres_mm[:12])
     shared = solve_trajectory(b, path)
     fresh = solve_trajectory(make_limb_solvers("ipopt", wide), path)
-    np.testing.assert_array_equal(shared.q_rad, fresh.q_rad)  # a shared solver keeps no state
+    np.testing.assert_array_equal(shared.q, fresh.q)  # a shared solver keeps no state
 
 
 def test_analytic_solver_equals_ipopt_on_the_paper_trajectories(paper) -> None:
@@ -312,7 +312,7 @@ def test_analytic_solver_equals_ipopt_on_the_paper_trajectories(paper) -> None:
         path = paper_trajectory(name)
         a, b = solve_trajectory(closed, path), solve_trajectory(exact, path)
         assert a.success.all()
-        np.testing.assert_allclose(a.q_rad, b.q_rad, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(a.q, b.q, rtol=0, atol=1e-8)
 
 
 def test_analytic_solver_on_random_warm_started_targets_is_never_farther_than_ipopt(
@@ -321,7 +321,7 @@ def test_analytic_solver_on_random_warm_started_targets_is_never_farther_than_ip
 
     closed, exact = make_solver("analytic", arm), make_solver("ipopt", arm)
     rng = np.random.default_rng(1)
-    lower, upper = arm.lower_limits_rad, arm.upper_limits_rad
+    lower, upper = arm.lower_limits, arm.upper_limits
     agree = 0
     for _ in range(100):
         q = rng.uniform(lower, upper)
@@ -330,9 +330,9 @@ def test_analytic_solver_on_random_warm_started_targets_is_never_farther_than_ip
         a = closed.solve_many(p[None], r[None], ref[None], cold=False)[0]
         b = exact.solve_many(p[None], r[None], ref[None], cold=False)[0]
         assert a.success and a.position_error_mm < 1e-9 and a.orientation_error_rad < 1e-12
-        agree += bool(np.abs(a.q_rad - b.q_rad).max() <= 1e-8)
+        agree += bool(np.abs(a.q - b.q).max() <= 1e-8)
         # Where IPOPT stops at another local solution, the closed form is the nearer one.
-        assert np.sum((a.q_rad - ref) ** 2) <= np.sum((b.q_rad - ref) ** 2) + 1e-12
+        assert np.sum((a.q - ref) ** 2) <= np.sum((b.q - ref) ** 2) + 1e-12
     assert agree >= 98
 
 
@@ -386,7 +386,7 @@ def test_pso_results_do_not_depend_on_earlier_solves(reference, arm) -> None:
     fresh = make_solver("pso", arm, n_particles=40, iterations=15, compile=False)
     a = used.solve(p, r, arm.home_configuration, seed=2)
     b = fresh.solve(p, r, arm.home_configuration, seed=2)
-    np.testing.assert_array_equal(a.q_rad, b.q_rad)
+    np.testing.assert_array_equal(a.q, b.q)
     assert used.options()["compiled"] == (c_compiler() is not None)
     assert fresh.options()["compiled"] is False
 
@@ -406,7 +406,7 @@ def test_a_back_end_following_the_points_alone_equals_the_point_by_point_driver(
                                   raise_on_failure=False, progress=points.append)
                  for path in paths]
     for a, b in zip(alone, pointwise, strict=True):
-        np.testing.assert_array_equal(a.q_rad, b.q_rad)
+        np.testing.assert_array_equal(a.q, b.q)
         np.testing.assert_array_equal(a.position_error_mm, b.position_error_mm)
         np.testing.assert_array_equal(a.success, b.success)
         assert a.status == b.status
@@ -424,13 +424,13 @@ def test_analytic_solver_restarts_newton_where_it_diverges_from_the_reference(ar
     p, r = arm.arm_fk(q)
     radius = np.hypot(p[0], p[1])
     ab = np.array([(radius - solver.m_mm) / solver.l1_mm, p[2] / solver.l1_mm])
-    state = _newton(_newton_step())(np.clip(ref[1:4], arm.lower_limits_rad[1:4],
-                                            arm.upper_limits_rad[1:4]), ab, ref[1:4])
+    state = _newton(_newton_step())(np.clip(ref[1:4], arm.lower_limits[1:4],
+                                            arm.upper_limits[1:4]), ab, ref[1:4])
     assert not bool(_converged(state, ab))  # the first Newton run fails here
     result = solver.solve_many(p[None], r[None], ref[None], cold=False)[0]
     assert result.success and result.position_error_mm < 1e-9
-    assert np.all(result.q_rad >= arm.lower_limits_rad)
-    assert np.all(result.q_rad <= arm.upper_limits_rad)
+    assert np.all(result.q >= arm.lower_limits)
+    assert np.all(result.q <= arm.upper_limits)
 
 
 def test_analytic_solver_takes_the_turn_of_t6_within_its_limits(arm) -> None:
@@ -442,7 +442,7 @@ def test_analytic_solver_takes_the_turn_of_t6_within_its_limits(arm) -> None:
     p, r = arm.arm_fk(q)
     result = solver.solve_many(p[None], r[None], ref[None], cold=False)[0]
     assert result.success
-    np.testing.assert_allclose(result.q_rad, q, atol=1e-9)
+    np.testing.assert_allclose(result.q, q, atol=1e-9)
 
 
 def test_whether_a_solver_is_stochastic_is_a_property_of_its_class() -> None:
@@ -478,7 +478,7 @@ def test_pose_errors_are_the_distance_and_geodesic_angle_on_the_fk(mechanism) ->
     model = LimbModel(get_mechanism(mechanism), 0)
     solver = make_solver("ipopt", model)
     rng = np.random.default_rng(5)
-    bounds = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    bounds = sampling_bounds(model.lower_limits, model.upper_limits)
     q = rng.uniform(*bounds, (40, model.n_joints))
     targets = [model.arm_fk(x) for x in rng.uniform(*bounds, (40, model.n_joints))]
     positions = np.array([t[0] for t in targets])

@@ -215,10 +215,10 @@ def test_speeds_and_power_along_a_solved_path() -> None:
     paper = get_mechanism("paper")
     path = paper_trajectory("z0")
     ik = solve_trajectory(make_limb_solvers("ipopt", paper), path)
-    velocity = joint_motion(ik.q_rad, path).velocity_rad_s  # forward differences, (n - 1, 14)
+    velocity = joint_motion(ik.q, path).velocity  # forward differences, (n - 1, 14)
     schemes = enumerate_schemes(paper, paper.configuration("paper-initial")).candidates
-    centres, rotations = paper.platform_poses(ik.q_rad[:-1])
-    results = scheme_statics(paper, schemes, ik.q_rad[:-1], centres[:, 0], rotations[:, 0],
+    centres, rotations = paper.platform_poses(ik.q[:-1])
+    results = scheme_statics(paper, schemes, ik.q[:-1], centres[:, 0], rotations[:, 0],
                              Payload(mass_kg=50.0), joint_rates=velocity)
     assert len(results) == 26
     for scheme, result in zip(schemes, results, strict=True):
@@ -228,7 +228,7 @@ def test_speeds_and_power_along_a_solved_path() -> None:
         assert result.peak_power == pytest.approx(power, rel=1e-12)
         assert result.peak_torque >= result.rms_torque > 0
         assert result.min_transmission > 0 and result.min_singularity_margin > 1e-8
-    no_rates = scheme_statics(paper, schemes[:1], ik.q_rad[:1], centres[:1, 0],
+    no_rates = scheme_statics(paper, schemes[:1], ik.q[:1], centres[:1, 0],
                               rotations[:1, 0], Payload(mass_kg=50.0))[0]
     assert no_rates.peak_speed is None and no_rates.peak_power is None
 

@@ -49,7 +49,7 @@ def test_explicit_times_are_the_times_and_allow_a_dwell() -> None:
     t.times_s[0] = 99.0  # a copy: the trajectory keeps its times
     assert t.times_s[0] == 2.0
     motion = joint_motion(np.array([[0.0], [1.0], [1.0], [3.0]]), t)
-    np.testing.assert_array_equal(motion.velocity_rad_s[:, 0], [1.0, 0.0, 4.0])  # dwelling
+    np.testing.assert_array_equal(motion.velocity[:, 0], [1.0, 0.0, 4.0])  # dwelling
     np.testing.assert_array_equal(motion.velocity_times_s, [2.0, 3.0, 5.0])
 
 
@@ -89,9 +89,9 @@ def test_forward_differences_are_exact_on_a_parabola_at_any_steps(steps, c, b) -
     q = (c * times**2 + b * times)[:, None]
     motion = joint_motion(q, t)
     scale = abs(c) * times[-1] + abs(b) + 1.0
-    np.testing.assert_allclose(motion.velocity_rad_s[:, 0], c * (times[:-1] + times[1:]) + b,
+    np.testing.assert_allclose(motion.velocity[:, 0], c * (times[:-1] + times[1:]) + b,
                                rtol=0, atol=1e-11 * scale)
-    np.testing.assert_allclose(motion.acceleration_rad_s2[:, 0], 2 * c, rtol=0,
+    np.testing.assert_allclose(motion.acceleration[:, 0], 2 * c, rtol=0,
                                atol=1e-9 * scale * max(1.0, 1 / min(steps)) ** 2)
 
 
@@ -103,8 +103,8 @@ def test_equal_explicit_steps_give_eq_14_bit_for_bit() -> None:
     q = np.random.default_rng(3).normal(size=(12, 5))
     for method in ("forward", "central"):
         a, b = joint_motion(q, constant, method), joint_motion(q, timed, method)
-        np.testing.assert_array_equal(a.velocity_rad_s, b.velocity_rad_s)
-        np.testing.assert_array_equal(a.acceleration_rad_s2, b.acceleration_rad_s2)
+        np.testing.assert_array_equal(a.velocity, b.velocity)
+        np.testing.assert_array_equal(a.acceleration, b.acceleration)
 
 
 # ---- the quintic law
@@ -170,7 +170,7 @@ def test_joint_accelerations_of_a_retimed_path_match_the_closed_form() -> None:
     t = retimed(line([0, 0, 0], [LENGTH_MM, 0, 0], n_points=401), DURATION_S)
     q, times = t.centres_mm[:, :1], t.times_s  # a "joint" that is the arc length [mm]
     peak = 10 / np.sqrt(3) * LENGTH_MM / DURATION_S**2  # the quintic's largest acceleration
-    forward = joint_motion(q, t).acceleration_rad_s2[:, 0]
+    forward = joint_motion(q, t).acceleration[:, 0]
     middles = (times[:-1] + times[1:]) / 2
     stamps = (middles[:-1] + middles[1:]) / 2  # where two mean speeds' difference belongs
     error = np.abs(forward - quintic_acceleration(stamps, LENGTH_MM, DURATION_S))
@@ -181,7 +181,7 @@ def test_joint_accelerations_of_a_retimed_path_match_the_closed_form() -> None:
     eq_14_error = np.abs(eq_14 - quintic_acceleration(stamps, LENGTH_MM, DURATION_S))
     assert eq_14_error[1:-1].max() > 10 * error[1:-1].max()
     central = joint_motion(q, t, "central")  # second order, but the first steps grow fast
-    np.testing.assert_allclose(central.velocity_rad_s[2:-2, 0],
+    np.testing.assert_allclose(central.velocity[2:-2, 0],
                                quintic_speed(times[2:-2], LENGTH_MM, DURATION_S),
                                rtol=0, atol=1e-3 * QUINTIC_PEAK_SPEED * LENGTH_MM / DURATION_S)
 

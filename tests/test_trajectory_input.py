@@ -474,11 +474,11 @@ def motion_rule(q: np.ndarray, times: np.ndarray) -> dict:
     forward, central = joint_motion(q, path, "forward"), joint_motion(q, path, "central")
     middles = (times[:-1] + times[1:]) / 2
     return {
-        "forward rate": (forward.velocity_rad_s[:, 0], middles, 1),
-        "forward acceleration": (forward.acceleration_rad_s2[:, 0], times[1:-1], 2),
-        "central rate": (central.velocity_rad_s[1:-1, 0], times[1:-1], 1),
-        "central end rate": (central.velocity_rad_s[[0, -1], 0], times[[0, -1]], 1),
-        "central acceleration": (central.acceleration_rad_s2[2:-2, 0], times[2:-2], 2),
+        "forward rate": (forward.velocity[:, 0], middles, 1),
+        "forward acceleration": (forward.acceleration[:, 0], times[1:-1], 2),
+        "central rate": (central.velocity[1:-1, 0], times[1:-1], 1),
+        "central end rate": (central.velocity[[0, -1], 0], times[[0, -1]], 1),
+        "central acceleration": (central.acceleration[2:-2, 0], times[2:-2], 2),
     }
 
 
@@ -525,7 +525,7 @@ def test_the_central_acceleration_at_the_ends_tends_to_half_of_it_on_equal_steps
     times = uneven_times(2001, 0, uneven=False)
     q = np.sin(3 * times)[:, None]
     path = from_poses(np.column_stack([np.arange(2001.0), np.zeros((2001, 2))]), times_s=times)
-    last = joint_motion(q, path, "central").acceleration_rad_s2[-2:, 0]
+    last = joint_motion(q, path, "central").acceleration[-2:, 0]
     np.testing.assert_allclose(last / (-9 * np.sin(3 * times[-2:])), [0.75, 0.5], atol=0.01)
 
 

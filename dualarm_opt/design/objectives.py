@@ -121,7 +121,7 @@ def acceleration_matrix(trajectory: Trajectory, difference: str) -> np.ndarray:
     library's own computation, not a copy of it.
     """
     identity = np.eye(trajectory.n_points)
-    return joint_motion(identity, trajectory, difference).acceleration_rad_s2
+    return joint_motion(identity, trajectory, difference).acceleration
 
 
 def _accelerations(terms: PathTerms) -> list[ca.SX]:

@@ -60,7 +60,7 @@ def _geometry(mechanism: Mechanism) -> _Geometry:
         structure.append((limb.name, tuple((j.name, j.kind, tuple(j.axis), j.mimic)
                                            for j in limb.joints)))
     stack = np.array(frames)
-    limits = np.array([mechanism.lower_limits_rad, mechanism.upper_limits_rad])
+    limits = np.array([mechanism.lower_limits, mechanism.upper_limits])
     return _Geometry(stack[:, :3, 3], stack[:, :3, :3], limits, tuple(structure))
 
 

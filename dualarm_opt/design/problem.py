@@ -273,7 +273,7 @@ class DesignProblem(LoadFunctions, MarginFunctions):
             angle = float(np.maximum(angle, rotation_angles(reached_r.reshape(-1, 3, 3),
                                                             tips_r.reshape(-1, 3, 3)).max()))
             excess = float(np.maximum(excess, np.max(np.concatenate(
-                [m.lower_limits_rad + shrink - q, q - m.upper_limits_rad + shrink], axis=1))))
+                [m.lower_limits + shrink - q, q - m.upper_limits + shrink], axis=1))))
             statics = scheme_statics(m, [self.scheme], q, trajectory.centres_mm,
                                      trajectory.rotations, Payload())[0]
             margin = float(np.minimum(margin, statics.min_singularity_margin))

@@ -80,7 +80,7 @@ def tracked_paths(problem: DesignProblem, parameters: FloatArray) -> list[FloatA
     follow a trajectory there.
     """
     solvers = make_limb_solvers("exact", problem.parametric.build(parameters))
-    return [solve_trajectory(solvers, t).q_rad for t in problem.setup.trajectories]
+    return [solve_trajectory(solvers, t).q for t in problem.setup.trajectories]
 
 
 def solve_point(problem: DesignProblem, start: FloatArray, *, fixed: bool) -> PointOutcome:

@@ -51,7 +51,7 @@ def plot_planned_vs_solved(
     planned = first.trajectory.centres_mm
     markers = cycle(["o", "x", "+", "s"])
     for k, (name, result) in enumerate(results.items()):
-        centres, _ = mechanism.platform_poses(result.q_rad)
+        centres, _ = mechanism.platform_poses(result.q)
         marker, colour = next(markers), f"C{k}"
         for ax, (i, j) in ((top_ax, (0, 1)), (side_ax, (0, 2))):
             ax.plot(centres[:, 0, i], centres[:, 0, j], marker, color=colour, ms=5, mfc="none",
@@ -116,9 +116,9 @@ def plot_joint_motion(
         label = (f"{numbered_label(joint, mechanism.limb_sizes)} {name}"
                  + (", actuated" if bold else ""))
         kwargs = {"ls": style, "lw": width * (1.4 if bold else 0.8), "color": f"C{k % 10}"}
-        q_ax.plot(profile.position_times_s, profile.position_rad[:, col], label=label, **kwargs)
-        vel_ax.plot(profile.velocity_times_s, profile.velocity_rad_s[:, col], **kwargs)
-        acc_ax.plot(profile.acceleration_times_s, profile.acceleration_rad_s2[:, col], **kwargs)
+        q_ax.plot(profile.position_times_s, profile.position[:, col], label=label, **kwargs)
+        vel_ax.plot(profile.velocity_times_s, profile.velocity[:, col], **kwargs)
+        acc_ax.plot(profile.acceleration_times_s, profile.acceleration[:, col], **kwargs)
     q_ax.set_ylabel("joint angle [rad]")
     vel_ax.set_ylabel("joint velocity [rad/s]")
     acc_ax.set_ylabel("joint acceleration [rad/s²]")
@@ -153,8 +153,8 @@ def plot_robot(
     bases = np.array([limb.base[:3, 3] for limb in mechanism.limbs])
     ax.plot(*bases.T, "-", color="0.4", lw=6, alpha=0.6, label="bases (static platform)")
     for k, i in enumerate(chosen):
-        links = mechanism.joint_points(result.q_rad[i])
-        centres, _ = mechanism.platform_poses(result.q_rad[i][None])
+        links = mechanism.joint_points(result.q[i])
+        centres, _ = mechanism.platform_poses(result.q[i][None])
         colour = f"C{k}"
         for limb, limb_points in enumerate(links):
             ax.plot(*limb_points.T, "-o", color=colour, ms=3, lw=2,

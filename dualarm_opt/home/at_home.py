@@ -15,7 +15,7 @@ from dualarm_opt.mechanism import Mechanism, check_mechanism
 def with_home(mechanism: Mechanism, q: FloatArray) -> Mechanism:
     """The mechanism with ``q`` (every limb's joints) as its limbs' home configuration."""
     q = check_mechanism(mechanism).check_configuration(q)
-    limbs = [replace(limb, home_rad=np.clip(q[cols], limb.lower_limits, limb.upper_limits))
+    limbs = [replace(limb, home=np.clip(q[cols], limb.lower_limits, limb.upper_limits))
              for limb, cols in zip(mechanism.limbs, mechanism.limb_slices, strict=True)]
     return mechanism.with_limbs(limbs, limb_homes_given=True)
 
@@ -33,4 +33,4 @@ def at_found_home(mechanism: Mechanism,
     if mechanism.limb_homes_given:
         check_platform_agrees(mechanism)
         return mechanism
-    return with_home(mechanism, find_home(mechanism, progress=progress).q_rad)
+    return with_home(mechanism, find_home(mechanism, progress=progress).q)

@@ -25,7 +25,7 @@ class LimbHome:
     ----------
     name
         The limb's name.
-    q_rad
+    q
         Its independent joints [rad] or [mm].
     limit_margins
         Per joint, the distance to the nearer limit as a fraction of the
@@ -42,7 +42,7 @@ class LimbHome:
     """
 
     name: str
-    q_rad: FloatArray
+    q: FloatArray
     limit_margins: FloatArray
     position_error_mm: float
     orientation_error_rad: float
@@ -61,7 +61,7 @@ class HomeResult:
 
     Attributes
     ----------
-    q_rad
+    q
         Every limb's joints, limb after limb [rad] or [mm].
     platform_centre_mm
         The platform pose searched for: centre (3,) [mm] ...
@@ -85,7 +85,7 @@ class HomeResult:
         agreement; see :data:`~dualarm_opt.home.search.POSE_SOURCES`).
     """
 
-    q_rad: FloatArray
+    q: FloatArray
     platform_centre_mm: FloatArray
     platform_rotation: FloatArray
     limbs: tuple[LimbHome, ...]
@@ -106,13 +106,13 @@ class HomeResult:
 
     def as_json(self) -> dict[str, Any]:
         """``{"q": [...], "closure_error_mm", "closure_error_rad", "min_limit_margin", ...}``."""
-        return {"q": self.q_rad.tolist(), "closure_error_mm": self.closure_error_mm,
+        return {"q": self.q.tolist(), "closure_error_mm": self.closure_error_mm,
                 "closure_error_rad": self.closure_error_rad,
                 "min_limit_margin": self.min_limit_margin, "conditioning": self.conditioning,
                 "platform_centre_mm": self.platform_centre_mm.tolist(),
                 "platform_rotation": self.platform_rotation.tolist(), "seed": self.seed,
                 "platform_pose_from": self.pose_source,
-                "limbs": {limb.name: {"q": limb.q_rad.tolist(),
+                "limbs": {limb.name: {"q": limb.q.tolist(),
                                       "limit_margins": limb.limit_margins.tolist(),
                                       "min_limit_margin": limb.min_limit_margin,
                                       "position_error_mm": limb.position_error_mm,

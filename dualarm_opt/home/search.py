@@ -121,7 +121,7 @@ class _LimbSearch:
 def _objective(problem: PoseProblem, q: ca.SX, centre: ca.SX) -> ca.SX:
     """The search's objective (module docstring): limit term plus isotropy term, both >= 0."""
     model = problem.limb
-    lower, upper = model.lower_limits_rad, model.upper_limits_rad
+    lower, upper = model.lower_limits, model.upper_limits
     finite = np.flatnonzero(np.isfinite(lower) & np.isfinite(upper))
     limits = ca.SX(0)
     if finite.size:
@@ -279,7 +279,7 @@ def find_home(
         centre_b = bases[k][:3, :3].T @ (centre - bases[k][:3, 3])
         target = np.concatenate([targets_p[0, k], targets_r[0, k].ravel(), centre_b])
         rng = np.random.default_rng([seed, k])
-        q = _limb_home(search, np.asarray(limb.home_rad), target, rng)
+        q = _limb_home(search, np.asarray(limb.home), target, rng)
         if q is None:
             raise HomeNotFoundError(
                 f"limb {limb.name!r} of mechanism {mechanism.name!r} cannot reach its grasp of "
@@ -288,7 +288,7 @@ def find_home(
         homes.append(_figures(search, limb.name, q, target))
         if progress is not None:
             progress(k)
-    q_all = np.concatenate([h.q_rad for h in homes])
+    q_all = np.concatenate([h.q for h in homes])
     centres, rotations = mechanism.platform_poses(q_all[None])
     gaps = np.linalg.norm(centres[0] - centre, axis=1)
     angles = rotation_angles(rotations[0], np.broadcast_to(rotation, rotations[0].shape))
@@ -302,7 +302,7 @@ def _limb_home(
     """The best home of one limb reaching ``target`` (module docstring), or None."""
     model = search.model
     n = model.n_joints
-    lower, upper = sampling_bounds(model.lower_limits_rad, model.upper_limits_rad)
+    lower, upper = sampling_bounds(model.lower_limits, model.upper_limits)
     q = rng.uniform(lower, upper, (search.starts, n))
     q[0] = own_home
     state = np.concatenate([q, np.zeros_like(q)], axis=1)  # joints, then held-at-limit flags
@@ -343,10 +343,10 @@ def _objective_at(search: _LimbSearch, q: FloatArray, target: FloatArray) -> flo
 def _polish(search: _LimbSearch, start: FloatArray, target: FloatArray) -> FloatArray:
     """The NLP from ``start``: nearer the objective's minimum on the limb's solution set."""
     model = search.model
-    out = search.nlp(x0=start, p=target, lbx=model.lower_limits_rad, ubx=model.upper_limits_rad,
+    out = search.nlp(x0=start, p=target, lbx=model.lower_limits, ubx=model.upper_limits,
                      lbg=0.0, ubg=0.0)
     q = np.asarray(out["x"]).ravel()
-    return np.asarray(np.clip(q, model.lower_limits_rad, model.upper_limits_rad))
+    return np.asarray(np.clip(q, model.lower_limits, model.upper_limits))
 
 
 def _errors(search: _LimbSearch, q: FloatArray, target: FloatArray) -> tuple[float, float]:
@@ -374,6 +374,6 @@ def _figures(search: _LimbSearch, name: str, q: FloatArray, target: FloatArray) 
     model = search.model
     position, angle = _errors(search, q, target)
     value = _objective_at(search, q, target)
-    return LimbHome(name, q, limit_margins(q, model.lower_limits_rad, model.upper_limits_rad),
+    return LimbHome(name, q, limit_margins(q, model.lower_limits, model.upper_limits),
                     position, angle, limb_conditioning(model, q, target[12:]), value)
 

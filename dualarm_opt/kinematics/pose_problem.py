@@ -53,11 +53,11 @@ class LimbKinematics(Protocol):
         """Independent joints of the chain."""
 
     @property
-    def lower_limits_rad(self) -> FloatArray:
+    def lower_limits(self) -> FloatArray:
         """Lower joint limits [rad, or mm for a prismatic joint], shape (n_joints,)."""
 
     @property
-    def upper_limits_rad(self) -> FloatArray:
+    def upper_limits(self) -> FloatArray:
         """Upper joint limits [rad, or mm for a prismatic joint], shape (n_joints,)."""
 
     @property
@@ -173,8 +173,8 @@ class PoseProblem:
         return self.limb.n_joints
 
     @property
-    def joint_units(self) -> FloatArray:
-        """Per joint, the unit of its scaled variable: 1 [rad], or L [mm] for a prismatic one."""
+    def joint_scales(self) -> FloatArray:
+        """Per joint, the unit its scaled variable counts in: 1 [rad], or L [mm] if prismatic."""
         return np.asarray(self.scaling.units, dtype=float)
 
     def tip(self, q: Any) -> tuple[Any, Any]:

@@ -21,6 +21,7 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import is_real
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.mechanism.inertia import LinkInertia
+from dualarm_opt.units import joint_unit
 
 #: Joint kinds the model supports (URDF's ``floating`` and ``planar`` are not).
 KINDS = ("revolute", "continuous", "prismatic", "fixed")
@@ -116,6 +117,11 @@ class Joint:
     def independent(self) -> bool:
         """Whether the joint has a variable of its own (not fixed, not a mimic)."""
         return self.kind != "fixed" and self.mimic is None
+
+    @property
+    def unit(self) -> str:
+        """The unit of the joint's value: ``"mm"`` for a prismatic joint, else ``"rad"``."""
+        return joint_unit(self.kind == "prismatic")
 
     def transform(self, value: ca.SX) -> ca.SX:
         """Symbolic transform (4, 4) from the parent link to the child link at ``value``."""

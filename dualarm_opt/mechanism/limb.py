@@ -43,9 +43,10 @@ class Limb:
         Pose (4, 4) of the base link in the world frame [mm].
     grasp
         Pose (4, 4) of the tip link in the platform frame [mm].
-    home_rad
-        Home values of the independent joints [rad] or [mm]; default the
-        middle of each joint's limits (0 for a continuous joint).
+    home
+        Home values of the independent joints [rad, or mm for a prismatic
+        joint]; default the middle of each joint's limits (0 for a continuous
+        joint).
     scores
         Base-proximity score of each independent joint; default
         :func:`default_scores`.
@@ -55,7 +56,7 @@ class Limb:
     joints: tuple[Joint, ...]
     base: FloatArray
     grasp: FloatArray
-    home_rad: FloatArray | None = None
+    home: FloatArray | None = None
     scores: tuple[int, ...] | None = None
 
     def __post_init__(self) -> None:
@@ -91,7 +92,7 @@ class Limb:
         finite = np.isfinite(lower) & np.isfinite(upper)  # a continuous joint's home is 0
         middle = np.zeros(n)
         middle[finite] = (lower[finite] + upper[finite]) / 2
-        home = middle if self.home_rad is None else np.asarray(self.home_rad, dtype=float)
+        home = middle if self.home is None else np.asarray(self.home, dtype=float)
         if home.shape != (n,) or np.any(home < lower) or np.any(home > upper):
             raise InvalidParameterError(
                 f"limb {self.name!r}: home needs {n} values within the joint limits"
@@ -99,7 +100,7 @@ class Limb:
         scores = default_scores(n) if self.scores is None else tuple(self.scores)
         if len(scores) != n:
             raise InvalidParameterError(f"limb {self.name!r}: scores needs {n} values")
-        object.__setattr__(self, "home_rad", home)
+        object.__setattr__(self, "home", home)
         object.__setattr__(self, "scores", scores)
 
     @property
@@ -126,6 +127,11 @@ class Limb:
     def prismatic(self) -> np.ndarray[Any, np.dtype[np.bool_]]:
         """Per independent joint, whether it is prismatic (its values in mm, not rad)."""
         return np.array([j.kind == "prismatic" for j in self.independent_joints], dtype=bool)
+
+    @property
+    def joint_units(self) -> tuple[str, ...]:
+        """Per independent joint, the unit of its value: ``"rad"``, or ``"mm"`` if prismatic."""
+        return tuple(j.unit for j in self.independent_joints)
 
     @property
     def reach_mm(self) -> float:

@@ -29,12 +29,14 @@ class LimbModel:
         #: Independent joints of the limb.
         self.n_joints = limb.n_independent
         #: Lower joint limits [rad, or mm for a prismatic joint], shape (n_joints,).
-        self.lower_limits_rad = limb.lower_limits
+        self.lower_limits = limb.lower_limits
         #: Upper joint limits [rad, or mm for a prismatic joint], shape (n_joints,).
-        self.upper_limits_rad = limb.upper_limits
-        self.home_configuration = np.asarray(limb.home_rad, dtype=float)
+        self.upper_limits = limb.upper_limits
+        self.home_configuration = np.asarray(limb.home, dtype=float)
         #: Per independent joint, whether it is prismatic.
         self.prismatic = limb.prismatic
+        #: Per independent joint, the unit of its value: ``"rad"``, or ``"mm"`` if prismatic.
+        self.joint_units = limb.joint_units
         self.characteristic_length_mm = mechanism.characteristic_length_mm
         q = ca.SX.sym("q", self.n_joints)
         p, r = limb.tip_pose(q, in_world=False)

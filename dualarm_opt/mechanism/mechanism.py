@@ -149,12 +149,12 @@ class Mechanism:
         return tuple(slice(int(a), int(b)) for a, b in pairwise(starts))
 
     @property
-    def lower_limits_rad(self) -> FloatArray:
+    def lower_limits(self) -> FloatArray:
         """Lower limits of every independent joint [rad, or mm for a prismatic joint]."""
         return np.concatenate([limb.lower_limits for limb in self.limbs])
 
     @property
-    def upper_limits_rad(self) -> FloatArray:
+    def upper_limits(self) -> FloatArray:
         """Upper limits of every independent joint [rad, or mm for a prismatic joint]."""
         return np.concatenate([limb.upper_limits for limb in self.limbs])
 
@@ -164,9 +164,14 @@ class Mechanism:
         return np.concatenate([limb.prismatic for limb in self.limbs])
 
     @property
+    def joint_units(self) -> tuple[str, ...]:
+        """Per independent joint of the mechanism, the unit of its value: ``"rad"`` or ``"mm"``."""
+        return tuple(unit for limb in self.limbs for unit in limb.joint_units)
+
+    @property
     def home_configuration(self) -> FloatArray:
         """Every limb's home values, limb after limb [rad] or [mm]."""
-        return np.concatenate([np.asarray(limb.home_rad) for limb in self.limbs])
+        return np.concatenate([np.asarray(limb.home) for limb in self.limbs])
 
     @property
     def joint_scores(self) -> tuple[int, ...]:

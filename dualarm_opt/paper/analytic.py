@@ -56,8 +56,8 @@ class AnalyticSolver(IKSolver):
                     and np.allclose(r, r_model, atol=1e-12)):
                 raise InvalidParameterError(
                     "the analytic solver needs the paper robot's arm; this chain's FK differs")
-        kernel = closed_form_ik(self.l1_mm, self.m_mm, limb.lower_limits_rad,
-                                limb.upper_limits_rad)
+        kernel = closed_form_ik(self.l1_mm, self.m_mm, limb.lower_limits,
+                                limb.upper_limits)
         machine_code = compiled(kernel)
         #: Whether the kernel runs compiled C rather than CasADi's interpreter.
         self.compiled = machine_code is not None

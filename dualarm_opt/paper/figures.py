@@ -79,7 +79,7 @@ def figure_jobs(folder: ResultFolder, mechanism: Mechanism, traj: str,
             FigureJob(partial(plot_robot, mechanism, reference.ik),
                       folder.path(f"{traj}_robot.png"))]
     for name, selection in result.selections.items():
-        profile = joint_motion(selection.ik.q_rad, result.trajectory)
+        profile = joint_motion(selection.ik.q, result.trajectory)
         study = result.seed_studies.get(name)
         chosen = result.best_of(name)[0]
         for arm in (1, 2):

@@ -43,6 +43,6 @@ def scheme_forces(mechanism: Mechanism,
                   selections: Mapping[str, SelectionResult]) -> dict[str, list[SchemeDynamics]]:
     """Per trajectory, every candidate's dynamics along the exact solver's path."""
     chain = ChainDynamics(mechanism)
-    return {traj: chain.scheme_dynamics(result.candidates, result.reference.ik.q_rad,
+    return {traj: chain.scheme_dynamics(result.candidates, result.reference.ik.q,
                                         result.trajectory.times_s, PAPER_PAYLOAD, PAPER_MOTORS)
             for traj, result in selections.items()}

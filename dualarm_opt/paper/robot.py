@@ -265,7 +265,7 @@ def paper_mechanism(parameters: RobotParameters | None = None) -> Mechanism:
         Limb(f"arm{arm + 1}", joints,
              base=transform_from(np.array([0.0, side * p.l3_mm, 0.0]), np.eye(3)),
              grasp=transform_from(np.array([0.0, side * p.l2_mm, 0.0]), grasp_rotation),
-             home_rad=paper_home_configuration(p), scores=PAPER_JOINT_SCORES)
+             home=paper_home_configuration(p), scores=PAPER_JOINT_SCORES)
         for arm, side in enumerate((1.0, -1.0))
     ]
     return Mechanism("paper", limbs, per_limb=PAPER_PER_ARM, min_score=PAPER_MIN_SCORE,

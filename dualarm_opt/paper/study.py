@@ -103,7 +103,7 @@ def _write_tables(folder: ResultFolder, traj: str, result: SelectionResult) -> N
     """Write one trajectory's CSV files."""
     for name, selection in result.selections.items():
         (folder.path(f"{traj}_joints_{name}.csv")
-         .write_text(csv_text(joint_rows(selection.ik.q_rad))))
+         .write_text(csv_text(joint_rows(selection.ik.q))))
         folder.path(f"{traj}_errors_{name}.csv").write_text(csv_text(error_rows(selection.ik)))
         study = result.seed_studies.get(name)
         if study is not None:

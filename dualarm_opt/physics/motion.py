@@ -74,39 +74,40 @@ class MotionProfile:
         ``"forward"`` (eq. 14) or ``"central"``.
     position_times_s
         Arrival time at each trajectory point [s].
-    position_rad
-        Joint angles, shape (n, n_joints) [rad].
+    position
+        Joint values, shape (n, n_joints) [rad, or mm for a prismatic joint].
     velocity_times_s, acceleration_times_s
         Time stamp of each sample [s] (segment starts for forward differences).
-    velocity_rad_s
-        Joint velocities, shape (m, n_joints) [rad/s].
-    acceleration_rad_s2
-        Joint accelerations, shape (k, n_joints) [rad/s^2].
+    velocity
+        Joint velocities, shape (m, n_joints) [rad/s, or mm/s].
+    acceleration
+        Joint accelerations, shape (k, n_joints) [rad/s^2, or mm/s^2].
     """
 
     method: str
     position_times_s: FloatArray
-    position_rad: FloatArray
+    position: FloatArray
     velocity_times_s: FloatArray
     acceleration_times_s: FloatArray
-    velocity_rad_s: FloatArray
-    acceleration_rad_s2: FloatArray
+    velocity: FloatArray
+    acceleration: FloatArray
 
     @property
     def acceleration_variance(self) -> FloatArray:
-        """Sample variance S^2 (n - 1) of each joint's acceleration [rad^2/s^4]."""
-        return acceleration_variance(self.acceleration_rad_s2)
+        """Sample variance S^2 (n - 1) of each joint's acceleration [rad^2/s^4, or mm^2/s^4]."""
+        return acceleration_variance(self.acceleration)
 
 
 def joint_motion(
-    q_rad: ArrayLike, trajectory: Trajectory, method: str = "forward"
+    q: ArrayLike, trajectory: Trajectory, method: str = "forward"
 ) -> MotionProfile:
     """Velocities and accelerations of joint curves along ``trajectory``.
 
     Parameters
     ----------
-    q_rad
-        Joint angles, shape (n, n_joints) [rad], one row per trajectory point.
+    q
+        Joint values, shape (n, n_joints) [rad, or mm for a prismatic joint], one row
+        per trajectory point.
     trajectory
         Gives the timing t_i: of eq. (14), or its explicit times.
     method
@@ -114,7 +115,7 @@ def joint_motion(
         or ``"central"``.
     """
     check_difference(method)
-    q = as_array(q_rad, (trajectory.n_points, -1), "joint angles")
+    q = as_array(q, (trajectory.n_points, -1), "joint values")
     if method == "forward":
         dt = trajectory.durations_s[:, None]
         velocity = np.diff(q, axis=0) / dt
@@ -129,7 +130,7 @@ def joint_motion(
     return MotionProfile(method, times, q, times, times, velocity, acceleration)
 
 
-def point_rates(q_rad: ArrayLike, times_s: ArrayLike) -> tuple[FloatArray, FloatArray]:
+def point_rates(q: ArrayLike, times_s: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """Joint rates and accelerations at the path points, second order at any steps.
 
     With ``h_i = T_{i+1} - T_i``, the slopes ``d_i = (q_{i+1} - q_i) / h_i`` and
@@ -153,7 +154,7 @@ def point_rates(q_rad: ArrayLike, times_s: ArrayLike) -> tuple[FloatArray, Float
 
     Parameters
     ----------
-    q_rad
+    q
         Joint values, shape (n, N) [rad] (or [mm] for a prismatic joint), n >= 4.
     times_s
         Arrival time at each point, shape (n,) [s], strictly increasing.
@@ -161,7 +162,7 @@ def point_rates(q_rad: ArrayLike, times_s: ArrayLike) -> tuple[FloatArray, Float
     Returns
     -------
     tuple of numpy.ndarray
-        The rates (n, N) [rad/s] and the accelerations (n, N) [rad/s^2].
+        The rates (n, N) [rad/s, or mm/s] and the accelerations (n, N) [rad/s^2, or mm/s^2].
 
     Raises
     ------
@@ -170,7 +171,7 @@ def point_rates(q_rad: ArrayLike, times_s: ArrayLike) -> tuple[FloatArray, Float
     """
     times = as_array(times_s, (-1,), "times_s")
     n = times.shape[0]
-    q = as_array(q_rad, (n, -1), "joint values")
+    q = as_array(q, (n, -1), "joint values")
     if n < 4:
         raise InvalidInputError(f"rates at the points need at least 4 points, got {n}")
     h = np.diff(times)
@@ -194,9 +195,9 @@ def point_rates(q_rad: ArrayLike, times_s: ArrayLike) -> tuple[FloatArray, Float
     return rates, accelerations
 
 
-def acceleration_variance(acceleration_rad_s2: ArrayLike) -> FloatArray:
-    """Sample variance (n - 1) of each column of ``acceleration_rad_s2`` [rad^2/s^4]."""
-    a = as_array(acceleration_rad_s2, (-1, -1), "accelerations")
+def acceleration_variance(acceleration: ArrayLike) -> FloatArray:
+    """Sample variance (n - 1) of each column of ``acceleration`` [rad^2/s^4, or mm^2/s^4]."""
+    a = as_array(acceleration, (-1, -1), "accelerations")
     if a.shape[0] < 2:
         raise InvalidInputError("the sample variance needs at least two acceleration samples")
     return np.asarray(np.var(a, axis=0, ddof=1))

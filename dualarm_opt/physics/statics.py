@@ -326,7 +326,7 @@ def singular_value_extremes(matrices: FloatArray) -> tuple[FloatArray, FloatArra
 def path_statics(
     mechanism: Mechanism,
     schemes: Sequence[InputScheme],
-    q_rad: ArrayLike,
+    q: ArrayLike,
     trajectory: Trajectory,
     payload: Payload,
     *,
@@ -336,16 +336,16 @@ def path_statics(
 
     The platform pose at each point is the one the first limb reaches (the
     pose ``G_A`` is taken through), and every joint's rate the central
-    difference of ``q_rad`` in time (:func:`~dualarm_opt.physics.motion.joint_motion`
+    difference of ``q`` in time (:func:`~dualarm_opt.physics.motion.joint_motion`
     with ``"central"``: second order inside, one-sided at the two ends), so
     loads and rates are known at the same n points.
 
-    ``q_rad`` holds the solved joints, shape (n points of ``trajectory``,
+    ``q`` holds the solved joints, shape (n points of ``trajectory``,
     n_joints) [rad] or [mm].
     """
-    q = as_array(q_rad, (trajectory.n_points, mechanism.n_joints), "q_rad")
+    q = as_array(q, (trajectory.n_points, mechanism.n_joints), "q")
     centres, rotations = mechanism.platform_poses(q)
-    rates = joint_motion(q, trajectory, "central").velocity_rad_s
+    rates = joint_motion(q, trajectory, "central").velocity
     return scheme_statics(mechanism, schemes, q, centres[:, 0], rotations[:, 0], payload,
                           joint_rates=rates, rtol=rtol)
 

@@ -26,9 +26,8 @@ def home_text(mechanism: Mechanism, result: HomeResult) -> list[str]:
                      f"  {limb.conditioning:>12.4e}")
     lines.append("")
     for limb, joints in zip(result.limbs, mechanism.limbs, strict=True):
-        units = ["mm" if j.kind == "prismatic" else "rad" for j in joints.independent_joints]
         lines.append(f"{limb.name}: q = " + ", ".join(
-            f"{v + 0.0:.6f} {u}" for v, u in zip(limb.q_rad, units, strict=True)))
+            f"{v + 0.0:.6f} {u}" for v, u in zip(limb.q, joints.joint_units, strict=True)))
         lines.append(f"{'':<{len(limb.name)}}  margins (fraction of each range) = "
                      + ", ".join(f"{m:.3f}" for m in limb.limit_margins))
     lines += ["", f"closure error {result.closure_error_mm:.2e} mm, "

@@ -79,12 +79,12 @@ def ik_rows(mechanism: Mechanism, result: TrajectoryIKResult,
     those of :meth:`~dualarm_opt.solvers.trajectory_result.TrajectoryIKResult.error_rows` by limb
     name.
     """
-    columns = [f"{limb.name}.{joint.name}_{'mm' if joint.kind == 'prismatic' else 'rad'}"
+    columns = [f"{limb.name}.{joint.name}_{joint.unit}"
                for limb in mechanism.limbs for joint in limb.independent_joints]
     times = result.trajectory.explicit_times_s
     rows = [{"point": i, **({} if times is None else {"t_s": float(times[i])}),
              **dict(zip(columns, q.tolist(), strict=True))}
-            for i, q in enumerate(result.q_rad)]
+            for i, q in enumerate(result.q)]
     if not errors:
         return rows
     names = [limb.name for limb in mechanism.limbs]

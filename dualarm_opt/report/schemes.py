@@ -129,7 +129,8 @@ def enumeration_json(mechanism: Mechanism, result: SchemeEnumeration) -> dict[st
 
     return {
         "mechanism": mechanism.name,
-        "configuration_rad": np.asarray(result.configuration_rad).tolist(),
+        "q": np.asarray(result.configuration).tolist(),
+        "joint_units": list(mechanism.joint_units),
         "n_subsets": result.n_subsets,
         "valid_count": result.valid_count,
         "per_limb": list(result.per_limb),

@@ -65,11 +65,12 @@ def statics_text(mechanism: Mechanism, where: str, centre_mm: FloatArray, payloa
     return "\n".join(lines)
 
 
-def statics_report_json(mechanism: Mechanism, where: str, q_rad: FloatArray,
+def statics_report_json(mechanism: Mechanism, where: str, q: FloatArray,
                         centre_mm: FloatArray, payload: Payload,
                         statics: Sequence[SchemeStatics]) -> dict[str, Any]:
     """``statics --json``: the configuration, the payload and every scheme's figures."""
     return {"mechanism": mechanism.name, "configuration": where,
-            "configuration_rad": q_rad.tolist(), "platform_centre_mm": centre_mm.tolist(),
+            "q": q.tolist(), "joint_units": list(mechanism.joint_units),
+            "platform_centre_mm": centre_mm.tolist(),
             "payload": {"mass_kg": payload.mass_kg, "com_mm": list(payload.com_mm)},
             "schemes": statics_json(mechanism, statics)}

@@ -116,8 +116,9 @@ class SchemeEnumeration:
         Relative smallest scaled singular value of each valid scheme.
     min_score, per_limb
         The thresholds used: the score, and the actuators of each limb.
-    configuration_rad
-        The robot configuration analysed [rad], when there is one.
+    configuration
+        The configuration analysed, when there is one: every independent joint
+        [rad, or mm for a prismatic joint].
     balanced_only
         Whether only the balanced passive sets were tried (``n_subsets`` and
         ``valid`` then count balanced sets only).
@@ -134,7 +135,7 @@ class SchemeEnumeration:
     conditioning: dict[InputScheme, float]
     min_score: int
     per_limb: tuple[int, ...]
-    configuration_rad: FloatArray | None = None
+    configuration: FloatArray | None = None
     balanced_only: bool = False
     gap: DecisionGap | None = None
 
@@ -289,7 +290,7 @@ def enumerate_chain_schemes(
     per_limb: int | Sequence[int],
     min_score: int,
     rtol: float = DEFAULT_RTOL,
-    configuration_rad: FloatArray | None = None,
+    configuration: FloatArray | None = None,
     balanced_only: bool | None = None,
 ) -> SchemeEnumeration:
     """Enumerate the valid schemes of any closed chain, batched over the subsets.
@@ -306,8 +307,9 @@ def enumerate_chain_schemes(
         Candidate threshold on the score.
     rtol
         Validity threshold on the relative smallest scaled singular value.
-    configuration_rad
-        The configuration the chain's twists belong to, kept in the result.
+    configuration
+        The configuration the chain's twists belong to [rad, or mm for a prismatic
+        joint], kept in the result.
     balanced_only
         Try only the balanced passive sets (then ``valid`` holds only
         balanced schemes). Default: every subset when there are at most
@@ -337,7 +339,7 @@ def enumerate_chain_schemes(
         conditioning={scheme: c for scheme, c, _ in rows},
         min_score=min_score,
         per_limb=per_limb,
-        configuration_rad=configuration_rad,
+        configuration=configuration,
         balanced_only=balanced_only,
         gap=gap,
     )
@@ -439,5 +441,5 @@ def enumerate_schemes(
     return enumerate_chain_schemes(
         chain, mechanism.joint_scores, per_limb=counts,
         min_score=mechanism.min_score if min_score is None else min_score,
-        rtol=rtol, configuration_rad=q,
+        rtol=rtol, configuration=q,
     )

@@ -183,14 +183,14 @@ def _run(mechanism: Mechanism, trajectory: Trajectory, candidates: tuple[InputSc
     ``dynamics`` is built once per selection when a criterion needs it.
     """
     ik, settings = out
-    variances = joint_motion(ik.q_rad, trajectory, options.difference).acceleration_variance
+    variances = joint_motion(ik.q, trajectory, options.difference).acceleration_variance
     q_values = scheme_indices(variances, candidates)
     scores = rank_values(q_values, candidates, options.tie_rtol)
-    statics = (path_statics(mechanism, candidates, ik.q_rad, trajectory,
+    statics = (path_statics(mechanism, candidates, ik.q, trajectory,
                             options.payload or Payload())
                if needs_statics(options.criteria) else [])
     forces = ([] if dynamics is None else
-              dynamics.scheme_dynamics(candidates, ik.q_rad, trajectory.times_s,
+              dynamics.scheme_dynamics(candidates, ik.q, trajectory.times_s,
                                        options.payload, options.motors))
     multi = evaluate_criteria(candidates, options.criteria, q_values, statics,
                               weights=options.weights, tie_rtol=options.tie_rtol,
@@ -217,6 +217,6 @@ def _selection(
         for i, a in enumerate(names) for b in names[i + 1 :]
     }
     reference = selections[reference_solver(names)]
-    checks = tuple(check_schemes_along(mechanism, candidates, reference.ik.q_rad))
+    checks = tuple(check_schemes_along(mechanism, candidates, reference.ik.q))
     return SelectionResult(trajectory, candidates, selections, studies, taus, checks,
                            options.tie_rtol, options.payload)

@@ -31,7 +31,7 @@ class IKResult:
 
     Attributes
     ----------
-    q_rad
+    q
         The limb's independent joints (n,) [rad] or [mm], always within the
         joint limits.
     position_error_mm
@@ -47,13 +47,13 @@ class IKResult:
         Solver status text; it says so when the objective does not pin the
         orientation and the orientation was not reached.
     method
-        The method that produced ``q_rad`` (as :class:`RawSolution` says).
+        The method that produced ``q`` (as :class:`RawSolution` says).
     solve_time_s
         Wall-clock time of the solve [s]; when several limbs are solved in one
         call (:meth:`IKSolver.solve_many`), this limb's equal share of it.
     """
 
-    q_rad: FloatArray
+    q: FloatArray
     position_error_mm: float
     orientation_error_rad: float
     success: bool
@@ -69,13 +69,13 @@ class RawSolution:
 
     There is no "converged" flag: success is decided on the true pose errors
     only, never on the back-end's own status (which goes into ``status``).
-    ``method`` names the method that produced ``q_rad``: ``"ipopt"``,
+    ``method`` names the method that produced ``q``: ``"ipopt"``,
     ``"newton"`` (:mod:`~dualarm_opt.solvers.newton`), ``"restarts"`` (the
     restart search's find, :mod:`~dualarm_opt.solvers.restarts`), ``"pso"``,
     ``"qp"``, or a plugin solver's own name.
     """
 
-    q_rad: FloatArray
+    q: FloatArray
     iterations: int
     status: str
     method: str
@@ -267,14 +267,14 @@ class IKSolver(ABC):
     def _measured(self, raws: Sequence[RawSolution], elapsed: float, positions_mm: FloatArray,
                   rotations: FloatArray) -> list[IKResult]:
         """The back-end's solutions to these targets, clipped and measured (``elapsed`` shared)."""
-        qs = [self.clip(raw.q_rad) for raw in raws]
+        qs = [self.clip(raw.q) for raw in raws]
         errors = self.pose_errors(np.array(qs), positions_mm, rotations)
         return [self.result(q, raw, errs, elapsed / len(raws))
                 for q, raw, errs in zip(qs, raws, errors, strict=True)]
 
     def clip(self, q: FloatArray) -> FloatArray:
         """``q`` clipped into the joint limits."""
-        return np.clip(q, self.limb.lower_limits_rad, self.limb.upper_limits_rad)
+        return np.clip(q, self.limb.lower_limits, self.limb.upper_limits)
 
     def result(self, q: FloatArray, raw: RawSolution, errors: tuple[float, float],
                time_s: float) -> IKResult:

@@ -63,19 +63,19 @@ class Polished:
 
     Attributes
     ----------
-    q_rad
+    q
         Where the polish ended [rad] or [mm], within the limits.
     iterations
         Its iterations.
     how
         What ran, for the status text.
     reached
-        Whether ``q_rad`` reaches the pose within the tolerances.
+        Whether ``q`` reaches the pose within the tolerances.
     method
         ``"newton"`` or ``"ipopt"``.
     """
 
-    q_rad: FloatArray
+    q: FloatArray
     iterations: int
     how: str
     reached: bool
@@ -196,8 +196,8 @@ class ExactSolver(IKSolver):
     def _run(self, params: FloatArray, x0: FloatArray, k: int) -> tuple[FloatArray, Any]:
         """One call of the NLP of ``k`` limbs from ``x0``: the joints (k, n) and the stats."""
         nlp = self._nlp_for(k)
-        out = nlp(x0=x0.ravel(), p=params, lbx=np.tile(self.limb.lower_limits_rad, k),
-                  ubx=np.tile(self.limb.upper_limits_rad, k), lbg=0.0, ubg=0.0)
+        out = nlp(x0=x0.ravel(), p=params, lbx=np.tile(self.limb.lower_limits, k),
+                  ubx=np.tile(self.limb.upper_limits, k), lbg=0.0, ubg=0.0)
         return np.asarray(out["x"]).reshape(k, self.limb.n_joints), nlp.stats()
 
     def _solve_many(
@@ -266,8 +266,8 @@ class ExactSolver(IKSolver):
             solved, taken = self._tracked(p[None], r[None], q_ref[None], [0])
             raws.append(solved[0])
             elapsed += taken
-            q_ref = np.clip(solved[0].q_rad, self.limb.lower_limits_rad,
-                            self.limb.upper_limits_rad)
+            q_ref = np.clip(solved[0].q, self.limb.lower_limits,
+                            self.limb.upper_limits)
         return raws, elapsed
 
     def _solve_one(self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray,
@@ -315,9 +315,9 @@ class ExactSolver(IKSolver):
             return RawSolution(best, found.steps, head, "restarts")
         polished = self._polished(position_mm, rotation, q_ref, best)
         steps = found.steps + polished.iterations
-        if polished.reached and (np.linalg.norm(polished.q_rad - q_ref)
+        if polished.reached and (np.linalg.norm(polished.q - q_ref)
                                  < np.linalg.norm(best - q_ref)):
-            return RawSolution(polished.q_rad, steps, f"{head}; polished ({polished.how})",
+            return RawSolution(polished.q, steps, f"{head}; polished ({polished.how})",
                                polished.method)
         return RawSolution(best, steps, f"{head}; polishing brought it no nearer "
                            f"({polished.how})", "restarts")

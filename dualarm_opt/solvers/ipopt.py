@@ -59,9 +59,9 @@ class IpoptSolver(ExactSolver):
         """IPOPT's solution from ``start`` (itself if IPOPT produced it, or reached no pose)."""
         if start.method == "ipopt":
             return start
-        solved = self._ipopt_from(position_mm, rotation, q_ref, self.clip(start.q_rad))
+        solved = self._ipopt_from(position_mm, rotation, q_ref, self.clip(start.q))
         if solved.reached:
-            return RawSolution(solved.q_rad, start.iterations + solved.iterations,
+            return RawSolution(solved.q, start.iterations + solved.iterations,
                                f"{start.status}; then {solved.how}", "ipopt")
         return replace(start, status=f"{start.status}; IPOPT from it did not reach the pose "
                                      f"({solved.how})")
@@ -80,7 +80,7 @@ class IpoptSolver(ExactSolver):
             return sequence
         starts, elapsed = sequence
         begin = time.perf_counter()
-        q0 = self.clip(np.array([raw.q_rad for raw in starts]))
+        q0 = self.clip(np.array([raw.q for raw in starts]))
         q_refs = np.vstack([q_start[None], q0[:-1]])
         q, stats = self._run(pack_targets(positions_mm, rotations, q_refs).ravel(), q0, len(q0))
         q = self.clip(q)

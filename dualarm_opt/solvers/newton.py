@@ -141,7 +141,7 @@ def _newton_update(problem: PoseProblem, state: ca.SX, target: ca.SX,
     lam_next = ca.solve(masked_j @ solved[:, 1:], c - masked_j @ solved[:, 0])
     dq = -solved[:, 0] - solved[:, 1:] @ lam_next
     solution = ca.vertcat(dq, lam_next)
-    lower, upper = ca.DM(limb.lower_limits_rad), ca.DM(limb.upper_limits_rad)
+    lower, upper = ca.DM(limb.lower_limits), ca.DM(limb.upper_limits)
     stepped = q + dq
     q_next = ca.fmin(ca.fmax(stepped, lower), upper)
     # Held where a limit stopped the step; released where the multiplier's sign says so.
@@ -150,7 +150,7 @@ def _newton_update(problem: PoseProblem, state: ca.SX, target: ca.SX,
     stay_upper = ca.logic_and(held > 0, gradient <= 0)
     held_next = ca.if_else(stepped < lower, -1, ca.if_else(stepped > upper, 1,
                            ca.if_else(stay_lower, -1, ca.if_else(stay_upper, 1, 0))))
-    small = ca.mmax(ca.fabs(dq) / ca.DM(problem.joint_units)) <= STEP_TOL
+    small = ca.mmax(ca.fabs(dq) / ca.DM(problem.joint_scales)) <= STEP_TOL
     unchanged = ca.sumsqr(held_next - held) == 0
     errors = problem.errors(q, pose)
     reached = ca.logic_and(errors[0] <= tolerances[0], errors[1] <= tolerances[1])

@@ -115,10 +115,12 @@ class PsoSolver(IKSolver):
         ``ftol_iter`` consecutive iterations.
     w, c1, c2
         Inertia and acceleration coefficients (paper: 0.7298, 1.49618).
-    velocity_clamp_rad
-        Largest particle step per iteration [rad].
-    init_spread_rad
-        Standard deviation of the initial swarm around ``q_ref`` [rad]; None
+    velocity_clamp
+        Largest particle step per iteration and joint [rad, or mm for a
+        prismatic joint].
+    init_spread
+        Standard deviation of the initial swarm around ``q_ref`` [rad, or mm
+        for a prismatic joint]; None
         spreads it uniformly over the joint limits. ``q_ref`` itself is always
         one particle.
     compile
@@ -151,8 +153,8 @@ class PsoSolver(IKSolver):
         w: float = 0.7298,
         c1: float = 1.49618,
         c2: float = 1.49618,
-        velocity_clamp_rad: float = 0.5,
-        init_spread_rad: float | None = 0.05,
+        velocity_clamp: float = 0.5,
+        init_spread: float | None = 0.05,
         compile: bool = True,
         **tolerances: float,
     ) -> None:
@@ -169,9 +171,9 @@ class PsoSolver(IKSolver):
         self.coefficients = {"w": positive_float("w", w, allow_zero=True),
                              "c1": positive_float("c1", c1, allow_zero=True),
                              "c2": positive_float("c2", c2, allow_zero=True)}
-        self.velocity_clamp_rad = positive_float("velocity_clamp_rad", velocity_clamp_rad)
-        self.init_spread_rad = (None if init_spread_rad is None else
-                                positive_float("init_spread_rad", init_spread_rad,
+        self.velocity_clamp = positive_float("velocity_clamp", velocity_clamp)
+        self.init_spread = (None if init_spread is None else
+                                positive_float("init_spread", init_spread,
                                                allow_zero=True))
         self._cost = BatchEvaluator(self._build_cost(OBJECTIVES[objective]), n_particles,
                                     compile=compile)
@@ -204,7 +206,7 @@ class PsoSolver(IKSolver):
             **super().options(), "objective": self.objective, "alpha": self.alpha,
             "n_particles": self.n_particles, "iterations": self.iterations,
             "ftol": self.ftol, "ftol_iter": self.ftol_iter, **self.coefficients,
-            "velocity_clamp_rad": self.velocity_clamp_rad, "init_spread_rad": self.init_spread_rad,
+            "velocity_clamp": self.velocity_clamp, "init_spread": self.init_spread,
             "compiled": self._cost.compiled,
         }
 
@@ -220,9 +222,9 @@ class PsoSolver(IKSolver):
                     n_particles=self.n_particles,
                     dimensions=self.limb.n_joints,
                     options=dict(self.coefficients),
-                    bounds=(self.limb.lower_limits_rad, self.limb.upper_limits_rad),
+                    bounds=(self.limb.lower_limits, self.limb.upper_limits),
                     bh_strategy="nearest",
-                    velocity_clamp=(-self.velocity_clamp_rad, self.velocity_clamp_rad),
+                    velocity_clamp=(-self.velocity_clamp, self.velocity_clamp),
                     ftol=self.ftol,
                     ftol_iter=self.ftol_iter,
                     init_pos=init,
@@ -234,16 +236,16 @@ class PsoSolver(IKSolver):
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
     ) -> RawSolution:
         target = pack_targets(position_mm[None], rotation[None])[0]
-        lower, upper = self.limb.lower_limits_rad, self.limb.upper_limits_rad
+        lower, upper = self.limb.lower_limits, self.limb.upper_limits
 
         def swarm_cost(x: FloatArray) -> FloatArray:
             return self._cost(x, target, q_ref)
 
         rng = np.random.default_rng(seed)
-        if self.init_spread_rad is None:
+        if self.init_spread is None:
             init = rng.uniform(lower, upper, size=(self.n_particles, self.limb.n_joints))
         else:
-            init = q_ref + rng.normal(0.0, self.init_spread_rad,
+            init = q_ref + rng.normal(0.0, self.init_spread,
                                       (self.n_particles, self.limb.n_joints))
             init = np.clip(init, lower, upper)
         init[0] = q_ref  # the previous point's solution is one of the particles

@@ -75,7 +75,7 @@ class QpSolver(IKSolver):
         prismatic = np.asarray(limb.prismatic, dtype=bool)
         self._step_caps = np.where(prismatic, self.max_step_mm, self.max_step_rad)
         #: Per joint, the unit of the increment: 1 rad, or L mm for a prismatic joint.
-        self._units = self.problem.joint_units
+        self._units = self.problem.joint_scales
         self.max_iterations = positive_int("max_iterations", max_iterations)
         import cvxpy as cp  # 0.2 s to import: only when a QP solver is built
 
@@ -110,7 +110,7 @@ class QpSolver(IKSolver):
     def _solve(
         self, position_mm: FloatArray, rotation: FloatArray, q_ref: FloatArray, *, seed: int
     ) -> RawSolution:
-        lower, upper = self.limb.lower_limits_rad, self.limb.upper_limits_rad
+        lower, upper = self.limb.lower_limits, self.limb.upper_limits
         q = q_ref.copy()
         target = pack_targets(position_mm[None], rotation[None])[0]
         for step in range(self.max_iterations + 1):

@@ -179,7 +179,7 @@ class RestartSearch:
         if first.reached:
             return SearchResult((first.find,), 1, 1, steps)
         limb = self.problem.limb
-        lower, upper = sampling_bounds(limb.lower_limits_rad, limb.upper_limits_rad)
+        lower, upper = sampling_bounds(limb.lower_limits, limb.upper_limits)
         rng = np.random.default_rng(seed)
         starts = batches = 1
         while True:
@@ -211,7 +211,7 @@ def first_try_function(problem: PoseProblem, max_steps: int) -> ca.Function:
     n = problem.n_joints
     q_ref, target = ca.MX.sym("q_ref", n), ca.MX.sym("target", TARGET_SIZE)
     tolerances = ca.MX.sym("tolerances", 2)
-    lower, upper = ca.DM(problem.limb.lower_limits_rad), ca.DM(problem.limb.upper_limits_rad)
+    lower, upper = ca.DM(problem.limb.lower_limits), ca.DM(problem.limb.upper_limits)
     out = batch_function(problem, 1, max_steps)(ca.fmin(ca.fmax(q_ref, lower), upper), target,
                                                 tolerances)
     find = ca.fmin(ca.fmax(out[:n], lower), upper)
@@ -307,8 +307,8 @@ def step_function(problem: PoseProblem) -> ca.Function:
     jacobian = scaled @ ca.diag(1 - held)
     damping = DAMPING_SCALE * ca.sumsqr(error) + DAMPING_BIAS
     step = jacobian.T @ ca.solve(jacobian @ jacobian.T + damping * ca.SX.eye(6), error)
-    lower, upper = ca.DM(limb.lower_limits_rad), ca.DM(limb.upper_limits_rad)
-    q_next = ca.fmin(ca.fmax(q + ca.DM(problem.joint_units) * step, lower), upper)
+    lower, upper = ca.DM(limb.lower_limits), ca.DM(limb.upper_limits)
+    q_next = ca.fmin(ca.fmax(q + ca.DM(problem.joint_scales) * step, lower), upper)
     # Active set: a joint at a limit whose descent direction points out of the limits is
     # held there at the next step, so the other joints take over its share.
     held_next = ca.logic_or(ca.logic_and(q_next <= lower, descent < 0),

@@ -147,8 +147,8 @@ def measure_solve_rate(
     model = LimbModel(mechanism, limb_index(mechanism, limb))
     solver = make(model)
     rng = np.random.default_rng(seed)
-    configurations = rng.uniform(*sampling_bounds(model.lower_limits_rad,
-                                                  model.upper_limits_rad),
+    configurations = rng.uniform(*sampling_bounds(model.lower_limits,
+                                                  model.upper_limits),
                                  (n, model.n_joints))
     targets = np.zeros((n, 3))
     rotations = np.zeros((n, 3, 3))
@@ -160,7 +160,7 @@ def measure_solve_rate(
             progress(k)
     return SolveRate(
         model.name, solver.name, targets, rotvecs_from_matrices(rotations),
-        np.array([r.q_rad for r in results]), np.array([r.success for r in results]),
+        np.array([r.q for r in results]), np.array([r.success for r in results]),
         np.array([r.position_error_mm for r in results]),
         np.array([r.orientation_error_rad for r in results]),
         1e3 * np.array([r.solve_time_s for r in results]),

@@ -120,7 +120,7 @@ def solve_trajectory(
                      [start[cols] for cols in mechanism.limb_slices], seed, raise_on_failure,
                      progress, [limb.name for limb in mechanism.limbs])
     return _result(solvers.solvers[0], trajectory, tracked,
-                   *mechanism.platform_poses(tracked.q_rad))
+                   *mechanism.platform_poses(tracked.q))
 
 
 #: Each solver with the 0-based limbs it solves together (:meth:`LimbSolvers.groups`).
@@ -165,7 +165,7 @@ def _track(
             if raise_on_failure and _failed(solver, result):  # no start: stop now
                 raise _failure(solver, 0, limb, result, seed, names)
             first[limb] = result
-            ref[limb] = result.q_rad
+            ref[limb] = result.q
     pointwise = [(solver, limbs) for solver, limbs in groups
                  if not _follow_alone(solver, limbs, targets_p, targets_r, ref, solved)]
     if progress is not None:
@@ -192,7 +192,7 @@ def _follow_alone(
         if sequence is None:
             return False
         raws, elapsed = sequence
-        qs = solver.clip(np.array([raw.q_rad for raw in raws]).reshape(len(raws), -1))
+        qs = solver.clip(np.array([raw.q for raw in raws]).reshape(len(raws), -1))
         solved[limb] = [(q, raw, elapsed / max(len(raws), 1))
                         for q, raw in zip(qs, raws, strict=True)]
     return True
@@ -215,7 +215,7 @@ def _follow_pointwise(
                                              np.array([solver.clip(r) for r in refs]),
                                              seeds[i, limbs].tolist(), cold=False)
             for limb, raw in zip(limbs, raws, strict=True):
-                q_limb = solver.clip(raw.q_rad)
+                q_limb = solver.clip(raw.q)
                 solved[limb].append((q_limb, raw, elapsed / len(limbs)))
                 ref[limb] = q_limb
         if progress is not None:
@@ -289,10 +289,10 @@ def _tabulated(results: Sequence[Sequence[IKResult]], sizes: Sequence[int]) -> L
     offsets = np.cumsum((0, *sizes))
     q = np.zeros((n, int(offsets[-1])))
     for limb in range(k):
-        q[:, offsets[limb] : offsets[limb + 1]] = [r.q_rad for r in results[limb]]
+        q[:, offsets[limb] : offsets[limb + 1]] = [r.q for r in results[limb]]
     points = [[results[a][i] for a in range(k)] for i in range(n)]
     return LimbPaths(
-        q_rad=q,
+        q=q,
         position_error_mm=np.array([[r.position_error_mm for r in row] for row in points]),
         orientation_error_rad=np.array([[r.orientation_error_rad for r in row]
                                         for row in points]),

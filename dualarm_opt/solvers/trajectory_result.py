@@ -19,7 +19,7 @@ class LimbPaths:
 
     Attributes
     ----------
-    q_rad
+    q
         Every independent joint, limb after limb, shape (n, n_joints) [rad] or [mm].
     position_error_mm, orientation_error_rad
         Per point and limb, shape (n, k) [mm], [rad].
@@ -32,7 +32,7 @@ class LimbPaths:
         (:attr:`~dualarm_opt.solvers.base.IKResult.method`).
     """
 
-    q_rad: FloatArray
+    q: FloatArray
     position_error_mm: FloatArray
     orientation_error_rad: FloatArray
     success: np.ndarray[Any, np.dtype[np.bool_]]
