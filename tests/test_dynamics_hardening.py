@@ -23,14 +23,8 @@ from dualarm_opt.cli import main
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, MechanismFileError
 from dualarm_opt.mechanism.closure import loop_closure
 from dualarm_opt.mechanism.inertia import MAX_INERTIA_KG_M2, MAX_MASS_KG, LinkInertia
-from dualarm_opt.physics.dynamics import (
-    NEAR_SINGULARITY_MARGIN,
-    ChainDynamics,
-    Motors,
-    PathSingularity,
-    SchemeDynamics,
-    check_regular,
-)
+from dualarm_opt.physics.dynamics import ChainDynamics, Motors, SchemeDynamics, check_regular
+from dualarm_opt.physics.singularity import NEAR_SINGULARITY_MARGIN, PathSingularity
 from dualarm_opt.physics.statics import MAX_PAYLOAD_KG, scheme_statics
 from dualarm_opt.report.dynamics import dynamics_json, dynamics_text, singularity_warning
 from dualarm_opt.schemes import DEFAULT_RTOL, scheme_for, scheme_joint_sets

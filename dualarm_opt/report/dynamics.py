@@ -5,7 +5,7 @@ Every figure is finite or absent: where a scheme is singular at a path point
 its forces are unbounded, and the JSON gives ``null`` (the text
 ``singular``) with the points listed. Each scheme's ``singularity`` says how
 close it comes to an actuation singularity
-(:class:`~dualarm_opt.physics.dynamics.PathSingularity`): a scheme that
+(:class:`~dualarm_opt.physics.singularity.PathSingularity`): a scheme that
 crosses one between two points has finite samples but unbounded forces in
 between, and is marked; :func:`singularity_warning` is the one line that
 says so.
@@ -20,7 +20,8 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism import Mechanism
-from dualarm_opt.physics.dynamics import PathSingularity, SchemeDynamics, check_regular
+from dualarm_opt.physics.dynamics import SchemeDynamics, check_regular
+from dualarm_opt.physics.singularity import PathSingularity
 from dualarm_opt.report.schemes import json_number, scheme_table
 from dualarm_opt.schemes import actuator_names
 
@@ -33,7 +34,7 @@ NAMED_IN_WARNING = 3
 
 
 def singularity_json(found: PathSingularity | None) -> dict[str, Any] | None:
-    """A scheme's :class:`~dualarm_opt.physics.dynamics.PathSingularity` as JSON (None unknown).
+    """A scheme's :class:`~dualarm_opt.physics.singularity.PathSingularity` as JSON (None unknown).
 
     Points are 0-based path indices; a crossing is the pair of points it lies between.
     """

@@ -15,7 +15,7 @@ normalised to [0, 1] over the candidates (0 the best value, 1 the worst).
 The dynamic criteria (``dyn_*``, ``energy_J``) are infinite for a candidate
 whose forces are unbounded along the path (singular at a point, or crossing
 an actuation singularity between two,
-:class:`~dualarm_opt.physics.dynamics.PathSingularity`): they rank it last,
+:class:`~dualarm_opt.physics.singularity.PathSingularity`): they rank it last,
 and the JSON gives ``null``.
 """
 
