@@ -4,7 +4,7 @@ Prints the median time of what :func:`~dualarm_opt.selection.select.select_schem
 does after IK for the physical criteria: :func:`~dualarm_opt.physics.statics.path_statics`
 (platform poses, central-difference rates, loads under a 50 kg payload,
 singularity margin, transmission, speeds and power) and
-:func:`~dualarm_opt.selection.criteria.evaluate_criteria` (every criterion, rankings,
+:func:`~dualarm_opt.selection.criteria_result.evaluate_criteria` (every criterion, rankings,
 Pareto set, recommendation) for the paper's 26 candidates along the IPOPT
 solution of trajectory z0 (91 points). Target (2-core machine): <= 50 ms.
 

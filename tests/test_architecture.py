@@ -67,7 +67,6 @@ MAX_MODULE_LINES = 450
 OVERSIZED = {
     "dualarm_opt/arguments.py": 558,
     "dualarm_opt/cli.py": 515,
-    "dualarm_opt/selection/criteria.py": 495,
 }
 
 

@@ -37,19 +37,19 @@ def test_pareto_members_are_undominated_and_the_rest_dominated(values) -> None:
 @given(VALUES, st.integers(1, 3), st.integers(1, 40), st.floats(0.0, 1e-6))
 def test_pareto_blocks_and_one_criterion_agree_with_all_pairs(values, k, pairs, jitter) -> None:
     """The blocked and the one-criterion forms decide as the all-pairs definition, ties too."""
-    from dualarm_opt.selection import criteria
+    from dualarm_opt.selection import pareto
     from dualarm_opt.selection.ranking import strictly_less
 
     values = values[:, :k] * (1 + jitter * np.arange(len(values)))[:, None]
-    c = criteria.costs(values, NAMES[:k])
-    better = strictly_less(c[:, None, :], c[None, :, :], criteria.DEFAULT_TIE_RTOL)
+    c = pareto.costs(values, NAMES[:k])
+    better = strictly_less(c[:, None, :], c[None, :, :], pareto.DEFAULT_TIE_RTOL)
     dominated = (better.any(axis=2) & ~better.transpose(1, 0, 2).any(axis=2)).any(axis=0)
-    saved = criteria.PARETO_PAIRS
+    saved = pareto.PARETO_PAIRS
     try:
-        criteria.PARETO_PAIRS = pairs  # blocks of a few schemes
+        pareto.PARETO_PAIRS = pairs  # blocks of a few schemes
         np.testing.assert_array_equal(pareto_set(values, NAMES[:k]), np.flatnonzero(~dominated))
     finally:
-        criteria.PARETO_PAIRS = saved
+        pareto.PARETO_PAIRS = saved
 
 
 def test_pareto_of_the_stewart_candidate_count_is_linear_in_memory() -> None:

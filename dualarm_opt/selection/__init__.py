@@ -10,8 +10,9 @@ Physical criteria can be ranked beside Q, with their Pareto set and one
 recommended scheme.
 
 - :mod:`~dualarm_opt.selection.ranking`: the one score type, rankings and ties;
-- :mod:`~dualarm_opt.selection.criteria`: the registry of criteria, the Pareto set,
-  the recommendation;
+- :mod:`~dualarm_opt.selection.criteria`: the registry of criteria;
+- :mod:`~dualarm_opt.selection.pareto`: the Pareto set, the recommendation;
+- :mod:`~dualarm_opt.selection.criteria_result`: every candidate under the criteria;
 - :mod:`~dualarm_opt.selection.runs`: one solver run's ranking, Kendall's tau;
 - :mod:`~dualarm_opt.selection.seeds`: a stochastic solver over seeds;
 - :mod:`~dualarm_opt.selection.candidates`: the candidate schemes;
@@ -31,19 +32,16 @@ from dualarm_opt.selection.criteria import (
     CRITERION_UNITS,
     Q_CRITERION,
     CandidatePath,
-    CriteriaResult,
     Criterion,
-    Recommendation,
     check_criteria,
     check_payload_needed,
     check_weights,
-    evaluate_criteria,
     needs_statics,
-    pareto_set,
-    recommend,
     register_criterion,
 )
+from dualarm_opt.selection.criteria_result import CriteriaResult, evaluate_criteria
 from dualarm_opt.selection.options import SelectionOptions, check_solver_names
+from dualarm_opt.selection.pareto import Recommendation, pareto_set, recommend
 from dualarm_opt.selection.ranking import (
     DEFAULT_TIE_RTOL,
     SchemeScore,

@@ -9,7 +9,7 @@ from typing import Any
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.schemes import InputScheme
-from dualarm_opt.selection.criteria import CriteriaResult
+from dualarm_opt.selection.criteria_result import CriteriaResult
 from dualarm_opt.selection.ranking import SchemeScore, score_in
 from dualarm_opt.solvers import TrajectoryIKResult
 

@@ -19,12 +19,8 @@ from dualarm_opt.physics.dynamics import ChainDynamics
 from dualarm_opt.physics.motion import DIFFERENCES, joint_motion, scheme_indices
 from dualarm_opt.physics.statics import Payload, path_statics
 from dualarm_opt.schemes import InputScheme, SchemePathCheck, check_schemes_along
-from dualarm_opt.selection.criteria import (
-    Q_CRITERION,
-    evaluate_criteria,
-    needs_dynamics,
-    needs_statics,
-)
+from dualarm_opt.selection.criteria import Q_CRITERION, needs_dynamics, needs_statics
+from dualarm_opt.selection.criteria_result import evaluate_criteria
 from dualarm_opt.selection.jobs import Job, Solved, solve_jobs
 from dualarm_opt.selection.options import SelectionOptions, selection_options
 from dualarm_opt.selection.ranking import DEFAULT_TIE_RTOL, rank_values
