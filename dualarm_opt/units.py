@@ -11,6 +11,7 @@ No figure takes a maximum across the two kinds.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 #: Millimetres per metre.
@@ -70,3 +71,17 @@ def unit_suffix(unit: str) -> str:
     ['N_m', 'rad2_s4', 'm_s', '1']
     """
     return unit.replace("^", "").replace("/", "_").replace(" ", "_")
+
+
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def unit_text(unit: str) -> str:
+    """A unit as a reader writes it, its powers raised.
+
+    Examples
+    --------
+    >>> unit_text("rad^2/s^4 + mm^2/s^4")
+    'rad²/s⁴ + mm²/s⁴'
+    """
+    return re.sub(r"\^(-?\d+)", lambda m: m.group(1).translate(_SUPERSCRIPTS), unit)

@@ -200,11 +200,30 @@ def test_criteria_are_one_registry() -> None:
     assert all(CRITERIA[n] == c.maximised and CRITERION_UNITS[n] == c.unit
                for n, c in CRITERION_REGISTRY.items())
     assert {n for n, c in CRITERION_REGISTRY.items() if c.needs_payload} == {
-        "peak_torque", "rms_torque", "peak_power"}
+        "peak_torque", "peak_force", "rms_torque", "rms_force", "peak_power"}
+    dynamic = ["dyn_peak_torque", "dyn_peak_force", "dyn_rms_torque", "dyn_rms_force",
+               "dyn_peak_power", "energy_J"]
     assert [n for n, c in CRITERION_REGISTRY.items() if not c.needs_statics] == [
-        "q_paper", "dyn_peak_torque", "dyn_rms_torque", "dyn_peak_power", "energy_J"]
-    assert [n for n, c in CRITERION_REGISTRY.items() if c.needs_dynamics] == [
-        "dyn_peak_torque", "dyn_rms_torque", "dyn_peak_power", "energy_J"]
+        "q_paper", *dynamic]
+    assert [n for n, c in CRITERION_REGISTRY.items() if c.needs_dynamics] == dynamic
+    # A load or a rate is one kind's: N m or rad/s for a revolute actuator, N or m/s for
+    # a prismatic one, each criterion with its counterpart of the other kind.
+    kinds = {n: (c.kind, c.unit, c.counterpart) for n, c in CRITERION_REGISTRY.items()
+             if c.kind is not None}
+    assert kinds == {
+        "peak_torque": ("revolute", "N m", "peak_force"),
+        "peak_force": ("prismatic", "N", "peak_torque"),
+        "rms_torque": ("revolute", "N m", "rms_force"),
+        "rms_force": ("prismatic", "N", "rms_torque"),
+        "peak_speed": ("revolute", "rad/s", "peak_linear_speed"),
+        "peak_linear_speed": ("prismatic", "m/s", "peak_speed"),
+        "dyn_peak_torque": ("revolute", "N m", "dyn_peak_force"),
+        "dyn_peak_force": ("prismatic", "N", "dyn_peak_torque"),
+        "dyn_rms_torque": ("revolute", "N m", "dyn_rms_force"),
+        "dyn_rms_force": ("prismatic", "N", "dyn_rms_torque")}
+    assert CRITERION_REGISTRY["q_paper"].unit_for(True) == "rad^2/s^4 + mm^2/s^4"
+    assert CRITERION_REGISTRY["q_paper"].unit_for(False) == "rad^2/s^4"
+    assert CRITERION_REGISTRY["peak_power"].unit_for(True) == "W"
     with pytest.raises(TypeError):
         CRITERIA["q_paper"] = True  # type: ignore[index]
     with pytest.raises(InvalidParameterError, match="already registered"):

@@ -7,5 +7,9 @@
 - :mod:`~dualarm_opt.physics.limb_dynamics`: one limb's inverse dynamics, with its links'
   masses, a payload on its tip and motors on its joints;
 - :mod:`~dualarm_opt.physics.dynamics`: the actuator forces of a scheme of the closed
-  chain along a timed path.
+  chain along a timed path;
+- :mod:`~dualarm_opt.physics.singularity`: where a scheme meets an actuation singularity
+  along a path;
+- :mod:`~dualarm_opt.physics.actuator_kinds`: figures over the actuators of one kind
+  (revolute: N m, rad/s; prismatic: N, m/s), never mixed.
 """

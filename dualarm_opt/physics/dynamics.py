@@ -40,7 +40,7 @@ are not its peak, and the dynamic criteria of a selection rank it last.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TypeVar
 
@@ -53,6 +53,7 @@ from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, Mas
 from dualarm_opt.mechanism import Mechanism, check_mechanism
 from dualarm_opt.mechanism.inertia import MAX_INERTIA_KG_M2, MAX_MASS_KG
 from dualarm_opt.mechanism.limb import Limb
+from dualarm_opt.physics.actuator_kinds import BoolArray, actuator_kinds, peak_of_kind
 from dualarm_opt.physics.limb_dynamics import LimbDynamics
 from dualarm_opt.physics.motion import point_rates
 from dualarm_opt.physics.singularity import (
@@ -65,8 +66,8 @@ from dualarm_opt.physics.statics import Payload, holding_loads
 from dualarm_opt.schemes import (
     DEFAULT_RTOL,
     InputScheme,
+    as_schemes,
     scale_twists,
-    scheme_for,
     scheme_joint_sets,
     shift_twists,
 )
@@ -128,9 +129,14 @@ class SchemeDynamics:
     singularity
         Where the scheme meets an actuation singularity along the path, or
         None when unknown (a result built by hand).
+    prismatic
+        Per actuator, whether it is prismatic (n_A,); None: every actuator
+        is revolute.
 
-    The figures (peak, RMS, power, energy) are those of the samples; they
-    are infinite where a point is singular. A scheme that crosses a
+    The figures (peak, RMS, power, energy) are those of the samples, a peak
+    or an RMS over the actuators of one kind
+    (:mod:`~dualarm_opt.physics.actuator_kinds`); they are infinite where a
+    point is singular. A scheme that crosses a
     singularity between two points keeps finite samples, but its forces are
     unbounded in between: see :attr:`bounded`.
     """
@@ -140,6 +146,12 @@ class SchemeDynamics:
     torques: FloatArray
     speeds: FloatArray
     singularity: PathSingularity | None = None
+    prismatic: BoolArray | None = None
+
+    @property
+    def kinds(self) -> BoolArray:
+        """Per actuator, whether it is prismatic (n_A,)."""
+        return actuator_kinds(self.prismatic, self.torques.shape[1])
 
     @property
     def bounded(self) -> bool:
@@ -156,18 +168,28 @@ class SchemeDynamics:
 
     @property
     def peak_torque(self) -> float:
-        """The largest ``|tau|`` over actuators and points [N m] or [N]."""
-        return float(np.abs(self.torques).max())
+        """The largest ``|tau|`` over the revolute actuators and the points [N m]."""
+        return peak_of_kind(self.torques, self.kinds, False)
+
+    @property
+    def peak_force(self) -> float:
+        """The largest ``|f|`` over the prismatic actuators and the points [N]."""
+        return peak_of_kind(self.torques, self.kinds, True)
 
     @property
     def rms_torques(self) -> FloatArray:
-        """Per actuator, the root mean square of its force over the path's time (n_A,)."""
+        """Per actuator, the RMS of its force over the path's time (n_A,) [N m] or [N]."""
         return np.sqrt(_time_mean(self.torques**2, self.times_s))
 
     @property
     def rms_torque(self) -> float:
-        """The largest RMS force over the actuators [N m] or [N]."""
-        return float(self.rms_torques.max())
+        """The largest RMS torque over the revolute actuators [N m]."""
+        return peak_of_kind(self.rms_torques, self.kinds, False)
+
+    @property
+    def rms_force(self) -> float:
+        """The largest RMS force over the prismatic actuators [N]."""
+        return peak_of_kind(self.rms_torques, self.kinds, True)
 
     @property
     def peak_power(self) -> float:
@@ -238,33 +260,6 @@ def _payload_on_tip(payload: Payload, limb: Limb) -> FloatArray:
     return np.concatenate([[payload.mass_kg], com_tip, (rotation.T @ inertia @ rotation).ravel()])
 
 
-def as_schemes(mechanism: Mechanism, schemes: Iterable[object]) -> tuple[InputScheme, ...]:
-    """Schemes as :class:`~dualarm_opt.schemes.scheme.InputScheme`; joint numbers converted.
-
-    Each item is an ``InputScheme`` or a sequence of 1-based joint numbers
-    (``(1, 2, 5, 7, 8, 9, 10, 13)``), built with
-    :func:`~dualarm_opt.schemes.scheme.scheme_for`; anything else is an
-    :class:`~dualarm_opt.exceptions.InvalidInputError` naming it.
-    """
-    if isinstance(schemes, InputScheme | str) or not isinstance(schemes, Iterable):
-        raise InvalidInputError(f"schemes must be a sequence of schemes, got "
-                                f"{type(schemes).__name__}")
-    out = []
-    for scheme in schemes:
-        if isinstance(scheme, InputScheme):
-            out.append(scheme)
-            continue
-        try:
-            numbers = [int(j) for j in scheme if float(j) == int(j)]  # type: ignore[attr-defined]
-            if len(numbers) != len(scheme):  # type: ignore[arg-type]
-                raise ValueError
-        except (TypeError, ValueError):
-            raise InvalidInputError(f"a scheme must be an InputScheme or a sequence of joint "
-                                    f"numbers, got {scheme!r}") from None
-        out.append(scheme_for(mechanism, numbers))
-    return tuple(out)
-
-
 @dataclass(frozen=True)
 class _SharedPath:
     """What every scheme shares along one path (n points, N joints, n_A actuators).
@@ -299,8 +294,9 @@ def _chunk_dynamics(path: _SharedPath, schemes: Sequence[InputScheme], actuated:
     speeds = path.rates_si[:, actuated]
     signs = np.where(singular, 0.0, signs)
     crossing = signs[:-1] * signs[1:] < 0  # (n - 1, m): det B_A changes sign
+    prismatic = ~path.revolute[actuated]  # (m, n_A)
     return [SchemeDynamics(scheme, path.times_s, tau[:, j], speeds[:, j],
-                           path_singularity(found[j], crossing[:, j], rtol))
+                           path_singularity(found[j], crossing[:, j], rtol), prismatic[j])
             for j, scheme in enumerate(schemes)]
 
 
@@ -349,10 +345,11 @@ class ChainDynamics:
         """Each scheme's actuator forces and rates along the path ``q`` (n, N) at ``times_s``.
 
         ``schemes`` are :class:`~dualarm_opt.schemes.scheme.InputScheme` or
-        sequences of 1-based joint numbers (:func:`as_schemes`). Each result
-        carries its :class:`~dualarm_opt.physics.singularity.PathSingularity`;
-        its forces are infinite where the scheme is singular (its margin at
-        most ``rtol``).
+        sequences of 1-based joint numbers
+        (:func:`~dualarm_opt.schemes.scheme.as_schemes`). Each result carries
+        its :class:`~dualarm_opt.physics.singularity.PathSingularity`; its
+        forces are infinite where the scheme is singular (its margin at most
+        ``rtol``).
         """
         mechanism = self.mechanism
         chosen = as_schemes(mechanism, schemes)

@@ -204,7 +204,7 @@ def acceleration_variance(acceleration: ArrayLike) -> FloatArray:
 
 
 def scheme_index(variances: ArrayLike, scheme: InputScheme) -> float:
-    """Q of eq. (15): the variances [rad^2/s^4] summed over the scheme's actuated joints."""
+    """Q of eq. (15): the variances [rad^2/s^4, mm^2/s^4] summed over the actuated joints."""
     v = as_array(variances, (-1,), "variances")
     if max(scheme.joints) > v.size:
         raise InvalidInputError(f"scheme {scheme} names joints beyond the {v.size} variances")

@@ -33,6 +33,12 @@ from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
 from dualarm_opt.kinematics import twist_scaling
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.mechanism.inertia import MAX_MASS_KG, LinkInertia
+from dualarm_opt.physics.actuator_kinds import (
+    BoolArray,
+    actuator_kinds,
+    peak_of_kind,
+    rms_of_kind,
+)
 from dualarm_opt.physics.motion import joint_motion
 from dualarm_opt.schemes import (
     DEFAULT_RTOL,
@@ -139,6 +145,14 @@ class SchemeStatics:
     speeds
         The actuated rates (n, n_A) [rad/s] or [m/s], when joint rates were
         given.
+    prismatic
+        Per actuator, whether it is prismatic (n_A,); None: every actuator
+        is revolute.
+
+    A peak or an RMS is taken over the actuators of one kind
+    (:mod:`~dualarm_opt.physics.actuator_kinds`): ``peak_torque`` [N m] over
+    the revolute ones, ``peak_force`` [N] over the prismatic ones, 0 for a
+    scheme without an actuator of the kind.
     """
 
     scheme: InputScheme
@@ -147,26 +161,47 @@ class SchemeStatics:
     transmission: FloatArray
     transmission_condition: FloatArray
     speeds: FloatArray | None = None
+    prismatic: BoolArray | None = None
+
+    @property
+    def kinds(self) -> BoolArray:
+        """Per actuator, whether it is prismatic (n_A,)."""
+        return actuator_kinds(self.prismatic, self.torques.shape[1])
 
     @property
     def peak_torque(self) -> float:
-        """The largest ``|tau_i|`` over actuators and points [N m] or [N]."""
-        return float(np.abs(self.torques).max())
+        """The largest ``|tau_i|`` over the revolute actuators and the points [N m]."""
+        return peak_of_kind(self.torques, self.kinds, False)
+
+    @property
+    def peak_force(self) -> float:
+        """The largest ``|f_i|`` over the prismatic actuators and the points [N]."""
+        return peak_of_kind(self.torques, self.kinds, True)
 
     @property
     def peak_torque_per_actuator(self) -> FloatArray:
-        """Per actuator, the largest ``|tau_i|`` over the points (n_A,)."""
+        """Per actuator, the largest ``|tau_i|`` over the points (n_A,) [N m] or [N]."""
         return np.asarray(np.abs(self.torques).max(axis=0))
 
     @property
     def rms_torque(self) -> float:
-        """The root mean square of the loads over actuators and points [N m] or [N]."""
-        return float(np.sqrt(np.mean(self.torques**2)))
+        """The root mean square of the loads over the revolute actuators and the points [N m]."""
+        return rms_of_kind(self.torques, self.kinds, False)
+
+    @property
+    def rms_force(self) -> float:
+        """The root mean square of the loads over the prismatic actuators and the points [N]."""
+        return rms_of_kind(self.torques, self.kinds, True)
 
     @property
     def peak_speed(self) -> float | None:
-        """The largest ``|q_dot_i|`` over actuators and points [rad/s] or [m/s], if given."""
-        return None if self.speeds is None else float(np.abs(self.speeds).max())
+        """The largest ``|q_dot_i|`` over the revolute actuators and points [rad/s], if given."""
+        return None if self.speeds is None else peak_of_kind(self.speeds, self.kinds, False)
+
+    @property
+    def peak_linear_speed(self) -> float | None:
+        """The largest ``|q_dot_i|`` over the prismatic actuators and points [m/s], if given."""
+        return None if self.speeds is None else peak_of_kind(self.speeds, self.kinds, True)
 
     @property
     def peak_power(self) -> float | None:
@@ -236,7 +271,8 @@ def scheme_statics(
     rates = (None if joint_rates is None else
              as_array(joint_rates, (n_points, mechanism.n_joints), "joint_rates"))
     return [SchemeStatics(s, torques[:, i], margin[:, i], transmission[:, i], condition[:, i],
-                          None if rates is None else actuator_rates(s, mechanism, rates))
+                          None if rates is None else actuator_rates(s, mechanism, rates),
+                          prismatic[i])
             for i, s in enumerate(schemes)]
 
 

@@ -7,7 +7,8 @@ base-proximity score. Its joints are labelled as the paper's ``S11``-``S27``
 (:func:`actuated_by_limb`) or named ``LIMB/JOINT`` (:func:`actuator_names`),
 and a per-limb split of actuators is written as ``"4"`` or ``"4+3"``
 (:func:`split_text`). :func:`scheme_for` builds the
-scheme of a mechanism from its joint numbers, :func:`scheme_joint_sets` the
+scheme of a mechanism from its joint numbers (:func:`as_schemes` several,
+given as schemes or numbers), :func:`scheme_joint_sets` the
 actuated and passive joints of several schemes as index arrays.
 """
 
@@ -114,6 +115,33 @@ def scheme_for(mechanism: Mechanism, joints: Iterable[int]) -> InputScheme:
                                 f"1-{n} of mechanism {mechanism.name!r} are needed")
     scores = mechanism.joint_scores
     return InputScheme(chosen, sum(scores[j - 1] for j in chosen), mechanism.limb_sizes)
+
+
+def as_schemes(mechanism: Mechanism, schemes: Iterable[object]) -> tuple[InputScheme, ...]:
+    """Schemes as :class:`~dualarm_opt.schemes.scheme.InputScheme`; joint numbers converted.
+
+    Each item is an ``InputScheme`` or a sequence of 1-based joint numbers
+    (``(1, 2, 5, 7, 8, 9, 10, 13)``), built with
+    :func:`scheme_for`; anything else is an
+    :class:`~dualarm_opt.exceptions.InvalidInputError` naming it.
+    """
+    if isinstance(schemes, InputScheme | str) or not isinstance(schemes, Iterable):
+        raise InvalidInputError(f"schemes must be a sequence of schemes, got "
+                                f"{type(schemes).__name__}")
+    out = []
+    for scheme in schemes:
+        if isinstance(scheme, InputScheme):
+            out.append(scheme)
+            continue
+        try:
+            numbers = [int(j) for j in scheme if float(j) == int(j)]  # type: ignore[attr-defined]
+            if len(numbers) != len(scheme):  # type: ignore[arg-type]
+                raise ValueError
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"a scheme must be an InputScheme or a sequence of joint "
+                                    f"numbers, got {scheme!r}") from None
+        out.append(scheme_for(mechanism, numbers))
+    return tuple(out)
 
 
 def actuated_by_limb(mechanism: Mechanism, scheme: InputScheme) -> dict[str, list[str]]:

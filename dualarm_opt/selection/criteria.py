@@ -19,7 +19,7 @@ and the JSON gives ``null``.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Collection, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Generic, TypeVar
@@ -29,6 +29,7 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import registered_names
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
+from dualarm_opt.physics.actuator_kinds import ACTUATOR_KINDS
 from dualarm_opt.physics.dynamics import SchemeDynamics
 from dualarm_opt.physics.statics import SchemeStatics
 
@@ -42,7 +43,8 @@ class CandidatePath:
     Attributes
     ----------
     q_index
-        The candidate's Q of eq. (15) [rad^2/s^4].
+        The candidate's Q of eq. (15) [rad^2/s^4, plus mm^2/s^4 for its
+        prismatic joints].
     statics
         Its statics along the path, or None when no criterion asked for them.
     dynamics
@@ -79,6 +81,17 @@ class Criterion:
     words
         A short name for prose (``"peak torque"``) and a title for an axis
         (``"Peak actuator torque"``); by default both from ``name``.
+    kind
+        ``"revolute"`` or ``"prismatic"`` for a criterion over the actuators
+        of one kind (:mod:`~dualarm_opt.physics.actuator_kinds`: a torque and a
+        force are never compared), None for one over every actuator (a ratio,
+        a power, an energy, Q).
+    counterpart
+        For a criterion of one kind, the criterion of the other kind
+        (``peak_force`` [N] for ``peak_torque`` [N m]).
+    prismatic_unit
+        Its unit where the candidates actuate prismatic joints, when that
+        differs from ``unit`` (Q adds their variances in mm^2/s^4).
     """
 
     name: str
@@ -89,6 +102,19 @@ class Criterion:
     needs_payload: bool = False
     needs_dynamics: bool = False
     words: tuple[str, str] | None = None
+    kind: str | None = None
+    counterpart: str | None = None
+    prismatic_unit: str | None = None
+
+    def __post_init__(self) -> None:
+        """Check the kind: one of :data:`~dualarm_opt.physics.actuator_kinds.ACTUATOR_KINDS`."""
+        if self.kind is not None and self.kind not in ACTUATOR_KINDS:
+            raise InvalidParameterError(f"criterion {self.name!r}: kind must be one of "
+                                        f"{', '.join(ACTUATOR_KINDS)} or None, got {self.kind!r}")
+
+    def unit_for(self, prismatic: bool) -> str:
+        """Its unit where some candidates actuate a prismatic joint (``prismatic``), or none."""
+        return self.prismatic_unit if prismatic and self.prismatic_unit else self.unit
 
     @property
     def short_name(self) -> str:
@@ -124,18 +150,39 @@ def _of_statics(read: Callable[[SchemeStatics], float | None]
 Q_CRITERION = "q_paper"
 
 register_criterion(Criterion(Q_CRITERION, "rad^2/s^4", False, lambda path: path.q_index,
-                             needs_statics=False, words=("Q", "Q, summed acceleration variance")))
+                             needs_statics=False, words=("Q", "Q, summed acceleration variance"),
+                             prismatic_unit="rad^2/s^4 + mm^2/s^4"))
 register_criterion(Criterion("singularity_margin", "1", True,
                              _of_statics(lambda s: s.min_singularity_margin),
                              words=("singularity margin", "Singularity margin")))
 register_criterion(Criterion("transmission", "1", True, _of_statics(lambda s: s.min_transmission),
                              words=("transmission", "Transmission index")))
-register_criterion(Criterion("peak_torque", "N m", False, _of_statics(lambda s: s.peak_torque),
-                             needs_payload=True, words=("peak torque", "Peak actuator torque")))
-register_criterion(Criterion("rms_torque", "N m", False, _of_statics(lambda s: s.rms_torque),
-                             needs_payload=True, words=("rms torque", "RMS actuator torque")))
-register_criterion(Criterion("peak_speed", "rad/s", False, _of_statics(lambda s: s.peak_speed),
-                             words=("peak speed", "Peak actuator speed")))
+
+
+def _pair(names: tuple[str, str], units: tuple[str, str],
+          values: tuple[Callable[[CandidatePath], float | None], ...],
+          words: tuple[tuple[str, str], tuple[str, str]], *, needs_payload: bool = False,
+          needs_dynamics: bool = False) -> None:
+    """Register a criterion over the revolute actuators and its counterpart over the prismatic."""
+    for k, kind in enumerate(ACTUATOR_KINDS):
+        register_criterion(Criterion(
+            names[k], units[k], False, values[k], needs_statics=not needs_dynamics,
+            needs_payload=needs_payload, needs_dynamics=needs_dynamics, words=words[k],
+            kind=kind, counterpart=names[1 - k]))
+
+
+_pair(("peak_torque", "peak_force"), ("N m", "N"),
+      (_of_statics(lambda s: s.peak_torque), _of_statics(lambda s: s.peak_force)),
+      (("peak torque", "Peak actuator torque"), ("peak force", "Peak actuator force")),
+      needs_payload=True)
+_pair(("rms_torque", "rms_force"), ("N m", "N"),
+      (_of_statics(lambda s: s.rms_torque), _of_statics(lambda s: s.rms_force)),
+      (("rms torque", "RMS actuator torque"), ("rms force", "RMS actuator force")),
+      needs_payload=True)
+_pair(("peak_speed", "peak_linear_speed"), ("rad/s", "m/s"),
+      (_of_statics(lambda s: s.peak_speed), _of_statics(lambda s: s.peak_linear_speed)),
+      (("peak speed", "Peak actuator speed"),
+       ("peak linear speed", "Peak actuator linear speed")))
 register_criterion(Criterion("peak_power", "W", False, _of_statics(lambda s: s.peak_power),
                              needs_payload=True, words=("peak power", "Peak actuator power")))
 
@@ -163,10 +210,14 @@ def _dynamic(name: str, unit: str, read: Callable[[SchemeDynamics], float],
                      needs_dynamics=True, words=words)
 
 
-register_criterion(_dynamic("dyn_peak_torque", "N m", lambda d: d.peak_torque,
-                            ("dynamic peak torque", "Peak actuator torque, dynamic")))
-register_criterion(_dynamic("dyn_rms_torque", "N m", lambda d: d.rms_torque,
-                            ("dynamic rms torque", "Largest RMS actuator torque, dynamic")))
+_pair(("dyn_peak_torque", "dyn_peak_force"), ("N m", "N"),
+      (_of_dynamics(lambda d: d.peak_torque), _of_dynamics(lambda d: d.peak_force)),
+      (("dynamic peak torque", "Peak actuator torque, dynamic"),
+       ("dynamic peak force", "Peak actuator force, dynamic")), needs_dynamics=True)
+_pair(("dyn_rms_torque", "dyn_rms_force"), ("N m", "N"),
+      (_of_dynamics(lambda d: d.rms_torque), _of_dynamics(lambda d: d.rms_force)),
+      (("dynamic rms torque", "Largest RMS actuator torque, dynamic"),
+       ("dynamic rms force", "Largest RMS actuator force, dynamic")), needs_dynamics=True)
 register_criterion(_dynamic("dyn_peak_power", "W", lambda d: d.peak_power,
                             ("dynamic peak power", "Peak actuator power, dynamic")))
 register_criterion(_dynamic("energy_J", "J", lambda d: d.energy_j,
@@ -241,3 +292,34 @@ def check_payload_needed(criteria: Sequence[str], has_payload: bool) -> None:
             f"criterion {needing[0]!r} needs a payload that loads the platform (a positive "
             "Payload(mass_kg=...), --payload-kg on the command line): without one every "
             "actuator load is zero and every scheme ties")
+
+
+def check_actuator_kinds(criteria: Sequence[str], kinds: Collection[str], where: str) -> None:
+    """Each criterion of one kind of actuator with an actuator of its kind, and its counterpart.
+
+    ``kinds`` are the kinds of actuator the candidates have (``"revolute"``,
+    ``"prismatic"``; :func:`~dualarm_opt.physics.actuator_kinds.scheme_kinds`),
+    ``where`` names them in the errors (``"the candidates of stewart"``). A
+    criterion over one kind says nothing of the other kind's actuators, and a
+    torque [N m] and a force [N] are never compared: where the candidates
+    have actuators of both kinds,
+    ``peak_torque`` comes with ``peak_force`` (each criterion with its
+    :attr:`~Criterion.counterpart`), and a criterion of a kind no candidate
+    has is refused (all its values would be 0).
+    """
+    names = check_criteria(criteria)
+    for name in names:
+        criterion = _REGISTRY[name]
+        if criterion.kind is None or criterion.counterpart is None:
+            continue
+        other = _REGISTRY[criterion.counterpart]
+        if criterion.kind not in kinds:
+            raise InvalidParameterError(
+                f"criterion {name!r} [{criterion.unit}] is one of {criterion.kind} actuators, and "
+                f"{where} have none: use {other.name!r} [{other.unit}]")
+        if other.kind in kinds and other.name not in names:
+            raise InvalidParameterError(
+                f"criterion {name!r} [{criterion.unit}] covers the {criterion.kind} actuators "
+                f"only, and {where} also have {other.kind} ones: add {other.name!r} "
+                f"[{other.unit}], its counterpart for them (a torque and a force are not "
+                "compared)")

@@ -17,6 +17,7 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import InvalidInputError
+from dualarm_opt.physics.actuator_kinds import scheme_kinds
 from dualarm_opt.physics.dynamics import SchemeDynamics
 from dualarm_opt.physics.statics import SchemeStatics
 from dualarm_opt.schemes import InputScheme
@@ -42,7 +43,7 @@ class CriteriaResult:
         The candidate schemes.
     values
         Each candidate's criteria, shape (candidates, criteria), in the units
-        of :data:`~dualarm_opt.selection.criteria.CRITERION_UNITS`.
+        of :meth:`unit`.
     rankings
         Per criterion, every candidate best first, with ties.
     pareto
@@ -53,6 +54,10 @@ class CriteriaResult:
         Each candidate's statics along the path (empty when no criterion needs them).
     weights
         The weights of the weighted rule, or None for the lexicographic rule.
+    units
+        Each criterion's unit for these candidates (Q's adds mm^2/s^4 where
+        they actuate prismatic joints); None: each criterion's own
+        (:data:`~dualarm_opt.selection.criteria.CRITERION_UNITS`).
     """
 
     criteria: tuple[str, ...]
@@ -63,6 +68,13 @@ class CriteriaResult:
     recommendation: Recommendation
     statics: tuple[SchemeStatics, ...] = ()
     weights: Mapping[str, float] | None = None
+    units: Mapping[str, str] | None = None
+
+    def unit(self, criterion: str) -> str:
+        """The unit of ``criterion``'s values, for tables and axis labels."""
+        if self.units is not None and criterion in self.units:
+            return self.units[criterion]
+        return CRITERION_REGISTRY[criterion].unit
 
     @property
     def recommended(self) -> InputScheme:
@@ -125,6 +137,7 @@ def evaluate_criteria(
     tie_rtol: float = DEFAULT_TIE_RTOL,
     rankings: Mapping[str, tuple[SchemeScore, ...]] | None = None,
     dynamics: Sequence[SchemeDynamics] = (),
+    joint_units: Sequence[str] = (),
 ) -> CriteriaResult:
     """Every criterion of every candidate, its rankings, the Pareto set and the recommendation.
 
@@ -134,6 +147,10 @@ def evaluate_criteria(
     name, are rankings already made of the same values under ``tie_rtol``
     (a selection's Q ranking), used as they are instead of ranking again.
     ``dynamics`` are the candidates' dynamics (empty when no criterion needs them).
+    ``joint_units``, every independent joint's unit
+    (:attr:`~dualarm_opt.mechanism.mechanism.Mechanism.joint_units`), gives
+    the criteria's units for these candidates (:attr:`CriteriaResult.units`);
+    without it every joint counts as revolute.
     """
     names = check_criteria(criteria)
     schemes = tuple(candidates)
@@ -150,7 +167,9 @@ def evaluate_criteria(
                              maximised=CRITERION_REGISTRY[n].maximised)
                  for i, n in enumerate(names)}
     front = pareto_set(values, names, tie_rtol)
+    prismatic = "prismatic" in scheme_kinds(joint_units, schemes) if joint_units else False
     return CriteriaResult(names, schemes, values, ranked_by,
                           tuple(schemes[i] for i in front),
                           recommend(values, names, weights=weights, tie_rtol=tie_rtol),
-                          tuple(statics), dict(weights) if weights is not None else None)
+                          tuple(statics), dict(weights) if weights is not None else None,
+                          {n: CRITERION_REGISTRY[n].unit_for(prismatic) for n in names})

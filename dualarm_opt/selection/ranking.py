@@ -42,9 +42,9 @@ class SchemeScore:
     scheme
         The input scheme.
     value
-        The ranked value: Q of eq. (15) [rad^2/s^4] in a Q ranking, else the
-        criterion's value in the units of
-        :data:`~dualarm_opt.selection.criteria.CRITERION_UNITS`.
+        The ranked value: Q of eq. (15) [rad^2/s^4, plus mm^2/s^4 for
+        prismatic joints] in a Q ranking, else the criterion's value in the
+        units of :data:`~dualarm_opt.selection.criteria.CRITERION_UNITS`.
     rank
         1-based competition rank (1 the best); tied schemes share the rank.
     tie_group
@@ -60,7 +60,7 @@ class SchemeScore:
 
     @property
     def q_index(self) -> float:
-        """The value under its name in a Q ranking: Q of eq. (15) [rad^2/s^4]."""
+        """The value under its name in a Q ranking: Q of eq. (15) [rad^2/s^4, mm^2/s^4]."""
         return self.value
 
     @property

@@ -15,6 +15,7 @@ import numpy as np
 from dualarm_opt.schemes import InputScheme
 from dualarm_opt.selection.ranking import SchemeScore, rank_schemes, score_in
 from dualarm_opt.selection.runs import SolverSelection
+from dualarm_opt.units import unit_text
 
 
 @dataclass(frozen=True)
@@ -35,7 +36,11 @@ class SeedStudy:
         seed-averaged variances).
     q_std
         Per candidate, the sample standard deviation of Q over the seeds
-        [rad^2/s^4] (0 for one seed).
+        [``q_unit``] (0 for one seed).
+    q_unit
+        The unit of Q: rad^2/s^4, plus mm^2/s^4 where the candidates
+        actuate prismatic joints
+        (:attr:`~dualarm_opt.selection.select.SelectionResult.q_unit`).
     """
 
     solver: str
@@ -43,6 +48,7 @@ class SeedStudy:
     best_counts: Mapping[InputScheme, int]
     mean_scores: tuple[SchemeScore, ...]
     q_std: Mapping[InputScheme, float]
+    q_unit: str = "rad^2/s^4"
 
     @property
     def stable(self) -> bool:
@@ -83,7 +89,8 @@ class SeedStudy:
             return (f"{self.solver}: one seed only, best {mean_best}; robustness to solver "
                     "noise not measured")
         head = (f"{self.solver} over {n} seeds: best by mean Q {mean_best} "
-                f"(Q = {first.q_index:.3e} +- {self.q_std[first.scheme]:.1e} rad²/s⁴)")
+                f"(Q = {first.q_index:.3e} +- {self.q_std[first.scheme]:.1e} "
+                f"{unit_text(self.q_unit)})")
         if self.stable:
             return f"{head}; the same best scheme in every seed"
         margin = ("its lead over the next scheme exceeds the seed spread"
@@ -93,7 +100,8 @@ class SeedStudy:
         return f"{head}; {margin}; the best changes between seeds ({per_seed})"
 
 
-def seed_study(runs: Sequence[SolverSelection], rtol: float) -> SeedStudy:
+def seed_study(runs: Sequence[SolverSelection], rtol: float,
+               q_unit: str = "rad^2/s^4") -> SeedStudy:
     """Summarise the runs of one solver over seeds (see :class:`.SeedStudy`)."""
     candidates = [s.scheme for s in runs[0].scores]
     mean_variances = np.mean([r.variances for r in runs], axis=0)
@@ -103,5 +111,5 @@ def seed_study(runs: Sequence[SolverSelection], rtol: float) -> SeedStudy:
         runs[0].solver, tuple(runs),
         dict(Counter(scheme for run in runs for scheme in run.best)),
         rank_schemes(mean_variances, candidates, rtol),
-        {c: float(v) for c, v in zip(candidates, std, strict=True)},
+        {c: float(v) for c, v in zip(candidates, std, strict=True)}, q_unit,
     )

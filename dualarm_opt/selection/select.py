@@ -15,11 +15,18 @@ from typing import Any
 
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, UnknownNameError
 from dualarm_opt.mechanism import Mechanism, check_mechanism
+from dualarm_opt.physics.actuator_kinds import scheme_kinds
 from dualarm_opt.physics.dynamics import ChainDynamics
 from dualarm_opt.physics.motion import DIFFERENCES, joint_motion, scheme_indices
 from dualarm_opt.physics.statics import Payload, path_statics
 from dualarm_opt.schemes import InputScheme, SchemePathCheck, check_schemes_along
-from dualarm_opt.selection.criteria import Q_CRITERION, needs_dynamics, needs_statics
+from dualarm_opt.selection.criteria import (
+    CRITERION_REGISTRY,
+    Q_CRITERION,
+    check_actuator_kinds,
+    needs_dynamics,
+    needs_statics,
+)
 from dualarm_opt.selection.criteria_result import evaluate_criteria
 from dualarm_opt.selection.jobs import Job, Solved, solve_jobs
 from dualarm_opt.selection.options import SelectionOptions, selection_options
@@ -52,6 +59,10 @@ class SelectionResult:
         The tie tolerance used.
     payload
         The payload of the load criteria, if one was given.
+    joint_units
+        Every independent joint's unit (``"rad"``, or ``"mm"`` if prismatic),
+        as :attr:`~dualarm_opt.mechanism.mechanism.Mechanism.joint_units`;
+        empty: every joint revolute.
     """
 
     trajectory: Trajectory
@@ -62,6 +73,19 @@ class SelectionResult:
     path_checks: tuple[SchemePathCheck, ...]
     tie_rtol: float = field(default=DEFAULT_TIE_RTOL)
     payload: Payload | None = None
+    joint_units: tuple[str, ...] = ()
+
+    @property
+    def actuator_kinds(self) -> frozenset[str]:
+        """The kinds of actuator the candidates have (``"revolute"``, ``"prismatic"``)."""
+        if not self.joint_units:
+            return frozenset({"revolute"} if self.candidates else ())
+        return scheme_kinds(self.joint_units, self.candidates)
+
+    @property
+    def q_unit(self) -> str:
+        """The unit of Q: rad^2/s^4, plus mm^2/s^4 where candidates actuate prismatic joints."""
+        return CRITERION_REGISTRY[Q_CRITERION].unit_for("prismatic" in self.actuator_kinds)
 
     @property
     def reference(self) -> SolverSelection:
@@ -157,6 +181,9 @@ def select_schemes(
     chosen = selection_options(options, changes)
     trajectories = _check_trajectories(trajectories, chosen.difference)
     candidates = chosen.candidates_for(mechanism)
+    if candidates:
+        check_actuator_kinds(chosen.criteria, scheme_kinds(mechanism.joint_units, candidates),
+                             f"the candidates of {mechanism.name}")
     jobs = [
         Job(trajectory, name, chosen.options_of(name), seed)
         for trajectory in trajectories
@@ -190,7 +217,8 @@ def _run(mechanism: Mechanism, trajectory: Trajectory, candidates: tuple[InputSc
                                        options.payload, options.motors))
     multi = evaluate_criteria(candidates, options.criteria, q_values, statics,
                               weights=options.weights, tie_rtol=options.tie_rtol,
-                              rankings={Q_CRITERION: scores}, dynamics=forces)
+                              rankings={Q_CRITERION: scores}, dynamics=forces,
+                              joint_units=mechanism.joint_units)
     return SolverSelection(job.solver, job.seed, scores, variances, ik, settings, multi)
 
 
@@ -205,7 +233,9 @@ def _selection(
         runs.setdefault(job.solver, []).append(
             _run(mechanism, trajectory, candidates, job, out, options, dynamics))
     selections = {name: name_runs[0] for name, name_runs in runs.items()}
-    studies = {name: seed_study(runs[name], options.tie_rtol) for name in runs
+    kinds = scheme_kinds(mechanism.joint_units, candidates)
+    q_unit = CRITERION_REGISTRY[Q_CRITERION].unit_for("prismatic" in kinds)
+    studies = {name: seed_study(runs[name], options.tie_rtol, q_unit) for name in runs
                if is_stochastic(name)}
     names = list(selections)
     taus = {
@@ -215,4 +245,4 @@ def _selection(
     reference = selections[reference_solver(names)]
     checks = tuple(check_schemes_along(mechanism, candidates, reference.ik.q))
     return SelectionResult(trajectory, candidates, selections, studies, taus, checks,
-                           options.tie_rtol, options.payload)
+                           options.tie_rtol, options.payload, mechanism.joint_units)
