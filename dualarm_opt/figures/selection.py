@@ -22,6 +22,7 @@ from dualarm_opt.selection import (
     SelectionResult,
     pareto_set,
 )
+from dualarm_opt.units import unit_text
 
 #: Font size [pt] of the captions beside points, and their distance from the point [pt].
 _CAPTION_PT, _CAPTION_GAP_PT = 7.0, 9.0
@@ -82,7 +83,8 @@ def _scheme_panel(ax: Axes, result: SelectionResult, name: str, rows: IntArray) 
                     if k == 0 else None)
         reach = np.maximum(percent + spread, seeds.max(axis=0))
         ax.set_title(f"{name}: mean of {len(study.runs)} seeds")
-        ax.set_xlabel(f"Q above the best mean Q [%]\n(best mean Q = {best:.3e} rad²/s⁴)")
+        ax.set_xlabel(f"Q above the best mean Q [%]\n(best mean Q = {best:.3e} "
+                      f"{unit_text(result.q_unit)})")
     else:
         selection = result.selections[name]
         values = np.array([selection.score_of(s).q_index for s in result.candidates])
@@ -90,7 +92,7 @@ def _scheme_panel(ax: Axes, result: SelectionResult, name: str, rows: IntArray) 
         reach = 100 * (values / best - 1)
         ax.barh(rows, reach, 0.7, color="C0", label=f"{name}: single run")
         ax.set_title(f"{name}: single run")
-        ax.set_xlabel(f"Q above the best Q [%]\n(best Q = {best:.3e} rad²/s⁴)")
+        ax.set_xlabel(f"Q above the best Q [%]\n(best Q = {best:.3e} {unit_text(result.q_unit)})")
     for s in result.best_of(name):
         i = result.candidates.index(s)
         ax.annotate("best", (reach[i], i), xytext=(3, 0), textcoords="offset points",
@@ -187,8 +189,8 @@ def plot_pareto(
             k = result.candidates.index(scheme)
             ax.plot(x[k], y[k], "o", mfc="none", mec="C0", ms=13, mew=1.8,
                     label=f"blue ring, {caption}: {scheme.label}")
-        ax.set_xlabel(criterion_label(a, _scale_axis(ax.xaxis, x)))
-        ax.set_ylabel(criterion_label(b, _scale_axis(ax.yaxis, y)))
+        ax.set_xlabel(criterion_label(a, _scale_axis(ax.xaxis, x), result.unit(a)))
+        ax.set_ylabel(criterion_label(b, _scale_axis(ax.yaxis, y), result.unit(b)))
         ax.grid(alpha=0.3)
         _caption_points(ax, {c: (float(x[result.candidates.index(s)]),
                                   float(y[result.candidates.index(s)])) for c, s in shown.items()},
@@ -197,10 +199,6 @@ def plot_pareto(
     fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize="small")
     fig.suptitle(title or "Trade-offs between the criteria (blue rings: the paper's schemes)")
     return fig
-
-
-#: Units as a reader writes them (the keys as :data:`CRITERION_UNITS` spells them).
-_UNIT_WORDS = {"rad^2/s^4": "rad²/s⁴", "1": "dimensionless"}
 
 
 _SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
@@ -215,7 +213,7 @@ def criterion_name(name: str) -> str:
     return CRITERION_REGISTRY[name].short_name
 
 
-def criterion_label(name: str, exponent: int = 0) -> str:
+def criterion_label(name: str, exponent: int = 0, unit: str | None = None) -> str:
     """An axis label of a criterion: the quantity in words, its unit and its direction.
 
     Parameters
@@ -224,6 +222,11 @@ def criterion_label(name: str, exponent: int = 0) -> str:
         Criterion name (a key of :data:`~dualarm_opt.selection.criteria.CRITERIA`).
     exponent
         The axis shows the values divided by ``10**exponent``; the label says so.
+    unit
+        Its unit as a result gives it
+        (:meth:`~dualarm_opt.selection.criteria_result.CriteriaResult.unit`);
+        default the criterion's own
+        (:data:`~dualarm_opt.selection.criteria.CRITERION_UNITS`).
 
     Returns
     -------
@@ -232,14 +235,14 @@ def criterion_label(name: str, exponent: int = 0) -> str:
         acceleration variance [10⁻⁹ rad²/s⁴]``, then ``(smaller is better)``.
     """
     words = CRITERION_REGISTRY[name].title
-    unit = _UNIT_WORDS.get(CRITERION_UNITS[name], CRITERION_UNITS[name])
+    given = CRITERION_UNITS[name] if unit is None else unit
     scale = "10" + str(exponent).translate(_SUPERSCRIPTS) if exponent else ""
-    if unit == "dimensionless":
-        unit_text = f" (dimensionless, in units of {scale})" if scale else " (dimensionless)"
+    if given == "1":
+        shown = f" (dimensionless, in units of {scale})" if scale else " (dimensionless)"
     else:
-        unit_text = f" [{scale} {unit}]" if scale else f" [{unit}]"
+        shown = f" [{scale} {unit_text(given)}]" if scale else f" [{unit_text(given)}]"
     direction = "larger is better" if CRITERIA[name] else "smaller is better"
-    return f"{words}{unit_text}\n({direction})"
+    return f"{words}{shown}\n({direction})"
 
 
 def _scale_axis(axis: XAxis | YAxis, values: np.ndarray) -> int:

@@ -14,7 +14,7 @@ from itertools import cycle
 import numpy as np
 from matplotlib.figure import Figure
 
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Limb, Mechanism
 from dualarm_opt.physics.motion import MotionProfile
 from dualarm_opt.schemes import InputScheme, joint_label
 from dualarm_opt.solvers import TrajectoryIKResult
@@ -119,15 +119,41 @@ def plot_joint_motion(
         q_ax.plot(profile.position_times_s, profile.position[:, col], label=label, **kwargs)
         vel_ax.plot(profile.velocity_times_s, profile.velocity[:, col], **kwargs)
         acc_ax.plot(profile.acceleration_times_s, profile.acceleration[:, col], **kwargs)
-    q_ax.set_ylabel("joint angle [rad]")
-    vel_ax.set_ylabel("joint velocity [rad/s]")
-    acc_ax.set_ylabel("joint acceleration [rad/s²]")
+    for ax, (quantity, suffix) in zip((q_ax, vel_ax, acc_ax), _MOTION_AXES, strict=True):
+        ax.set_ylabel(joint_axis_label(mechanism.limbs[limb - 1], quantity, suffix))
     acc_ax.set_xlabel("time [s]")
     fig.legend(loc="outside right center", fontsize="small",
                title=f"joint ({mechanism.limbs[limb - 1].name})"
                + ("; bold: actuated" if chosen else ""))
     fig.suptitle(title)
     return fig
+
+
+#: The joint motion figure's axes: the quantity and the per-time suffix of its unit.
+_MOTION_AXES = (("angle", ""), ("velocity", "/s"), ("acceleration", "/s²"))
+
+
+def joint_axis_label(limb: Limb, quantity: str, suffix: str = "") -> str:
+    """An axis label of a limb's joint values or their rates, with every joint's unit.
+
+    ``quantity`` (``"angle"``, ``"velocity"``, ...) and ``suffix`` (``"/s"``)
+    as the label should say them; a prismatic joint's values are in mm, so
+    a limb with one is labelled ``joint value``, its prismatic joints named:
+    ``joint velocity [rad/s; mm/s: leg1]``.
+
+    Examples
+    --------
+    >>> from dualarm_opt import get_mechanism
+    >>> joint_axis_label(get_mechanism("stewart").limbs[0], "velocity", "/s")
+    'joint velocity [rad/s; mm/s: leg1]'
+    """
+    sliding = [j.name for j in limb.independent_joints if j.kind == "prismatic"]
+    if not sliding:
+        return f"joint {quantity} [rad{suffix}]"
+    if len(sliding) == limb.n_independent:
+        return f"joint {'position' if quantity == 'angle' else quantity} [mm{suffix}]"
+    name = "value" if quantity == "angle" else quantity
+    return f"joint {name} [rad{suffix}; mm{suffix}: {', '.join(sliding)}]"
 
 
 def plot_robot(

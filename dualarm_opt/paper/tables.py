@@ -13,8 +13,9 @@ from dualarm_opt.paper.published import (
     paper_table2,
 )
 from dualarm_opt.schemes import InputScheme, SchemeEnumeration
-from dualarm_opt.selection import CRITERION_UNITS, SelectionResult, SolverSelection
+from dualarm_opt.selection import SelectionResult, SolverSelection
 from dualarm_opt.solvers import TrajectoryIKResult
+from dualarm_opt.units import unit_suffix
 
 
 def scheme_rows(enumeration: SchemeEnumeration,
@@ -102,7 +103,7 @@ def physics_rows(result: SelectionResult) -> list[dict[str, Any]]:
         row: dict[str, Any] = {"joints": scheme.joints_text,
                                "labels": scheme.label, "solver": solver}
         for name in criteria.criteria:
-            row[f"{name}_{_unit_suffix(name)}"] = criteria.value(scheme, name)
+            row[f"{name}_{unit_suffix(criteria.unit(name))}"] = criteria.value(scheme, name)
         row["rms_torque_N_m"] = statics.rms_torque
         row["min_transmission"] = statics.min_transmission
         row["peak_speed_rad_s"] = statics.peak_speed
@@ -113,10 +114,6 @@ def physics_rows(result: SelectionResult) -> list[dict[str, Any]]:
         row["recommended"] = scheme == criteria.recommended
         rows.append(row)
     return rows
-
-
-def _unit_suffix(name: str) -> str:
-    return CRITERION_UNITS[name].replace("^", "").replace("/", "_").replace(" ", "_")
 
 
 def best_labels(selection: SolverSelection) -> str:

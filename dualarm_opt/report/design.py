@@ -14,6 +14,7 @@ from dualarm_opt.design.grid import GridResult
 from dualarm_opt.design.spec import DesignSpec
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.outputs import ResultFolder, csv_text, write_atomic
+from dualarm_opt.report.ik import joint_columns
 from dualarm_opt.trajectory import Trajectory
 
 
@@ -72,8 +73,7 @@ def _grid_best(grid: GridResult) -> int | None:
 def path_rows(mechanism: Mechanism, trajectories: Sequence[Trajectory],
               paths: Sequence[np.ndarray]) -> list[dict[str, Any]]:
     """``paths.csv`` rows in the format of ``ik --out``, with a ``trajectory`` column first."""
-    columns = [f"{limb.name}.{joint.name}_{'mm' if joint.kind == 'prismatic' else 'rad'}"
-               for limb in mechanism.limbs for joint in limb.independent_joints]
+    columns = joint_columns(mechanism)
     return [{"trajectory": t.name, "point": i, **dict(zip(columns, q.tolist(), strict=True))}
             for t, path in zip(trajectories, paths, strict=True) for i, q in enumerate(path)]
 

@@ -1,6 +1,11 @@
 """A scheme's dynamics as JSON, text and CSV rows (``dualarm-opt dynamics``).
 
-Units: N m for a revolute actuator, N for a prismatic one; rates in rad/s or m/s.
+Units: N m for a revolute actuator, N for a prismatic one; rates in rad/s or
+m/s. The figures are named for their kind (``peak_torque`` [N m],
+``peak_force`` [N], ``peak_speed`` [rad/s], ``peak_linear_speed`` [m/s]), a
+scheme's over the actuators of one kind
+(:mod:`~dualarm_opt.physics.actuator_kinds`); the force figures are given
+where the mechanism has prismatic joints.
 Every figure is finite or absent: where a scheme is singular at a path point
 its forces are unbounded, and the JSON gives ``null`` (the text
 ``singular``) with the points listed. Each scheme's ``singularity`` says how
@@ -51,28 +56,44 @@ def dynamics_json(mechanism: Mechanism, trajectory: str, solver: str,
                   results: Sequence[SchemeDynamics]) -> dict[str, Any]:
     """Per scheme: each actuator's peak and RMS force, peak speed and power; the energy.
 
-    A figure is ``null`` where it is unbounded (the scheme singular at a
-    point); ``singularity`` gives the margin, the singular points and the
-    crossings (see the module).
+    A revolute actuator's figures are ``peak_torque``, ``rms_torque`` [N m]
+    and ``peak_speed`` [rad/s], a prismatic one's ``peak_force``,
+    ``rms_force`` [N] and ``peak_linear_speed`` [m/s]; a scheme's
+    ``peak_torque`` and ``rms_torque`` are over its revolute actuators, and
+    where the mechanism has prismatic joints its ``peak_force`` and
+    ``rms_force`` over its prismatic ones (0 without one). A figure is
+    ``null`` where it is unbounded (the scheme singular at a point);
+    ``singularity`` gives the margin, the singular points and the crossings
+    (see the module).
     """
+    has_prismatic = bool(mechanism.prismatic.any())
     schemes = []
     for result in results:
         names = actuator_names(mechanism, result.scheme.joints)
         actuators = [
             {"joint": joint, "name": name,
-             "peak_torque": json_number(np.abs(result.torques[:, k]).max()),
-             "rms_torque": json_number(result.rms_torques[k]),
-             "peak_speed": json_number(float(np.abs(result.speeds[:, k]).max())),
+             **_actuator_figures(result, k, prismatic),
              "peak_power": json_number(np.abs(result.power[:, k]).max())}
-            for k, (joint, name) in enumerate(zip(result.scheme.joints, names, strict=True))]
+            for k, (joint, name, prismatic) in enumerate(zip(
+                result.scheme.joints, names, result.kinds, strict=True))]
+        forces = ({"peak_force": json_number(result.peak_force),
+                   "rms_force": json_number(result.rms_force)} if has_prismatic else {})
         schemes.append({"joints": list(result.scheme.joints), "labels": list(result.scheme.labels),
                         "actuators": actuators, "peak_torque": json_number(result.peak_torque),
-                        "rms_torque": json_number(result.rms_torque),
+                        "rms_torque": json_number(result.rms_torque), **forces,
                         "peak_power": json_number(result.peak_power),
                         "energy_J": json_number(result.energy_j),
                         "singularity": singularity_json(result.singularity)})
     return {"mechanism": mechanism.name, "trajectory": trajectory, "solver": solver,
             "schemes": schemes}
+
+
+def _actuator_figures(result: SchemeDynamics, k: int, prismatic: bool) -> dict[str, Any]:
+    """Actuator ``k``'s peak and RMS force and peak speed, named for its kind."""
+    load, speed = ("force", "linear_speed") if prismatic else ("torque", "speed")
+    return {f"peak_{load}": json_number(np.abs(result.torques[:, k]).max()),
+            f"rms_{load}": json_number(result.rms_torques[k]),
+            f"peak_{speed}": json_number(float(np.abs(result.speeds[:, k]).max()))}
 
 
 def _figure(value: float) -> str:
@@ -96,10 +117,15 @@ def singularity_note(found: PathSingularity | None) -> str:
 
 
 def _actuator_block(results: Sequence[SchemeDynamics]) -> list[str]:
-    """Per scheme, each actuator's joint and its peak / RMS force, in labelled columns."""
-    cells = [[f"J{joint} {_figure(peak)}/{_figure(rms)}"
-              for joint, peak, rms in zip(r.scheme.joints, np.abs(r.torques).max(axis=0),
-                                          r.rms_torques, strict=True)] for r in results]
+    """Per scheme, each actuator's joint and its peak / RMS force, in labelled columns.
+
+    A prismatic actuator's cell ends in ``N``, its unit.
+    """
+    cells = [[f"J{joint} {_figure(peak)}/{_figure(rms)}{' N' if prismatic else ''}"
+              for joint, peak, rms, prismatic in zip(r.scheme.joints,
+                                                     np.abs(r.torques).max(axis=0),
+                                                     r.rms_torques, r.kinds, strict=True)]
+             for r in results]
     count = max((len(row) for row in cells), default=0)
     widths = [max([len(row[k]) for row in cells if k < len(row)] + [len(f"actuator {k + 1}")])
               for k in range(count)]
@@ -114,14 +140,22 @@ def _actuator_block(results: Sequence[SchemeDynamics]) -> list[str]:
 
 def dynamics_text(mechanism: Mechanism, trajectory: str, solver: str,
                   results: Sequence[SchemeDynamics]) -> str:
-    """A table of the schemes' figures and singularity margins, then each actuator's forces."""
+    """A table of the schemes' figures and singularity margins, then each actuator's forces.
+
+    The peak and the RMS are per kind of actuator: N m over the revolute
+    ones, and where the mechanism has prismatic joints N over the prismatic
+    ones.
+    """
     extra = {"peak [N m]": [_figure(r.peak_torque) for r in results],
-             "RMS [N m]": [_figure(r.rms_torque) for r in results],
-             "power [W]": [_figure(r.peak_power) for r in results],
-             "energy [J]": [_figure(r.energy_j) for r in results],
-             "min margin [1]": ["" if r.singularity is None else f"{r.singularity.min_margin:.2e}"
-                                for r in results],
-             "singularity": [singularity_note(r.singularity) for r in results]}
+             "RMS [N m]": [_figure(r.rms_torque) for r in results]}
+    if mechanism.prismatic.any():
+        extra["peak [N]"] = [_figure(r.peak_force) for r in results]
+        extra["RMS [N]"] = [_figure(r.rms_force) for r in results]
+    extra["power [W]"] = [_figure(r.peak_power) for r in results]
+    extra["energy [J]"] = [_figure(r.energy_j) for r in results]
+    extra["min margin [1]"] = ["" if r.singularity is None else f"{r.singularity.min_margin:.2e}"
+                               for r in results]
+    extra["singularity"] = [singularity_note(r.singularity) for r in results]
     lines = [f"{mechanism.name} on {trajectory} ({solver}): actuator forces of each scheme "
              "(N m, N for a prismatic actuator; RMS over the path's time; min margin: the "
              "smallest actuation-singularity margin along the path; 'crosses i-j': det K_P "

@@ -69,6 +69,12 @@ def ik_text(summary: Mapping[str, Any]) -> list[str]:
     return lines
 
 
+def joint_columns(mechanism: Mechanism) -> list[str]:
+    """Every independent joint's column: ``LIMB.JOINT_rad``, or ``LIMB.JOINT_mm`` if prismatic."""
+    return [f"{limb.name}.{joint.name}_{joint.unit}"
+            for limb in mechanism.limbs for joint in limb.independent_joints]
+
+
 def ik_rows(mechanism: Mechanism, result: TrajectoryIKResult,
             errors: bool) -> list[dict[str, Any]]:
     """``ik --out`` rows: per point every joint by limb and joint name, and optionally errors.
@@ -79,8 +85,7 @@ def ik_rows(mechanism: Mechanism, result: TrajectoryIKResult,
     those of :meth:`~dualarm_opt.solvers.trajectory_result.TrajectoryIKResult.error_rows` by limb
     name.
     """
-    columns = [f"{limb.name}.{joint.name}_{joint.unit}"
-               for limb in mechanism.limbs for joint in limb.independent_joints]
+    columns = joint_columns(mechanism)
     times = result.trajectory.explicit_times_s
     rows = [{"point": i, **({} if times is None else {"t_s": float(times[i])}),
              **dict(zip(columns, q.tolist(), strict=True))}

@@ -1,26 +1,45 @@
-"""JSON and text forms of a selection and of its criteria (``dualarm-opt select``)."""
+"""JSON and text forms of a selection and of its criteria (``dualarm-opt select``).
+
+Q is in rad^2/s^4 (JSON ``Q_rad2_s4``). Where the candidates actuate
+prismatic joints, whose variances are in mm^2/s^4, a candidate's Q (the sum
+the ranking takes) is ``Q``, its part over the revolute actuators
+``Q_rad2_s4`` and over the prismatic ones ``Q_mm2_s4``. Each criterion's
+unit is the result's (:meth:`~dualarm_opt.selection.criteria_result.CriteriaResult.unit`).
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
+from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.report.schemes import json_number, left_out_line, scheme_json, scheme_table
 from dualarm_opt.schemes import InputScheme
-from dualarm_opt.selection import (
-    CRITERIA,
-    CRITERION_UNITS,
-    CriteriaResult,
-    SchemeScore,
-    SelectionResult,
-)
+from dualarm_opt.selection import CRITERIA, CriteriaResult, SchemeScore, SelectionResult
+from dualarm_opt.units import PRISMATIC_UNITS, REVOLUTE_UNITS, joint_unit, unit_suffix, unit_text
+
+_REVOLUTE_Q = f"Q_{unit_suffix(REVOLUTE_UNITS.variance)}"
+_PRISMATIC_Q = f"Q_{unit_suffix(PRISMATIC_UNITS.variance)}"
 
 
-def _score_json(score: SchemeScore) -> dict[str, Any]:
-    return {"Q_rad2_s4": score.q_index, "rank": score.rank,
+def _q_json(q: float, scheme: InputScheme, variances: FloatArray,
+            joint_units: Sequence[str] | None) -> dict[str, float]:
+    """A candidate's Q: ``Q_rad2_s4``; with prismatic actuators (``joint_units``) per kind."""
+    if joint_units is None:
+        return {_REVOLUTE_Q: q}
+    mine = np.asarray(variances)[list(scheme.positions)]
+    prismatic = np.array([joint_units[p] == joint_unit(True) for p in scheme.positions])
+    return {"Q": q, _REVOLUTE_Q: float(mine[~prismatic].sum()),
+            _PRISMATIC_Q: float(mine[prismatic].sum())}
+
+
+def _score_json(score: SchemeScore, variances: FloatArray,
+                joint_units: Sequence[str] | None) -> dict[str, Any]:
+    return {**_q_json(score.q_index, score.scheme, variances, joint_units), "rank": score.rank,
             "tied_with": [list(s.joints) for s in score.tied_with]}
 
 
@@ -31,15 +50,20 @@ def selection_json(result: SelectionResult, mechanism: Mechanism) -> dict[str, A
         return scheme_json(scheme, mechanism, **extra)
 
     checks = {c.scheme: c for c in result.path_checks}
+    units = result.joint_units if "prismatic" in result.actuator_kinds else None
+    std = "Q_std" if units else f"Q_std_{unit_suffix(REVOLUTE_UNITS.variance)}"
+    means = {name: np.mean([run.variances for run in study.runs], axis=0)
+             for name, study in result.seed_studies.items()}
     candidates = []
     for scheme in result.candidates:
         per_solver: dict[str, Any] = {}
         for name, selection in result.selections.items():
-            per_solver[name] = _score_json(selection.score_of(scheme))
+            per_solver[name] = _score_json(selection.score_of(scheme), selection.variances, units)
             study = result.seed_studies.get(name)
             if study is not None:
-                per_solver[name]["seed_mean"] = {**_score_json(study.mean_score_of(scheme)),
-                                                 "Q_std_rad2_s4": study.q_std[scheme]}
+                per_solver[name]["seed_mean"] = {
+                    **_score_json(study.mean_score_of(scheme), means[name], units),
+                    std: study.q_std[scheme]}
         candidates.append(js(
             scheme, worst_conditioning=checks[scheme].worst_conditioning,
             valid_along_path=checks[scheme].valid_everywhere, solvers=per_solver))
@@ -67,7 +91,7 @@ def criteria_json(result: CriteriaResult, mechanism: Mechanism) -> dict[str, Any
     """JSON form of a multi-criteria result: values, ranks, Pareto set, recommendation."""
     return {
         "criteria": list(result.criteria),
-        "units": {name: CRITERION_UNITS[name] for name in result.criteria},
+        "units": {name: result.unit(name) for name in result.criteria},
         "maximised": {name: CRITERIA[name] for name in result.criteria},
         "candidates": [
             {"joints": list(scheme.joints),
@@ -105,7 +129,7 @@ def criteria_text(result: CriteriaResult, solver: str, top: int | None = None) -
     rows = (list(range(len(result.candidates))) if top is None
             else _recommendation_order(result)[:top])
     shown = [result.candidates[i] for i in rows]
-    extra = {f"{n} [{CRITERION_UNITS[n]}]": [f"{_value_text(result.values[i, k])} "
+    extra = {f"{n} [{result.unit(n)}]": [f"{_value_text(result.values[i, k])} "
                                                f"({result.rank_of(result.candidates[i], n)})"
                                                for i in rows]
              for k, n in enumerate(result.criteria)}
@@ -161,7 +185,8 @@ def selection_text(result: SelectionResult, top: int | None = None) -> str:
                 if result.seed_studies else "")
     best = ("" if top is None else f"; the {len(shown)} best of {len(result.candidates)} by Q "
             f"under {next(iter(result.selections))}, best first")
-    lines = [f"Trajectory {result.trajectory.name}: Q [rad²/s⁴] per candidate{averaged} "
+    lines = [f"Trajectory {result.trajectory.name}: Q [{unit_text(result.q_unit)}] per "
+             f"candidate{averaged} "
              f"(= marks a tie: within {result.tie_rtol:g} of the larger value{best})", "",
              scheme_table(shown, extra),
              *left_out_line(len(result.candidates) - len(shown), "candidates",
