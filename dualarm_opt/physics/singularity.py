@@ -95,7 +95,7 @@ def path_singularities(mechanism: Mechanism, schemes: Sequence[InputScheme], qs:
 
     The smallest margin is :func:`~dualarm_opt.schemes.path_check.check_schemes_along`'s;
     the schemes for which it falls below :data:`NEAR_SINGULARITY_MARGIN` get
-    their margin at every point below it (:func:`_low_margins`), the others
+    their margin at every point below it (``_low_margins``), the others
     need none (all their points are above it).
     """
     checks = check_schemes_along(mechanism, schemes, qs, rtol=rtol)
