@@ -140,7 +140,7 @@ class RankedSchemes:
         dimensionless (an upper bound on the smallest singular value of the
         rows of N tested); ``decision_gap.sensitive`` warns that the
         tolerance is near a decision.
-    configuration_rad
+    configuration
         The configuration [rad, or mm for a prismatic joint].
     """
 
@@ -153,7 +153,7 @@ class RankedSchemes:
     joint_weights: tuple[float, ...]
     rank_gap: DecisionGap
     decision_gap: DecisionGap
-    configuration_rad: FloatArray
+    configuration: FloatArray
 
 
 def best_by_score(
@@ -214,7 +214,7 @@ def best_by_score(
         conditioning=_conditioning(chain.scaled_loop_closure_matrix, bases),
         method="greedy" if counts is None else "intersection",
         parts_solved=solved, per_limb=counts, joint_weights=tuple(float(w) for w in chosen),
-        rank_gap=matroid.gap, decision_gap=decisions.gap, configuration_rad=q,
+        rank_gap=matroid.gap, decision_gap=decisions.gap, configuration=q,
     )
 
 
