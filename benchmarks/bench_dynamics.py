@@ -24,12 +24,12 @@ import numpy as np
 from figures import median_time, record
 
 from dualarm_opt import Payload, get_mechanism
+from dualarm_opt.paper.robot import PAPER_DEFAULTS
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.physics.dynamics import ChainDynamics, Motors
 from dualarm_opt.physics.limb_dynamics import LimbDynamics
 from dualarm_opt.physics.motion import joint_motion, scheme_indices
-from dualarm_opt.schemes import enumerate_schemes
-from dualarm_opt.selection import evaluate_criteria
+from dualarm_opt.selection import default_candidates, evaluate_criteria
 from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
 
 DYNAMIC = ("dyn_peak_torque", "dyn_rms_torque", "dyn_peak_power", "energy_J")
@@ -70,8 +70,7 @@ def bench_study(repeat: int) -> None:
     paper = get_mechanism("paper")
     path = paper_trajectory("z0")
     ik = solve_trajectory(make_limb_solvers("exact", paper), path)
-    candidates = enumerate_schemes(
-        paper, paper.configuration(paper.reference_configuration)).candidates
+    candidates = default_candidates(paper, PAPER_DEFAULTS)
     q_values = scheme_indices(joint_motion(ik.q, path).acceleration_variance, candidates)
     chain = ChainDynamics(paper)
     payload, motors = Payload(mass_kg=50.0), Motors(mass_kg=3.0)

@@ -15,6 +15,7 @@ import numpy as np
 from figures import record
 
 from dualarm_opt.paper import paper_mechanism
+from dualarm_opt.paper.robot import PAPER_MIN_SCORE
 from dualarm_opt.schemes import check_schemes_along, enumerate_schemes
 
 
@@ -31,7 +32,7 @@ def median_ms(func: Callable[[], object], repeats: int = 50) -> float:
 def main() -> None:
     robot = paper_mechanism()
     initial = robot.configuration("paper-initial")
-    candidates = enumerate_schemes(robot, initial).candidates
+    candidates = enumerate_schemes(robot, initial, min_score=PAPER_MIN_SCORE).candidates
     rng = np.random.default_rng(0)
     lower, upper = robot.lower_limits, robot.upper_limits
     path = rng.uniform(lower, upper, size=(91, 14))

@@ -22,6 +22,7 @@ from datetime import date
 from figures import record
 
 from dualarm_opt.paper import paper_mechanism
+from dualarm_opt.paper.robot import PAPER_MIN_SCORE
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.physics.motion import joint_motion, scheme_indices
 from dualarm_opt.physics.statics import Payload, path_statics
@@ -38,7 +39,8 @@ def main() -> None:
     paper = paper_mechanism()
     path = paper_trajectory("z0")
     ik = solve_trajectory(make_limb_solvers("exact", paper), path)
-    candidates = enumerate_schemes(paper, paper.configuration("paper-initial")).candidates
+    candidates = enumerate_schemes(paper, paper.configuration("paper-initial"),
+                                   min_score=PAPER_MIN_SCORE).candidates
     static = tuple(n for n, c in CRITERION_REGISTRY.items() if not c.needs_dynamics)
     q_values = scheme_indices(joint_motion(ik.q, path).acceleration_variance, candidates)
     times = []

@@ -42,7 +42,7 @@ from pathlib import Path
 from figures import record
 
 from dualarm_opt.cluster import connect
-from dualarm_opt.mechanism import build_mechanism
+from dualarm_opt.mechanism import build_mechanism, get_study_defaults
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.selection import select_scheme
 from dualarm_opt.sweep import run_sweep, sweep_spec
@@ -62,7 +62,7 @@ def studies(designs: list[tuple[float, float]]) -> None:
     trajectory = paper_trajectory("z0")
     for l3, l2 in designs:
         select_scheme(build_mechanism("paper", {"l3_mm": l3, "l2_mm": l2}), trajectory,
-                      solvers=("exact",))
+                      solvers=("exact",), study_defaults=get_study_defaults("paper"))
 
 
 def direct_s() -> float:

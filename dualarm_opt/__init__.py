@@ -33,8 +33,11 @@ with held_during_import():
         LinkInertia,
         Mechanism,
         Mimic,
+        StudyDefaults,
         get_mechanism,
+        get_study_defaults,
         load_mechanism,
+        load_study_defaults,
     )
     from dualarm_opt.physics.dynamics import ChainDynamics, Motors, SchemeDynamics
     from dualarm_opt.physics.motion import (
@@ -141,6 +144,7 @@ __all__ = [
     "SelectionOptions",
     "SelectionResult",
     "SolverSelection",
+    "StudyDefaults",
     "Trajectory",
     "TrajectoryIKResult",
     "UnknownNameError",
@@ -153,10 +157,12 @@ __all__ = [
     "find_home",
     "from_poses",
     "get_mechanism",
+    "get_study_defaults",
     "get_trajectory",
     "joint_motion",
     "line",
     "load_mechanism",
+    "load_study_defaults",
     "load_trajectory",
     "make_limb_solvers",
     "make_solver",

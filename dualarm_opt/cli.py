@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 from tqdm import tqdm
 
+from dualarm_opt.app.study import Study, open_study
 from dualarm_opt.arguments import (
     CliError,
     build_parser,
@@ -32,16 +33,12 @@ from dualarm_opt.arguments import (
     pso_options,
     weights_of,
 )
-from dualarm_opt.configurations import (
-    mechanism_trajectory,
-    schemes_configuration,
-    statics_configuration,
-)
+from dualarm_opt.configurations import schemes_configuration, statics_configuration
 from dualarm_opt.exceptions import DesignInfeasibleError, DualArmOptError, IKFailedError
-from dualarm_opt.home import at_found_home, find_home, home_platform_pose
+from dualarm_opt.home import find_home, home_platform_pose
 from dualarm_opt.interrupts import EXIT_CODES, PROG, Terminated, check, handling_signals, say
-from dualarm_opt.mechanism import Mechanism, get_mechanism
-from dualarm_opt.mechanism.builtins import BUILTIN_MECHANISMS, PublishedCounts
+from dualarm_opt.mechanism import get_mechanism
+from dualarm_opt.mechanism.builtins import PublishedCounts
 from dualarm_opt.mechanism.parameters import build_mechanism
 from dualarm_opt.outputs import (
     ResultFolder,
@@ -76,10 +73,9 @@ from dualarm_opt.selection import (
     check_candidates,
     check_criteria,
     check_solver_names,
-    default_candidates,
     select_scheme,
 )
-from dualarm_opt.solvers import is_stochastic, make_limb_solvers, make_solver, solve_trajectory
+from dualarm_opt.solvers import is_stochastic, make_solver, solve_trajectory
 from dualarm_opt.solvers.registry import solver_option_names
 from dualarm_opt.solvers.solve_rate import limb_index, measure_solve_rate
 
@@ -92,35 +88,23 @@ if TYPE_CHECKING:  # the design modules are imported by the design command only
 EXIT_BROKEN_PIPE = 141
 
 
-def _mechanism(spec: str) -> Mechanism:
-    """The mechanism named on the command line, at a found home if it needs one.
-
-    A mechanism with a platform pose and no limb homes gets the home
-    :func:`~dualarm_opt.home.search.find_home` finds for it.
-    """
-    mechanism = get_mechanism(spec)
-    if mechanism.platform_home is None or mechanism.limb_homes_given:
-        return at_found_home(mechanism)  # checks that homes and a platform pose agree
-    with progress_bar(len(mechanism.limbs), "home search", unit="limb") as step:
-        return at_found_home(mechanism, progress=step)
-
-
-def _published(args: argparse.Namespace, mechanism: Mechanism) -> PublishedCounts | None:
+def _published(args: argparse.Namespace, study: Study) -> PublishedCounts | None:
     """The counts the built-in's source publishes, when the run is the published one.
 
     That is the built-in at its reference configuration and default split.
     """
-    builtin = BUILTIN_MECHANISMS.get(args.mechanism)
-    default_run = (args.configuration in (None, mechanism.reference_configuration)
+    default_run = (args.configuration in (None, study.defaults.reference_configuration)
                    and args.per_limb is None)
-    return builtin.published if builtin is not None and default_run else None
+    return study.published if default_run else None
 
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
-    mechanism = _mechanism(args.mechanism)
+    study = open_study(args.mechanism, progress_bar)
+    mechanism, defaults = study.mechanism, study.defaults
     result = enumerate_schemes(
-        mechanism, schemes_configuration(mechanism, args.configuration),
-        min_score=args.min_score, per_limb=args.per_limb,
+        mechanism, schemes_configuration(mechanism, args.configuration, defaults),
+        min_score=defaults.min_score if args.min_score is None else args.min_score,
+        per_limb=defaults.per_limb if args.per_limb is None else args.per_limb,
     )
     warning = sensitivity_warning(result)
     if warning is not None:
@@ -128,7 +112,7 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(enumeration_json(mechanism, result), indent=2))
     else:
-        print(enumeration_summary(result, published=_published(args, mechanism),
+        print(enumeration_summary(result, published=_published(args, study),
                                   rank=passive_count(mechanism),
                                   limit=None if args.all else LISTED_SCHEMES, top=args.top))
     return 0
@@ -153,10 +137,11 @@ def progress_bar(total: int | None, description: str,
 
 def _cmd_ik(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
-    mechanism = _mechanism(args.mechanism)
-    trajectory = mechanism_trajectory(mechanism, args.trajectory, duration_s=args.duration_s)
+    study = open_study(args.mechanism, progress_bar)
+    mechanism = study.mechanism
+    trajectory = study.trajectory(args.trajectory, duration_s=args.duration_s)
     with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
-        result = solve_trajectory(make_limb_solvers(args.solver, mechanism), trajectory,
+        result = solve_trajectory(study.limb_solvers(args.solver), trajectory,
                                   seed=args.seed, progress=step)
     summary = ik_summary(result)
     if out is not None:
@@ -170,13 +155,14 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     return 0
 
 
-def _dynamics_schemes(args: argparse.Namespace, mechanism: Mechanism) -> tuple[InputScheme, ...]:
+def _dynamics_schemes(args: argparse.Namespace, study: Study) -> tuple[InputScheme, ...]:
     """``--scheme``'s scheme, or every candidate; ``--out`` and ``--plot`` need one scheme.
 
     More candidates than :data:`~dualarm_opt.report.dynamics.MAX_REPORTED_SCHEMES`
     are refused before any work (the Stewart platform's 44,868): ``--scheme``
     gives one, and ``select`` ranks them all by a dynamic criterion.
     """
+    mechanism = study.mechanism
     if args.scheme is not None:
         needed = (f"the {mechanism.n_joints - passive_count(mechanism)} actuated joint numbers "
                   f"of one scheme (1-{mechanism.n_joints}, separated by spaces or commas)")
@@ -187,7 +173,7 @@ def _dynamics_schemes(args: argparse.Namespace, mechanism: Mechanism) -> tuple[I
         if not joints:
             raise CliError(f"--scheme is empty: it needs {needed}")
         return (check_candidates([scheme_for(mechanism, joints)], mechanism)[0],)
-    schemes = default_candidates(mechanism)
+    schemes = study.candidates()
     if len(schemes) > MAX_REPORTED_SCHEMES:
         raise CliError(
             f"{mechanism.name} has {len(schemes):,} candidate schemes, more than the "
@@ -214,13 +200,13 @@ def _dynamics_files(args: argparse.Namespace) -> tuple[Path | None, Path | None]
 
 def _cmd_dynamics(args: argparse.Namespace) -> int:
     out, plot = _dynamics_files(args)
-    mechanism = _mechanism(args.mechanism)
-    schemes = _dynamics_schemes(args, mechanism)
+    study = open_study(args.mechanism, progress_bar)
+    mechanism = study.mechanism
+    schemes = _dynamics_schemes(args, study)
     payload, motors = payload_of(args), motors_of(args)  # checked before any work
-    trajectory = mechanism_trajectory(mechanism, args.trajectory, 4, duration_s=args.duration_s)
+    trajectory = study.trajectory(args.trajectory, 4, duration_s=args.duration_s)
     with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
-        ik = solve_trajectory(make_limb_solvers(args.solver, mechanism), trajectory,
-                              progress=step)
+        ik = solve_trajectory(study.limb_solvers(args.solver), trajectory, progress=step)
     results = ChainDynamics(mechanism).scheme_dynamics(
         schemes, ik.q, trajectory.times_s, payload, motors)
     if args.scheme is not None:
@@ -248,7 +234,7 @@ def _runs(solvers: Sequence[str], seeds: int) -> int:
 
 def _cmd_solve_rate(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
-    mechanism = _mechanism(args.mechanism)
+    mechanism = open_study(args.mechanism, progress_bar).mechanism
     limb_index(mechanism, args.limb)  # an unknown limb fails before anything is built
     options = ({"budget_ms": args.budget_ms} if "budget_ms" in solver_option_names(args.solver)
                else {})
@@ -264,9 +250,9 @@ def _cmd_solve_rate(args: argparse.Namespace) -> int:
 
 
 def _cmd_select(args: argparse.Namespace) -> int:
-    mechanism = _mechanism(args.mechanism)
-    trajectory = mechanism_trajectory(mechanism, args.trajectory, DIFFERENCES["forward"],
-                                      args.duration_s)
+    study = open_study(args.mechanism, progress_bar)
+    mechanism = study.mechanism
+    trajectory = study.trajectory(args.trajectory, DIFFERENCES["forward"], args.duration_s)
     solvers = check_solver_names(name_list(args.solvers, "--solvers"))
     seeds = tuple(range(args.seed, args.seed + args.seeds))
     total = _runs(solvers, args.seeds) * trajectory.n_points
@@ -277,20 +263,22 @@ def _cmd_select(args: argparse.Namespace) -> int:
         result = select_scheme(mechanism, trajectory, solvers=solvers, seeds=seeds,
                                solver_options=pso_options(args), workers=args.workers,
                                progress=step, criteria=criteria, payload=payload,
-                               weights=weights, motors=motors_of(args))
+                               weights=weights, motors=motors_of(args),
+                               study_defaults=study.defaults)
     print(json.dumps(selection_json(result, mechanism), indent=2) if args.json
           else selection_text(result, args.top))
     return 0
 
 
 def _cmd_statics(args: argparse.Namespace) -> int:
-    mechanism = _mechanism(args.mechanism)
+    study = open_study(args.mechanism, progress_bar)
+    mechanism = study.mechanism
     payload = payload_of(args)
     if payload is None:
         raise CliError("statics needs --payload-kg")
-    q, where = statics_configuration(mechanism, args.configuration)
+    q, where = statics_configuration(mechanism, args.configuration, study.defaults)
     centre, rotation = mechanism.closure.closed_pose(q)
-    schemes = default_candidates(mechanism)
+    schemes = study.candidates()
     statics = scheme_statics(mechanism, schemes, q[None], centre[None], rotation[None], payload)
     print(json.dumps(statics_report_json(mechanism, where, q, centre, payload, statics), indent=2)
           if args.json else statics_text(mechanism, where, centre, payload, schemes, statics,

@@ -2,7 +2,8 @@
 
 Each is checked before any work: a named pose exists, a configuration file
 holds every joint, and where the analysis needs one, the configuration lies
-within the joint limits and closes the chain.
+within the joint limits and closes the chain. Where none is named, the study
+defaults say which (:class:`~dualarm_opt.mechanism.study_defaults.StudyDefaults`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from dualarm_opt.exceptions import (
     InvalidParameterError,
     UnknownNameError,
 )
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Mechanism, StudyDefaults
 from dualarm_opt.solvers import make_limb_solvers, solve_trajectory
 from dualarm_opt.timing import retimed
 from dualarm_opt.trajectory import MIN_POINTS, Trajectory, get_trajectory
@@ -26,10 +27,8 @@ CLOSE_HINT = ("give a configuration that closes it; `dualarm-opt home` finds one
               "mechanism file with a [platform] table")
 
 
-def named_configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
-    """A named configuration of the mechanism (default its reference one) or a JSON file's."""
-    if spec is None:
-        spec = mechanism.reference_configuration
+def named_configuration(mechanism: Mechanism, spec: str) -> FloatArray:
+    """A named configuration of the mechanism or a JSON file's."""
     if spec in mechanism.configurations:
         return mechanism.configuration(spec)
     if spec.endswith(".json"):
@@ -58,24 +57,26 @@ def closing(mechanism: Mechanism, q: FloatArray, what: str) -> FloatArray:
     return q
 
 
-def schemes_configuration(mechanism: Mechanism, spec: str | None) -> FloatArray:
+def schemes_configuration(mechanism: Mechanism, spec: str | None,
+                          defaults: StudyDefaults) -> FloatArray:
     """The configuration whose schemes are enumerated: it must close the chain.
 
+    ``spec`` names it (default: the reference configuration of ``defaults``).
     A mechanism's own named poses besides ``home`` (such as a published
     robot's drawing pose) are analysed as defined; ``home`` and
     configuration files must close.
     """
-    q = named_configuration(mechanism, spec)
-    name = spec or mechanism.reference_configuration
+    name = spec or defaults.reference_configuration
+    q = named_configuration(mechanism, name)
     if name in mechanism.configurations and name != "home":
         return q
     return closing(mechanism, q, f"configuration {name}")
 
 
-def mechanism_trajectory(mechanism: Mechanism, spec: str | None,
+def mechanism_trajectory(mechanism: Mechanism, trajectory: str | None, defaults: StudyDefaults,
                          min_points: int = MIN_POINTS,
                          duration_s: float | None = None) -> Trajectory:
-    """The trajectory ``spec`` (a name or a file), or else the mechanism's default.
+    """The trajectory ``trajectory`` (a name or a file), or else the one of ``defaults``.
 
     With ``duration_s`` [s] it is retimed over that duration by the quintic
     time law (:func:`~dualarm_opt.timing.retimed`), replacing any times it had.
@@ -87,38 +88,39 @@ def mechanism_trajectory(mechanism: Mechanism, spec: str | None,
         or, naming ``--duration-s``, from a duration out of its range, too short
         for the time resolution, or a path the time law cannot time.
     """
-    spec = spec or mechanism.default_trajectory
+    spec = trajectory or defaults.trajectory
     if spec is None:
         raise InvalidInputError(f"mechanism {mechanism.name!r} has no default trajectory; give "
                                 "--trajectory")
-    trajectory = get_trajectory(spec, min_points=min_points)
+    path = get_trajectory(spec, min_points=min_points)
     if duration_s is None:
-        return trajectory
+        return path
     try:
-        return retimed(trajectory, duration_s)
+        return retimed(path, duration_s)
     except InvalidParameterError as exc:
         raise InvalidParameterError(f"--duration-s: {exc}") from None
     except InvalidInputError as exc:
         raise InvalidInputError(f"--duration-s: {exc}") from None
 
 
-def statics_configuration(mechanism: Mechanism, spec: str | None) -> tuple[FloatArray, str]:
+def statics_configuration(mechanism: Mechanism, spec: str | None,
+                          defaults: StudyDefaults) -> tuple[FloatArray, str]:
     """The configuration for a static analysis and its description: a closed one.
 
     The one named; without a name, ``home`` if it closes the loop, else the
-    exact solution (the exact solver) at the first point of the mechanism's default
-    trajectory (a mechanism's own named poses need not close it).
+    exact solution (the exact solver) at the first point of the default
+    trajectory of ``defaults`` (a mechanism's own named poses need not close it).
     """
     if spec is not None:
         return closing(mechanism, named_configuration(mechanism, spec),
                        f"configuration {spec}"), spec
     home = mechanism.configuration("home")
-    if mechanism.default_trajectory is None:
+    if defaults.trajectory is None:
         return closing(mechanism, home, "the home configuration"), "home"
     try:
         mechanism.closure.closed_pose(home)
         return home, "home"
     except DualArmOptError:
-        trajectory = mechanism_trajectory(mechanism, None)
+        trajectory = mechanism_trajectory(mechanism, None, defaults)
         ik = solve_trajectory(make_limb_solvers("exact", mechanism), trajectory)
         return ik.q[0], f"start of trajectory {trajectory.name} (solved by exact)"

@@ -10,7 +10,7 @@ from importlinter.cli import lint_imports
 
 ROOT = Path(__file__).resolve().parent.parent
 def test_the_layers_contract_is_kept(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Each layer imports only those below it (docs/architecture.md); only the CLI the paper."""
+    """Each layer imports only the ones below it (docs/architecture.md); only cli, app the paper."""
     monkeypatch.chdir(ROOT)  # the contract is read from the project's pyproject.toml
     assert lint_imports(no_cache=True) == 0
 

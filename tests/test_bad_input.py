@@ -257,7 +257,7 @@ def test_bom_is_accepted(capsys, tmp_path) -> None:
 def test_configuration_without_rank_6_sets(capsys, tmp_path, paper) -> None:
     path = tmp_path / "q.json"
     path.write_text(ZERO_CONFIGURATION)
-    result = dualarm_opt.enumerate_schemes(paper, np.zeros(14))
+    result = dualarm_opt.enumerate_schemes(paper, np.zeros(14), per_limb=4)  # its mobility there: 9
     assert (result.valid_count, result.valid, result.balanced) == (0, (), ())
     assert result.n_subsets == 3003 and result.conditioning == {}
     code, out, err = cli(capsys, ["schemes", "--configuration", str(path)])

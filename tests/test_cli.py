@@ -490,7 +490,13 @@ def test_a_file_s_times_reach_ik_and_duration_replaces_them(capsys, tmp_path) ->
 
 
 def test_select_with_a_duration_ranks_on_the_retimed_path(capsys) -> None:
-    from dualarm_opt import get_mechanism, paper_trajectory, retimed, select_scheme
+    from dualarm_opt import (
+        get_mechanism,
+        get_study_defaults,
+        paper_trajectory,
+        retimed,
+        select_scheme,
+    )
 
     def q_values(argv):
         code, out, _ = run(capsys, "select", "--trajectory", "z0", "--solvers", "ipopt",
@@ -500,7 +506,7 @@ def test_select_with_a_duration_ranks_on_the_retimed_path(capsys) -> None:
 
     timed = q_values(["--duration-s", "60"])
     result = select_scheme(get_mechanism("paper"), retimed(paper_trajectory("z0"), 60.0),
-                           solvers=("ipopt",))
+                           solvers=("ipopt",), study_defaults=get_study_defaults("paper"))
     selection = result.selections["ipopt"]
     assert timed == [selection.score_of(s).value for s in result.candidates]
     assert timed != q_values([])  # the constant speed gives other values

@@ -100,12 +100,13 @@ PHYSICS = ("q_paper", "peak_torque", "singularity_margin", "transmission", "peak
 
 @pytest.fixture(scope="module")
 def physics(paper):
+    from dualarm_opt.paper.robot import PAPER_DEFAULTS
     from dualarm_opt.paper.trajectories import paper_trajectory
     from dualarm_opt.physics.statics import Payload
     from dualarm_opt.selection import select_scheme
 
     return select_scheme(paper, paper_trajectory("z0"), solvers=("ipopt",), criteria=PHYSICS,
-                         payload=Payload(mass_kg=50.0))
+                         payload=Payload(mass_kg=50.0), study_defaults=PAPER_DEFAULTS)
 
 
 def test_selection_on_physics_matches_the_statics_point_by_point(paper, physics) -> None:

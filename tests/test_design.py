@@ -267,7 +267,7 @@ def test_candidates_are_optimised_and_ranked(capsys, tmp_path, monkeypatch) -> N
     import dualarm_opt.selection as selection
 
     every = selection.default_candidates
-    monkeypatch.setattr(selection, "default_candidates", lambda m: every(m)[:2])
+    monkeypatch.setattr(selection, "default_candidates", lambda m, d: every(m, d)[:2])
     spec = tmp_path / "c.toml"
     text = _spec(starts=1).replace('["z0"]', '["short.csv"]')
     spec.write_text(text.replace(f"scheme = {list(SCHEME)}", 'scheme = "candidates"'))

@@ -10,10 +10,18 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from dualarm_opt import Payload, get_mechanism, make_limb_solvers, select_scheme, solve_trajectory
+from dualarm_opt import (
+    Payload,
+    get_mechanism,
+    get_study_defaults,
+    make_limb_solvers,
+    select_scheme,
+    solve_trajectory,
+)
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, MasslessLimbWarning
 from dualarm_opt.mechanism.joint import Joint, transform_from
 from dualarm_opt.mechanism.limb import Limb
+from dualarm_opt.paper.robot import PAPER_DEFAULTS
 from dualarm_opt.physics.dynamics import (
     ChainDynamics,
     Motors,
@@ -94,12 +102,13 @@ def _massless(mechanism):
 def test_at_rest_without_link_masses_the_forces_are_the_static_loads(name) -> None:
     mechanism = _massless(get_mechanism(name))
     assert not any(limb.has_inertia for limb in mechanism.limbs)
-    if mechanism.reference_configuration != "home":  # the paper's drawing pose does not close
+    defaults = get_study_defaults(name)
+    if defaults.reference_configuration != "home":  # the paper's drawing pose does not close
         trajectory = arc(z_mm=0.0, n_points=5, name="start")
         q0 = solve_trajectory(make_limb_solvers("ipopt", mechanism), trajectory).q[0]
     else:
         q0 = mechanism.home_configuration
-    schemes = default_candidates(mechanism)[:6]
+    schemes = default_candidates(mechanism, defaults)[:6]
     payload = Payload(mass_kg=50.0, com_mm=(10.0, -20.0, 30.0),
                       wrench=(10.0, -20.0, 30.0, 1.0, -2.0, 3.0),
                       inertia_kg_m2=np.diag([1.0, 2.0, 2.5]))  # no rotation: no effect
@@ -193,7 +202,7 @@ def test_the_actuators_work_is_the_change_of_the_mechanisms_energy() -> None:
     times = trajectory.times_s
     payload = Payload(mass_kg=20.0, com_mm=(0.0, 0.0, 100.0),
                       inertia_kg_m2=np.diag([4.0, 6.0, 8.0]))
-    schemes = default_candidates(paper)[:3]
+    schemes = default_candidates(paper, PAPER_DEFAULTS)[:3]
     for result in ChainDynamics(paper).scheme_dynamics(schemes, q, times, payload,
                                                        Motors(mass_kg=5.0)):
         energy = _point_energy(paper, q, times, result.scheme, 5.0, payload)
@@ -220,7 +229,7 @@ def test_the_figures_of_a_schemes_dynamics() -> None:
     times = np.linspace(0.0, 2.0, 5)
     torques = np.array([[1.0, -2.0]] * 5)
     speeds = np.array([[3.0, 1.0]] * 5)
-    scheme = default_candidates(get_mechanism("paper"))[0]
+    scheme = default_candidates(get_mechanism("paper"), PAPER_DEFAULTS)[0]
     result = SchemeDynamics(scheme, times, torques, speeds)
     assert result.peak_torque == 2.0
     np.testing.assert_allclose(result.rms_torques, [1.0, 2.0])
@@ -241,7 +250,7 @@ def test_the_dynamic_criteria_are_those_of_the_schemes_dynamics() -> None:
     payload, motors = Payload(mass_kg=30.0), Motors(mass_kg=4.0, rotor_inertia_kg_m2=0.02)
     criteria = ("dyn_rms_torque", "dyn_peak_torque", "dyn_peak_power", "energy_J")
     result = select_scheme(paper, trajectory, solvers=("ipopt",), criteria=criteria,
-                           payload=payload, motors=motors)
+                           payload=payload, motors=motors, study_defaults=PAPER_DEFAULTS)
     run = result.selections["ipopt"]
     direct = ChainDynamics(paper).scheme_dynamics(result.candidates, run.ik.q,
                                                   trajectory.times_s, payload, motors)
@@ -251,7 +260,8 @@ def test_the_dynamic_criteria_are_those_of_the_schemes_dynamics() -> None:
         assert run.criteria.value(scheme, "dyn_peak_power") == forces.peak_power
         assert run.criteria.value(scheme, "energy_J") == forces.energy_j
     heavier = select_scheme(paper, trajectory, solvers=("ipopt",), criteria=criteria,
-                            payload=payload, motors=Motors(mass_kg=8.0))
+                            payload=payload, motors=Motors(mass_kg=8.0),
+                            study_defaults=PAPER_DEFAULTS)
     assert (heavier.selections["ipopt"].criteria.value(result.candidates[0], "dyn_peak_torque")
             != run.criteria.value(result.candidates[0], "dyn_peak_torque"))
 
@@ -386,7 +396,7 @@ def test_with_masses_the_forces_solve_the_constrained_equations_of_motion() -> N
     q = solve_trajectory(make_limb_solvers("ipopt", paper), trajectory).q
     payload, motors = Payload(mass_kg=20.0, com_mm=(0.0, 0.0, 100.0)), Motors(mass_kg=5.0)
     chain = ChainDynamics(paper)
-    schemes = default_candidates(paper)[:4]
+    schemes = default_candidates(paper, PAPER_DEFAULTS)[:4]
     results = chain.scheme_dynamics(schemes, q, trajectory.times_s, payload, motors)
     qd, qdd = path_rates(q, trajectory.times_s)
     bare, per_motor = chain.tree_forces(q, qd, qdd, payload)
@@ -417,7 +427,7 @@ def test_the_forces_do_not_depend_on_where_the_mechanism_stands() -> None:
     move = transform_from(np.array([1234.0, -567.0, 89.0]), _rz(0.7))
     moved = paper.with_limbs([replace(limb, base=move @ limb.base) for limb in paper.limbs])
     payload, motors = Payload(mass_kg=20.0, com_mm=(0.0, 0.0, 100.0)), Motors(mass_kg=5.0)
-    schemes = default_candidates(paper)[:3]
+    schemes = default_candidates(paper, PAPER_DEFAULTS)[:3]
     here = ChainDynamics(paper).scheme_dynamics(schemes, q, trajectory.times_s, payload, motors)
     there = ChainDynamics(moved).scheme_dynamics(schemes, q, trajectory.times_s, payload,
                                                  motors)

@@ -17,12 +17,20 @@ import numpy as np
 import pytest
 
 import dualarm_opt.physics.dynamics as dynamics_module
-from dualarm_opt import Payload, get_mechanism, make_limb_solvers, select_scheme, solve_trajectory
+from dualarm_opt import (
+    Payload,
+    get_mechanism,
+    get_study_defaults,
+    make_limb_solvers,
+    select_scheme,
+    solve_trajectory,
+)
 from dualarm_opt.arguments import NEGATIVE_NUMBERS, build_parser
 from dualarm_opt.cli import main
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError, MechanismFileError
 from dualarm_opt.mechanism.closure import loop_closure
 from dualarm_opt.mechanism.inertia import MAX_INERTIA_KG_M2, MAX_MASS_KG, LinkInertia
+from dualarm_opt.paper.robot import PAPER_DEFAULTS
 from dualarm_opt.physics.dynamics import ChainDynamics, Motors, SchemeDynamics, check_regular
 from dualarm_opt.physics.singularity import NEAR_SINGULARITY_MARGIN, PathSingularity
 from dualarm_opt.physics.statics import MAX_PAYLOAD_KG, scheme_statics
@@ -64,7 +72,7 @@ def panda_path():
     trajectory = panda_arc()
     solvers = make_limb_solvers("ipopt", mechanism)
     q = solve_trajectory(solvers, trajectory).q
-    candidates = default_candidates(mechanism)
+    candidates = default_candidates(mechanism, get_study_defaults("dual-panda"))
     results = ChainDynamics(mechanism).scheme_dynamics(candidates, q, trajectory.times_s,
                                                        Payload(mass_kg=5.0))
     return mechanism, trajectory, solvers, q, candidates, results
@@ -176,7 +184,7 @@ def test_unbounded_schemes_rank_last_by_every_rule() -> None:
     two bounded schemes the smaller forces still win under the weights.
     """
     paper = get_mechanism("paper")
-    a, b, c, d = default_candidates(paper)[:4]
+    a, b, c, d = default_candidates(paper, PAPER_DEFAULTS)[:4]
     small = np.full((5, 8), 1.0)
     singular_forces = np.full((5, 8), 1.0)
     singular_forces[2] = np.inf
@@ -204,8 +212,8 @@ def test_a_singular_point_gives_infinite_figures_and_never_nan() -> None:
     paper = get_mechanism("paper")
     torques = np.full((5, 8), 2.0)
     torques[3] = np.inf
-    result = SchemeDynamics(default_candidates(paper)[0], np.linspace(0.0, 1.0, 5), torques,
-                            np.zeros((5, 8)), PathSingularity(0.0, 3, (3,), (3,)))
+    result = SchemeDynamics(default_candidates(paper, PAPER_DEFAULTS)[0], np.linspace(0.0, 1.0, 5),
+                            torques, np.zeros((5, 8)), PathSingularity(0.0, 3, (3,), (3,)))
     figures = [result.peak_torque, result.rms_torque, result.peak_power, result.energy_j]
     assert figures == [np.inf] * 4 and not np.isnan(result.power).any()
     text = dynamics_text(paper, "t", "ipopt", [result])
@@ -218,7 +226,7 @@ def test_a_singular_point_gives_infinite_figures_and_never_nan() -> None:
 
 def test_the_per_actuator_columns_are_labelled_with_units() -> None:
     paper = get_mechanism("paper")
-    schemes = default_candidates(paper)[:2]
+    schemes = default_candidates(paper, PAPER_DEFAULTS)[:2]
     results = [_hand_built(s, np.arange(40.0).reshape(5, 8) + k) for k, s in enumerate(schemes)]
     text = dynamics_text(paper, "t", "ipopt", results)
     block = text[text.index("Per actuator"):].splitlines()
@@ -298,7 +306,7 @@ def test_a_candidate_singular_at_a_point_is_null_and_flagged(capsys) -> None:
 def test_the_chunks_do_not_change_the_forces(paper_short, monkeypatch) -> None:
     """Solved three schemes at a time (bounded memory), the forces are the same."""
     paper, q, times = paper_short
-    schemes = default_candidates(paper)
+    schemes = default_candidates(paper, PAPER_DEFAULTS)
     payload, motors = Payload(mass_kg=20.0, wrench=(5.0, 0, 0, 0, 1.0, 0)), Motors(2.0, 0.01)
     whole = ChainDynamics(paper).scheme_dynamics(schemes, q, times, payload, motors)
     monkeypatch.setattr(dynamics_module, "CHUNK_ENTRIES", 3 * len(times) * 8 * 8)
@@ -313,7 +321,7 @@ def test_the_api_takes_joint_numbers_and_refuses_other_types(paper_short) -> Non
     with pytest.raises(InvalidParameterError, match=r"Mechanism, got str .*get_mechanism"):
         ChainDynamics("paper")  # type: ignore[arg-type]
     chain = ChainDynamics(paper)
-    scheme = default_candidates(paper)[0]
+    scheme = default_candidates(paper, PAPER_DEFAULTS)[0]
     (by_object,) = chain.scheme_dynamics([scheme], q, times)
     (by_numbers,) = chain.scheme_dynamics([tuple(scheme.joints)], q, times)
     assert by_numbers.scheme == scheme
@@ -344,7 +352,7 @@ def test_at_the_bounds_the_forces_stay_finite(paper_short) -> None:
     heaviest = Payload(mass_kg=MAX_PAYLOAD_KG, com_mm=(1e6, 1e6, 1e6),
                        inertia_kg_m2=np.eye(3) * MAX_INERTIA_KG_M2 / 2)
     (result,) = ChainDynamics(paper).scheme_dynamics(
-        default_candidates(paper)[:1], q, times, heaviest,
+        default_candidates(paper, PAPER_DEFAULTS)[:1], q, times, heaviest,
         Motors(mass_kg=MAX_MASS_KG, rotor_inertia_kg_m2=MAX_INERTIA_KG_M2))
     figures = [result.peak_torque, result.rms_torque, result.peak_power, result.energy_j]
     assert np.isfinite(figures).all() and result.peak_torque > 1e9
@@ -436,7 +444,7 @@ def test_negative_numbers_and_lists_are_values_not_options(text) -> None:
 
 def test_the_warning_counts_near_singular_schemes() -> None:
     paper = get_mechanism("paper")
-    a, b = default_candidates(paper)[:2]
+    a, b = default_candidates(paper, PAPER_DEFAULTS)[:2]
     near = SchemeDynamics(a, np.linspace(0, 1, 5), np.ones((5, 8)), np.ones((5, 8)),
                           PathSingularity(1e-4, 2, (1, 2)))
     far = SchemeDynamics(b, np.linspace(0, 1, 5), np.ones((5, 8)), np.ones((5, 8)),

@@ -17,7 +17,15 @@ from dualarm_opt.exceptions import (
     MechanismFileError,
     UnknownNameError,
 )
-from dualarm_opt.mechanism import Limb, Mechanism, get_mechanism, load_mechanism
+from dualarm_opt.mechanism import (
+    Limb,
+    Mechanism,
+    StudyDefaults,
+    get_mechanism,
+    get_study_defaults,
+    load_mechanism,
+    load_study_defaults,
+)
 from dualarm_opt.paper.published import paper_table2
 from dualarm_opt.schemes import enumerate_schemes, mobility
 
@@ -59,9 +67,11 @@ def test_twists_are_derivatives_of_the_tip_poses(paper, random_configurations) -
 
 
 def test_table_2_from_the_mechanism_and_from_its_file(paper, paper_file) -> None:
-    for mechanism, q in ((paper, paper.configuration("paper-initial")),
-                         (paper_file, paper.configuration("paper-initial"))):
-        result = enumerate_schemes(mechanism, q)
+    q = paper.configuration("paper-initial")
+    for mechanism, defaults in ((paper, get_study_defaults("paper")),
+                                (paper_file, load_study_defaults(DATA / "paper.toml"))):
+        result = enumerate_schemes(mechanism, q, per_limb=defaults.per_limb,
+                                   min_score=defaults.min_score)
         assert result.valid_count == 152
         assert result.balanced == paper_table2()
         assert len(result.candidates) == 26
@@ -79,7 +89,9 @@ def test_file_paper_agrees_with_the_python_one(paper, paper_file, random_configu
     np.testing.assert_allclose(paper_file.home_configuration, paper.home_configuration)
     np.testing.assert_allclose(paper_file.lower_limits, paper.lower_limits)
     assert paper_file.joint_scores == paper.joint_scores
-    assert (paper_file.per_limb, paper_file.min_score) == (4, 44)
+    file_defaults = load_study_defaults(DATA / "paper.toml")
+    assert (file_defaults.per_limb, file_defaults.min_score) == (4, 44)
+    assert (file_defaults.trajectory, file_defaults.reference_configuration) == (None, "home")
 
 
 def test_urdf_limb_against_yourdfpy_forward_kinematics(paper_file, random_configurations) -> None:
@@ -310,12 +322,12 @@ def test_ik_along_the_built_in_trajectories(capsys) -> None:
 
     panda = get_mechanism("dual-panda")
     result = solve_trajectory(make_limb_solvers("ipopt", panda),
-                              get_trajectory(panda.default_trajectory))
+                              get_trajectory(get_study_defaults("dual-panda").trajectory))
     assert result.all_success and result.closure_gap_mm.max() < 1e-9
     assert np.all(result.q >= panda.lower_limits)
     assert np.all(result.q <= panda.upper_limits)
     stewart = get_mechanism("stewart")
-    lift = get_trajectory(stewart.default_trajectory)
+    lift = get_trajectory(get_study_defaults("stewart").trajectory)
     result = solve_trajectory(make_limb_solvers("ipopt", stewart), lift)
     # The QP tracker caps prismatic steps in mm (max_step_mm), not in rad.
     tracked = solve_trajectory(make_limb_solvers("qp", stewart), lift)
@@ -719,12 +731,28 @@ def test_a_copy_with_other_limbs_keeps_every_other_datum_and_pickles(paper) -> N
     import pickle
 
     copy = paper.with_limbs(paper.limbs)
-    assert copy.reference_configuration == "paper-initial" == paper.reference_configuration
-    assert (copy.per_limb, copy.min_score, copy.default_trajectory) == (
-        paper.per_limb, paper.min_score, paper.default_trajectory)
     np.testing.assert_array_equal(copy.configuration("paper-initial"),
                                   paper.configuration("paper-initial"))
     again = pickle.loads(pickle.dumps(copy))
-    assert again.reference_configuration == "paper-initial"
-    with pytest.raises(UnknownNameError, match="reference configuration"):
-        paper.with_limbs(paper.limbs, reference_configuration="nowhere")
+    assert set(again.configurations) == {"home", "paper-initial"}
+    assert (again.platform_home, again.limb_homes_given) == (None, True)
+
+
+def test_study_defaults_are_stated_beside_the_mechanism_not_in_it(tmp_path) -> None:
+    """A built-in's come with its entry, a file's from its [selection]; a bad one is named."""
+    from dualarm_opt.paper.robot import PAPER_DEFAULTS
+
+    assert get_study_defaults("paper") == PAPER_DEFAULTS == StudyDefaults(
+        per_limb=4, min_score=44, trajectory="z0", reference_configuration="paper-initial",
+        solvers=("analytic",))
+    assert get_study_defaults("stewart") == StudyDefaults(per_limb=1, trajectory="stewart-lift")
+    assert get_study_defaults("dual-panda") == StudyDefaults(trajectory="panda-arc")
+    assert get_study_defaults(DATA / "dual_panda.toml") == StudyDefaults()  # the file alone
+    assert StudyDefaults(per_limb=[4, 3]).per_limb == (4, 3)
+    assert not hasattr(get_mechanism("paper"), "per_limb")
+    with pytest.raises(UnknownNameError, match="unknown mechanism 'nowhere'"):
+        get_study_defaults("nowhere")
+    for bad in ({"per_limb": "4"}, {"min_score": 4.5}, {"solvers": "analytic"},
+                {"trajectory": 3}, {"reference_configuration": None}):
+        with pytest.raises(InvalidParameterError, match=next(iter(bad))):
+            StudyDefaults(**bad)

@@ -24,6 +24,7 @@ from dualarm_opt.paper.figures import motion_title
 from dualarm_opt.paper.physics import BEYOND_CRITERIA
 from dualarm_opt.paper.published import PAPER_TABLE1
 from dualarm_opt.paper.report.beyond import beyond_section
+from dualarm_opt.paper.robot import PAPER_DEFAULTS
 from dualarm_opt.paper.tables import best_labels
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.physics.motion import joint_motion
@@ -41,7 +42,8 @@ def selection(paper):
     short = from_poses(paper_trajectory("z1000").centres_mm[:10])
     return select_scheme(paper, short, solvers=("pso", "ipopt"), seeds=(0, 1), workers=1,
                          solver_options={"pso": {"n_particles": 30, "iterations": 10,
-                                                 "position_tol_mm": 5000.0}})
+                                                 "position_tol_mm": 5000.0}},
+                         study_defaults=PAPER_DEFAULTS)
 
 
 def test_joint_labels() -> None:
@@ -151,7 +153,7 @@ def test_joint_points_run_from_the_base_to_the_grasp_point(paper, reference,
 def physics(paper):
     short = from_poses(paper_trajectory("z0").centres_mm[:12])
     return select_scheme(paper, short, solvers=("ipopt",), criteria=BEYOND_CRITERIA,
-                         payload=Payload(mass_kg=20.0))
+                         payload=Payload(mass_kg=20.0), study_defaults=PAPER_DEFAULTS)
 
 
 #: Two panels of the Pareto figure: Q (drawn in 10^-9) against torque, torque against margin.

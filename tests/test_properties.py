@@ -16,7 +16,8 @@ from dualarm_opt.selection import rank_schemes
 from dualarm_opt.trajectory import from_poses
 
 _PAPER = paper_mechanism()
-CANDIDATES = enumerate_schemes(_PAPER, _PAPER.configuration("paper-initial")).candidates
+CANDIDATES = enumerate_schemes(_PAPER, _PAPER.configuration("paper-initial"),
+                               min_score=44).candidates
 variances = arrays(np.float64, 14, elements=st.floats(0.0, 1.0, allow_nan=False))
 
 

@@ -22,7 +22,12 @@ from dualarm_opt.exceptions import (
     PluginError,
     UnknownNameError,
 )
-from dualarm_opt.mechanism import build_mechanism, get_mechanism, mechanism_parameters
+from dualarm_opt.mechanism import (
+    build_mechanism,
+    get_mechanism,
+    get_study_defaults,
+    mechanism_parameters,
+)
 from dualarm_opt.mechanism.builtins import (
     BUILTIN_MECHANISMS,
     mechanism_names,
@@ -49,7 +54,7 @@ BUILT_INS = {
 
 #: A third-party plugin package: a mechanism, its trajectory and a generic solver.
 PLUGIN_MODULE = '''
-from dualarm_opt.mechanism import Mechanism, stewart_mechanism
+from dualarm_opt.mechanism import Mechanism, StudyDefaults, stewart_mechanism
 from dualarm_opt.mechanism.builtins import BuiltinMechanism
 from dualarm_opt.solvers import IpoptSolver, SolverPlugin
 from dualarm_opt.trajectory import line
@@ -57,10 +62,11 @@ from dualarm_opt.trajectory import line
 
 def _tiny(values):
     stewart = stewart_mechanism(**{"height_mm": 400.0, **values})
-    return Mechanism("tiny", stewart.limbs, per_limb=1, default_trajectory="tiny-lift")
+    return Mechanism("tiny", stewart.limbs)
 
 
-TINY = BuiltinMechanism("tiny", _tiny, lambda: {"height_mm": 400.0})
+TINY = BuiltinMechanism("tiny", _tiny, lambda: {"height_mm": 400.0},
+                        defaults=StudyDefaults(per_limb=1, trajectory="tiny-lift"))
 NOT_A_MECHANISM = 42
 
 
@@ -134,8 +140,8 @@ def test_the_built_ins_are_entry_points_of_dualarm_opt() -> None:
     for name in BUILT_INS["dualarm_opt.solvers"]:
         assert SOLVERS[name] is entry_points(group="dualarm_opt.solvers")[name].load().solver
     assert generic_solvers() == ("exact", "ipopt", "pso", "qp")
-    assert "analytic" in solvers_for(get_mechanism("paper"))
-    assert "analytic" not in solvers_for(get_mechanism("stewart"))
+    assert "analytic" in solvers_for(get_study_defaults("paper"))
+    assert "analytic" not in solvers_for(get_study_defaults("stewart"))
 
 
 def test_importing_the_package_registers_nothing(tmp_path: Path) -> None:
@@ -173,7 +179,8 @@ def test_a_plugin_package_is_offered_by_name(installed, capsys: pytest.CaptureFi
     assert build_mechanism("tiny", {"height_mm": 450.0}).name == "tiny"
     assert get_trajectory("tiny-lift").n_points == 5
     assert generic_solvers() == ("exact", "ipopt", "pso", "qp", "tiny-ipopt")
-    assert solvers_for(tiny)[-1] == "tiny-ipopt"
+    assert solvers_for(get_study_defaults("tiny"))[-1] == "tiny-ipopt"
+    assert get_study_defaults("tiny").trajectory == "tiny-lift"
     assert not is_stochastic("tiny-ipopt")
     assert make_limb_solvers("tiny-ipopt", tiny).solvers[0].name == "tiny-ipopt"
     code, out, _ = cli(capsys, ["schemes", "--help"])

@@ -44,7 +44,7 @@ def brute_force_valid_sets(twists: np.ndarray, length: float, rtol: float) -> se
 
 
 def test_balanced_schemes_are_table_2(paper) -> None:
-    result = enumerate_schemes(paper, paper.configuration("paper-initial"))
+    result = enumerate_schemes(paper, paper.configuration("paper-initial"), min_score=44)
     table = paper_table2()
     assert len(table) == 58
     assert [(s.joints, s.score) for s in result.balanced] == table
@@ -135,7 +135,7 @@ def test_scheme_labels_and_validation(paper) -> None:
 def test_check_along_path(paper, random_configurations) -> None:
     initial = paper.configuration("paper-initial")
     path = np.vstack([random_configurations[:2], initial[None]])
-    candidates = enumerate_schemes(paper, initial).candidates
+    candidates = enumerate_schemes(paper, initial, min_score=44).candidates
     # Both wrists passive: two spherical wrists share the rotation about the line B1 B2,
     # so their six twists span only five dimensions at every configuration.
     both_wrists_passive = InputScheme((1, 2, 3, 4, 8, 9, 10, 11), 56, PAPER)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from dualarm_opt.exceptions import IKFailedError
+from dualarm_opt.paper.robot import PAPER_DEFAULTS
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.schemes import InputScheme
 from dualarm_opt.selection import (
@@ -88,7 +89,7 @@ def test_kendall_tau_on_constructed_rankings() -> None:
 def selection(paper):
     fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
     return select_scheme(paper, paper_trajectory("z0"), solvers=("pso", "ipopt", "qp"),
-                         seeds=(0, 1), solver_options=fast)
+                         seeds=(0, 1), solver_options=fast, study_defaults=PAPER_DEFAULTS)
 
 
 def test_selection_fields(selection) -> None:
@@ -123,7 +124,7 @@ def test_exact_ik_ties_the_wrist_joints(selection) -> None:
 def test_same_seed_same_ranking(paper, selection) -> None:
     fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
     again = select_scheme(paper, paper_trajectory("z0"), solvers=("pso",), seeds=(0, 1),
-                          solver_options=fast)
+                          solver_options=fast, study_defaults=PAPER_DEFAULTS)
     first = [(s.scheme, s.rank) for s in selection.selections["pso"].scores]
     second = [(s.scheme, s.rank) for s in again.selections["pso"].scores]
     assert first == second
@@ -134,7 +135,8 @@ def test_same_seed_same_ranking(paper, selection) -> None:
 def test_workers_do_not_change_results(paper, selection) -> None:
     fast = {"pso": {"n_particles": 40, "iterations": 15, "position_tol_mm": 1e3}}
     parallel = select_scheme(paper, paper_trajectory("z0"), solvers=("pso", "ipopt", "qp"),
-                             seeds=(0, 1), solver_options=fast, workers=2)
+                             seeds=(0, 1), solver_options=fast, workers=2,
+                             study_defaults=PAPER_DEFAULTS)
     for name in ("pso", "ipopt", "qp"):
         np.testing.assert_array_equal(parallel.selections[name].ik.q,
                                       selection.selections[name].ik.q)
@@ -177,7 +179,7 @@ FAST_PSO = {"pso": {"n_particles": 30, "iterations": 10, "position_tol_mm": 5000
 def pso_seeds(paper):
     short = from_poses(paper_trajectory("z0").centres_mm[:12])
     return select_scheme(paper, short, solvers=("pso", "ipopt"), seeds=(3, 4, 5),
-                         solver_options=FAST_PSO, workers=2)
+                         solver_options=FAST_PSO, workers=2, study_defaults=PAPER_DEFAULTS)
 
 
 def test_seed_study_averages_q_over_seeds(pso_seeds) -> None:
@@ -197,7 +199,7 @@ def test_progress_per_point_with_workers(paper) -> None:
     short = from_poses(paper_trajectory("z1000").centres_mm[:6])
     calls: list[int] = []
     select_scheme(paper, short, solvers=("pso", "ipopt"), seeds=(0, 1), solver_options=FAST_PSO,
-                  workers=2, progress=calls.append)
+                  workers=2, progress=calls.append, study_defaults=PAPER_DEFAULTS)
     assert sorted(calls) == sorted(list(range(6)) * 3)
 
 
@@ -208,7 +210,8 @@ def test_failure_is_the_same_whatever_the_workers(paper) -> None:
     for workers in (1, 2):
         with pytest.raises(IKFailedError) as info:
             select_scheme(paper, far, solvers=("pso", "ipopt"), seeds=(0, 1), workers=workers,
-                          solver_options={"pso": {"n_particles": 20, "iterations": 5}})
+                          solver_options={"pso": {"n_particles": 20, "iterations": 5}},
+                          study_defaults=PAPER_DEFAULTS)
         messages.append(str(info.value))
         assert (info.value.solver, info.value.seed) == ("pso", 0)
     assert messages[0] == messages[1]

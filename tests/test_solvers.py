@@ -455,16 +455,23 @@ def test_whether_a_solver_is_stochastic_is_a_property_of_its_class() -> None:
 
 
 def test_a_mechanism_offers_its_own_solvers_and_no_other_mechanism_does() -> None:
-    from dualarm_opt.mechanism import get_mechanism
-    from dualarm_opt.solvers import make_limb_solvers, solvers_for
+    from dualarm_opt.mechanism import get_mechanism, get_study_defaults
+    from dualarm_opt.selection import select_scheme
+    from dualarm_opt.solvers import check_solver_for, make_limb_solvers, solvers_for
 
-    assert "analytic" in solvers_for(get_mechanism("paper"))
+    assert "analytic" in solvers_for(get_study_defaults("paper"))
+    check_solver_for("analytic", get_mechanism("paper"), get_study_defaults("paper"))
     assert make_limb_solvers("analytic", get_mechanism("paper")).name == "analytic"
     for name in ("dual-panda", "stewart"):
-        mechanism = get_mechanism(name)
-        assert "analytic" not in solvers_for(mechanism)
+        mechanism, defaults = get_mechanism(name), get_study_defaults(name)
+        assert "analytic" not in solvers_for(defaults)
         with pytest.raises(InvalidParameterError, match="not offered for mechanism"):
-            make_limb_solvers("analytic", mechanism)
+            check_solver_for("analytic", mechanism, defaults)
+        with pytest.raises(InvalidParameterError, match="not offered for mechanism"):
+            select_scheme(mechanism, paper_trajectory("z0"), solvers=("analytic",),
+                          study_defaults=defaults)
+    with pytest.raises(InvalidParameterError, match="needs the paper robot's 7-joint arm"):
+        make_limb_solvers("analytic", get_mechanism("stewart"))  # the solver refuses the limb
 
 
 

@@ -216,7 +216,8 @@ def test_speeds_and_power_along_a_solved_path() -> None:
     path = paper_trajectory("z0")
     ik = solve_trajectory(make_limb_solvers("ipopt", paper), path)
     velocity = joint_motion(ik.q, path).velocity  # forward differences, (n - 1, 14)
-    schemes = enumerate_schemes(paper, paper.configuration("paper-initial")).candidates
+    schemes = enumerate_schemes(paper, paper.configuration("paper-initial"),
+                                min_score=44).candidates
     centres, rotations = paper.platform_poses(ik.q[:-1])
     results = scheme_statics(paper, schemes, ik.q[:-1], centres[:, 0], rotations[:, 0],
                              Payload(mass_kg=50.0), joint_rates=velocity)

@@ -19,6 +19,7 @@ import pytest
 
 from dualarm_opt.cli import main
 from dualarm_opt.mechanism import build_mechanism
+from dualarm_opt.paper.robot import PAPER_DEFAULTS
 from dualarm_opt.paper.trajectories import paper_trajectory
 from dualarm_opt.physics.dynamics import Motors
 from dualarm_opt.physics.statics import Payload
@@ -56,7 +57,8 @@ def direct() -> dict[tuple[float, float], dict[str, tuple[str, float]]]:
         for l2 in (150.0, 200.0):
             mechanism = build_mechanism("paper", {"l3_mm": l3, "l2_mm": l2})
             result = select_scheme(mechanism, paper_trajectory("z0"), solvers=("ipopt",),
-                                   criteria=CRITERIA, payload=Payload(mass_kg=20.0))
+                                   criteria=CRITERIA, payload=Payload(mass_kg=20.0),
+                                   study_defaults=PAPER_DEFAULTS)
             multi = result.selections["ipopt"].criteria
             out[(l3, l2)] = {name: ("|".join(" ".join(map(str, s.joints))
                                              for s in multi.candidates if s in multi.best(name)),

@@ -21,7 +21,7 @@ from scipy.spatial.transform import Rotation
 
 from dualarm_opt import enumerate_schemes, mobility, select_scheme
 from dualarm_opt.cli import main
-from dualarm_opt.mechanism import load_mechanism
+from dualarm_opt.mechanism import load_mechanism, load_study_defaults
 from dualarm_opt.trajectory import line
 
 FILE = Path(__file__).parent / "data" / "panda_and_six.toml"
@@ -87,8 +87,9 @@ def mechanism():
 
 
 def test_the_4_plus_3_schemes_equal_an_independent_count(mechanism) -> None:
-    assert mobility(mechanism) == 7 and mechanism.per_limb == (4, 3)
-    result = enumerate_schemes(mechanism, mechanism.home_configuration)
+    split = load_study_defaults(FILE).per_limb
+    assert mobility(mechanism) == 7 and split == (4, 3)
+    result = enumerate_schemes(mechanism, mechanism.home_configuration, per_limb=split)
     assert result.per_limb == (4, 3) and result.gap.ratio > 1e6
     found = {tuple(j for j in range(13) if j not in s.positions) for s in result.balanced}
     assert found == _independent_valid_sets(mechanism)
@@ -127,11 +128,13 @@ def test_schemes_select_and_statics_work_on_the_file(capsys, mechanism, tmp_path
     assert best and all(len(s["by_limb"]["panda"]) == 4 for s in best)
     assert main(["statics", "--mechanism", str(FILE), "--payload-kg", "10", "--json"]) == 0
     schemes = json.loads(capsys.readouterr().out)["schemes"]
-    assert len(schemes) == len(enumerate_schemes(mechanism, mechanism.home_configuration)
-                               .candidates)
+    defaults = load_study_defaults(FILE)
+    assert len(schemes) == len(enumerate_schemes(mechanism, mechanism.home_configuration,
+                                                 per_limb=defaults.per_limb).candidates)
     assert all(len(s["by_limb"]["panda"]) == 4 and len(s["by_limb"]["six"]) == 3
                for s in schemes)
-    result = select_scheme(mechanism, line(points[0], points[-1], n_points=6), solvers=("ipopt",))
+    result = select_scheme(mechanism, line(points[0], points[-1], n_points=6), solvers=("ipopt",),
+                           study_defaults=defaults)
     assert result.selections["ipopt"].ik.all_success
 
 

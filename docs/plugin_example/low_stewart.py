@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from dualarm_opt.mechanism import Mechanism, stewart_mechanism
+from dualarm_opt.mechanism import Mechanism, StudyDefaults, stewart_mechanism
 from dualarm_opt.mechanism.builtins import BuiltinMechanism
 from dualarm_opt.solvers import IpoptSolver, LimbKinematics, SolverPlugin
 from dualarm_opt.trajectory import Trajectory, line
@@ -14,8 +14,7 @@ from dualarm_opt.trajectory import Trajectory, line
 def build(values: Mapping[str, float]) -> Mechanism:
     """The platform with the parameters in ``values`` changed, the others at their defaults."""
     stewart = stewart_mechanism(**{"height_mm": 400.0, **values})
-    return Mechanism("low-stewart", stewart.limbs, per_limb=1,
-                     default_trajectory="low-stewart-lift", solvers=("patient-ipopt",))
+    return Mechanism("low-stewart", stewart.limbs)
 
 
 def parameters() -> dict[str, float]:
@@ -24,8 +23,10 @@ def parameters() -> dict[str, float]:
             "stroke": 0.4}
 
 
-#: The entry point ``low-stewart`` of group ``dualarm_opt.mechanisms``.
-MECHANISM = BuiltinMechanism("low-stewart", build, parameters)
+#: The entry point ``low-stewart`` of group ``dualarm_opt.mechanisms``; its studies actuate
+#: one joint per leg, follow its lift and may use its own solver.
+MECHANISM = BuiltinMechanism("low-stewart", build, parameters, defaults=StudyDefaults(
+    per_limb=1, trajectory="low-stewart-lift", solvers=("patient-ipopt",)))
 
 
 def lift() -> Trajectory:
@@ -43,5 +44,5 @@ class PatientIpopt(IpoptSolver):
 
 
 #: The entry point ``patient-ipopt`` of group ``dualarm_opt.solvers``: not generic, so
-#: offered only for the mechanisms that name it (``low-stewart`` does).
+#: offered only for the mechanisms whose study defaults name it (``low-stewart``'s do).
 SOLVER = SolverPlugin(PatientIpopt, generic=False)

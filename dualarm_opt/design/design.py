@@ -45,6 +45,7 @@ from dualarm_opt.exceptions import (
     IKFailedError,
     UnknownNameError,
 )
+from dualarm_opt.mechanism import get_study_defaults
 from dualarm_opt.physics.statics import Payload, scheme_statics
 from dualarm_opt.schemes.screws import DEFAULT_RTOL
 from dualarm_opt.selection import select_schemes
@@ -245,17 +246,17 @@ def design_candidates(mechanism: str | Path, trajectories: Sequence[Trajectory],
     """:func:`design` for every candidate scheme, ranked by the optimal criterion.
 
     The candidates are those of the selection
-    (:func:`~dualarm_opt.selection.candidates.default_candidates`) at the first start's
-    design; a candidate that is not valid there is left out, one whose
-    design is infeasible is ranked last with its reason. ``options`` are
-    :func:`design`'s keyword arguments.
+    (:func:`~dualarm_opt.selection.candidates.default_candidates`, with the
+    mechanism's study defaults) at the first start's design; a candidate that
+    is not valid there is left out, one whose design is infeasible is ranked
+    last with its reason. ``options`` are :func:`design`'s keyword arguments.
     """
     from dualarm_opt.selection import default_candidates
 
     shape = ParametricMechanism(mechanism, dict(parameters))
     first = start_points(shape, 1, 0, options.get("start"))[0]
     out = []
-    for candidate in default_candidates(shape.build(first)):
+    for candidate in default_candidates(shape.build(first), get_study_defaults(mechanism)):
         try:
             result = design(mechanism, trajectories, candidate.joints, objective, parameters,
                             **options)

@@ -17,7 +17,7 @@ in mm and rad. The format (every key; see the documentation for an example)::
     home = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]   # optional; default mid-range
     scores = [10, 8, 6, 4, 2, 2, 2]                 # optional
 
-    [selection]                      # optional
+    [selection]                      # optional: the study defaults (load_study_defaults)
     per_limb = 4                     # or [4, 3], one per limb; default: mobility / limbs
     min_score = 44                   # default: no threshold
 
@@ -26,6 +26,11 @@ in mm and rad. The format (every key; see the documentation for an example)::
     home_rpy = [0.0, 0.0, 0.0]       # URDF convention [rad] (default 0)
 
 Every ``*_rpy`` angle is at most 2 pi (:data:`MAX_RPY_RAD`) in magnitude.
+
+The ``[selection]`` table states no part of the mechanism: it holds study
+defaults (:class:`~dualarm_opt.mechanism.study_defaults.StudyDefaults`), which
+:func:`load_study_defaults` reads; :func:`load_mechanism` checks it with the
+rest of the file.
 
 With a ``[platform]`` table and no limb ``home``, a home configuration
 reaching that pose can be found (:func:`dualarm_opt.home.search.find_home`; the
@@ -46,6 +51,7 @@ from dualarm_opt.files import read_text
 from dualarm_opt.mechanism.joint import transform_from
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import MAX_LIMBS, Mechanism
+from dualarm_opt.mechanism.study_defaults import StudyDefaults
 from dualarm_opt.mechanism.urdf import limb_joints
 from dualarm_opt.rotations import matrix_from_rpy
 from dualarm_opt.units import MAX_DISTANCE_MM, MM_PER_M
@@ -229,6 +235,36 @@ def load_mechanism(path: str | Path, overrides: Mapping[str, float] | None = Non
     if overrides:
         _override(data, overrides, file)
     built = [_limb(t, file.parent, f"{file}: limbs[{k}]") for k, t in enumerate(data["limbs"])]
+    _study_defaults(data, file)  # the file is checked whole, its study defaults too
+    platform_home = _platform_home(data, file)
+    with_home = [isinstance(t, dict) and "home" in t for t in data["limbs"]]
+    if platform_home is not None and any(with_home) and not all(with_home):
+        raise MechanismFileError(f"{file}: with a [platform] table, give every limb a home "
+                                 "or none (then one is found for every limb)")
+    try:
+        return Mechanism(data["name"], built, platform_home=platform_home,
+                         limb_homes_given=all(with_home))
+    except InvalidParameterError as exc:
+        raise MechanismFileError(f"{file}: {exc}") from None
+
+
+def load_study_defaults(path: str | Path) -> StudyDefaults:
+    """The study defaults a mechanism file states: its ``[selection]`` table.
+
+    ``per_limb`` and ``min_score`` as the file gives them (by default the
+    equal split and no threshold); the other defaults are the generic ones
+    (no trajectory, ``home`` as the reference configuration, no solver of
+    its own).
+
+    Raises :class:`~dualarm_opt.exceptions.MechanismFileError` naming the
+    file and the key at fault.
+    """
+    file = Path(path)
+    return _study_defaults(_read(file), file)
+
+
+def _study_defaults(data: dict[str, Any], file: Path) -> StudyDefaults:
+    """The ``[selection]`` table of a file's parsed ``data``, checked."""
     selection = data.get("selection", {})
     if not isinstance(selection, dict) or set(selection) - SELECTION_KEYS:
         raise MechanismFileError(f"{file}: [selection] takes only per_limb and min_score")
@@ -239,16 +275,5 @@ def load_mechanism(path: str | Path, overrides: Mapping[str, float] | None = Non
             raise MechanismFileError(
                 f"{file}: selection.{key} must be an integer"
                 + (" or a list of integers, one per limb" if key == "per_limb" else ""))
-    platform_home = _platform_home(data, file)
-    with_home = [isinstance(t, dict) and "home" in t for t in data["limbs"]]
-    if platform_home is not None and any(with_home) and not all(with_home):
-        raise MechanismFileError(f"{file}: with a [platform] table, give every limb a home "
-                                 "or none (then one is found for every limb)")
-    try:
-        per_limb = selection.get("per_limb")
-        return Mechanism(data["name"], built,
-                         per_limb=tuple(per_limb) if isinstance(per_limb, list) else per_limb,
-                         min_score=selection.get("min_score", 0),
-                         platform_home=platform_home, limb_homes_given=all(with_home))
-    except InvalidParameterError as exc:
-        raise MechanismFileError(f"{file}: {exc}") from None
+    return StudyDefaults(per_limb=selection.get("per_limb"),
+                         min_score=selection.get("min_score", 0))

@@ -44,18 +44,9 @@ class Mechanism:
         Mechanism name.
     limbs
         At least two limbs with distinct names.
-    per_limb
-        Default actuators per limb of a balanced scheme: one count for every
-        limb, or one per limb summing to the mobility (``(4, 3)``); None: the
-        mobility divided by the number of limbs, when it is a whole number.
-    min_score
-        Default candidate threshold on the score (default 0: no threshold).
     configurations
         Named configurations besides ``"home"``, each with every independent
         joint [rad] or [mm].
-    default_trajectory
-        Name of the trajectory commands use when none is given (see
-        :func:`~dualarm_opt.trajectory.get_trajectory`), if any.
     platform_home
         The platform's pose at home, (4, 4) [mm] in the world frame, if
         known (a mechanism file's ``[platform]`` table); data only: a home
@@ -64,13 +55,10 @@ class Mechanism:
     limb_homes_given
         Whether every limb's home values were given (False: they are the
         middle of the limits, and with ``platform_home`` a home can be found).
-    reference_configuration
-        The named configuration at which its schemes are enumerated by
-        default (``"home"``; the paper's robot: its initial configuration).
-    solvers
-        Names of registered IK solvers that apply to this mechanism alone
-        (a closed form of its limbs, such as the paper robot's ``analytic``),
-        offered besides the solvers that work on any chain.
+
+    How a study of it runs by default (the split, the threshold, the
+    trajectory, the reference configuration, its own solvers) is no part of
+    the model: see :class:`~dualarm_opt.mechanism.study_defaults.StudyDefaults`.
     """
 
     def __init__(
@@ -78,17 +66,11 @@ class Mechanism:
         name: str,
         limbs: Sequence[Limb],
         *,
-        per_limb: int | tuple[int, ...] | None = None,
-        min_score: int = 0,
         configurations: Mapping[str, ArrayLike] | None = None,
-        default_trajectory: str | None = None,
         platform_home: ArrayLike | None = None,
         limb_homes_given: bool = True,
-        reference_configuration: str = "home",
-        solvers: Sequence[str] = (),
     ) -> None:
         self.name = name
-        self.default_trajectory = default_trajectory
         self.platform_home = _platform_home(platform_home, name)
         self.limb_homes_given = bool(limb_homes_given)
         self.limbs = tuple(limbs)
@@ -99,26 +81,15 @@ class Mechanism:
         names = [limb.name for limb in self.limbs]
         if len(set(names)) != len(names):
             raise InvalidParameterError(f"mechanism {name!r}: a limb name appears twice")
-        self.per_limb = per_limb
-        self.min_score = min_score
         self._build()
         self.configurations = {"home": self.home_configuration}
         for key, q in (configurations or {}).items():
             self.configurations[key] = self.check_configuration(q, f"configuration {key!r}")
-        if reference_configuration not in self.configurations:
-            raise UnknownNameError("reference configuration", reference_configuration,
-                                   self.configurations)
-        self.reference_configuration = reference_configuration
-        self.solvers = tuple(solvers)
 
     def _data(self) -> dict[str, Any]:
         """Every keyword argument this mechanism was built with (its limbs aside)."""
-        return {"per_limb": self.per_limb, "min_score": self.min_score,
-                "configurations": {k: v for k, v in self.configurations.items() if k != "home"},
-                "default_trajectory": self.default_trajectory,
-                "platform_home": self.platform_home, "limb_homes_given": self.limb_homes_given,
-                "reference_configuration": self.reference_configuration,
-                "solvers": self.solvers}
+        return {"configurations": {k: v for k, v in self.configurations.items() if k != "home"},
+                "platform_home": self.platform_home, "limb_homes_given": self.limb_homes_given}
 
     def with_limbs(self, limbs: Sequence[Limb], **changes: Any) -> Mechanism:
         """The same mechanism with other limbs (moved, other homes), every other datum kept.

@@ -36,6 +36,7 @@ from dualarm_opt.paper.published import (
     PAPER_RANK6_COUNT,
 )
 from dualarm_opt.paper.robot import (
+    PAPER_DEFAULTS,
     PAPER_MIN_SCORE,
     PAPER_PER_ARM,
     RobotParameters,
@@ -59,13 +60,14 @@ def _build(values: Mapping[str, float]) -> Mechanism:
 
 
 #: The robot as a built-in mechanism: the entry point ``paper`` of group
-#: ``dualarm_opt.mechanisms`` names it.
+#: ``dualarm_opt.mechanisms`` names it, with its study's defaults
+#: (:data:`~dualarm_opt.paper.robot.PAPER_DEFAULTS`).
 #:
 #: :meta hide-value:
 PAPER_PLUGIN = BuiltinMechanism(
     "paper", _build, _parameters,
     PublishedCounts("paper", PAPER_RANK6_COUNT, str(PAPER_PER_ARM), PAPER_BALANCED_COUNT,
-                    PAPER_MIN_SCORE, PAPER_CANDIDATE_COUNT))
+                    PAPER_MIN_SCORE, PAPER_CANDIDATE_COUNT), PAPER_DEFAULTS)
 #: The closed-form IK, for this robot only: the entry point ``analytic`` of group
 #: ``dualarm_opt.solvers`` names it.
 ANALYTIC_PLUGIN = SolverPlugin(AnalyticSolver, generic=False)
@@ -83,6 +85,7 @@ def paper_z1000() -> Trajectory:
 
 __all__ = [
     "ANALYTIC_PLUGIN",
+    "PAPER_DEFAULTS",
     "PAPER_PLUGIN",
     "PAPER_TRAJECTORIES",
     "AnalyticSolver",

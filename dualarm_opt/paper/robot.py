@@ -33,6 +33,7 @@ from dualarm_opt.mechanism.inertia import LinkInertia
 from dualarm_opt.mechanism.joint import Joint, Mimic, transform_from
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.study_defaults import StudyDefaults
 from dualarm_opt.rotations import rot_y, rot_z
 from dualarm_opt.units import MM_PER_M
 
@@ -44,6 +45,12 @@ PAPER_JOINT_SCORES: tuple[int, ...] = (10, 8, 6, 4, 2, 2, 2)
 PAPER_PER_ARM = 4
 #: Candidates score at least this much (paper: 26 schemes >= 44).
 PAPER_MIN_SCORE = 44
+#: How the paper's study runs: 4 actuators per arm, candidates scoring >= 44 at the
+#: initial configuration (eq. 1-2), the arc ``z0``, and the closed form ``analytic``
+#: besides the generic solvers.
+PAPER_DEFAULTS = StudyDefaults(per_limb=PAPER_PER_ARM, min_score=PAPER_MIN_SCORE,
+                               trajectory="z0", reference_configuration="paper-initial",
+                               solvers=("analytic",))
 
 #: Joint limits of one arm, paper eq. (12) [rad].
 PAPER_LOWER_LIMITS_RAD: tuple[float, ...] = (
@@ -249,9 +256,8 @@ def paper_mechanism(parameters: RobotParameters | None = None) -> Mechanism:
     """The paper's closed chain (two 7-joint arms) as a :class:`.Mechanism`.
 
     Its named configurations are ``"home"`` (both arms at
-    :func:`paper_home_configuration`) and ``"paper-initial"`` (eq. 1-2); the
-    selection defaults are 4 actuators per arm and candidates with score >= 44;
-    besides the generic solvers it offers its closed form, ``analytic``.
+    :func:`paper_home_configuration`) and ``"paper-initial"`` (eq. 1-2); its
+    study's defaults are :data:`PAPER_DEFAULTS`.
     """
     if parameters is not None and not isinstance(parameters, RobotParameters):
         raise InvalidParameterError(
@@ -268,7 +274,5 @@ def paper_mechanism(parameters: RobotParameters | None = None) -> Mechanism:
              home=paper_home_configuration(p), scores=PAPER_JOINT_SCORES)
         for arm, side in enumerate((1.0, -1.0))
     ]
-    return Mechanism("paper", limbs, per_limb=PAPER_PER_ARM, min_score=PAPER_MIN_SCORE,
-                     configurations={"paper-initial": paper_initial_configuration()},
-                     default_trajectory="z0", reference_configuration="paper-initial",
-                     solvers=("analytic",))
+    return Mechanism("paper", limbs,
+                     configurations={"paper-initial": paper_initial_configuration()})

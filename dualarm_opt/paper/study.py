@@ -33,7 +33,7 @@ from dualarm_opt.paper.published import (
 )
 from dualarm_opt.paper.report.document import report_text
 from dualarm_opt.paper.report.dynamics import dynamics_section
-from dualarm_opt.paper.robot import paper_mechanism
+from dualarm_opt.paper.robot import PAPER_DEFAULTS, paper_mechanism
 from dualarm_opt.paper.tables import (
     error_rows,
     joint_rows,
@@ -154,12 +154,13 @@ def run_paper_study(
     start = time.perf_counter()
     options = SelectionOptions(solvers=solvers, seeds=seeds, solver_options=solver_options,
                                workers=workers, progress=progress, criteria=BEYOND_CRITERIA,
-                               payload=PAPER_PAYLOAD)
+                               payload=PAPER_PAYLOAD, study_defaults=PAPER_DEFAULTS)
     mechanism = _paper_robot(mechanism)
     solvers, seeds, workers = tuple(options.solvers), tuple(options.seeds), options.workers
     folder = ResultFolder(out_dir, paper_file_names(solvers))
-    enumeration = enumerate_schemes(mechanism,
-                                    mechanism.configuration(mechanism.reference_configuration))
+    enumeration = enumerate_schemes(
+        mechanism, mechanism.configuration(PAPER_DEFAULTS.reference_configuration),
+        per_limb=PAPER_DEFAULTS.per_limb, min_score=PAPER_DEFAULTS.min_score)
     selections = select_schemes(
         mechanism, [paper_trajectory(traj) for traj in PAPER_TRAJECTORIES], options,
         candidates=enumeration.candidates)

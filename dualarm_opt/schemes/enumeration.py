@@ -402,15 +402,16 @@ def enumerate_schemes(
     configuration: ArrayLike,
     *,
     per_limb: int | Sequence[int] | None = None,
-    min_score: int | None = None,
+    min_score: int = 0,
     rtol: float = DEFAULT_RTOL,
 ) -> SchemeEnumeration:
     """Every valid input scheme of ``mechanism`` at ``configuration``.
 
-    ``per_limb`` and ``min_score`` default to the mechanism's own (a
-    mechanism without a per-limb count splits its mobility equally over its
-    limbs). ``rtol`` is the validity threshold on the relative smallest scaled
-    singular value. More than :data:`MAX_PASSIVE_SETS` passive sets raise
+    ``per_limb`` defaults to the mobility split equally over the limbs;
+    ``min_score`` is the candidates' threshold (a study's are its
+    :class:`~dualarm_opt.mechanism.study_defaults.StudyDefaults`). ``rtol`` is
+    the validity threshold on the relative smallest scaled singular value.
+    More than :data:`MAX_PASSIVE_SETS` passive sets raise
     :class:`~dualarm_opt.exceptions.InvalidParameterError` naming the
     mechanism, before any set is built.
 
@@ -418,14 +419,12 @@ def enumerate_schemes(
     --------
     >>> from dualarm_opt.mechanism import get_mechanism
     >>> paper = get_mechanism("paper")
-    >>> result = enumerate_schemes(paper, paper.configuration(paper.reference_configuration))
+    >>> result = enumerate_schemes(paper, paper.configuration("paper-initial"), min_score=44)
     >>> result.valid_count, len(result.balanced), len(result.candidates)
     (152, 58, 26)
     """
     q = check_mechanism(mechanism).check_configuration(configuration, "configuration")
     chain = mechanism_chain(mechanism, q)
-    if per_limb is None:
-        per_limb = mechanism.per_limb
     if per_limb is None:
         k = len(mechanism.limbs)
         if chain.mobility % k:
@@ -439,7 +438,6 @@ def enumerate_schemes(
     counts = per_limb_counts(per_limb, chain)
     _check_size(chain, counts, _default_balanced_only(chain), f"mechanism {mechanism.name!r}")
     return enumerate_chain_schemes(
-        chain, mechanism.joint_scores, per_limb=counts,
-        min_score=mechanism.min_score if min_score is None else min_score,
+        chain, mechanism.joint_scores, per_limb=counts, min_score=min_score,
         rtol=rtol, configuration=q,
     )

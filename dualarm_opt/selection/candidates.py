@@ -1,4 +1,4 @@
-"""The candidate schemes of a selection: the mechanism's defaults, or the caller's, checked."""
+"""The candidate schemes of a selection: those of the study defaults, or the caller's, checked."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from collections import Counter
 from collections.abc import Sequence
 
 from dualarm_opt.exceptions import InvalidInputError
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Mechanism, StudyDefaults
 from dualarm_opt.schemes import InputScheme, enumerate_schemes, passive_count
 
 
@@ -34,29 +34,33 @@ def check_candidates(candidates: Sequence[InputScheme],
     return schemes
 
 
-def default_candidates(mechanism: Mechanism) -> tuple[InputScheme, ...]:
-    """The candidates at the mechanism's reference configuration, with its own defaults.
+def default_candidates(mechanism: Mechanism,
+                       defaults: StudyDefaults) -> tuple[InputScheme, ...]:
+    """The candidates of a study with these defaults: its split and threshold at its reference.
 
-    The reference is ``Mechanism.reference_configuration``
+    The reference is
+    :attr:`~dualarm_opt.mechanism.study_defaults.StudyDefaults.reference_configuration`
     (the paper's robot: its initial configuration, the 26 of Table 2 with
     score >= 44; otherwise ``"home"``, which must close the chain: schemes
     of a pose the mechanism cannot take would be no answer).
     """
-    check_reference_closes(mechanism)
+    check_reference_closes(mechanism, defaults)
     return enumerate_schemes(
-        mechanism, mechanism.configuration(mechanism.reference_configuration)).candidates
+        mechanism, mechanism.configuration(defaults.reference_configuration),
+        per_limb=defaults.per_limb, min_score=defaults.min_score).candidates
 
 
-def check_reference_closes(mechanism: Mechanism) -> None:
-    """Raise unless the reference configuration closes the chain (a named pose is as defined).
+def check_reference_closes(mechanism: Mechanism, defaults: StudyDefaults) -> None:
+    """Raise unless the reference configuration exists and closes the chain.
 
     ``home`` must close: its schemes would otherwise be those of a pose the
-    mechanism cannot take.
+    mechanism cannot take; the mechanism's own named poses are as defined.
     """
-    if mechanism.reference_configuration != "home":
+    q = mechanism.configuration(defaults.reference_configuration)
+    if defaults.reference_configuration != "home":
         return
     try:
-        mechanism.closure.closed_pose(mechanism.home_configuration)
+        mechanism.closure.closed_pose(q)
     except InvalidInputError as exc:
         raise InvalidInputError(
             f"mechanism {mechanism.name!r}: its home configuration does not close the chain "

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 from dualarm_opt.checks import registered_names, seed_tuple
 from dualarm_opt.cluster import worker_count
 from dualarm_opt.exceptions import InvalidParameterError
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Mechanism, StudyDefaults
 from dualarm_opt.physics.dynamics import Motors
 from dualarm_opt.physics.motion import check_difference
 from dualarm_opt.physics.statics import Payload
@@ -17,7 +17,7 @@ from dualarm_opt.schemes import InputScheme
 from dualarm_opt.selection.candidates import check_candidates, default_candidates
 from dualarm_opt.selection.criteria import check_criteria, check_payload_needed, check_weights
 from dualarm_opt.selection.ranking import DEFAULT_TIE_RTOL, check_tie_rtol
-from dualarm_opt.solvers import SOLVERS, LimbSolvers, check_solver_options
+from dualarm_opt.solvers import SOLVERS, LimbSolvers, check_solver_for, check_solver_options
 
 
 def check_solver_names(solvers: Sequence[str]) -> tuple[str, ...]:
@@ -39,8 +39,8 @@ class SelectionOptions:
         Registered solver names.
     candidates
         Schemes to compare; default
-        :func:`~dualarm_opt.selection.candidates.default_candidates` (for the
-        paper robot the 26 of Table 2 with score >= 44).
+        :func:`~dualarm_opt.selection.candidates.default_candidates` of
+        ``study_defaults``.
     seeds
         Seeds of the stochastic solvers; deterministic solvers run once.
     difference
@@ -75,6 +75,14 @@ class SelectionOptions:
     motors
         The motors the dynamic criteria (``dyn_peak_torque``, ...) put on
         every actuated joint (default none).
+    study_defaults
+        The mechanism's study defaults: the default candidates are theirs, and
+        a solver for one mechanism alone must be one of theirs
+        (:func:`~dualarm_opt.solvers.registry.check_solver_for`). Default the
+        generic ones (at home, the equal split, no threshold); a mechanism's
+        own come from
+        :func:`~dualarm_opt.mechanism.builtins.registry.get_study_defaults`
+        (the paper robot's give the 26 candidates of Table 2, score >= 44).
     """
 
     solvers: Sequence[str] = ("pso", "ipopt")
@@ -90,6 +98,7 @@ class SelectionOptions:
     weights: Mapping[str, float] | None = None
     limb_solvers: Mapping[str, LimbSolvers] | None = None
     motors: Motors | None = None
+    study_defaults: StudyDefaults = field(default_factory=StudyDefaults)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "workers", worker_count(self.workers))
@@ -104,6 +113,9 @@ class SelectionOptions:
         check_payload_needed(self.criteria, payload is not None and not payload.is_zero)
         if self.motors is not None and not isinstance(self.motors, Motors):
             raise InvalidParameterError(f"motors must be Motors, got {type(self.motors).__name__}")
+        if not isinstance(self.study_defaults, StudyDefaults):
+            raise InvalidParameterError(f"study_defaults must be StudyDefaults, got "
+                                        f"{type(self.study_defaults).__name__}")
         if self.weights is not None:
             check_weights(self.weights, self.criteria)
         object.__setattr__(self, "seeds", seed_tuple(self.seeds))
@@ -115,10 +127,15 @@ class SelectionOptions:
         return dict((self.solver_options or {}).get(solver, {}))
 
     def candidates_for(self, mechanism: Mechanism) -> tuple[InputScheme, ...]:
-        """The candidates, checked against ``mechanism`` (by default its own)."""
-        candidates = (default_candidates(mechanism) if self.candidates is None
-                      else self.candidates)
+        """The candidates, checked against ``mechanism`` (by default the study defaults')."""
+        candidates = (default_candidates(mechanism, self.study_defaults)
+                      if self.candidates is None else self.candidates)
         return check_candidates(candidates, mechanism)
+
+    def check_solvers_for(self, mechanism: Mechanism) -> None:
+        """Raise unless every solver is offered for ``mechanism`` by the study defaults."""
+        for name in self.solvers:
+            check_solver_for(name, mechanism, self.study_defaults)
 
 
 def selection_options(options: SelectionOptions | None,

@@ -133,8 +133,9 @@ def select_scheme(
         The platform trajectory.
     options
         How to select (default :class:`~dualarm_opt.selection.options.SelectionOptions`
-        ``()``: the solvers ``pso`` and ``ipopt``, the mechanism's candidates,
-        seed 0, forward differences, the paper's Q alone).
+        ``()``: the solvers ``pso`` and ``ipopt``, the candidates of the
+        generic study defaults, seed 0, forward differences, the paper's Q
+        alone; ``study_defaults=get_study_defaults(name)`` a built-in's).
     **changes
         Options by field name, applied to ``options``: for example
         ``select_scheme(m, t, solvers=("ipopt",), seeds=(0, 1))``.
@@ -180,6 +181,7 @@ def select_schemes(
     check_mechanism(mechanism)
     chosen = selection_options(options, changes)
     trajectories = _check_trajectories(trajectories, chosen.difference)
+    chosen.check_solvers_for(mechanism)
     candidates = chosen.candidates_for(mechanism)
     if candidates:
         check_actuator_kinds(chosen.criteria, scheme_kinds(mechanism.joint_units, candidates),

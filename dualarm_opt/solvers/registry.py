@@ -4,17 +4,19 @@ The solvers come from the entry points of group ``dualarm_opt.solvers``
 (:mod:`dualarm_opt.plugins`), each naming a :class:`SolverPlugin`: a solver
 class and whether it is generic. ``pso``, ``ipopt``, ``exact`` and ``qp`` are
 generic: they work on any chain. A solver for one mechanism alone (a closed form of its
-limbs) is not, and is offered only for the mechanisms that name it in
-``Mechanism.solvers`` (the paper robot's ``analytic``, an entry point of
-:mod:`dualarm_opt.paper`). :func:`register_solver` adds one in this process.
+limbs) is not, and is offered only for the mechanisms whose study defaults name it
+(:attr:`StudyDefaults.solvers <dualarm_opt.mechanism.study_defaults.StudyDefaults.solvers>`:
+the paper robot's ``analytic``, an entry point of :mod:`dualarm_opt.paper`);
+:func:`check_solver_for` refuses it for the others. :func:`register_solver` adds one
+in this process.
 
->>> from dualarm_opt.mechanism import get_mechanism
+>>> from dualarm_opt.mechanism import get_mechanism, get_study_defaults
 >>> sorted(SOLVERS)
 ['analytic', 'exact', 'ipopt', 'pso', 'qp']
->>> solvers_for(get_mechanism("stewart"))
+>>> solvers_for(get_study_defaults("stewart"))
 ('exact', 'ipopt', 'pso', 'qp')
 >>> try:
-...     make_limb_solvers("analytic", get_mechanism("stewart"))
+...     check_solver_for("analytic", get_mechanism("stewart"), get_study_defaults("stewart"))
 ... except InvalidParameterError as exc:
 ...     print(str(exc)[:60])
 solver 'analytic' is not offered for mechanism 'stewart' (it
@@ -33,6 +35,7 @@ from dualarm_opt.kinematics import LimbKinematics
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.study_defaults import StudyDefaults
 from dualarm_opt.plugins import Registry, what
 from dualarm_opt.solvers.base import IKSolver
 from dualarm_opt.solvers.exact import ExactSolver
@@ -127,8 +130,8 @@ def generic_solvers() -> tuple[str, ...]:
 def register_solver(cls: type[IKSolver], *, generic: bool = False) -> None:
     """Register ``cls`` by its :attr:`~dualarm_opt.solvers.base.IKSolver.name` in this process.
 
-    Without ``generic`` it is offered only for the mechanisms that name it in
-    ``Mechanism.solvers``. A package's solver reaches every process (a
+    Without ``generic`` it is offered only for the mechanisms whose study
+    defaults name it (:func:`solvers_for`). A package's solver reaches every process (a
     sweep's workers, the command line) as an entry point instead (see
     :mod:`dualarm_opt.plugins`).
 
@@ -162,18 +165,25 @@ def reference_solver(names: Sequence[str]) -> str:
     return next((n for n in names if not is_stochastic(n)), names[0])
 
 
-def solvers_for(mechanism: Mechanism) -> tuple[str, ...]:
-    """The registered solvers offered for ``mechanism``: the generic ones, then its own."""
+def solvers_for(defaults: StudyDefaults) -> tuple[str, ...]:
+    """The registered solvers a study with these defaults offers: the generic ones, then its own.
+
+    Its own are the registered ones of
+    :attr:`~dualarm_opt.mechanism.study_defaults.StudyDefaults.solvers`.
+    """
     generic = generic_solvers()
-    own = [name for name in mechanism.solvers if name in SOLVERS and name not in generic]
+    own = [name for name in defaults.solvers if name in SOLVERS and name not in generic]
     return (*generic, *own)
 
 
-def check_solver_for(name: str, mechanism: Mechanism) -> None:
-    """Raise unless ``name`` is registered and offered for ``mechanism`` (:func:`solvers_for`)."""
+def check_solver_for(name: str, mechanism: Mechanism, defaults: StudyDefaults) -> None:
+    """Raise unless ``name`` is registered and offered for ``mechanism`` (:func:`solvers_for`).
+
+    ``defaults`` are the mechanism's study defaults.
+    """
     if name not in SOLVERS:
         raise UnknownNameError("solver", name, SOLVERS)
-    offered = solvers_for(mechanism)
+    offered = solvers_for(defaults)
     if name not in offered:
         raise InvalidParameterError(
             f"solver {name!r} is not offered for mechanism {mechanism.name!r} (it applies only "
@@ -194,7 +204,9 @@ def make_limb_solvers(name: str, mechanism: Mechanism, **options: Any) -> LimbSo
     """The solver registered as ``name`` for every limb of ``mechanism``, built once.
 
     Limbs with the same chain share one solver. For
-    :func:`~dualarm_opt.solvers.trajectory_ik.solve_trajectory`.
+    :func:`~dualarm_opt.solvers.trajectory_ik.solve_trajectory`. A solver
+    refuses a limb it cannot solve; whether a study offers it for the
+    mechanism is :func:`check_solver_for`'s question.
     """
     return SolverCache().limb_solvers(name, mechanism, **options)
 
@@ -219,7 +231,6 @@ class SolverCache:
     def limb_solvers(self, name: str, mechanism: Mechanism, **options: Any) -> LimbSolvers:
         """The solver registered as ``name`` for every limb of ``mechanism``."""
         check_solver_options(name, options)
-        check_solver_for(name, mechanism)
         key = tuple(sorted(options.items()))
         length = mechanism.characteristic_length_mm
         solvers = []

@@ -56,7 +56,7 @@ from dualarm_opt.checks import is_real, key_problem, seed_tuple
 from dualarm_opt.exceptions import DualArmOptError
 from dualarm_opt.files import read_text
 from dualarm_opt.home import at_found_home
-from dualarm_opt.mechanism import BUILTIN_MECHANISMS
+from dualarm_opt.mechanism import BUILTIN_MECHANISMS, get_study_defaults
 from dualarm_opt.mechanism.limb_model import LimbModel
 from dualarm_opt.mechanism.parameters import check_parameters
 from dualarm_opt.physics.dynamics import Motors
@@ -188,7 +188,7 @@ def _check_first_design(spec: SweepSpec, where: str) -> None:
     """
     try:
         mechanism = at_found_home(spec.tasks()[0].mechanism.build())
-        check_reference_closes(mechanism)
+        check_reference_closes(mechanism, get_study_defaults(spec.mechanism))
     except DualArmOptError as exc:
         raise SweepSpecError(f"{where}: mechanism: {exc}") from None
     for name in spec.solvers:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from dualarm_opt.home import at_found_home
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Mechanism, get_study_defaults
 from dualarm_opt.selection import CRITERIA, CriteriaResult, select_scheme
 from dualarm_opt.solvers import LimbSolvers, SolverCache
 from dualarm_opt.sweep.spec import MechanismRecipe, Task
@@ -73,7 +73,8 @@ def run_task(task: Task) -> TaskResult:
     try:
         mechanism, solvers = _built(task)
         result = select_scheme(
-            mechanism, task.trajectory, solvers=(task.solver,), seeds=(task.seed,),
+            mechanism, task.trajectory, study_defaults=get_study_defaults(task.mechanism.spec),
+            solvers=(task.solver,), seeds=(task.seed,),
             difference=task.difference, tie_rtol=task.tie_rtol,
             solver_options={task.solver: dict(task.solver_options)}, criteria=task.criteria,
             payload=task.payload, weights=None if task.weights is None else dict(task.weights),

@@ -18,6 +18,7 @@ import numpy as np
 from dualarm_opt.mechanism.builtins.registry import BuiltinMechanism
 from dualarm_opt.mechanism.file import file_parameters, load_mechanism
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.study_defaults import StudyDefaults
 
 #: Box centre at the home configuration [mm]; the box is level (rotation identity).
 HOME_PLATFORM_MM = np.array([500.0, 0.0, 400.0])
@@ -35,9 +36,7 @@ def dual_panda_mechanism(overrides: Mapping[str, float] | None = None) -> Mechan
     :func:`~dualarm_opt.mechanism.file.file_parameters`).
     """
     with dual_panda_file() as path:
-        mechanism = load_mechanism(path, overrides)
-    mechanism.default_trajectory = "panda-arc"
-    return mechanism
+        return load_mechanism(path, overrides)
 
 
 def _parameters() -> dict[str, float]:
@@ -46,7 +45,8 @@ def _parameters() -> dict[str, float]:
 
 
 #: The dual Panda as a built-in: the entry point ``dual-panda`` of group
-#: ``dualarm_opt.mechanisms`` names it.
+#: ``dualarm_opt.mechanisms`` names it. Its studies follow the trajectory ``panda-arc``.
 #:
 #: :meta hide-value:
-DUAL_PANDA_PLUGIN = BuiltinMechanism("dual-panda", dual_panda_mechanism, _parameters)
+DUAL_PANDA_PLUGIN = BuiltinMechanism("dual-panda", dual_panda_mechanism, _parameters,
+                                     defaults=StudyDefaults(trajectory="panda-arc"))

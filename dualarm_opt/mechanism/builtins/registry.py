@@ -1,10 +1,13 @@
 """Built-in mechanisms by name, and mechanism files by path.
 
 A built-in is a :class:`BuiltinMechanism`: its name, a builder taking numeric
-parameters (see :mod:`dualarm_opt.mechanism.parameters`), their defaults, and
+parameters (see :mod:`dualarm_opt.mechanism.parameters`), their defaults,
 optionally the counts its source publishes, which the ``schemes`` command
-prints beside the computed ones. The built-ins come from the entry points of
-group ``dualarm_opt.mechanisms`` (:mod:`dualarm_opt.plugins`), each naming a
+prints beside the computed ones, and its study defaults
+(:class:`~dualarm_opt.mechanism.study_defaults.StudyDefaults`), which
+:func:`get_study_defaults` gives by name as :func:`get_mechanism` gives the
+mechanism. The built-ins come from the entry points of group
+``dualarm_opt.mechanisms`` (:mod:`dualarm_opt.plugins`), each naming a
 :class:`BuiltinMechanism` of the entry point's name: ``dualarm_opt``'s own
 (``dual-panda``, ``paper``, ``stewart``) and any plugin package's. One of this
 process only is added by :func:`register_mechanism`.
@@ -13,12 +16,13 @@ process only is added by :func:`register_mechanism`.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from dualarm_opt.exceptions import UnknownNameError
-from dualarm_opt.mechanism.file import load_mechanism
+from dualarm_opt.mechanism.file import load_mechanism, load_study_defaults
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.study_defaults import StudyDefaults
 from dualarm_opt.plugins import Registry, what
 
 
@@ -65,12 +69,16 @@ class BuiltinMechanism:
         The numeric parameters and their defaults (lengths in mm).
     published
         Counts its source publishes, if any.
+    defaults
+        How a study of it runs when its caller names nothing (the same for
+        every value of its parameters).
     """
 
     name: str
     build: Callable[[Mapping[str, float]], Mechanism]
     parameters: Callable[[], dict[str, float]]
     published: PublishedCounts | None = None
+    defaults: StudyDefaults = field(default_factory=StudyDefaults)
 
 
 def mechanism_plugin(name: str, loaded: object) -> BuiltinMechanism:
@@ -119,4 +127,21 @@ def get_mechanism(spec: str | Path) -> Mechanism:
         return BUILTIN_MECHANISMS[str(spec)].build({})
     if str(spec).endswith(".toml"):
         return load_mechanism(spec)
+    raise UnknownNameError("mechanism", str(spec), mechanism_names())
+
+
+def get_study_defaults(spec: str | Path) -> StudyDefaults:
+    """The study defaults of the mechanism :func:`get_mechanism` gives for ``spec``.
+
+    A built-in's :attr:`BuiltinMechanism.defaults`, or the ``[selection]``
+    table of a file ``FILE.toml``
+    (:func:`~dualarm_opt.mechanism.file.load_study_defaults`).
+
+    >>> get_study_defaults("paper").reference_configuration
+    'paper-initial'
+    """
+    if str(spec) in BUILTIN_MECHANISMS:
+        return BUILTIN_MECHANISMS[str(spec)].defaults
+    if str(spec).endswith(".toml"):
+        return load_study_defaults(spec)
     raise UnknownNameError("mechanism", str(spec), mechanism_names())

@@ -32,6 +32,7 @@ from dualarm_opt.mechanism.inertia import LinkInertia
 from dualarm_opt.mechanism.joint import Joint, transform_from
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import Mechanism
+from dualarm_opt.mechanism.study_defaults import StudyDefaults
 from dualarm_opt.units import MM_PER_M
 
 #: Base and platform attachment angles of the six legs [deg].
@@ -109,7 +110,7 @@ def stewart_mechanism(
         )
         limbs.append(Limb(f"leg{i + 1}", joints, base=transform_from(b, frame),
                           grasp=transform_from(g, frame)))
-    return Mechanism("stewart", limbs, per_limb=1, default_trajectory="stewart-lift")
+    return Mechanism("stewart", limbs)
 
 
 def _parameters() -> dict[str, float]:
@@ -123,7 +124,9 @@ def _build(values: Mapping[str, float]) -> Mechanism:
 
 
 #: The Stewart platform as a built-in: the entry point ``stewart`` of group
-#: ``dualarm_opt.mechanisms`` names it.
+#: ``dualarm_opt.mechanisms`` names it. Its studies actuate one joint per leg and follow
+#: the trajectory ``stewart-lift``.
 #:
 #: :meta hide-value:
-STEWART_PLUGIN = BuiltinMechanism("stewart", _build, _parameters)
+STEWART_PLUGIN = BuiltinMechanism("stewart", _build, _parameters,
+                                  defaults=StudyDefaults(per_limb=1, trajectory="stewart-lift"))
