@@ -19,11 +19,18 @@ import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from tqdm import tqdm
 
-from dualarm_opt.app.study import Study, open_study
+from dualarm_opt.app.dynamics_run import DynamicsOptions, dynamics_schemes, run_dynamics
+from dualarm_opt.app.home_run import run_home
+from dualarm_opt.app.ik_run import IkOptions, run_ik
+from dualarm_opt.app.schemes_run import SchemesOptions, run_schemes
+from dualarm_opt.app.select_run import SelectOptions, run_select
+from dualarm_opt.app.solve_rate_run import SolveRateOptions, run_solve_rate
+from dualarm_opt.app.statics_run import run_statics
+from dualarm_opt.app.study import open_study
 from dualarm_opt.arguments import (
     CliError,
     build_parser,
@@ -33,13 +40,9 @@ from dualarm_opt.arguments import (
     pso_options,
     weights_of,
 )
-from dualarm_opt.configurations import schemes_configuration, statics_configuration
 from dualarm_opt.exceptions import DesignInfeasibleError, DualArmOptError, IKFailedError
-from dualarm_opt.home import find_home, home_platform_pose
 from dualarm_opt.interrupts import EXIT_CODES, PROG, Terminated, check, handling_signals, say
-from dualarm_opt.mechanism import get_mechanism
-from dualarm_opt.mechanism.builtins import PublishedCounts
-from dualarm_opt.mechanism.parameters import build_mechanism
+from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.outputs import (
     ResultFolder,
     check_output_file,
@@ -47,9 +50,7 @@ from dualarm_opt.outputs import (
     write_all_atomic,
     write_atomic,
 )
-from dualarm_opt.physics.dynamics import ChainDynamics, check_regular, path_rates
-from dualarm_opt.physics.motion import DIFFERENCES
-from dualarm_opt.physics.statics import scheme_statics
+from dualarm_opt.physics.dynamics import check_regular, path_rates
 from dualarm_opt.report.dynamics import (
     MAX_REPORTED_SCHEMES,
     dynamics_json,
@@ -68,54 +69,10 @@ from dualarm_opt.report.schemes import (
 from dualarm_opt.report.selection import selection_json, selection_text
 from dualarm_opt.report.solve_rate import solve_rate_text
 from dualarm_opt.report.statics import statics_report_json, statics_text
-from dualarm_opt.schemes import InputScheme, enumerate_schemes, passive_count, scheme_for
-from dualarm_opt.selection import (
-    check_candidates,
-    check_criteria,
-    check_solver_names,
-    select_scheme,
-)
-from dualarm_opt.solvers import is_stochastic, make_solver, solve_trajectory
-from dualarm_opt.solvers.registry import solver_option_names
-from dualarm_opt.solvers.solve_rate import limb_index, measure_solve_rate
-
-if TYPE_CHECKING:  # the design modules are imported by the design command only
-    from dualarm_opt.design import CandidateDesign, DesignResult
-    from dualarm_opt.design.grid import GridResult
-    from dualarm_opt.design.spec import DesignSpec
+from dualarm_opt.schemes import InputScheme, passive_count
 
 #: Exit code of a run whose reader closed the pipe (besides 0, 1, 2 and the signals' codes).
 EXIT_BROKEN_PIPE = 141
-
-
-def _published(args: argparse.Namespace, study: Study) -> PublishedCounts | None:
-    """The counts the built-in's source publishes, when the run is the published one.
-
-    That is the built-in at its reference configuration and default split.
-    """
-    default_run = (args.configuration in (None, study.defaults.reference_configuration)
-                   and args.per_limb is None)
-    return study.published if default_run else None
-
-
-def _cmd_schemes(args: argparse.Namespace) -> int:
-    study = open_study(args.mechanism, progress_bar)
-    mechanism, defaults = study.mechanism, study.defaults
-    result = enumerate_schemes(
-        mechanism, schemes_configuration(mechanism, args.configuration, defaults),
-        min_score=defaults.min_score if args.min_score is None else args.min_score,
-        per_limb=defaults.per_limb if args.per_limb is None else args.per_limb,
-    )
-    warning = sensitivity_warning(result)
-    if warning is not None:
-        warnings.warn(warning, UserWarning, stacklevel=1)
-    if args.json:
-        print(json.dumps(enumeration_json(mechanism, result), indent=2))
-    else:
-        print(enumeration_summary(result, published=_published(args, study),
-                                  rank=passive_count(mechanism),
-                                  limit=None if args.all else LISTED_SCHEMES, top=args.top))
-    return 0
 
 
 @contextmanager
@@ -123,7 +80,8 @@ def progress_bar(total: int | None, description: str,
                  unit: str = "pt") -> Iterator[Callable[[int], None]]:
     """A tqdm progress bar on stderr (hidden when stderr is not a terminal).
 
-    Each step is a checkpoint for a Ctrl-C that a solver swallowed.
+    Each step is a checkpoint for a Ctrl-C that a solver swallowed. A
+    :class:`~dualarm_opt.app.progress.Progress` of the workflows.
     """
     with tqdm(total=total, desc=description, unit=unit, file=sys.stderr, disable=None,
               leave=False) as bar:
@@ -135,17 +93,29 @@ def progress_bar(total: int | None, description: str,
         yield step
 
 
+def _cmd_schemes(args: argparse.Namespace) -> int:
+    study = open_study(args.mechanism, progress_bar)
+    run = run_schemes(study, SchemesOptions(args.configuration, args.min_score, args.per_limb))
+    warning = sensitivity_warning(run.enumeration)
+    if warning is not None:
+        warnings.warn(warning, UserWarning, stacklevel=1)
+    if args.json:
+        print(json.dumps(enumeration_json(study.mechanism, run.enumeration), indent=2))
+    else:
+        print(enumeration_summary(run.enumeration, published=run.published,
+                                  rank=passive_count(study.mechanism),
+                                  limit=None if args.all else LISTED_SCHEMES, top=args.top))
+    return 0
+
+
 def _cmd_ik(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
     study = open_study(args.mechanism, progress_bar)
-    mechanism = study.mechanism
-    trajectory = study.trajectory(args.trajectory, duration_s=args.duration_s)
-    with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
-        result = solve_trajectory(study.limb_solvers(args.solver), trajectory,
-                                  seed=args.seed, progress=step)
+    result = run_ik(study, IkOptions(args.trajectory, args.duration_s, args.solver, args.seed),
+                    progress_bar)
     summary = ik_summary(result)
     if out is not None:
-        write_atomic(out, csv_text(ik_rows(mechanism, result, args.errors)))
+        write_atomic(out, csv_text(ik_rows(study.mechanism, result, args.errors)))
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -155,25 +125,29 @@ def _cmd_ik(args: argparse.Namespace) -> int:
     return 0
 
 
-def _dynamics_schemes(args: argparse.Namespace, study: Study) -> tuple[InputScheme, ...]:
-    """``--scheme``'s scheme, or every candidate; ``--out`` and ``--plot`` need one scheme.
+def _scheme_joints(args: argparse.Namespace, mechanism: Mechanism) -> tuple[int, ...] | None:
+    """The joints of ``--scheme`` (None without it): one scheme's actuated joints, 1-based."""
+    if args.scheme is None:
+        return None
+    needed = (f"the {mechanism.n_joints - passive_count(mechanism)} actuated joint numbers "
+              f"of one scheme (1-{mechanism.n_joints}, separated by spaces or commas)")
+    try:
+        joints = tuple(int(j) for j in args.scheme.replace(",", " ").split())
+    except ValueError:
+        raise CliError(f"--scheme needs {needed}; got {args.scheme!r}") from None
+    if not joints:
+        raise CliError(f"--scheme is empty: it needs {needed}")
+    return joints
+
+
+def _check_reported(args: argparse.Namespace, mechanism: Mechanism,
+                    schemes: Sequence[InputScheme]) -> None:
+    """At most one report's schemes; ``--out`` and ``--plot`` need one (before any work).
 
     More candidates than :data:`~dualarm_opt.report.dynamics.MAX_REPORTED_SCHEMES`
-    are refused before any work (the Stewart platform's 44,868): ``--scheme``
-    gives one, and ``select`` ranks them all by a dynamic criterion.
+    are refused (the Stewart platform's 44,868): ``--scheme`` gives one, and
+    ``select`` ranks them all by a dynamic criterion.
     """
-    mechanism = study.mechanism
-    if args.scheme is not None:
-        needed = (f"the {mechanism.n_joints - passive_count(mechanism)} actuated joint numbers "
-                  f"of one scheme (1-{mechanism.n_joints}, separated by spaces or commas)")
-        try:
-            joints = [int(j) for j in args.scheme.replace(",", " ").split()]
-        except ValueError:
-            raise CliError(f"--scheme needs {needed}; got {args.scheme!r}") from None
-        if not joints:
-            raise CliError(f"--scheme is empty: it needs {needed}")
-        return (check_candidates([scheme_for(mechanism, joints)], mechanism)[0],)
-    schemes = study.candidates()
     if len(schemes) > MAX_REPORTED_SCHEMES:
         raise CliError(
             f"{mechanism.name} has {len(schemes):,} candidate schemes, more than the "
@@ -184,7 +158,6 @@ def _dynamics_schemes(args: argparse.Namespace, study: Study) -> tuple[InputSche
         if getattr(args, option) is not None and len(schemes) > 1:
             raise CliError(f"--{option} writes one scheme: give --scheme (there are "
                            f"{len(schemes)} candidates)")
-    return schemes
 
 
 def _dynamics_files(args: argparse.Namespace) -> tuple[Path | None, Path | None]:
@@ -202,46 +175,38 @@ def _cmd_dynamics(args: argparse.Namespace) -> int:
     out, plot = _dynamics_files(args)
     study = open_study(args.mechanism, progress_bar)
     mechanism = study.mechanism
-    schemes = _dynamics_schemes(args, study)
-    payload, motors = payload_of(args), motors_of(args)  # checked before any work
-    trajectory = study.trajectory(args.trajectory, 4, duration_s=args.duration_s)
-    with progress_bar(trajectory.n_points, f"{args.solver} {trajectory.name}") as step:
-        ik = solve_trajectory(study.limb_solvers(args.solver), trajectory, progress=step)
-    results = ChainDynamics(mechanism).scheme_dynamics(
-        schemes, ik.q, trajectory.times_s, payload, motors)
-    if args.scheme is not None:
-        check_regular(results[0])  # a singular scheme: one line, exit 2, nothing written
-    warning = singularity_warning(results)
+    joints = _scheme_joints(args, mechanism)
+    schemes = dynamics_schemes(study, joints)
+    _check_reported(args, mechanism, schemes)
+    options = DynamicsOptions(args.trajectory, args.duration_s, args.solver, payload_of(args),
+                              motors_of(args))  # the loads checked before any work
+    run = run_dynamics(study, schemes, options, progress_bar)
+    if joints is not None:
+        check_regular(run.results[0])  # a singular scheme: one line, exit 2, nothing written
+    warning = singularity_warning(run.results)
     if warning is not None:
         warnings.warn(warning, UserWarning, stacklevel=1)
     files: dict[Path, str | bytes] = {}  # written together: both files or neither
     if out is not None:
-        qd, qdd = path_rates(ik.q, trajectory.times_s)
-        files[out] = csv_text(dynamics_rows(results[0], ik.q, qd, qdd))
+        q = run.ik.q
+        files[out] = csv_text(dynamics_rows(run.results[0], q,
+                                            *path_rates(q, run.ik.trajectory.times_s)))
     if plot is not None:
         from dualarm_opt.figures.dynamics import plot_torque_speed, png_bytes  # matplotlib
 
-        files[plot] = png_bytes(plot_torque_speed(mechanism, results[0]))
+        files[plot] = png_bytes(plot_torque_speed(mechanism, run.results[0]))
     write_all_atomic(files)
-    print(json.dumps(dynamics_json(mechanism, trajectory.name, args.solver, results), indent=2)
-          if args.json else dynamics_text(mechanism, trajectory.name, args.solver, results))
+    name = run.ik.trajectory.name
+    print(json.dumps(dynamics_json(mechanism, name, args.solver, run.results), indent=2)
+          if args.json else dynamics_text(mechanism, name, args.solver, run.results))
     return 0
-
-
-def _runs(solvers: Sequence[str], seeds: int) -> int:
-    return sum(seeds if is_stochastic(name) else 1 for name in solvers)
 
 
 def _cmd_solve_rate(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
-    mechanism = open_study(args.mechanism, progress_bar).mechanism
-    limb_index(mechanism, args.limb)  # an unknown limb fails before anything is built
-    options = ({"budget_ms": args.budget_ms} if "budget_ms" in solver_option_names(args.solver)
-               else {})
-    with progress_bar(args.n, f"{args.solver} solve rate") as step:
-        result = measure_solve_rate(
-            mechanism, lambda model: make_solver(args.solver, model, **options),
-            limb=args.limb, n=args.n, seed=args.seed, progress=step)
+    study = open_study(args.mechanism, progress_bar)
+    options = SolveRateOptions(args.limb, args.solver, args.n, args.seed, args.budget_ms)
+    result = run_solve_rate(study, options, progress_bar)
     if out is not None:
         write_atomic(out, csv_text(result.rows()))
     summary = result.summary()
@@ -250,54 +215,40 @@ def _cmd_solve_rate(args: argparse.Namespace) -> int:
 
 
 def _cmd_select(args: argparse.Namespace) -> int:
+    options = SelectOptions(
+        args.trajectory, args.duration_s, name_list(args.solvers, "--solvers"),
+        tuple(range(args.seed, args.seed + args.seeds)), name_list(args.criteria, "--criteria"),
+        payload_of(args), motors_of(args), weights_of(args.weights) if args.weights else None,
+        pso_options(args), args.workers)
     study = open_study(args.mechanism, progress_bar)
-    mechanism = study.mechanism
-    trajectory = study.trajectory(args.trajectory, DIFFERENCES["forward"], args.duration_s)
-    solvers = check_solver_names(name_list(args.solvers, "--solvers"))
-    seeds = tuple(range(args.seed, args.seed + args.seeds))
-    total = _runs(solvers, args.seeds) * trajectory.n_points
-    criteria = check_criteria(name_list(args.criteria, "--criteria"))
-    payload = payload_of(args)
-    weights = weights_of(args.weights) if args.weights else None
-    with progress_bar(total, f"select {trajectory.name}") as step:
-        result = select_scheme(mechanism, trajectory, solvers=solvers, seeds=seeds,
-                               solver_options=pso_options(args), workers=args.workers,
-                               progress=step, criteria=criteria, payload=payload,
-                               weights=weights, motors=motors_of(args),
-                               study_defaults=study.defaults)
-    print(json.dumps(selection_json(result, mechanism), indent=2) if args.json
+    result = run_select(study, options, progress_bar)
+    print(json.dumps(selection_json(result, study.mechanism), indent=2) if args.json
           else selection_text(result, args.top))
     return 0
 
 
 def _cmd_statics(args: argparse.Namespace) -> int:
-    study = open_study(args.mechanism, progress_bar)
-    mechanism = study.mechanism
     payload = payload_of(args)
     if payload is None:
         raise CliError("statics needs --payload-kg")
-    q, where = statics_configuration(mechanism, args.configuration, study.defaults)
-    centre, rotation = mechanism.closure.closed_pose(q)
-    schemes = study.candidates()
-    statics = scheme_statics(mechanism, schemes, q[None], centre[None], rotation[None], payload)
-    print(json.dumps(statics_report_json(mechanism, where, q, centre, payload, statics), indent=2)
-          if args.json else statics_text(mechanism, where, centre, payload, schemes, statics,
-                                         args.top))
+    study = open_study(args.mechanism, progress_bar)
+    run, mechanism = run_statics(study, payload, args.configuration), study.mechanism
+    print(json.dumps(statics_report_json(mechanism, run.where, run.q, run.centre_mm, payload,
+                                         run.statics), indent=2)
+          if args.json else statics_text(mechanism, run.where, run.centre_mm, payload,
+                                         run.schemes, run.statics, args.top))
     return 0
 
 
 def _cmd_home(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
-    mechanism = get_mechanism(args.mechanism)
-    home_platform_pose(mechanism)  # neither homes nor a platform pose: one line, no search
-    with progress_bar(len(mechanism.limbs), "home search", unit="limb") as step:
-        result = find_home(mechanism, seed=args.seed, progress=step)
+    run = run_home(args.mechanism, args.seed, progress_bar)
     if out is not None:
-        write_atomic(out, json.dumps({"q": result.q.tolist()}, indent=2) + "\n")
+        write_atomic(out, json.dumps({"q": run.result.q.tolist()}, indent=2) + "\n")
     if args.json:
-        print(json.dumps(result.as_json(), indent=2))
+        print(json.dumps(run.result.as_json(), indent=2))
     else:
-        print("\n".join(home_text(mechanism, result)))
+        print("\n".join(home_text(run.mechanism, run.result)))
         if out is not None:
             print(f"configuration written to {out}")
     return 0
@@ -331,7 +282,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
-    from dualarm_opt.cluster import connect
+    from dualarm_opt.app.design_run import run_design
     from dualarm_opt.design.spec import DesignSpecError, load_design_spec
     from dualarm_opt.report.design import design_text, write_design
 
@@ -340,54 +291,13 @@ def _cmd_design(args: argparse.Namespace) -> int:
         raise DesignSpecError(f"--grid needs two design parameters; {args.spec} has one")
     files = ["design.json", "paths.csv", *(["grid.csv", "grid.png"] if args.grid else [])]
     folder = ResultFolder(args.out, files)
-    with connect(workers=args.workers) as client:
-        result, ranked, scheme = _design_optimum(spec, client)
-        grid, defaults = (_design_grid(spec, scheme, result.parameters, args.grid, client)
-                          if args.grid is not None else (None, {}))
+    run = run_design(spec, args.grid, args.workers, progress_bar)
     with folder:
-        write_design(folder, build_mechanism(spec.mechanism, result.parameters), spec,
-                     result, grid, ranked, defaults)
-    print("\n".join(design_text(result, grid)))
+        write_design(folder, run.mechanism, spec, run.result, run.grid, run.ranked,
+                     run.grid_defaults)
+    print("\n".join(design_text(run.result, run.grid)))
     print(f"results written to {folder.out}")
     return 0
-
-
-def _design_optimum(spec: DesignSpec, client: Any
-                    ) -> tuple[DesignResult, tuple[CandidateDesign, ...], tuple[int, ...]]:
-    """The design of the spec's scheme, or of every candidate (ranked; the best first)."""
-    from dualarm_opt.design import DesignInfeasibleError, design, design_candidates
-
-    options: dict[str, Any] = {"starts": spec.starts, "seed": spec.seed, "start": spec.start,
-                               "min_margin": spec.min_margin, "limit_margin": spec.limit_margin,
-                               "payload": spec.payload, "client": client}
-    if spec.scheme is not None:
-        with progress_bar(spec.starts, "design starts", unit="start") as step:
-            result = design(spec.mechanism, spec.trajectories, spec.scheme, spec.objective,
-                            spec.parameters, progress=step, **options)
-        return result, (), spec.scheme
-    with progress_bar(None, "candidates x starts", unit="start") as step:
-        ranked = design_candidates(spec.mechanism, spec.trajectories, spec.objective,
-                                   spec.parameters, progress=step, **options)
-    if ranked[0].result is None:
-        raise DesignInfeasibleError(f"no candidate scheme has a feasible design: "
-                                    f"{ranked[0].error}", ())
-    return ranked[0].result, ranked, ranked[0].scheme
-
-
-def _design_grid(spec: DesignSpec, scheme: tuple[int, ...], optimum: dict[str, float],
-                 per_axis: int, client: Any) -> tuple[GridResult, dict[str, float]]:
-    """The fixed-design grid of the first two parameters (the others at the optimum)."""
-    from dualarm_opt.design import DesignProblem, design_setup
-    from dualarm_opt.design.grid import design_grid
-
-    problem = DesignProblem(design_setup(
-        spec.mechanism, spec.trajectories, scheme, spec.objective, spec.parameters,
-        min_margin=spec.min_margin, limit_margin=spec.limit_margin, payload=spec.payload))
-    shape = problem.parametric
-    with progress_bar(per_axis ** 2, "grid") as step:
-        grid = design_grid(problem, per_axis, shape.names[:2], others=optimum, client=client,
-                           progress=step)
-    return grid, shape.values(shape.defaults)
 
 
 def _cmd_examples(args: argparse.Namespace) -> int:
@@ -426,16 +336,11 @@ def _cmd_cache(args: argparse.Namespace) -> int:
 
 def _cmd_paper(args: argparse.Namespace) -> int:
     # The study draws figures: matplotlib is imported only for this command.
-    from dualarm_opt.paper.study import paper_text, run_paper_study
-    from dualarm_opt.paper.trajectories import PAPER_POINTS, PAPER_TRAJECTORIES
+    from dualarm_opt.app.paper_run import run_paper
+    from dualarm_opt.paper.study import paper_text
 
-    solvers = ("pso", "ipopt")
-    seeds = tuple(range(args.seed, args.seed + args.seeds))
-    total = len(PAPER_TRAJECTORIES) * _runs(solvers, args.seeds) * PAPER_POINTS
-    with progress_bar(total, "paper study") as step:
-        study = run_paper_study(args.out, solvers=solvers, seeds=seeds,
-                                solver_options=pso_options(args), workers=args.workers,
-                                progress=step)
+    study = run_paper(args.out, tuple(range(args.seed, args.seed + args.seeds)),
+                      pso_options(args), args.workers, progress_bar)
     print("\n".join(paper_text(study)))
     return 0
 

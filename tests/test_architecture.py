@@ -66,7 +66,6 @@ MAX_MODULE_LINES = 450
 #: issue splits it; a new module over the limit, or one of these growing, fails.
 OVERSIZED = {
     "dualarm_opt/arguments.py": 558,
-    "dualarm_opt/cli.py": 515,
 }
 
 

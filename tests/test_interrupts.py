@@ -22,6 +22,7 @@ from typing import Any
 import pytest
 
 from dualarm_opt import cli
+from dualarm_opt.app import home_run
 from dualarm_opt.interrupts import (
     Terminated,
     check,
@@ -117,13 +118,13 @@ def test_cli_exits_130_when_a_solver_swallowed_ctrl_c(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """The home search 'catches' Ctrl-C and returns normally; the file is not replaced."""
-    real_find_home = cli.find_home
+    real_find_home = home_run.find_home
 
     def find_home_swallowing(*args: Any, **kwargs: Any) -> Any:
         _swallow(signal.SIGINT)
         return real_find_home(*args, **kwargs)
 
-    monkeypatch.setattr(cli, "find_home", find_home_swallowing)
+    monkeypatch.setattr(home_run, "find_home", find_home_swallowing)
     out = tmp_path / "h.json"
     out.write_text("old")
     code = cli.main(["home", "--mechanism", "dual-panda", "--out", str(out), "--force"])
@@ -142,7 +143,7 @@ def test_cli_maps_an_error_that_a_signal_caused_to_the_signal(
         _swallow(signal.SIGTERM)
         raise AssertionError("Status.init")
 
-    monkeypatch.setattr(cli, "get_mechanism", failing_start)
+    monkeypatch.setattr(home_run, "get_mechanism", failing_start)
     assert cli.main(["home", "--mechanism", "dual-panda"]) == 143
     assert capsys.readouterr().err == "dualarm-opt: terminated\n"
 
