@@ -65,7 +65,6 @@ MAX_MODULE_LINES = 450
 #: The modules over it today, each held at its present length until the architecture
 #: issue splits it; a new module over the limit, or one of these growing, fails.
 OVERSIZED = {
-    "dualarm_opt/arguments.py": 558,
 }
 
 
