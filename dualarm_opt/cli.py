@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import re
 import signal
 import sys
 import warnings
@@ -73,6 +74,28 @@ from dualarm_opt.schemes import InputScheme, passive_count
 
 #: Exit code of a run whose reader closed the pipe (besides 0, 1, 2 and the signals' codes).
 EXIT_BROKEN_PIPE = 141
+
+#: The option of the command line that sets each library parameter an error may name
+#: (:attr:`~dualarm_opt.exceptions.DualArmOptError.parameter`).
+OPTIONS = {"duration_s": "--duration-s", "force": "--force", "out": "--out",
+           "payload": "--payload-kg", "resume": "--resume", "trajectory": "--trajectory"}
+
+
+def option_message(error: DualArmOptError) -> str:
+    """The message of ``error``, the parameter it names written as the command line's option.
+
+    A library message names a parameter as what to pass (``force=True``,
+    ``trajectory=...``) or, first, as the value at fault (``duration_s: ...``;
+    :mod:`dualarm_opt.exceptions`); an error of another parameter, or of none,
+    is left as it is.
+    """
+    message = str(error)
+    option = OPTIONS.get(error.parameter or "")
+    if option is None:
+        return message
+    name = re.escape(str(error.parameter))
+    message = re.sub(rf"(?<![\w.]){name}=(?:True|\.\.\.)", option, message)
+    return re.sub(rf"^{name}:", f"{option}:", message)
 
 
 @contextmanager
@@ -312,25 +335,13 @@ def _cmd_examples(args: argparse.Namespace) -> int:
 
 
 def _cmd_cache(args: argparse.Namespace) -> int:
-    from dualarm_opt.compiled import CACHE_DIR_VARIABLE, cache_summary, clear_cache
+    from dualarm_opt.compiled import cache_summary, clear_cache
+    from dualarm_opt.report.cache import cache_json, cache_text
 
     removed = clear_cache() if args.clear else None
     summary = cache_summary()
-    if args.json:
-        print(json.dumps({"folder": None if summary.folder is None else str(summary.folder),
-                          "libraries": summary.libraries, "failed": summary.failed,
-                          "size_bytes": summary.size_bytes, "removed": removed}, indent=2))
-        return 0
-    if summary.folder is None:
-        print(f"the compiled-code cache is off ({CACHE_DIR_VARIABLE}); each process compiles "
-              "its functions in a temporary folder")
-        return 0
-    if removed is not None:
-        print(f"removed {removed} files from {summary.folder}")
-    print(f"compiled-code cache: {summary.folder}\n"
-          f"  {summary.libraries} libraries, {summary.size_bytes / 1e6:.1f} MB; "
-          f"{summary.failed} failed builds kept on the interpreter\n"
-          f"  ({CACHE_DIR_VARIABLE} moves it, 'off' turns it off; --clear empties it)")
+    print(json.dumps(cache_json(summary, removed), indent=2) if args.json
+          else "\n".join(cache_text(summary, removed)))
     return 0
 
 
@@ -376,10 +387,10 @@ def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
         check()  # a signal that a library caught ends the run before it reports success
         return code
     except (IKFailedError, DesignInfeasibleError) as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        print(f"{PROG}: error: {option_message(exc)}", file=sys.stderr)
         return 1
     except DualArmOptError as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        print(f"{PROG}: error: {option_message(exc)}", file=sys.stderr)
         return 2
 
 

@@ -85,22 +85,22 @@ def mechanism_trajectory(mechanism: Mechanism, trajectory: str | None, defaults:
     ------
     ~dualarm_opt.exceptions.DualArmOptError
         One line: from the file or name (:func:`~dualarm_opt.trajectory.get_trajectory`),
-        or, naming ``--duration-s``, from a duration out of its range, too short
+        or, naming ``duration_s``, from a duration out of its range, too short
         for the time resolution, or a path the time law cannot time.
     """
     spec = trajectory or defaults.trajectory
     if spec is None:
         raise InvalidInputError(f"mechanism {mechanism.name!r} has no default trajectory; give "
-                                "--trajectory")
+                                "trajectory=...", parameter="trajectory")
     path = get_trajectory(spec, min_points=min_points)
     if duration_s is None:
         return path
     try:
         return retimed(path, duration_s)
     except InvalidParameterError as exc:
-        raise InvalidParameterError(f"--duration-s: {exc}") from None
+        raise InvalidParameterError(f"duration_s: {exc}", parameter="duration_s") from None
     except InvalidInputError as exc:
-        raise InvalidInputError(f"--duration-s: {exc}") from None
+        raise InvalidInputError(f"duration_s: {exc}", parameter="duration_s") from None
 
 
 def statics_configuration(mechanism: Mechanism, spec: str | None,

@@ -81,7 +81,7 @@ def _check_folder(folder: Path, targets: list[Path], force: bool) -> None:
     existing = [t.name for t in targets if t.exists()]
     if existing and not force:
         raise OutputPathError(f"{_shown(folder)} already holds {', '.join(existing)}; "
-                              "give --force to replace them")
+                              "give force=True to replace them", parameter="force")
 
 
 def _make_folder(folder: Path) -> list[Path]:

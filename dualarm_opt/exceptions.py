@@ -3,6 +3,13 @@
 Every error the library raises on bad input or failed computation derives from
 :class:`.DualArmOptError`, so callers can catch one class; the subclasses carry
 the data that describes the problem.
+
+A message names the library's own parameters, never a front end's options:
+what to pass as the caller would write it (``force=True``, ``trajectory=...``),
+or, for what is wrong with a value, the parameter's name first
+(``duration_s: ...``). Such an error records the parameter
+(:attr:`DualArmOptError.parameter`), and a front end names its own option for
+it instead (the command line: ``--force``, ``--duration-s``).
 """
 
 from __future__ import annotations
@@ -12,7 +19,21 @@ from typing import Any
 
 
 class DualArmOptError(Exception):
-    """Root of every exception raised by ``dualarm_opt``."""
+    """Root of every exception raised by ``dualarm_opt``.
+
+    Parameters
+    ----------
+    *args
+        The message (and any other argument of :class:`Exception`).
+    parameter
+        The parameter of the raising call that the message names, if it
+        names one (see the module docstring).
+    """
+
+    def __init__(self, *args: object, parameter: str | None = None) -> None:
+        super().__init__(*args)
+        #: The parameter the message names (``"force"``, ``"duration_s"``), or None.
+        self.parameter = parameter
 
 
 class InvalidParameterError(DualArmOptError, ValueError):

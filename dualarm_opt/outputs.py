@@ -63,7 +63,8 @@ def check_output_file(path: str | Path, *, force: bool = False) -> Path:
     except OSError as exc:  # a name too long for the file system, say
         raise OutputPathError(f"cannot write {str(file)[:80]}: {exc.strerror}") from None
     if exists and not force:
-        raise OutputPathError(f"{file} exists; pass --force to overwrite it")
+        raise OutputPathError(f"{file} exists; pass force=True to overwrite it",
+                              parameter="force")
     return file
 
 
@@ -180,8 +181,7 @@ class ResultFolder:
             if entry.name not in self.names:
                 raise OutputPathError(
                     f"{out} holds {entry.name}, which this command does not write; "
-                    "choose another --out folder or empty this one"
-                )
+                    "choose another folder (out=...) or empty this one", parameter="out")
             if not entry.is_file():
                 raise OutputPathError(f"cannot write {entry}: it is a folder")
 

@@ -84,8 +84,9 @@ def test_write_atomic_and_output_file_checks(tmp_path) -> None:
     assert check_output_file(target) == target
     write_atomic(target, "a,b\n")
     assert target.read_text() == "a,b\n"
-    with pytest.raises(OutputPathError, match="--force"):
+    with pytest.raises(OutputPathError, match="exists; pass force=True to overwrite it") as info:
         check_output_file(target)
+    assert info.value.parameter == "force"
     assert check_output_file(target, force=True) == target
     write_atomic(target, b"c\n")
     assert target.read_bytes() == b"c\n"

@@ -289,9 +289,9 @@ def check_payload_needed(criteria: Sequence[str], has_payload: bool) -> None:
     needing = [c for c in criteria if c in _REGISTRY and _REGISTRY[c].needs_payload]
     if needing and not has_payload:
         raise InvalidParameterError(
-            f"criterion {needing[0]!r} needs a payload that loads the platform (a positive "
-            "Payload(mass_kg=...), --payload-kg on the command line): without one every "
-            "actuator load is zero and every scheme ties")
+            f"criterion {needing[0]!r} needs a payload that loads the platform (payload=..., "
+            "of a positive mass): without one every actuator load is zero and every scheme "
+            "ties", parameter="payload")
 
 
 def check_actuator_kinds(criteria: Sequence[str], kinds: Collection[str], where: str) -> None:

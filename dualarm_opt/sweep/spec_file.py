@@ -151,8 +151,9 @@ def sweep_spec(data: Mapping[str, Any], folder: Path, source: str = "") -> Sweep
     masses = dict(axes).get(PAYLOAD_AXIS, (payload_kg or 0.0,))
     try:
         check_payload_needed(criteria, min(masses) > 0)
-    except DualArmOptError as exc:
-        raise SweepSpecError(f"{where}: payload_kg: {exc}") from None
+    except DualArmOptError as exc:  # the spec's key for the payload the message asks for
+        message = str(exc).replace("payload=...", "payload_kg")
+        raise SweepSpecError(f"{where}: payload_kg: {message}") from None
     weights = data.get("weights")
     if weights is not None:
         check_weights(_table(weights, "weights", where), criteria)

@@ -146,8 +146,8 @@ class SweepStore:
             raise OutputPathError(f"{self.out} holds other files; choose an empty or new "
                                   "folder for the sweep")
         if TASKS in present and not resume:
-            raise OutputPathError(f"{self.out} already holds a sweep; resume it (--resume) or "
-                                  "choose another folder")
+            raise OutputPathError(f"{self.out} already holds a sweep; resume it (resume=True) "
+                                  "or choose another folder", parameter="resume")
         existing = next(p for p in (self.out, *self.out.parents) if p.exists())
         if not os.access(existing, os.W_OK):
             raise OutputPathError(f"cannot write the sweep into {self.out}: {existing} is not "
