@@ -38,6 +38,9 @@ MAX_LIMBS = 16
 class Mechanism:
     """A platform held by serial limbs, with its symbolic kinematics compiled once.
 
+    How a study of it runs by default is no part of the model
+    (:class:`~dualarm_opt.mechanism.study_defaults.StudyDefaults`).
+
     Parameters
     ----------
     name
@@ -55,10 +58,6 @@ class Mechanism:
     limb_homes_given
         Whether every limb's home values were given (False: they are the
         middle of the limits, and with ``platform_home`` a home can be found).
-
-    How a study of it runs by default (the split, the threshold, the
-    trajectory, the reference configuration, its own solvers) is no part of
-    the model: see :class:`~dualarm_opt.mechanism.study_defaults.StudyDefaults`.
     """
 
     def __init__(
