@@ -58,7 +58,7 @@ class SolverPlugin:
         is the entry point's.
     generic
         Whether it works on any chain; if not, it is offered only for the
-        mechanisms that name it in ``Mechanism.solvers``.
+        mechanisms whose study defaults name it (:func:`solvers_for`).
     """
 
     solver: type[IKSolver]
