@@ -118,7 +118,8 @@ def progress_bar(total: int | None, description: str,
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
     study = open_study(args.mechanism, progress_bar)
-    run = run_schemes(study, SchemesOptions(args.configuration, args.min_score, args.per_limb))
+    run = run_schemes(study, SchemesOptions(configuration=args.configuration,
+                                            min_score=args.min_score, per_limb=args.per_limb))
     warning = sensitivity_warning(run.enumeration)
     if warning is not None:
         warnings.warn(warning, UserWarning, stacklevel=1)
@@ -134,8 +135,9 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
 def _cmd_ik(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
     study = open_study(args.mechanism, progress_bar)
-    result = run_ik(study, IkOptions(args.trajectory, args.duration_s, args.solver, args.seed),
-                    progress_bar)
+    options = IkOptions(trajectory=args.trajectory, duration_s=args.duration_s,
+                        solver=args.solver, seed=args.seed)
+    result = run_ik(study, options, progress_bar)
     summary = ik_summary(result)
     if out is not None:
         write_atomic(out, csv_text(ik_rows(study.mechanism, result, args.errors)))
@@ -201,8 +203,9 @@ def _cmd_dynamics(args: argparse.Namespace) -> int:
     joints = _scheme_joints(args, mechanism)
     schemes = dynamics_schemes(study, joints)
     _check_reported(args, mechanism, schemes)
-    options = DynamicsOptions(args.trajectory, args.duration_s, args.solver, payload_of(args),
-                              motors_of(args))  # the loads checked before any work
+    options = DynamicsOptions(trajectory=args.trajectory, duration_s=args.duration_s,
+                              solver=args.solver, payload=payload_of(args),
+                              motors=motors_of(args))  # the loads checked before any work
     run = run_dynamics(study, schemes, options, progress_bar)
     if joints is not None:
         check_regular(run.results[0])  # a singular scheme: one line, exit 2, nothing written
@@ -228,7 +231,8 @@ def _cmd_dynamics(args: argparse.Namespace) -> int:
 def _cmd_solve_rate(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
     study = open_study(args.mechanism, progress_bar)
-    options = SolveRateOptions(args.limb, args.solver, args.n, args.seed, args.budget_ms)
+    options = SolveRateOptions(limb=args.limb, solver=args.solver, n=args.n, seed=args.seed,
+                               budget_ms=args.budget_ms)
     result = run_solve_rate(study, options, progress_bar)
     if out is not None:
         write_atomic(out, csv_text(result.rows()))
@@ -239,10 +243,12 @@ def _cmd_solve_rate(args: argparse.Namespace) -> int:
 
 def _cmd_select(args: argparse.Namespace) -> int:
     options = SelectOptions(
-        args.trajectory, args.duration_s, name_list(args.solvers, "--solvers"),
-        tuple(range(args.seed, args.seed + args.seeds)), name_list(args.criteria, "--criteria"),
-        payload_of(args), motors_of(args), weights_of(args.weights) if args.weights else None,
-        pso_options(args), args.workers)
+        trajectory=args.trajectory, duration_s=args.duration_s,
+        solvers=name_list(args.solvers, "--solvers"),
+        seeds=tuple(range(args.seed, args.seed + args.seeds)),
+        criteria=name_list(args.criteria, "--criteria"), payload=payload_of(args),
+        motors=motors_of(args), weights=weights_of(args.weights) if args.weights else None,
+        solver_options=pso_options(args), workers=args.workers)
     study = open_study(args.mechanism, progress_bar)
     result = run_select(study, options, progress_bar)
     print(json.dumps(selection_json(result, study.mechanism), indent=2) if args.json
@@ -265,7 +271,7 @@ def _cmd_statics(args: argparse.Namespace) -> int:
 
 def _cmd_home(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
-    run = run_home(args.mechanism, args.seed, progress_bar)
+    run = run_home(args.mechanism, seed=args.seed, progress=progress_bar)
     if out is not None:
         write_atomic(out, json.dumps({"q": run.result.q.tolist()}, indent=2) + "\n")
     if args.json:
@@ -314,7 +320,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
         raise DesignSpecError(f"--grid needs two design parameters; {args.spec} has one")
     files = ["design.json", "paths.csv", *(["grid.csv", "grid.png"] if args.grid else [])]
     folder = ResultFolder(args.out, files)
-    run = run_design(spec, args.grid, args.workers, progress_bar)
+    run = run_design(spec, grid=args.grid, workers=args.workers, progress=progress_bar)
     with folder:
         write_design(folder, run.mechanism, spec, run.result, run.grid, run.ranked,
                      run.grid_defaults)
@@ -350,8 +356,9 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     from dualarm_opt.app.paper_run import run_paper
     from dualarm_opt.paper.study import paper_text
 
-    study = run_paper(args.out, tuple(range(args.seed, args.seed + args.seeds)),
-                      pso_options(args), args.workers, progress_bar)
+    study = run_paper(args.out, seeds=tuple(range(args.seed, args.seed + args.seeds)),
+                      solver_options=pso_options(args), workers=args.workers,
+                      progress=progress_bar)
     print("\n".join(paper_text(study)))
     return 0
 
