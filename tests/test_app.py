@@ -94,7 +94,7 @@ def test_a_file_study_finds_its_home_with_one_step_per_limb(tmp_path) -> None:
     np.testing.assert_allclose(centres[0], [[500.0, 0.0, 400.0]] * 2, atol=1e-6)
     assert study.defaults.trajectory is None  # the file states none
     home = run_home(str(path), progress=shown)
-    np.testing.assert_allclose(home.result.q_rad, study.mechanism.home_configuration)
+    np.testing.assert_allclose(home.result.q, study.mechanism.home_configuration)
     assert shown.stages[-1] == [2, "home search", "limb", 2]
 
 
@@ -116,7 +116,7 @@ def test_ik_follows_the_study_trajectory_one_step_per_point(panda_study) -> None
     result = run_ik(panda_study, IkOptions(solver="ipopt"), shown)
     direct = solve_trajectory(make_limb_solvers("ipopt", panda_study.mechanism),
                               get_trajectory("panda-arc"))
-    np.testing.assert_array_equal(result.q_rad, direct.q_rad)
+    np.testing.assert_array_equal(result.q, direct.q)
     assert shown.stages == [[direct.trajectory.n_points, "ipopt panda-arc", "pt",
                              direct.trajectory.n_points]]
     retimed = run_ik(panda_study, IkOptions(duration_s=10.0))
@@ -132,7 +132,7 @@ def test_dynamics_of_a_named_scheme_and_of_every_candidate(paper_study) -> None:
     run = run_dynamics(paper_study, [scheme], DynamicsOptions(payload=payload))
     assert run.ik.trajectory.name == "z0" and run.ik.all_success
     expected = ChainDynamics(paper_study.mechanism).scheme_dynamics(
-        [scheme], run.ik.q_rad, run.ik.trajectory.times_s, payload)[0]
+        [scheme], run.ik.q, run.ik.trajectory.times_s, payload)[0]
     np.testing.assert_array_equal(run.results[0].torques, expected.torques)
 
 
@@ -183,7 +183,7 @@ def test_statics_where_home_does_not_close_start_the_study_trajectory(paper_stud
     run = run_statics(paper_study, Payload(mass_kg=10.0))
     assert run.where == "start of trajectory z0 (solved by exact)"
     start = solve_trajectory(make_limb_solvers("exact", paper_study.mechanism),
-                             get_trajectory("z0")).q_rad[0]
+                             get_trajectory("z0")).q[0]
     np.testing.assert_array_equal(run.q, start)
     assert len(run.schemes) == len(run.statics) == 26
 

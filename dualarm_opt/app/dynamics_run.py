@@ -82,5 +82,5 @@ def run_dynamics(study: Study, schemes: Sequence[InputScheme], options: Dynamics
     with progress(trajectory.n_points, f"{options.solver} {trajectory.name}") as step:
         ik = solve_trajectory(solvers, trajectory, progress=step)
     results = ChainDynamics(study.mechanism).scheme_dynamics(
-        schemes, ik.q_rad, trajectory.times_s, options.payload, options.motors)
+        schemes, ik.q, trajectory.times_s, options.payload, options.motors)
     return DynamicsRun(ik, tuple(results))
