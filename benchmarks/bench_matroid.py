@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 from figures import median_time, record
 
-from dualarm_opt.mechanism import Mechanism, get_mechanism, load_mechanism
+from dualarm_opt.mechanism import Mechanism, get_mechanism, get_study_defaults, load_mechanism
 from dualarm_opt.report.schemes import best_schemes
 from dualarm_opt.schemes import (
     LinearMatroid,
@@ -163,7 +163,7 @@ def exhaustive_checks() -> None:
     """The rankings against the exhaustive ones, with the times of both."""
     for name in ("paper", "dual-panda"):
         m = get_mechanism(name)
-        q = m.configuration(m.reference_configuration)
+        q = m.configuration(get_study_defaults(name).reference_configuration)
         result = enumerate_schemes(m, q)
         enumerated = median_time(lambda m=m, q=q: enumerate_schemes(m, q), REPEAT)
         for per_limb, pool in ((None, result.valid), (4, result.balanced)):

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from dualarm_opt.exceptions import InvalidInputError, InvalidParameterError
-from dualarm_opt.mechanism import Mechanism, get_mechanism, load_mechanism
+from dualarm_opt.mechanism import Mechanism, get_mechanism, get_study_defaults, load_mechanism
 from dualarm_opt.paper.published import paper_table2
 from dualarm_opt.report.schemes import best_schemes
 from dualarm_opt.schemes import (
@@ -57,7 +57,7 @@ def mechanism(name: str) -> Mechanism:
 def reference(name: str) -> tuple[np.ndarray, SchemeEnumeration]:
     """The reference configuration of a built-in and its exhaustive enumeration."""
     m = mechanism(name)
-    q = m.configuration(m.reference_configuration)
+    q = m.configuration(get_study_defaults(name).reference_configuration)
     return q, enumerate_schemes(m, q)
 
 
