@@ -21,7 +21,7 @@ from dualarm_opt import get_mechanism, select_scheme
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.figures.dynamics import plot_torque_speed
 from dualarm_opt.figures.selection import plot_pareto
-from dualarm_opt.mechanism import load_mechanism
+from dualarm_opt.mechanism import get_study_defaults, load_mechanism
 from dualarm_opt.mechanism.builtins.stewart import (
     ANGLE_LIMIT_RAD,
     CYLINDER_LENGTH_MM,
@@ -318,7 +318,8 @@ def test_a_criterion_of_one_kind_needs_its_counterpart(stewart_path) -> None:
                        match="'peak_force' \\[N\\] is one of prismatic actuators, and the "
                              "candidates of paper have none: use 'peak_torque'"):
         select_scheme(paper, get_trajectory("z0"), solvers=("exact",),
-                      criteria=("peak_force",), payload=PAYLOAD)
+                      criteria=("peak_force",), payload=PAYLOAD,
+                      study_defaults=get_study_defaults("paper"))
 
 
 def test_the_unit_of_q_follows_the_candidates(stewart_path) -> None:

@@ -183,9 +183,9 @@ def best_by_score(
 
     Examples
     --------
-    >>> from dualarm_opt.mechanism import get_mechanism
+    >>> from dualarm_opt.mechanism import get_mechanism, get_study_defaults
     >>> paper = get_mechanism("paper")
-    >>> q = paper.configuration(paper.reference_configuration)
+    >>> q = paper.configuration(get_study_defaults("paper").reference_configuration)
     >>> print(best_by_score(paper, q, per_limb=4).schemes[0])
     2 3 4 7 8 9 10 11 (48)
     """

@@ -131,9 +131,9 @@ def estimate_scheme_count(
 
     Examples
     --------
-    >>> from dualarm_opt.mechanism import get_mechanism
+    >>> from dualarm_opt.mechanism import get_mechanism, get_study_defaults
     >>> paper = get_mechanism("paper")
-    >>> q = paper.configuration(paper.reference_configuration)
+    >>> q = paper.configuration(get_study_defaults("paper").reference_configuration)
     >>> count = estimate_scheme_count(paper, q, per_limb=4, seed=1)
     >>> count.low <= 58 <= count.high  # 58 balanced schemes are valid (Table 2)
     True
