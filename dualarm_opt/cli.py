@@ -51,6 +51,7 @@ from dualarm_opt.outputs import (
     write_all_atomic,
     write_atomic,
 )
+from dualarm_opt.physics.actuator_kinds import scheme_kinds
 from dualarm_opt.physics.dynamics import check_regular, path_rates
 from dualarm_opt.report.dynamics import (
     MAX_REPORTED_SCHEMES,
@@ -174,11 +175,14 @@ def _check_reported(args: argparse.Namespace, mechanism: Mechanism,
     ``select`` ranks them all by a dynamic criterion.
     """
     if len(schemes) > MAX_REPORTED_SCHEMES:
+        criteria = ",".join(f"dyn_peak_{'force' if kind == 'prismatic' else 'torque'}"
+                            for kind in sorted(scheme_kinds(mechanism.joint_units, schemes),
+                                               reverse=True))
         raise CliError(
             f"{mechanism.name} has {len(schemes):,} candidate schemes, more than the "
             f"{MAX_REPORTED_SCHEMES:,} one dynamics report lists: give one with --scheme "
             "\"J1 J2 ...\", or rank them all by their forces with 'dualarm-opt select "
-            f"--mechanism {args.mechanism} --solvers exact --criteria dyn_peak_torque'")
+            f"--mechanism {args.mechanism} --solvers exact --criteria {criteria}'")
     for option in ("out", "plot"):
         if getattr(args, option) is not None and len(schemes) > 1:
             raise CliError(f"--{option} writes one scheme: give --scheme (there are "

@@ -16,6 +16,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.spatial.transform import Rotation
 
 from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.kinematics import MappedFunctions, angular_jacobian, rows
@@ -241,3 +242,18 @@ class DualArmRobot:
         rotations = tool_rotations @ self.grasp_rotation.T
         centres = positions - np.einsum("naij,aj->nai", rotations, self.grasp_offsets_mm)
         return centres, rotations
+
+
+def stewart_closed_configuration(stewart, centre_mm, rotation) -> np.ndarray:
+    """Closed-form IK of the 6-UPS platform (independent of the library's model)."""
+    q = []
+    for limb in stewart.limbs:
+        frame, base = limb.base[:3, :3], limb.base[:3, 3]
+        leg = frame.T @ (centre_mm + rotation @ limb.grasp[:3, 3] - base)
+        length = np.linalg.norm(leg)
+        b = np.arcsin(leg[0] / length)
+        a = np.arctan2(-leg[1], leg[2])
+        universal = Rotation.from_euler("XY", [a, b]).as_matrix()
+        wanted = universal.T @ frame.T @ rotation @ limb.grasp[:3, :3]
+        q += [a, b, length, *Rotation.from_matrix(wanted).as_euler("XYZ")]
+    return np.array(q)

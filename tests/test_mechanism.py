@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yourdfpy
+from reference_model import stewart_closed_configuration
 
 from dualarm_opt.cli import main
 from dualarm_opt.exceptions import (
@@ -214,23 +215,6 @@ def test_unknown_mechanism_and_too_few_limbs(paper) -> None:
         get_mechanism("nope")
     with pytest.raises(InvalidParameterError, match="at least two limbs"):
         Mechanism("one", paper.limbs[:1])
-
-
-def stewart_closed_configuration(stewart, centre_mm, rotation) -> np.ndarray:
-    """Closed-form IK of the 6-UPS platform (independent of the library's model)."""
-    from scipy.spatial.transform import Rotation
-
-    q = []
-    for limb in stewart.limbs:
-        frame, base = limb.base[:3, :3], limb.base[:3, 3]
-        leg = frame.T @ (centre_mm + rotation @ limb.grasp[:3, 3] - base)
-        length = np.linalg.norm(leg)
-        b = np.arcsin(leg[0] / length)
-        a = np.arctan2(-leg[1], leg[2])
-        universal = Rotation.from_euler("XY", [a, b]).as_matrix()
-        wanted = universal.T @ frame.T @ rotation @ limb.grasp[:3, :3]
-        q += [a, b, length, *Rotation.from_matrix(wanted).as_euler("XYZ")]
-    return np.array(q)
 
 
 def test_every_joint_says_its_unit() -> None:

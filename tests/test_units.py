@@ -15,6 +15,7 @@ import json
 
 import numpy as np
 import pytest
+from reference_model import stewart_closed_configuration
 from scipy.spatial.transform import Rotation
 
 from dualarm_opt import get_mechanism, select_scheme
@@ -50,27 +51,12 @@ LEGS = tuple(6 * k + 3 for k in range(6))
 MIXED = (3, 9, 15, 20, 26, 32)
 
 
-def closed_configuration(stewart, centre_mm, rotation) -> np.ndarray:
-    """Closed-form IK of the 6-UPS platform (independent of the library's model)."""
-    q = []
-    for limb in stewart.limbs:
-        frame, base = limb.base[:3, :3], limb.base[:3, 3]
-        leg = frame.T @ (centre_mm + rotation @ limb.grasp[:3, 3] - base)
-        length = np.linalg.norm(leg)
-        b = np.arcsin(leg[0] / length)
-        a = np.arctan2(-leg[1], leg[2])
-        universal = Rotation.from_euler("XY", [a, b]).as_matrix()
-        wanted = universal.T @ frame.T @ rotation @ limb.grasp[:3, :3]
-        q += [a, b, length, *Rotation.from_matrix(wanted).as_euler("XYZ")]
-    return np.array(q)
-
-
 @pytest.fixture(scope="module")
 def stewart_path():
     """The Stewart platform, its lift and the closed joint path along it."""
     stewart = get_mechanism("stewart")
     trajectory = get_trajectory("stewart-lift")
-    q = np.array([closed_configuration(stewart, c, r)
+    q = np.array([stewart_closed_configuration(stewart, c, r)
                   for c, r in zip(trajectory.centres_mm, trajectory.rotations, strict=True)])
     return stewart, trajectory, q
 
