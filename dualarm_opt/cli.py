@@ -32,18 +32,23 @@ from dualarm_opt.app.select_run import SelectOptions, run_select
 from dualarm_opt.app.solve_rate_run import SolveRateOptions, run_solve_rate
 from dualarm_opt.app.statics_run import run_statics
 from dualarm_opt.app.study import open_study
+from dualarm_opt.app.tree_run import run_tree_home, run_tree_schemes
 from dualarm_opt.arguments import (
     CliError,
     build_parser,
+    check_limb_options,
     motors_of,
     name_list,
     payload_of,
     pso_options,
+    scheme_joints,
+    tree_options,
     weights_of,
 )
 from dualarm_opt.exceptions import DesignInfeasibleError, DualArmOptError, IKFailedError
 from dualarm_opt.interrupts import EXIT_CODES, PROG, Terminated, check, handling_signals, say
 from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism.tree import is_tree_spec
 from dualarm_opt.outputs import (
     ResultFolder,
     check_output_file,
@@ -66,11 +71,19 @@ from dualarm_opt.report.schemes import (
     LISTED_SCHEMES,
     enumeration_json,
     enumeration_summary,
+    ranked_json,
+    ranked_text,
     sensitivity_warning,
 )
 from dualarm_opt.report.selection import selection_json, selection_text
 from dualarm_opt.report.solve_rate import solve_rate_text
 from dualarm_opt.report.statics import statics_report_json, statics_text
+from dualarm_opt.report.tree import (
+    assembly_json,
+    assembly_text,
+    tree_schemes_json,
+    tree_schemes_text,
+)
 from dualarm_opt.schemes import InputScheme, passive_count
 
 #: Exit code of a run whose reader closed the pipe (besides 0, 1, 2 and the signals' codes).
@@ -118,9 +131,21 @@ def progress_bar(total: int | None, description: str,
 
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
+    if is_tree_spec(args.mechanism):
+        tree_run = run_tree_schemes(args.mechanism, tree_options(args))
+        tree = (tree_run.tree, tree_run.assembly, tree_run.schemes)
+        print(json.dumps(tree_schemes_json(*tree), indent=2) if args.json
+              else "\n".join(tree_schemes_text(*tree)))
+        return 0
+    check_limb_options(args)
     study = open_study(args.mechanism, progress_bar)
-    run = run_schemes(study, SchemesOptions(configuration=args.configuration,
+    run = run_schemes(study, SchemesOptions(configuration=args.configuration, top=args.top,
                                             min_score=args.min_score, per_limb=args.per_limb))
+    if run.enumeration is None and run.ranked is not None and run.count is not None:
+        parts = (study.mechanism, run.ranked, run.count)
+        print(json.dumps(ranked_json(*parts), indent=2) if args.json else ranked_text(*parts))
+        return 0
+    assert run.enumeration is not None
     warning = sensitivity_warning(run.enumeration)
     if warning is not None:
         warnings.warn(warning, UserWarning, stacklevel=1)
@@ -149,21 +174,6 @@ def _cmd_ik(args: argparse.Namespace) -> int:
         if out is not None:
             print(f"joint angles{' and errors' if args.errors else ''} written to {out}")
     return 0
-
-
-def _scheme_joints(args: argparse.Namespace, mechanism: Mechanism) -> tuple[int, ...] | None:
-    """The joints of ``--scheme`` (None without it): one scheme's actuated joints, 1-based."""
-    if args.scheme is None:
-        return None
-    needed = (f"the {mechanism.n_joints - passive_count(mechanism)} actuated joint numbers "
-              f"of one scheme (1-{mechanism.n_joints}, separated by spaces or commas)")
-    try:
-        joints = tuple(int(j) for j in args.scheme.replace(",", " ").split())
-    except ValueError:
-        raise CliError(f"--scheme needs {needed}; got {args.scheme!r}") from None
-    if not joints:
-        raise CliError(f"--scheme is empty: it needs {needed}")
-    return joints
 
 
 def _check_reported(args: argparse.Namespace, mechanism: Mechanism,
@@ -204,7 +214,7 @@ def _cmd_dynamics(args: argparse.Namespace) -> int:
     out, plot = _dynamics_files(args)
     study = open_study(args.mechanism, progress_bar)
     mechanism = study.mechanism
-    joints = _scheme_joints(args, mechanism)
+    joints = scheme_joints(args, mechanism)
     schemes = dynamics_schemes(study, joints)
     _check_reported(args, mechanism, schemes)
     options = DynamicsOptions(trajectory=args.trajectory, duration_s=args.duration_s,
@@ -275,15 +285,18 @@ def _cmd_statics(args: argparse.Namespace) -> int:
 
 def _cmd_home(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
-    run = run_home(args.mechanism, seed=args.seed, progress=progress_bar)
-    if out is not None:
-        write_atomic(out, json.dumps({"q": run.result.q.tolist()}, indent=2) + "\n")
-    if args.json:
-        print(json.dumps(run.result.as_json(), indent=2))
+    if is_tree_spec(args.mechanism):
+        tree_run = run_tree_home(args.mechanism, tree_options(args))
+        q, lines = tree_run.assembly.configuration, assembly_text(tree_run.tree, tree_run.assembly)
+        data = assembly_json(tree_run.tree, tree_run.assembly)
     else:
-        print("\n".join(home_text(run.mechanism, run.result)))
-        if out is not None:
-            print(f"configuration written to {out}")
+        check_limb_options(args)
+        run = run_home(args.mechanism, seed=args.seed, progress=progress_bar)
+        q, lines, data = run.result.q, home_text(run.mechanism, run.result), run.result.as_json()
+    if out is not None:
+        write_atomic(out, json.dumps({"q": q.tolist()}, indent=2) + "\n")
+        lines.append(f"configuration written to {out}")
+    print(json.dumps(data, indent=2) if args.json else "\n".join(lines))
     return 0
 
 

@@ -9,6 +9,7 @@ certificate.
 
 from __future__ import annotations
 
+import json
 from fractions import Fraction
 from functools import cache
 from itertools import combinations
@@ -348,3 +349,22 @@ def test_six_pandas_rank_their_best_and_top_ten_with_a_one_swap_certificate() ->
         assert one_swap_certificate(matroid, keys, ranked,
                                     None if per_limb is None else limbs)
         assert best_by_score(six, q, per_limb=per_limb).schemes == top.schemes[:1]
+
+
+def test_schemes_of_six_pandas_by_intersection_on_the_command_line(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    """Too many sets to enumerate: the best balanced schemes, each valid, best first."""
+    from dualarm_opt.cli import main
+
+    assert main(["schemes", "--mechanism", str(SIX_PANDA), "--json", "--top", "3"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    six = load_mechanism(SIX_PANDA)
+    k = mechanism_chain(six, six.home_configuration).scaled_loop_closure_matrix
+    scores = [s["score"] for s in data["best"]]
+    assert data["method"] == "intersection" and scores == sorted(scores, reverse=True)
+    for scheme in data["best"]:
+        passive = np.setdiff1d(np.arange(six.n_joints), np.array(scheme["joints"]) - 1)
+        sigma = np.linalg.svd(k[:, passive], compute_uv=False)
+        assert sigma[-1] / sigma[0] > 1e-8  # valid by the enumeration's own test
+        assert all(len(joints) == 2 for joints in scheme["by_limb"].values())
+    assert data["count"]["low"] <= data["count"]["estimate"] <= data["count"]["high"]

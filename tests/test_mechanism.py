@@ -622,8 +622,11 @@ def test_enumerating_too_many_passive_sets_is_refused_at_once(capsys, tmp_path,
     with pytest.raises(InvalidParameterError) as info:
         enumerate_schemes(mechanism, mechanism.home_configuration)
     assert str(info.value) == expected
-    assert main(["schemes", "--mechanism", str(path)]) == 2
-    assert capsys.readouterr().err == f"dualarm-opt: error: {expected}\n"
+    # The command line ranks the best by matroid intersection instead, building no set.
+    assert main(["schemes", "--mechanism", str(path), "--top", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "too many sets to enumerate (16,483,600 balanced sets" in out
+    assert "found by matroid intersection" in out
 
 
 def test_too_many_limbs_are_refused_before_reading_their_urdf(tmp_path, paper) -> None:

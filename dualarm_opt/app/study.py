@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from dualarm_opt.app.progress import Progress, no_progress
 from dualarm_opt.configurations import mechanism_trajectory
+from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.home import at_found_home
 from dualarm_opt.mechanism import (
     BUILTIN_MECHANISMS,
@@ -24,6 +25,7 @@ from dualarm_opt.mechanism import (
     get_study_defaults,
 )
 from dualarm_opt.mechanism.builtins import PublishedCounts
+from dualarm_opt.mechanism.tree import is_tree_spec
 from dualarm_opt.schemes import InputScheme
 from dualarm_opt.selection import default_candidates
 from dualarm_opt.solvers import LimbSolvers, check_solver_for, make_limb_solvers
@@ -78,8 +80,14 @@ def open_study(spec: str, progress: Progress = no_progress) -> Study:
 
     A mechanism with a platform pose and no limb homes gets the home
     :func:`~dualarm_opt.home.search.find_home` finds for it (one ``progress``
-    step per limb); given homes must agree with a given platform pose.
+    step per limb); given homes must agree with a given platform pose. A tree
+    with loop closures (a robot folder or a tree file) is refused with a line
+    saying which workflows take one (``schemes`` and ``home``).
     """
+    if is_tree_spec(spec):
+        raise InvalidParameterError(
+            f"{spec} is a tree with loop closures: the schemes and home workflows take one; "
+            "this one takes a limbs-and-platform mechanism (a built-in or a mechanism file)")
     mechanism = get_mechanism(spec)
     if mechanism.platform_home is None or mechanism.limb_homes_given:
         mechanism = at_found_home(mechanism)

@@ -18,9 +18,11 @@ from dualarm_opt.arguments.options import (
     top_argument,
     trajectory_arguments,
 )
+from dualarm_opt.arguments.trees import tree_arguments
 from dualarm_opt.arguments.types import finite, int_in, split_counts
 from dualarm_opt.report.dynamics import MAX_REPORTED_SCHEMES
 from dualarm_opt.report.schemes import LISTED_SCHEMES
+from dualarm_opt.schemes.validity import MODES
 from dualarm_opt.selection import CRITERIA
 from dualarm_opt.solvers.solve_rate import MAX_TARGETS
 
@@ -51,6 +53,12 @@ def add_schemes(sub: Any) -> None:
                           "closer its joints are to the base, the higher), ties in Table 2 "
                           f"order (default: the first {LISTED_SCHEMES} in Table 2 order, "
                           "lowest score first; --json always gives every one)")
+    tree_arguments(schemes)
+    schemes.add_argument("--mode", choices=MODES,
+                         help="for a robot folder: all (with the motors locked nothing moves, "
+                              "as many as the mobility) or output (the output frame cannot "
+                              "move, idle motions allowed) (default: output with an output "
+                              "frame, else all)")
     schemes.add_argument("--json", action="store_true", help="print one JSON object")
 
 
@@ -152,6 +160,7 @@ def add_home(sub: Any) -> None:
                    "the platform's home pose, far from its joint limits and from singularity.",
                    "dualarm-opt home --mechanism my_robot.toml --out home.json")
     mechanism_argument(home)
+    tree_arguments(home)
     home.add_argument("--seed", type=int_in(0), default=0,
                       help="seed of the random starts (default 0)")
     output_arguments(home, "FILE.json", "write the configuration as {\"q\": [...]}, a file "

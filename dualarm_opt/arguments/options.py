@@ -123,8 +123,9 @@ def mechanism_argument(parser: argparse.ArgumentParser) -> None:
     """``--mechanism``: a built-in's name or a mechanism file."""
     parser.add_argument(
         "--mechanism", default="paper",
-        help=f"a built-in mechanism ({', '.join(BUILTIN_MECHANISMS)}) or a mechanism file "
-             "FILE.toml (default paper)",
+        help=f"a built-in mechanism ({', '.join(BUILTIN_MECHANISMS)}), a mechanism file "
+             "FILE.toml, or (schemes, home) a robot folder DIR with robot.urdf and robot.yaml "
+             "(default paper)",
     )
 
 

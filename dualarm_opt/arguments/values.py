@@ -12,8 +12,10 @@ from typing import Any
 import numpy as np
 
 from dualarm_opt.exceptions import DualArmOptError, InvalidParameterError
+from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.physics.dynamics import Motors
 from dualarm_opt.physics.statics import Payload
+from dualarm_opt.schemes import passive_count
 
 
 class CliError(DualArmOptError):
@@ -101,3 +103,18 @@ def pso_options(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
     if args.pso_tolerance_mm is not None:
         pso["position_tol_mm"] = args.pso_tolerance_mm
     return {"pso": pso} if pso else {}
+
+
+def scheme_joints(args: argparse.Namespace, mechanism: Mechanism) -> tuple[int, ...] | None:
+    """The joints of ``--scheme`` (None without it): one scheme's actuated joints, 1-based."""
+    if args.scheme is None:
+        return None
+    needed = (f"the {mechanism.n_joints - passive_count(mechanism)} actuated joint numbers "
+              f"of one scheme (1-{mechanism.n_joints}, separated by spaces or commas)")
+    try:
+        joints = tuple(int(j) for j in args.scheme.replace(",", " ").split())
+    except ValueError:
+        raise CliError(f"--scheme needs {needed}; got {args.scheme!r}") from None
+    if not joints:
+        raise CliError(f"--scheme is empty: it needs {needed}")
+    return joints

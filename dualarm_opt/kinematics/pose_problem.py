@@ -116,6 +116,49 @@ def pose_residual(position_mm: Any, rotation: Any, target_position_mm: Any,
     return ca.vertcat((position_mm - target_position_mm) / length_mm, _vee(relative) / 2)
 
 
+#: Below this sine of the angle, :func:`rotation_vector` takes the axis from the symmetric part.
+HALF_TURN_SINE = 1e-4
+
+
+def rotation_vector(matrix: Any) -> Any:
+    """The rotation vector ``theta u`` of a rotation matrix (3 x 3), symbolic; 0 only at I.
+
+    ``theta`` from ``atan2`` of the skew part's norm and ``(trace - 1) / 2``,
+    ``u`` the skew part's direction; near a half turn (sine below
+    :data:`HALF_TURN_SINE`), where the skew part vanishes, ``u`` is the
+    largest column of the symmetric part ``(M + M^T) / 2 - cos(theta) I =
+    (1 - cos(theta)) u u^T``, signed along the skew part (Pinocchio's
+    ``log3`` does the same), so a half turn is pi u, never 0.
+    """
+    skew = _vee(matrix) / 2
+    sine = ca.norm_2(skew)
+    cosine = (ca.trace(matrix) - 1) / 2
+    angle = ca.atan2(sine, cosine)
+    symmetric = (matrix + matrix.T) / 2 - cosine * ca.SX.eye(3)
+    diagonal = [symmetric[i, i] for i in range(3)]
+    column = ca.if_else(diagonal[0] >= ca.fmax(diagonal[1], diagonal[2]), symmetric[:, 0],
+                        ca.if_else(diagonal[1] >= diagonal[2], symmetric[:, 1], symmetric[:, 2]))
+    axis = column / ca.fmax(ca.norm_2(column), 1e-300)
+    axis = ca.if_else(ca.dot(axis, skew) < 0, -axis, axis)
+    near_half_turn = ca.logic_and(sine < HALF_TURN_SINE, cosine < 0)
+    return ca.if_else(near_half_turn, angle * axis, skew * angle / ca.fmax(sine, 1e-300))
+
+
+def log_jacobian_inverse(rotvec: Any) -> Any:
+    """``J_l^-1(phi)``: how the rotation vector phi of M moves as M turns by ``delta`` (left).
+
+    ``d phi = J_l^-1(phi) delta`` for ``M' = exp([delta]) M``:
+    ``I - [phi] / 2 + (1 - theta sin(theta) / (2 (1 - cos(theta)))) [phi]^2 / theta^2``,
+    with theta = |phi| (its series ``I - [phi] / 2 + [phi]^2 / 12`` below 1e-4 rad).
+    """
+    theta = ca.norm_2(rotvec)
+    cross = ca.skew(rotvec)
+    safe = ca.fmax(theta, 1e-4)
+    factor = ca.if_else(theta < 1e-4, 1.0 / 12,
+                        (1 - safe * ca.sin(safe) / (2 * (1 - ca.cos(safe)))) / safe**2)
+    return ca.SX.eye(3) - cross / 2 + factor * (cross @ cross)
+
+
 def geodesic_angle(rotation: Any, target_rotation: Any) -> Any:
     """The angle [rad] of ``R^T R_t``: ``atan2(|vee(M - M^T)| / 2, (trace M - 1) / 2)``.
 
@@ -199,10 +242,8 @@ class PoseProblem:
         p_t, r_t = unpack_target(target)
         p, r = self.tip(q)
         e_r = r_t @ r.T
-        skew = _vee(e_r) / 2
-        sine = ca.norm_2(skew)
-        angle = ca.atan2(sine, (ca.trace(e_r) - 1) / 2)
-        rotvec = skew * angle / ca.fmax(sine, 1e-300)
+        angle = ca.atan2(ca.norm_2(_vee(e_r) / 2), (ca.trace(e_r) - 1) / 2)
+        rotvec = rotation_vector(e_r)
         jp, jw = self.limb.jacobian_function(q)
         twist = self.scaling.scale(ca.vertcat(jw, jp))
         return LogError(ca.vertcat((p_t - p) / self.length_mm, rotvec),

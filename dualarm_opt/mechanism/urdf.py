@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import logging
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree
@@ -248,7 +249,9 @@ def _chain(robot: Any, path: Path, base_link: str, tip_link: str) -> list[Any]:
     return chain[::-1]
 
 
-def _joint(urdf_joint: Any, path: Path, inertia: LinkInertia | None) -> Joint:
+def _joint(urdf_joint: Any, path: Path, inertia: LinkInertia | None,
+           unlimited: bool = False) -> Joint:
+    """The joint of a URDF joint element; ``unlimited``: a joint may lack limits."""
     kind = urdf_joint.type
     if kind not in KINDS:
         raise MechanismFileError(
@@ -260,10 +263,14 @@ def _joint(urdf_joint: Any, path: Path, inertia: LinkInertia | None) -> Joint:
     lower, upper = -np.inf, np.inf
     if kind in ("revolute", "prismatic"):
         limit = urdf_joint.limit
-        if limit is None or limit.lower is None or limit.upper is None:
+        missing = limit is None or limit.lower is None or limit.upper is None
+        if missing and unlimited:
+            kind = "continuous" if kind == "revolute" else kind
+        elif missing:
             raise MechanismFileError(f"{path}: joint {urdf_joint.name!r} ({kind}) needs "
                                      "<limit lower=... upper=...>")
-        lower, upper = float(limit.lower) * scale, float(limit.upper) * scale
+        else:
+            lower, upper = float(limit.lower) * scale, float(limit.upper) * scale
     mimic = None
     if urdf_joint.mimic is not None:
         if not urdf_joint.mimic.joint:
@@ -329,3 +336,85 @@ def limb_joints(path: str | Path, base_link: str, tip_link: str) -> tuple[Joint,
                    for j in _chain(robot, file, base_link, tip_link))
     _check_mimics(joints, {j.name for j in robot.robot.joints}, file, base_link, tip_link)
     return joints
+
+
+#: Most joints (of every kind) a kinematic tree may have. Gepetto's largest robot of the
+#: example-parallel-robots set, ``kangaroo_like_2legs``, has 196 joints with its fixed frames;
+#: the bound refuses a runaway file before any symbolic work.
+MAX_TREE_JOINTS = 1024
+
+
+@dataclass(frozen=True)
+class TreeJoint:
+    """A joint of a kinematic tree: the joint itself and the links it joins.
+
+    Attributes
+    ----------
+    joint
+        The joint (origin in its parent link, axis, limits, mimic, inertial
+        of its child link), lengths in mm.
+    parent, child
+        The names of its parent and child links.
+    """
+
+    joint: Joint
+    parent: str
+    child: str
+
+
+@dataclass(frozen=True)
+class UrdfTree:
+    """Every joint of a URDF file whose links form one tree, parents before children.
+
+    Attributes
+    ----------
+    root
+        The root link (the fixed base): the one link without a parent joint.
+    joints
+        The joints in depth-first order from the root, each link's children
+        in file order (Pinocchio's order).
+    """
+
+    root: str
+    joints: tuple[TreeJoint, ...]
+
+
+def urdf_tree(path: str | Path) -> UrdfTree:
+    """Every joint of the URDF file ``path``, its links forming one tree, lengths in mm.
+
+    Each joint carries its child link's ``<inertial>`` (see the module
+    docstring). A revolute joint whose ``<limit>`` lacks ``lower`` and
+    ``upper`` turns without limits (a continuous joint), a prismatic one
+    slides without them: URDF's default of 0 for both would lock it, and the
+    closed-loop robots of Gepetto's example-parallel-robots, whose spherical
+    joints are three such revolute joints, are written for tools that ignore
+    the limits. Raises :class:`~dualarm_opt.exceptions.MechanismFileError`
+    for what :func:`limb_joints` refuses, for links that form several trees
+    (more than one link without a parent joint) and for a tree of more than
+    :data:`MAX_TREE_JOINTS` joints.
+    """
+    file = Path(path)
+    robot, root = _load(file)
+    parents = _check_tree(robot, file)
+    names = [link.name for link in robot.robot.links]
+    roots = [name for name in names if name not in parents]
+    if len(roots) != 1:
+        raise MechanismFileError(f"{file}: the links form {len(roots)} trees (roots "
+                                 f"{', '.join(map(repr, roots[:4]))}); a mechanism needs one "
+                                 "tree, its root link the fixed base")
+    if len(robot.robot.joints) > MAX_TREE_JOINTS:
+        raise MechanismFileError(f"{file}: {len(robot.robot.joints)} joints; a tree may have at "
+                                 f"most {MAX_TREE_JOINTS} (MAX_TREE_JOINTS)")
+    children: dict[str, list[Any]] = {name: [] for name in names}
+    for joint in robot.robot.joints:
+        children[joint.parent].append(joint)
+    links = {link.get("name", ""): link for link in root.findall("link")}
+    ordered: list[TreeJoint] = []
+    stack = list(reversed(children[roots[0]]))
+    while stack:
+        urdf_joint = stack.pop()
+        inertia = _inertia(links.get(urdf_joint.child), urdf_joint.child, file)
+        joint = _joint(urdf_joint, file, inertia, unlimited=True)
+        ordered.append(TreeJoint(joint, urdf_joint.parent, urdf_joint.child))
+        stack.extend(reversed(children[urdf_joint.child]))
+    return UrdfTree(roots[0], tuple(ordered))

@@ -12,6 +12,8 @@ from dualarm_opt.mechanism.builtins import PublishedCounts
 from dualarm_opt.schemes import (
     SENSITIVE_GAP,
     InputScheme,
+    RankedSchemes,
+    SchemeCountEstimate,
     SchemeEnumeration,
     actuated_by_limb,
     split_text,
@@ -150,3 +152,34 @@ def sensitivity_warning(result: SchemeEnumeration) -> str | None:
             f"singular reach a ratio of {gap.largest_singular:.2e} and regular ones go down to "
             f"{gap.smallest_regular:.2e}, a factor {gap.ratio:.3g} apart (under "
             f"{SENSITIVE_GAP:g}); the pose is near a singular one")
+
+
+def ranked_text(mechanism: Mechanism, ranked: RankedSchemes,
+                count: SchemeCountEstimate) -> str:
+    """What ``schemes`` prints where the enumeration is too large: the best by matroid search."""
+    split = "every split" if ranked.per_limb is None else split_text(ranked.per_limb)
+    lines = [f"{mechanism.name}: {mechanism.n_joints} joints, too many sets to enumerate "
+             f"({count.population:,} balanced sets, {split} per limb); the best "
+             f"{len(ranked.schemes)} found by matroid {ranked.method} "
+             f"({ranked.parts_solved} parts solved)",
+             f"valid balanced schemes: about {count.estimate:,.0f} ({count.confidence:.0%} "
+             f"interval {count.low:,.0f} to {count.high:,.0f}, from {count.samples:,} random "
+             "sets)", ""]
+    conditioning = [f"{c:.3e}" for c in ranked.conditioning]
+    return "\n".join(lines) + scheme_table(ranked.schemes, {"conditioning": conditioning})
+
+
+def ranked_json(mechanism: Mechanism, ranked: RankedSchemes,
+                count: SchemeCountEstimate) -> dict[str, Any]:
+    """``schemes --json`` where the enumeration is too large: the best and the count's estimate."""
+    return {
+        "mechanism": mechanism.name, "q": np.asarray(ranked.configuration).tolist(),
+        "joint_units": list(mechanism.joint_units), "method": ranked.method,
+        "per_limb": None if ranked.per_limb is None else list(ranked.per_limb),
+        "parts_solved": ranked.parts_solved,
+        "count": {"population": count.population, "estimate": count.estimate,
+                  "standard_error": count.standard_error, "low": count.low, "high": count.high,
+                  "confidence": count.confidence, "samples": count.samples, "seed": count.seed},
+        "best": [scheme_json(s, mechanism, conditioning=json_number(c))
+                 for s, c in zip(ranked.schemes, ranked.conditioning, strict=True)],
+    }

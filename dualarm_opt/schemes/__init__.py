@@ -13,8 +13,12 @@ matroid whose bases are the valid actuated sets and its greedy algorithm,
 :mod:`~dualarm_opt.schemes.intersection` the intersection with the limbs'
 partition matroid (per-limb counts), :mod:`~dualarm_opt.schemes.best` the k
 best schemes (Lawler-Murty ranking) and :mod:`~dualarm_opt.schemes.sampling`
-counts estimated from random sets. Their public names are importable from
-here.
+counts estimated from random sets. On a tree with loop closures:
+:mod:`~dualarm_opt.schemes.validity` holds the mobility with dependent
+constraints, the output mobility, the idle motions and the matroids of the
+two validity modes, :mod:`~dualarm_opt.schemes.tree_schemes` the k best
+schemes, their count and the designers' verdict. Their public names are
+importable from here.
 """
 
 from dualarm_opt.schemes.best import (
@@ -31,6 +35,7 @@ from dualarm_opt.schemes.enumeration import (
     SchemeEnumeration,
     enumerate_chain_schemes,
     enumerate_schemes,
+    enumeration_size,
     passive_set_count,
     per_limb_counts,
 )
@@ -84,6 +89,13 @@ from dualarm_opt.schemes.screws import (
     scale_twists,
     shift_twists,
 )
+from dualarm_opt.schemes.tree_schemes import (
+    DesignersVerdict,
+    SchemeCount,
+    TreeSchemes,
+    rank_tree_schemes,
+)
+from dualarm_opt.schemes.validity import MODES, MobilityAnalysis, analyse_mobility
 
 __all__ = [
     "CHUNK",
@@ -91,21 +103,27 @@ __all__ = [
     "DEFAULT_SAMPLES",
     "MAX_ALL_SUBSETS",
     "MAX_PASSIVE_SETS",
+    "MODES",
     "PILOT",
     "SCREEN_PAYS_BELOW",
     "SENSITIVE_GAP",
     "ClosedChain",
     "DecisionGap",
     "Decisions",
+    "DesignersVerdict",
     "InputScheme",
     "LinearMatroid",
+    "MobilityAnalysis",
     "RankedSchemes",
     "RowSpan",
+    "SchemeCount",
     "SchemeCountEstimate",
     "SchemeEnumeration",
     "SchemePathCheck",
+    "TreeSchemes",
     "actuated_by_limb",
     "actuator_names",
+    "analyse_mobility",
     "as_schemes",
     "best_by_score",
     "check_schemes_along",
@@ -113,6 +131,7 @@ __all__ = [
     "conditioning",
     "enumerate_chain_schemes",
     "enumerate_schemes",
+    "enumeration_size",
     "estimate_basis_count",
     "estimate_scheme_count",
     "greedy_basis",
@@ -128,6 +147,7 @@ __all__ = [
     "passive_set_count",
     "per_limb_counts",
     "rank_bases",
+    "rank_tree_schemes",
     "reciprocal_product",
     "reciprocal_screws",
     "reference_twists",

@@ -184,6 +184,12 @@ def passive_set_count(
     return math.comb(sum(limb_sizes), n_passive)
 
 
+def enumeration_size(chain: ClosedChain, per_limb: Sequence[int]) -> int:
+    """How many passive sets :func:`enumerate_schemes` examines on ``chain`` (never built)."""
+    return passive_set_count(chain.limb_sizes, chain.n_passive, per_limb,
+                             _default_balanced_only(chain))
+
+
 def _default_balanced_only(chain: ClosedChain) -> bool:
     """Whether an enumeration tries only the balanced sets by default (:data:`MAX_ALL_SUBSETS`)."""
     return math.comb(chain.n_joints, chain.n_passive) > MAX_ALL_SUBSETS

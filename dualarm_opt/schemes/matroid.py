@@ -128,7 +128,7 @@ def _checked_rtol(rtol: float) -> float:
     return float(rtol)
 
 
-def _rank_gap(singular: FloatArray, rtol: float) -> tuple[int, DecisionGap]:
+def rank_gap(singular: FloatArray, rtol: float) -> tuple[int, DecisionGap]:
     """The numerical rank of singular values ``singular`` (descending) and its decision gap."""
     largest = float(singular[0]) if singular.size else 0.0
     relative = singular / largest if largest > 0.0 else np.zeros_like(singular)
@@ -150,7 +150,7 @@ def row_matroid(rows: ArrayLike, rtol: float = DEFAULT_RTOL) -> LinearMatroid:
     matrix = as_array(rows, (-1, -1), "rows")
     rtol = _checked_rtol(rtol)
     u, s, _ = np.linalg.svd(matrix, full_matrices=False)
-    rank, gap = _rank_gap(s, rtol)
+    rank, gap = rank_gap(s, rtol)
     return LinearMatroid(np.ascontiguousarray(u[:, :rank]), rtol, gap)
 
 
@@ -167,7 +167,7 @@ def null_space_matroid(matrix: ArrayLike, rtol: float = DEFAULT_RTOL) -> LinearM
     k = as_array(matrix, (-1, -1), "matrix")
     rtol = _checked_rtol(rtol)
     _, s, vt = np.linalg.svd(k, full_matrices=True)
-    rank, gap = _rank_gap(s, rtol)
+    rank, gap = rank_gap(s, rtol)
     return LinearMatroid(np.ascontiguousarray(vt[rank:].T), rtol, gap)
 
 
