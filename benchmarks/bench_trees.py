@@ -25,6 +25,7 @@ import subprocess
 import sys
 import time
 import tracemalloc
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +36,7 @@ from dualarm_opt.home.assembly import AssemblyError, assemble
 from dualarm_opt.mechanism import load_mechanism
 from dualarm_opt.mechanism.tree import TreeMechanism, limbs_tree, load_robot_folder
 from dualarm_opt.schemes import tie_keys
-from dualarm_opt.schemes.tree_schemes import rank_tree_schemes
+from dualarm_opt.schemes.tree_schemes import RANK_SEARCH_LIMIT, rank_tree_schemes
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
@@ -65,7 +66,8 @@ def _verdict(tree: TreeMechanism, q: np.ndarray) -> tuple[str, str]:
     if d is None:
         verdict = "none named"
     elif d.valid:
-        verdict = f"{len(d.joints)}: valid ({result.mode}), rank {d.rank or '> 1000'}"
+        rank = d.rank or f"> {RANK_SEARCH_LIMIT}"
+        verdict = f"{len(d.joints)}: valid ({result.mode}), rank {rank}"
     else:
         verdict = f"{len(d.joints)}: not valid ({result.mode}): {d.reason}"
     return (f"{tree.n_joints} | {len(tree.loops)} | {a.closure_rows} | {a.closure_rank} | "
@@ -74,6 +76,7 @@ def _verdict(tree: TreeMechanism, q: np.ndarray) -> tuple[str, str]:
 
 def robot_rows(robots: Path) -> None:
     """One table row and the timings of every robot folder under ``robots``."""
+    warnings.simplefilter("ignore", UserWarning)  # a file's own oddities: once in the CLI
     print("| robot | joints | loops | closure rows | rank | mobility | output frame | "
           "output mobility / idle | designers' motors | load | assemble | pinocchio "
           "assembly (ratio) | top 10 | process |")

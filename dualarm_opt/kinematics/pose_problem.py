@@ -149,7 +149,7 @@ def log_jacobian_inverse(rotvec: Any) -> Any:
 
     ``d phi = J_l^-1(phi) delta`` for ``M' = exp([delta]) M``:
     ``I - [phi] / 2 + (1 - theta sin(theta) / (2 (1 - cos(theta)))) [phi]^2 / theta^2``,
-    with theta = |phi| (its series ``I - [phi] / 2 + [phi]^2 / 12`` below 1e-4 rad).
+    with theta the norm of phi (its series ``I - [phi] / 2 + [phi]^2 / 12`` below 1e-4 rad).
     """
     theta = ca.norm_2(rotvec)
     cross = ca.skew(rotvec)

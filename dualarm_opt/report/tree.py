@@ -12,7 +12,7 @@ from dualarm_opt.home.assembly import Assembly
 from dualarm_opt.mechanism.tree import TreeMechanism
 from dualarm_opt.report.schemes import json_number
 from dualarm_opt.schemes.enumeration import DecisionGap
-from dualarm_opt.schemes.tree_schemes import SchemeCount, TreeSchemes
+from dualarm_opt.schemes.tree_schemes import RANK_SEARCH_LIMIT, SchemeCount, TreeSchemes
 
 
 def _names(tree: TreeMechanism, joints: tuple[int, ...] | list[int]) -> list[str]:
@@ -133,7 +133,7 @@ def tree_schemes_text(tree: TreeMechanism, assembly: Assembly,
     designers = result.designers
     if designers is not None:
         verdict = (f"valid, rank {designers.rank} by score" if designers.valid and designers.rank
-                   else "valid, beyond the ranked schemes" if designers.valid
+                   else f"valid, ranked beyond the best {RANK_SEARCH_LIMIT}" if designers.valid
                    else f"not valid: {designers.reason}")
         lines.append(f"designers' motors ({', '.join(_names(tree, designers.joints))}; score "
                      f"{designers.weight:g}): {verdict}")

@@ -35,7 +35,7 @@ from dualarm_opt.schemes.validity import MobilityAnalysis, Mode, analyse_mobilit
 #: The valid sets are counted one by one up to this many candidate sets, else estimated.
 EXACT_COUNT_LIMIT = 200_000
 #: The designers' motors are ranked among the best this many valid schemes at most.
-RANK_SEARCH_LIMIT = 1_000
+RANK_SEARCH_LIMIT = 200
 
 
 @dataclass(frozen=True)

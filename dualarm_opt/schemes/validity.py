@@ -14,7 +14,7 @@ own axis), number ``m - r``.
 Which actuated sets A are valid, as linear algebra (docs/screws.md derives it):
 
 - mode ``all`` (the paper's criterion): with A locked nothing moves, so
-  ``N_A x = 0`` only for ``x = 0``: ``N_A`` (|A| = m rows of N) is
+  ``N_A x = 0`` only for ``x = 0``: ``N_A`` (m rows of N, one per actuator) is
   invertible. The valid sets are the bases of the linear matroid of the rows
   of N.
 - mode ``output``: with A locked the output cannot move, idle motions

@@ -319,7 +319,7 @@ class TreeMechanism:
     def _build(self) -> None:
         q = ca.SX.sym("q", self.n_joints)
         poses = self._link_poses(q)
-        named = [self.frame(n) for n in self._kinematic_frames]
+        named = [self.frame(n) for n in self.kinematic_frames]
         placements = [poses[f.link] @ ca.DM(f.offset) for f in named]
         jacobians = [self._frame_jacobian(f, poses) for f in named]
         #: q -> the pose (4, 4) [mm] of every frame of a loop or the output, in order.
@@ -334,8 +334,8 @@ class TreeMechanism:
             "link_poses", [q], [poses[self.root]] + [poses[tj.child] for tj in self.tree_joints])
 
     @cached_property
-    def _kinematic_frames(self) -> tuple[str, ...]:
-        """The frames the functions evaluate: loop frames, then the output frame."""
+    def kinematic_frames(self) -> tuple[str, ...]:
+        """The frames the functions evaluate, in their order: loop frames, then the outputs."""
         names = [f for loop in self.loops for f in (loop.frame_a, loop.frame_b)]
         names += self.output_frames
         return tuple(dict.fromkeys(names))
@@ -348,7 +348,7 @@ class TreeMechanism:
         differentiation: the rotation vector's norm has no derivative at 0,
         where every closed loop sits.
         """
-        where = {n: k for k, n in enumerate(self._kinematic_frames)}
+        where = {n: k for k, n in enumerate(self.kinematic_frames)}
         length = self.characteristic_length_mm
         values, rows = [], []
         for loop in self.loops:
@@ -380,7 +380,7 @@ class TreeMechanism:
         """The pose (4, 4) [mm] of every loop frame and of the output frame, by name."""
         given = self.frame_poses_function(self.check_configuration(q))
         out = [given] if isinstance(given, ca.DM) else given
-        return {n: np.asarray(p) for n, p in zip(self._kinematic_frames, out, strict=True)}
+        return {n: np.asarray(p) for n, p in zip(self.kinematic_frames, out, strict=True)}
 
     def link_poses(self, q: ArrayLike) -> FloatArray:
         """Every link's pose (m + 1, 4, 4) [mm]: the root's, then each joint's child link's."""
@@ -401,7 +401,7 @@ class TreeMechanism:
     def _jacobians(self, q: ArrayLike) -> dict[str, FloatArray]:
         given = self.frame_jacobians_function(self.check_configuration(q))
         out = [given] if isinstance(given, ca.DM) else given
-        return {n: np.asarray(j) for n, j in zip(self._kinematic_frames, out, strict=True)}
+        return {n: np.asarray(j) for n, j in zip(self.kinematic_frames, out, strict=True)}
 
     def _relative_twists(self, q: ArrayLike) -> list[FloatArray]:
         """Per loop, frame a's twist Jacobian less frame b's, both about frame a's origin."""

@@ -183,16 +183,18 @@ def load_robot_folder(spec: str | Path, output_frame: str | None = None,
     spec
         The folder, or its ``robot.yaml``.
     output_frame
-        The frames the mechanism moves, separated by commas; default those
-        :data:`OUTPUT_FRAMES` names.
+        The frames the mechanism moves, separated by commas; default the
+        frames that :data:`OUTPUT_FRAMES` names.
     actuatable
         Patterns of the joints a motor may go on (as ``name_mot``'s); default all.
 
-    Raises :class:`~dualarm_opt.exceptions.MechanismFileError` naming the
-    file and the problem: a missing file, unreadable YAML, an unknown key, a
-    joint type or a re-typed joint the URDF lacks, a pattern that matches no
-    joint, a loop or output frame the URDF lacks; and what
-    :func:`~dualarm_opt.mechanism.urdf.urdf_tree` refuses.
+    Raises
+    ------
+    ~dualarm_opt.exceptions.MechanismFileError
+        Naming the file and the problem: a missing file, unreadable YAML, an
+        unknown key, an unknown joint type, a pattern that matches no joint,
+        a loop or output frame the URDF lacks; and what
+        :func:`~dualarm_opt.mechanism.urdf.urdf_tree` refuses.
     """
     urdf, yaml_file = _files(spec)
     return tree_from_convention(urdf.parent.name, urdf, _read_yaml(yaml_file), yaml_file,
