@@ -9,6 +9,10 @@ loading, assembly and ranking the 10 best schemes (warm), of the assembly by the
 Pinocchio-only reference of the tests (``tests/reference_closed_loop.py``, its own
 Levenberg-Marquardt on Pinocchio's frame Jacobians: the same job by a peer, the
 ratio quoted), and of a whole ``dualarm-opt schemes --mechanism DIR --json`` process.
+Then, along an output path per robot (:data:`MOTION`): the closed-loop IK per
+point by Newton and by IPOPT, the FK from the designers' motors per point,
+and a whole ``dualarm-opt select`` process (targets: 0.2 ms per IK point on the
+Delta, 1 ms on ``digit_like``, 10 s for ``select`` on ``digit_like``).
 
 For ``wl16_like`` in ``all`` mode (42 joints, mobility 12, C(42, 12) = 1.1e10 sets)
 and the six Pandas as a tree (``tests/data/six_panda.toml`` through
@@ -35,8 +39,15 @@ from figures import median_time, record
 from dualarm_opt.home.assembly import AssemblyError, assemble
 from dualarm_opt.mechanism import load_mechanism
 from dualarm_opt.mechanism.tree import TreeMechanism, limbs_tree, load_robot_folder
+from dualarm_opt.physics.closed_loop_fk import forward_kinematics
 from dualarm_opt.schemes import tie_keys
 from dualarm_opt.schemes.tree_schemes import RANK_SEARCH_LIMIT, rank_tree_schemes
+from dualarm_opt.solvers.closed_loop import (
+    ClosedLoopProblem,
+    solve_output_path_ipopt,
+    track_output_path,
+)
+from dualarm_opt.trajectory.output_paths import output_path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
@@ -136,11 +147,47 @@ def at_scale(name: str, tree: TreeMechanism, q: np.ndarray) -> None:
           f"{result.count.candidates:,}")
 
 
+#: The output paths of the motion figures: (robot, path), each followable from the assembly.
+MOTION = (("robot_delta", "line:0,-5,0"), ("cassie_like", "line:20,0,30"),
+          ("digit_like", "line:10,10,10"), ("wl16_like", "line:0,0,20"))
+
+
+def motion(robots: Path) -> None:
+    """Closed-loop IK and FK per point (warm, the problem built), and a whole ``select``."""
+    for name, spec in MOTION:
+        folder = robots / name
+        if not (folder / "robot.yaml").is_file():
+            continue
+        tree = load_robot_folder(folder)
+        q0 = assemble(tree).configuration
+        targets = output_path(tree, q0, spec).targets
+        problem = ClosedLoopProblem(tree, q0, "position")
+        path = track_output_path(problem, q0, targets)
+        m = len(path.q)
+        newton = median_time(lambda p=problem, q=q0, t=targets: track_output_path(p, q, t),
+                             REPEAT) / m
+        ipopt = median_time(lambda p=problem, q=q0, t=targets: solve_output_path_ipopt(p, q, t),
+                            REPEAT) / m
+        motors = list(tree.motors)
+        fk = median_time(lambda t=tree, q=q0, a=motors, v=path.q[:, motors]:
+                         forward_kinematics(t, a, v, q), REPEAT) / m
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "dualarm_opt.cli", "select", "--mechanism",
+                        str(folder), "--trajectory", spec], check=True, capture_output=True)
+        select = time.perf_counter() - start
+        record(f"{name}: closed-loop IK per point (newton)", newton, "s", None)
+        print(f"{name} along {spec} ({m} points): IK {newton * 1e3:.2f} ms per point by "
+              f"Newton, {ipopt * 1e3:.2f} ms by IPOPT (ratio {ipopt / newton:.1f}); FK from "
+              f"the designers' motors {fk * 1e3:.2f} ms per point; a whole select process "
+              f"{select:.2f} s")
+
+
 def main() -> None:
     robots = Path(sys.argv[1]) if len(sys.argv) > 1 else DEFAULT_ROBOTS
     print(f"{time.strftime('%Y-%m-%d %H:%M')}, load average (1, 5, 15 min): "
           + ", ".join(f"{v:.2f}" for v in os.getloadavg()))
     robot_rows(robots)
+    motion(robots)
     wl16 = robots / "wl16_like"
     if (wl16 / "robot.yaml").is_file():
         tree = load_robot_folder(wl16)

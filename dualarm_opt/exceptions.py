@@ -187,6 +187,23 @@ class IKFailedError(DualArmOptError):
                              self.limb_name))
 
 
+class ForwardKinematicsError(DualArmOptError):
+    """The motors' values set no configuration at a point of a path.
+
+    Parameters
+    ----------
+    message
+        What failed: an actuation singularity (with the margin) or loops that
+        do not close (with the residual).
+    point_index
+        0-based index of the point.
+    """
+
+    def __init__(self, message: str, point_index: int) -> None:
+        super().__init__(f"forward kinematics failed at point {point_index}: {message}")
+        self.point_index = point_index
+
+
 class MechanismFileError(InputFileError):
     """A mechanism file or one of its URDF files is malformed; the message names the key."""
 

@@ -120,3 +120,34 @@ def read_csv_rows(path: str | Path, what: str) -> tuple[list[str], list[tuple[in
                 f"{len(header)} columns"
             )
     return header, numbered[1:]
+
+
+def read_csv_columns(path: str | Path, names: list[str],
+                     what: str = "values") -> dict[str, np.ndarray[Any, np.dtype[np.float64]]]:
+    """The columns ``names`` of a CSV file as finite floats, one value per data row.
+
+    A missing column, a value that is not a finite number, or a file
+    without data rows is an error naming the file, the line and the column.
+    """
+    header, rows = read_csv_rows(path, what)
+    missing = [n for n in names if n not in header]
+    if missing:
+        raise InputFileError(f"{what} file {path}: no column {missing[0]!r} (the header has "
+                             f"{', '.join(header[:8])}{' ...' if len(header) > 8 else ''})")
+    if not rows:
+        raise InputFileError(f"{what} file {path} has a header but no data rows")
+    out = {}
+    for name in names:
+        column = header.index(name)
+        values = []
+        for line_no, row in rows:
+            try:
+                value = float(row[column])
+            except ValueError:
+                value = float("nan")
+            if not np.isfinite(value):
+                raise InputFileError(f"{what} file {path}, line {line_no}: {name} = "
+                                     f"{row[column]!r} is not a finite number")
+            values.append(value)
+        out[name] = np.array(values)
+    return out

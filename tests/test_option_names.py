@@ -1,6 +1,6 @@
 """Library errors name the library's parameters; the command line names its own options.
 
-Below the command line (``cli.py`` and the ``arguments`` package) no message
+Below the command line (the ``cli`` package and the ``arguments`` package) no message
 names an option such as ``--force``: a library error names the parameter as
 the caller writes it (``force=True``) and records it
 (:attr:`~dualarm_opt.exceptions.DualArmOptError.parameter`), and the command
@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 #: An option of a command line: two dashes and a lower-case word, not inside a word.
 OPTION = re.compile(r"(?<![\w-])--[a-z][a-z0-9-]*")
 #: The command line's modules: they name their own options.
-COMMAND_LINE = ("dualarm_opt/cli.py", "dualarm_opt/arguments/")
+COMMAND_LINE = ("dualarm_opt/cli/", "dualarm_opt/arguments/")
 #: The commands' texts: every string may name an option, but no error's.
 REPORTS = "dualarm_opt/report/"
 #: Strings that are another program's arguments, not messages: (module, string).

@@ -18,7 +18,7 @@ from dualarm_opt.arguments.options import (
     top_argument,
     trajectory_arguments,
 )
-from dualarm_opt.arguments.trees import tree_arguments
+from dualarm_opt.arguments.trees import task_argument, tree_arguments
 from dualarm_opt.arguments.types import finite, int_in, split_counts
 from dualarm_opt.report.dynamics import MAX_REPORTED_SCHEMES
 from dualarm_opt.report.schemes import LISTED_SCHEMES
@@ -73,6 +73,8 @@ def add_ik(sub: Any) -> None:
     output_arguments(ik, "FILE.csv", "write every joint's value per point [rad] or [mm]")
     ik.add_argument("--errors", action="store_true",
                     help="add each point's pose errors and closure gap to --out")
+    tree_arguments(ik)
+    task_argument(ik)
 
 
 def add_dynamics(sub: Any) -> None:
@@ -133,6 +135,8 @@ def add_select(sub: Any) -> None:
     top_argument(select, "list only the N best candidates, best first: by Q under the first "
                           "solver, and with --criteria by the recommendation's rule (default: "
                           "every candidate; --json always gives every one)")
+    tree_arguments(select)
+    task_argument(select)
     select.add_argument("--json", action="store_true", help="print one JSON object")
 
 

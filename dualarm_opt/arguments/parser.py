@@ -17,6 +17,7 @@ from dualarm_opt.arguments.analyses import (
 from dualarm_opt.arguments.options import CommandParser
 from dualarm_opt.arguments.studies import add_design, add_paper, add_sweep
 from dualarm_opt.arguments.tools import add_cache, add_examples
+from dualarm_opt.arguments.trees import add_fk
 from dualarm_opt.interrupts import PROG
 
 
@@ -33,6 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
                                 metavar="COMMAND")
     add_schemes(sub)
     add_ik(sub)
+    add_fk(sub)
     add_dynamics(sub)
     add_solve_rate(sub)
     add_select(sub)

@@ -6,11 +6,13 @@ on the scaled closure residual
 (:meth:`~dualarm_opt.mechanism.tree.model.TreeMechanism.closure_residual`),
 each step the least-norm one ``dq = -J^T (J J^T + lambda I)^+ r`` (by SVD:
 loops whose constraints repeat each other make ``J J^T`` singular) in the
-joints' units counted per the characteristic length, so the assembly stays
-near the file's pose; the damping shrinks as the residual falls, so the
-last steps are Gauss-Newton's and converge quadratically. Every step is
-clipped into the joint limits. Deterministic: from the file's pose, then,
-if that stalls, from seeded perturbations of it, the first that closes.
+joints' units counted per the characteristic length, at most
+:data:`MAX_STEP` long, so the assembly moves the joints little from the
+file's pose; the damping shrinks as the residual falls, so the last steps
+are Gauss-Newton's and converge quadratically. Every step is clipped into
+the joint limits, and a continuous joint's angle is given in [-pi, pi).
+Deterministic: from the file's pose, then, if that stalls, from seeded
+perturbations of it, the first that closes.
 """
 
 from __future__ import annotations
@@ -31,6 +33,8 @@ from dualarm_opt.rotations import rotation_angles
 MAX_ITERATIONS = 200
 #: A run stops once the scaled residual's norm is below this (about 1e-10 mm for L = 1 m).
 RESIDUAL_TOL = 1e-13
+#: The longest step [rad, or per characteristic length for a prismatic joint].
+MAX_STEP = 0.5
 #: The perturbations of the restarts [rad, or per characteristic length for a prismatic joint].
 RESTART_SPREAD = 0.3
 
@@ -129,6 +133,14 @@ def _units(tree: TreeMechanism) -> FloatArray:
     return np.where(tree.prismatic, tree.characteristic_length_mm, 1.0)
 
 
+def _wrapped(tree: TreeMechanism, q: FloatArray) -> FloatArray:
+    """``q`` with every continuous joint's angle in [-pi, pi): the same configuration."""
+    turning = np.array([j.kind == "continuous" for j in tree.joints], dtype=bool)
+    out: FloatArray = q.copy()
+    out[turning] = (q[turning] + np.pi) % (2 * np.pi) - np.pi
+    return out
+
+
 def _run(tree: TreeMechanism, start: FloatArray) -> tuple[FloatArray, float, int]:
     """One Levenberg-Marquardt run: the configuration, its residual norm and the steps."""
     units = _units(tree)
@@ -141,7 +153,11 @@ def _run(tree: TreeMechanism, start: FloatArray) -> tuple[FloatArray, float, int
             return q, norm, step - 1
         u, s, vt = np.linalg.svd(jac * units, full_matrices=False)
         gains = np.where(s > 1e-12 * s[0], s / (s * s + damping), 0.0) if s.size else s
-        trial = np.clip(q - units * (vt.T @ (gains * (u.T @ r))), lower, upper)
+        step_scaled = vt.T @ (gains * (u.T @ r))
+        size = float(np.linalg.norm(step_scaled))
+        if size > MAX_STEP:  # a trust region: far steps leave the file's assembly mode
+            step_scaled *= MAX_STEP / size
+        trial = np.clip(q - units * step_scaled, lower, upper)
         r_trial, jac_trial = tree.closure_residual(trial)
         trial_norm = float(np.linalg.norm(r_trial))
         if trial_norm < norm:
@@ -188,6 +204,7 @@ def assemble(tree: TreeMechanism, start: ArrayLike | None = None, *, seed: int =
         perturbed = q0 if attempt == 0 else q0 + noise
         q, norm, steps = _run(tree, perturbed)
         total += steps
+        q = _wrapped(tree, q)
         gaps = loop_gaps(tree, q)
         if gaps.closed:
             return Assembly(q, start_gaps, gaps, total, attempt, seed)

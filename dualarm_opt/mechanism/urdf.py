@@ -264,6 +264,8 @@ def _joint(urdf_joint: Any, path: Path, inertia: LinkInertia | None,
     if kind in ("revolute", "prismatic"):
         limit = urdf_joint.limit
         missing = limit is None or limit.lower is None or limit.upper is None
+        if unlimited and not missing and float(limit.lower) >= float(limit.upper):
+            missing = True  # Pinocchio writes 0 and 0 where a URDF gives no limits
         if missing and unlimited:
             kind = "continuous" if kind == "revolute" else kind
         elif missing:
@@ -388,9 +390,11 @@ def urdf_tree(path: str | Path) -> UrdfTree:
     slides without them: URDF's default of 0 for both would lock it, and the
     closed-loop robots of Gepetto's example-parallel-robots, whose spherical
     joints are three such revolute joints, are written for tools that ignore
-    the limits. Raises :class:`~dualarm_opt.exceptions.MechanismFileError`
-    for what :func:`limb_joints` refuses, for links that form several trees
-    (more than one link without a parent joint) and for a tree of more than
+    the limits; so does a joint whose lower limit is not below its upper one
+    (0 and 0, as Pinocchio exports no limits). Raises
+    :class:`~dualarm_opt.exceptions.MechanismFileError` for what
+    :func:`limb_joints` refuses, for links that form several trees (more
+    than one link without a parent joint) and for a tree of more than
     :data:`MAX_TREE_JOINTS` joints.
     """
     file = Path(path)

@@ -43,8 +43,8 @@ from dualarm_opt.units import GRAVITY_M_S2, MM_PER_M
 
 
 @dataclass(frozen=True)
-class _Body:
-    """One rigid body of the limb, in SI units, as symbolic world quantities."""
+class Body:
+    """One rigid body, in SI units, as symbolic world quantities (of a limb or a tree)."""
 
     mass_kg: ca.SX
     position_m: ca.SX  # centre of mass (3,)
@@ -56,7 +56,7 @@ def _vee(skew: ca.SX) -> ca.SX:
     return ca.vertcat(skew[2, 1], skew[0, 2], skew[1, 0])
 
 
-def _link_bodies(limb: Limb, frames: list[ca.SX]) -> list[_Body]:
+def _link_bodies(limb: Limb, frames: list[ca.SX]) -> list[Body]:
     """The links with mass, each with its centre of mass and inertia from the limb's data."""
     bodies = []
     for joint, frame in zip(limb.joints, frames[1:], strict=True):
@@ -65,13 +65,13 @@ def _link_bodies(limb: Limb, frames: list[ca.SX]) -> list[_Body]:
             continue
         rotation = frame[:3, :3]
         com = (frame[:3, 3] + rotation @ ca.DM(inertia.com_mm)) / MM_PER_M
-        bodies.append(_Body(ca.SX(inertia.mass_kg), com, rotation,
+        bodies.append(Body(ca.SX(inertia.mass_kg), com, rotation,
                             ca.SX(ca.DM(np.asarray(inertia.inertia_kg_m2, dtype=float)))))
     return bodies
 
 
 def _extra_bodies(limb: Limb, frames: list[ca.SX], payload: ca.SX,
-                  motors: ca.SX) -> list[_Body]:
+                  motors: ca.SX) -> list[Body]:
     """The payload on the tip link and a motor point mass at each independent joint's origin.
 
     ``payload`` holds mass [kg], centre of mass in the tip frame [mm] (3) and
@@ -79,18 +79,18 @@ def _extra_bodies(limb: Limb, frames: list[ca.SX], payload: ca.SX,
     ``motors`` one mass [kg] per independent joint.
     """
     tip = frames[-1]
-    bodies = [_Body(payload[0], (tip[:3, 3] + tip[:3, :3] @ payload[1:4]) / MM_PER_M,
+    bodies = [Body(payload[0], (tip[:3, 3] + tip[:3, :3] @ payload[1:4]) / MM_PER_M,
                     tip[:3, :3], ca.reshape(payload[4:13], 3, 3).T)]
     independent = [k for k, joint in enumerate(limb.joints) if joint.independent]
     for column, k in enumerate(independent):
         parent = frames[k]  # the joint's origin is fixed to its parent link
         origin = parent @ ca.DM(limb.joints[k].origin)
-        bodies.append(_Body(motors[column], origin[:3, 3] / MM_PER_M, parent[:3, :3],
+        bodies.append(Body(motors[column], origin[:3, 3] / MM_PER_M, parent[:3, :3],
                             ca.SX.zeros(3, 3)))
     return bodies
 
 
-def _generalised_forces(bodies: list[_Body], q: ca.SX, qd: ca.SX, qdd: ca.SX) -> ca.SX:
+def generalised_forces(bodies: list[Body], q: ca.SX, qd: ca.SX, qdd: ca.SX) -> ca.SX:
     """Kane's form: every body's Newton-Euler wrench projected on the joint rates."""
     gravity = ca.DM([0.0, 0.0, -GRAVITY_M_S2])
     tau = ca.SX.zeros(q.shape[0])
@@ -120,7 +120,7 @@ def limb_dynamics_function(limb: Limb) -> ca.Function:
     payload, motors = ca.SX.sym("payload", 13), ca.SX.sym("motors", n)
     frames = limb.frames(q_si * ca.DM(scale))
     bodies = _link_bodies(limb, frames) + _extra_bodies(limb, frames, payload, motors)
-    tau = _generalised_forces(bodies, q_si, qd_si, qdd_si)
+    tau = generalised_forces(bodies, q_si, qd_si, qdd_si)
     q, qd, qdd = (ca.SX.sym(name, n) for name in ("q_native", "qd_native", "qdd_native"))
     inner = ca.Function("limb_rnea_si", [q_si, qd_si, qdd_si, payload, motors], [tau])
     native = inner(q / ca.DM(scale), qd / ca.DM(scale), qdd / ca.DM(scale), payload, motors)

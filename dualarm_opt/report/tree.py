@@ -1,4 +1,4 @@
-"""What ``schemes`` and ``home`` print for a tree with loops: text and JSON.
+"""What ``schemes``, ``home``, ``ik`` and ``fk`` print for a tree with loops: text, JSON, CSV.
 
 Every number is finite in the JSON: a decision gap's ratio is null where one
 side is empty.
@@ -8,11 +8,23 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from dualarm_opt.home.assembly import Assembly
 from dualarm_opt.mechanism.tree import TreeMechanism
+from dualarm_opt.physics.closed_loop_fk import ForwardKinematics
 from dualarm_opt.report.schemes import json_number
+from dualarm_opt.rotations import rotvecs_from_matrices
 from dualarm_opt.schemes.enumeration import DecisionGap
-from dualarm_opt.schemes.tree_schemes import RANK_SEARCH_LIMIT, SchemeCount, TreeSchemes
+from dualarm_opt.schemes.tree_schemes import (
+    RANK_SEARCH_LIMIT,
+    DesignersVerdict,
+    SchemeCount,
+    TreeSchemes,
+)
+from dualarm_opt.selection.tree_selection import TreeCandidate
+from dualarm_opt.solvers.closed_loop import OutputPath
+from dualarm_opt.trajectory.output_paths import OutputPathTargets
 
 
 def _names(tree: TreeMechanism, joints: tuple[int, ...] | list[int]) -> list[str]:
@@ -111,9 +123,22 @@ def tree_schemes_json(tree: TreeMechanism, assembly: Assembly,
                  for b, w in zip(result.schemes, result.weights, strict=True)],
         "designers": None if designers is None else {
             "motors": _names(tree, designers.joints), "valid": designers.valid,
-            "rank": designers.rank, "weight": designers.weight, "reason": designers.reason},
+            "rank": designers.rank, "better": designers.better, "weight": designers.weight,
+            "reason": designers.reason, "note": designers.note},
         "decision_gap": _gap_json(result.decision_gap),
     }
+
+
+def _verdict_text(designers: DesignersVerdict) -> str:
+    """The designers' verdict in words: valid or why not, and where it ranks."""
+    if not designers.valid:
+        return f"not valid: {designers.reason}"
+    if designers.note is not None:
+        return f"valid, not ranked: {designers.note}"
+    if designers.rank is None:
+        return f"valid, ranked beyond the best {RANK_SEARCH_LIMIT}"
+    return (f"valid; {designers.better} valid schemes score higher (rank {designers.rank}, "
+            "ties in Table 2 order)")
 
 
 def tree_schemes_text(tree: TreeMechanism, assembly: Assembly,
@@ -132,14 +157,131 @@ def tree_schemes_text(tree: TreeMechanism, assembly: Assembly,
                  + _count_text(result.count))
     designers = result.designers
     if designers is not None:
-        verdict = (f"valid, rank {designers.rank} by score" if designers.valid and designers.rank
-                   else f"valid, ranked beyond the best {RANK_SEARCH_LIMIT}" if designers.valid
-                   else f"not valid: {designers.reason}")
         lines.append(f"designers' motors ({', '.join(_names(tree, designers.joints))}; score "
-                     f"{designers.weight:g}): {verdict}")
+                     f"{designers.weight:g}): {_verdict_text(designers)}")
     lines += ["", f"best schemes by score ({result.method}):"]
     for i, (b, w) in enumerate(zip(result.schemes, result.weights, strict=True), start=1):
         lines.append(f"{i:>3}. {', '.join(_names(tree, b))}  (score {w:g})")
     if not result.schemes:
         lines.append("  none: no set of joints is valid at this configuration")
+    return lines
+
+
+def output_path_rows(tree: TreeMechanism, path: OutputPathTargets,
+                     solution: OutputPath) -> list[dict[str, Any]]:
+    """``ik --out`` on a tree: per point its time [s], every joint [rad or mm] and errors."""
+    times = path.trajectory.times_s
+    return [{"point": i, "t_s": float(times[i]),
+             **{n: float(v) + 0.0 for n, v in zip(tree.joint_names, q, strict=True)},
+             "loop_gap_mm": float(solution.loop_gap_mm[i]),
+             "output_error_mm": float(solution.output_error_mm[i])}
+            for i, q in enumerate(solution.q)]
+
+
+def output_path_json(tree: TreeMechanism, path: OutputPathTargets,
+                     solution: OutputPath) -> dict[str, Any]:
+    """``ik --json`` on a tree: the path, the method, the worst errors and the joints' travel."""
+    steps = np.abs(np.diff(solution.q, axis=0)).max(axis=0) if len(solution.q) > 1 else (
+        np.zeros(tree.n_joints))
+    return {
+        "mechanism": tree.name, "trajectory": path.trajectory.name,
+        "points": int(solution.q.shape[0]), "duration_s": float(path.trajectory.times_s[-1]),
+        "output_frames": list(tree.output_frames), "method": solution.method,
+        "loop_gap_mm": float(solution.loop_gap_mm.max()),
+        "loop_angle_rad": float(solution.loop_angle_rad.max()),
+        "output_error_mm": float(solution.output_error_mm.max()),
+        "output_angle_rad": float(solution.output_angle_rad.max()),
+        "iterations": int(solution.iterations.sum()),
+        "largest_step": {n: float(s) for n, s in zip(tree.joint_names, steps, strict=True)},
+        "joint_units": list(tree.joint_units),
+    }
+
+
+def output_path_text(tree: TreeMechanism, path: OutputPathTargets, solution: OutputPath,
+                     out: object | None) -> list[str]:
+    """The lines ``ik`` prints for a tree."""
+    data = output_path_json(tree, path, solution)
+    lines = [f"{tree.name}: {data['points']} points of {data['trajectory']} for "
+             f"{', '.join(tree.output_frames)} over {data['duration_s']:.3g} s, solved by "
+             f"{solution.method} ({data['iterations']} steps)",
+             f"loops closed to {data['loop_gap_mm']:.2e} mm, {data['loop_angle_rad']:.2e} rad; "
+             f"output within {data['output_error_mm']:.2e} mm, "
+             f"{data['output_angle_rad']:.2e} rad of its targets"]
+    if out is not None:
+        lines.append(f"every joint at every point written to {out}")
+    return lines
+
+
+def fk_rows(tree: TreeMechanism, result: ForwardKinematics) -> list[dict[str, Any]]:
+    """``fk --out``: per point every joint [rad or mm], each output origin [mm], the margin."""
+    rows = []
+    for i, q in enumerate(result.q):
+        row: dict[str, Any] = {"point": i}
+        row.update({n: float(v) + 0.0 for n, v in zip(tree.joint_names, q, strict=True)})
+        for frame, pose in zip(tree.output_frames, result.output_poses[i], strict=True):
+            row.update({f"{frame}_{a}_mm": float(v) + 0.0 for a, v in zip("xyz", pose[:3, 3],
+                                                                           strict=True)})
+        row["margin"] = float(result.margins[i])
+        rows.append(row)
+    return rows
+
+
+def fk_json(tree: TreeMechanism, actuated: tuple[int, ...],
+            result: ForwardKinematics) -> dict[str, Any]:
+    """``fk --json``: the motors, every point's configuration, output poses and margin."""
+    return {
+        "mechanism": tree.name, "motors": _names(tree, list(actuated)),
+        "points": int(result.q.shape[0]), "joints": list(tree.joint_names),
+        "q": [[float(v) + 0.0 for v in q] for q in result.q],
+        "outputs": {frame: {"position_mm": result.output_poses[:, k, :3, 3].tolist(),
+                            "rotation_vector_rad": rotvecs_from_matrices(
+                                result.output_poses[:, k, :3, :3]).tolist()}
+                    for k, frame in enumerate(tree.output_frames)},
+        "margins": result.margins.tolist(),
+        "closure_residual": float(result.closure_residual.max()),
+    }
+
+
+def fk_text(tree: TreeMechanism, actuated: tuple[int, ...], result: ForwardKinematics,
+            out: object | None) -> list[str]:
+    """The lines ``fk`` prints: per point the first output frame's origin and the margin."""
+    lines = [f"{tree.name}: motors {', '.join(_names(tree, list(actuated)))}, "
+             f"{result.q.shape[0]} points, loops closed to {result.closure_residual.max():.1e} "
+             "(scaled residual)"]
+    if tree.output_frames:
+        lines.append(f"{'point':>5}  {tree.output_frames[0] + ' [mm]':>36}  {'margin':>8}")
+        for i, pose in enumerate(result.output_poses[:, 0]):
+            x, y, z = pose[:3, 3] + 0.0
+            lines.append(f"{i:>5}  {x:>11.4f} {y:>11.4f} {z:>11.4f}  "
+                         f"{result.margins[i]:>8.4f}")
+    if out is not None:
+        lines.append(f"every joint at every point written to {out}")
+    return lines
+
+
+def tree_selection_json(tree: TreeMechanism, mode: str,
+                        ranking: tuple[TreeCandidate, ...]) -> dict[str, Any]:
+    """``select --json`` on a tree: every candidate's figures, best first."""
+    return {
+        "mechanism": tree.name, "mode": mode, "output_frames": list(tree.output_frames),
+        "candidates": [{"joints": _names(tree, list(c.joints)),
+                        "numbers": [j + 1 for j in c.joints], "designers": c.designers,
+                        "q_index": c.q_index, "peak_torque_nm": c.peak_torque_nm,
+                        "peak_force_n": c.peak_force_n, "min_margin": c.min_margin,
+                        "bounded": c.bounded, "idle_imbalance": c.imbalance}
+                       for c in ranking],
+    }
+
+
+def tree_selection_text(tree: TreeMechanism, mode: str,
+                        ranking: tuple[TreeCandidate, ...]) -> list[str]:
+    """The lines ``select`` prints for a tree: the candidates ranked by Q."""
+    lines = [f"{tree.name}: {len(ranking)} candidates (mode {mode}) ranked by Q along the "
+             "output path (the paper's criterion); * the designers' motors", "",
+             f"{'#':>3}  {'Q':>11}  {'peak N m':>9}  {'peak N':>9}  {'margin':>7}  motors"]
+    for i, c in enumerate(ranking, start=1):
+        mark = "*" if c.designers else " "
+        lines.append(f"{i:>3}{mark} {c.q_index:>11.4e}  {c.peak_torque_nm:>9.4g}  "
+                     f"{c.peak_force_n:>9.4g}  {c.min_margin:>7.4f}  "
+                     f"{', '.join(_names(tree, list(c.joints)))}")
     return lines

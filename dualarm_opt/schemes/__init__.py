@@ -95,7 +95,7 @@ from dualarm_opt.schemes.tree_schemes import (
     TreeSchemes,
     rank_tree_schemes,
 )
-from dualarm_opt.schemes.validity import MODES, MobilityAnalysis, analyse_mobility
+from dualarm_opt.schemes.validity import MODES, MobilityAnalysis, Mode, analyse_mobility
 
 __all__ = [
     "CHUNK",
@@ -114,6 +114,7 @@ __all__ = [
     "InputScheme",
     "LinearMatroid",
     "MobilityAnalysis",
+    "Mode",
     "RankedSchemes",
     "RowSpan",
     "SchemeCount",

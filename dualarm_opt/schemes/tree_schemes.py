@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from itertools import combinations
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -66,21 +67,31 @@ class DesignersVerdict:
     joints
         Their joints (0-based).
     valid
-        Whether they form a valid scheme in the mode.
+        Whether they form a valid scheme in the mode (on every joint, whatever
+        ``actuatable`` and the per-group counts allow).
     weight
         Their total weight.
     rank
-        Their place among the valid schemes by weight (1: the best), None
-        when not valid or beyond :data:`RANK_SEARCH_LIMIT`.
+        Their place among the valid schemes by weight (1: the best), ties in
+        Table 2 order; None when not valid, not ranked (``note``) or beyond
+        :data:`RANK_SEARCH_LIMIT`.
+    better
+        How many valid schemes weigh strictly more (None where ``rank`` is):
+        the rank without the tie order.
     reason
         Why they are not valid, if they are not.
+    note
+        Why a valid set is not ranked: a motor where ``actuatable`` allows
+        none, or more motors in a group than the per-group count.
     """
 
     joints: tuple[int, ...]
     valid: bool
     weight: float
     rank: int | None
+    better: int | None
     reason: str | None
+    note: str | None
 
 
 @dataclass(frozen=True)
@@ -115,7 +126,7 @@ class TreeSchemes:
     analysis: MobilityAnalysis
     schemes: tuple[tuple[int, ...], ...]
     weights: tuple[float, ...]
-    method: str
+    method: Literal["greedy", "intersection"]
     parts_solved: int
     per_group: tuple[int, ...] | None
     count: SchemeCount
@@ -135,8 +146,12 @@ def _group_caps(tree: TreeMechanism, per_group: int | Sequence[int], total: int)
     return caps
 
 
-def count_bases(matroid: LinearMatroid, seed: int = 0) -> SchemeCount:
-    """The valid sets counted among the sets of nonzero rows, or estimated beyond the limit."""
+def count_bases(matroid: LinearMatroid, seed: int = 0, known: int = 0) -> SchemeCount:
+    """The valid sets counted among the sets of nonzero rows, or estimated beyond the limit.
+
+    ``known``: how many valid sets are known (found by the ranking), a lower
+    bound of an estimate's interval.
+    """
     eligible = np.flatnonzero(np.linalg.norm(matroid.rows, axis=1) > matroid.rtol)
     candidates = math.comb(eligible.size, matroid.rank)
     if candidates <= EXACT_COUNT_LIMIT:
@@ -145,32 +160,72 @@ def count_bases(matroid: LinearMatroid, seed: int = 0) -> SchemeCount:
         exact = int(np.sum(matroid.smallest_singular_values(sets) > matroid.rtol))
         return SchemeCount(candidates, exact, None)
     reduced = LinearMatroid(matroid.rows[eligible], matroid.rtol, matroid.gap)
-    return SchemeCount(candidates, None, estimate_basis_count(reduced, seed=seed))
+    estimate = estimate_basis_count(reduced, seed=seed)
+    if estimate.low < known:  # the ranking found more than the samples suggest
+        estimate = replace(estimate, low=float(known), estimate=max(estimate.estimate, known),
+                           high=max(estimate.high, float(known)))
+    return SchemeCount(candidates, None, estimate)
 
 
-def _verdict(tree: TreeMechanism, matroid: LinearMatroid, analysis: MobilityAnalysis, mode: Mode,
-             keys: Sequence[int], weights: Sequence[float], ranking: list[tuple[int, ...]],
-             rank_more: int) -> DesignersVerdict | None:
+@dataclass(frozen=True)
+class _Ranking:
+    """What a ranking needs: the matroid, the keys, the groups and their caps."""
+
+    matroid: LinearMatroid
+    keys: tuple[int, ...]
+    limbs: list[int] | None
+    caps: tuple[int, ...] | None
+
+    def best(self, k: int, decisions: Decisions | None = None) -> tuple[list[tuple[int, ...]],
+                                                                          int]:
+        """The ``k`` best bases and the parts solved."""
+        return rank_bases(self.matroid, self.keys, k, limbs=self.limbs, caps=self.caps,
+                          decisions=decisions)
+
+    def outside_caps(self, joints: tuple[int, ...]) -> int | None:
+        """The first group holding more of ``joints`` than its cap, or None."""
+        if self.limbs is None or self.caps is None:
+            return None
+        counts = np.bincount([self.limbs[j] for j in joints], minlength=len(self.caps))
+        over = np.flatnonzero(counts > np.array(self.caps))
+        return int(over[0]) if over.size else None
+
+
+def _invalid_reason(tree: TreeMechanism, analysis: MobilityAnalysis, mode: Mode) -> str | None:
+    """Why the designers' motors are no valid scheme in ``mode``, or None when they are one."""
+    motors, matroid = tree.motors, analysis.matroid(mode)
+    if len(motors) != matroid.rank:
+        return f"{len(motors)} motors, but a valid scheme in mode {mode!r} has {matroid.rank}"
+    if mode == "output" and set(motors) & set(analysis.idle_moved):
+        moved = sorted(set(motors) & set(analysis.idle_moved))
+        return f"an idle motion moves {tree.joint_names[moved[0]]!r}"
+    if not matroid.is_basis(motors):
+        return ("with them locked the mechanism can still move" if mode == "all" else
+                "with them locked the output frame can still move")
+    return None
+
+
+def _verdict(tree: TreeMechanism, analysis: MobilityAnalysis, mode: Mode, ranking: _Ranking,
+             weights: Sequence[float], found: list[tuple[int, ...]]) -> DesignersVerdict | None:
+    """The designers' motors judged on the mode's whole matroid, then placed in the ranking."""
     motors = tree.motors
     if not motors:
         return None
     weight = math.fsum(weights[j] for j in motors)
-    reason = None
-    if len(motors) != matroid.rank:
-        reason = f"{len(motors)} motors, but a valid scheme in mode {mode!r} has {matroid.rank}"
-    elif mode == "output" and set(motors) & set(analysis.idle_moved):
-        moved = sorted(set(motors) & set(analysis.idle_moved))
-        reason = f"an idle motion moves {tree.joint_names[moved[0]]!r}"
-    elif not matroid.is_basis(motors):
-        reason = ("with them locked the mechanism can still move" if mode == "all" else
-                  "with them locked the output frame can still move")
+    reason = _invalid_reason(tree, analysis, mode)
     if reason is not None:
-        return DesignersVerdict(motors, False, weight, None, reason)
-    place = next((i + 1 for i, b in enumerate(ranking) if b == motors), None)
-    if place is None and rank_more > len(ranking):
-        longer, _ = rank_bases(matroid, keys, rank_more)
-        place = next((i + 1 for i, b in enumerate(longer) if b == motors), None)
-    return DesignersVerdict(motors, True, weight, place, None)
+        return DesignersVerdict(motors, False, weight, None, None, reason, None)
+    outside = sorted(set(motors) - set(tree.actuatable))
+    group = ranking.outside_caps(motors)
+    if outside or group is not None:
+        note = (f"{tree.joint_names[outside[0]]!r} is not actuatable" if outside else
+                f"group {(group or 0) + 1} holds more motors than its count")
+        return DesignersVerdict(motors, True, weight, None, None, None, note)
+    listed = found if motors in found else ranking.best(RANK_SEARCH_LIMIT)[0]
+    place = next((i + 1 for i, b in enumerate(listed) if b == motors), None)
+    better = None if place is None else sum(
+        1 for b in listed[:place] if math.fsum(weights[e] for e in b) > weight)
+    return DesignersVerdict(motors, True, weight, place, better, None, None)
 
 
 def rank_tree_schemes(
@@ -212,14 +267,16 @@ def rank_tree_schemes(
     caps = None if per_group is None else _group_caps(tree, per_group, matroid.rank)
     groups = list(dict.fromkeys(tree.groups))
     limbs = None if caps is None else [groups.index(g) for g in tree.groups]
+    ranking = _Ranking(matroid, keys, limbs, caps)
     decisions = Decisions(matroid.rtol)
-    ranking, solved = rank_bases(matroid, keys, k, limbs=limbs, caps=caps, decisions=decisions)
-    designers = _verdict(tree, matroid, analysis, chosen_mode, keys, chosen, ranking,
-                         RANK_SEARCH_LIMIT if caps is None else 0)
+    found, solved = ranking.best(k, decisions)
+    designers = _verdict(tree, analysis, chosen_mode, ranking, chosen, found)
+    known = len(found) + int(designers is not None and designers.valid
+                             and designers.joints not in found and designers.note is None)
     return TreeSchemes(
-        mode=chosen_mode, analysis=analysis, schemes=tuple(ranking),
-        weights=tuple(math.fsum(chosen[e] for e in b) for b in ranking),
+        mode=chosen_mode, analysis=analysis, schemes=tuple(found),
+        weights=tuple(math.fsum(chosen[e] for e in b) for b in found),
         method="greedy" if caps is None else "intersection", parts_solved=solved,
-        per_group=caps, count=count_bases(matroid, seed), designers=designers,
+        per_group=caps, count=count_bases(matroid, seed, known), designers=designers,
         decision_gap=decisions.gap)
 

@@ -1,7 +1,9 @@
 """Closed-loop mechanisms as kinematic trees with loop closures.
 
 - :mod:`~dualarm_opt.mechanism.tree.model`: the tree, its loops and output
-  frame, and its kinematics (:class:`.TreeMechanism`);
+  frames, and its kinematics (:class:`.TreeMechanism`), built from
+  :mod:`~dualarm_opt.mechanism.tree.parts` (loop closures, named frames) and
+  :mod:`~dualarm_opt.mechanism.tree.symbolic` (its symbolic kinematics);
 - :mod:`~dualarm_opt.mechanism.tree.robot_folder`: a robot folder of the
   Pinocchio ecosystem, ``robot.urdf`` and ``robot.yaml`` (:func:`.load_robot_folder`);
 - :mod:`~dualarm_opt.mechanism.tree.tree_file`: the same in our TOML format,
@@ -12,7 +14,8 @@
 """
 
 from dualarm_opt.mechanism.tree.from_limbs import limbs_tree
-from dualarm_opt.mechanism.tree.model import LOOP_KINDS, LoopClosure, TreeFrame, TreeMechanism
+from dualarm_opt.mechanism.tree.model import TreeMechanism
+from dualarm_opt.mechanism.tree.parts import LOOP_KINDS, LoopClosure, TreeFrame
 from dualarm_opt.mechanism.tree.robot_folder import (
     OUTPUT_FRAMES,
     is_robot_folder,

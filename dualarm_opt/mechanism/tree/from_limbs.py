@@ -16,7 +16,8 @@ import numpy as np
 
 from dualarm_opt.mechanism.joint import Joint
 from dualarm_opt.mechanism.mechanism import Mechanism
-from dualarm_opt.mechanism.tree.model import LoopClosure, TreeFrame, TreeMechanism
+from dualarm_opt.mechanism.tree.model import TreeMechanism
+from dualarm_opt.mechanism.tree.parts import LoopClosure, TreeFrame
 from dualarm_opt.mechanism.urdf import TreeJoint
 
 #: The root link of a limbs-and-platform mechanism's tree.

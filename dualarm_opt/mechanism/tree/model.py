@@ -18,9 +18,8 @@ mm/mm], and the closure residual whose zeros are the closed configurations.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Literal
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -29,65 +28,11 @@ from numpy.typing import ArrayLike
 from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.exceptions import InvalidParameterError, UnknownNameError
 from dualarm_opt.kinematics import twist_scaling
-from dualarm_opt.kinematics.pose_problem import log_jacobian_inverse, rotation_vector
 from dualarm_opt.mechanism.joint import Joint
 from dualarm_opt.mechanism.limb import default_scores
+from dualarm_opt.mechanism.tree.parts import LoopClosure, TreeFrame
+from dualarm_opt.mechanism.tree.symbolic import closure_residual, frame_jacobian, link_poses
 from dualarm_opt.mechanism.urdf import TreeJoint
-
-#: The kinds of loop closure: a placement (6 constraints) or a position (3).
-LOOP_KINDS = ("6d", "3d")
-
-
-@dataclass(frozen=True)
-class LoopClosure:
-    """Two frames of the tree held together.
-
-    Attributes
-    ----------
-    frame_a, frame_b
-        The frames' names (links, joints or named frames of the tree).
-    kind
-        ``"6d"``: the placements coincide; ``"3d"``: the origins coincide.
-    """
-
-    frame_a: str
-    frame_b: str
-    kind: Literal["6d", "3d"] = "6d"
-
-    def __post_init__(self) -> None:
-        """Check the kind and that the two frames differ."""
-        if self.kind not in LOOP_KINDS:
-            raise InvalidParameterError(f"loop {self.frame_a!r}-{self.frame_b!r}: type "
-                                        f"{self.kind!r} is not one of {', '.join(LOOP_KINDS)}")
-        if self.frame_a == self.frame_b:
-            raise InvalidParameterError(f"loop {self.frame_a!r}: a loop holds two different "
-                                        "frames together")
-
-    @property
-    def n_rows(self) -> int:
-        """Constraints of the closure: 6 or 3."""
-        return 6 if self.kind == "6d" else 3
-
-    @property
-    def name(self) -> str:
-        """``"A-B"``, the frames it holds together."""
-        return f"{self.frame_a}-{self.frame_b}"
-
-
-@dataclass(frozen=True)
-class TreeFrame:
-    """A named frame fixed to a link: ``link``'s frame composed with ``offset``.
-
-    Attributes
-    ----------
-    link
-        The link it is fixed to.
-    offset
-        Its pose (4, 4) in the link frame [mm].
-    """
-
-    link: str
-    offset: FloatArray = field(default_factory=lambda: np.eye(4))
 
 
 class TreeMechanism:
@@ -133,14 +78,16 @@ class TreeMechanism:
         self.tree_joints = tuple(joints)
         self.loops = tuple(loops)
         self.output_frames = tuple(output_frames)
-        self._links = {root: -1, **{tj.child: k for k, tj in enumerate(self.tree_joints)}}
+        #: Every link's joint, by name: its parent joint's position in :attr:`tree_joints`
+        #: (-1 for the root).
+        self.link_index = {root: -1, **{tj.child: k for k, tj in enumerate(self.tree_joints)}}
         self.frames = self._frames(frames or {})
         for frame in [f for loop in self.loops for f in (loop.frame_a, loop.frame_b)] + list(
                 self.output_frames):
             self.frame(frame)
-        names = [j.name for j in self.joints]
+        self._check_mimics()
         self.motors = self.joint_indices(motors, "motors")
-        self.actuatable = tuple(range(len(names))) if actuatable is None else (
+        self.actuatable = tuple(range(self.n_joints)) if actuatable is None else (
             self.joint_indices(actuatable, "actuatable"))
         self._scores = self._checked_scores(scores)
         self._length_mm = length_mm
@@ -152,10 +99,10 @@ class TreeMechanism:
     # ------------------------------------------------------------- layout
     def _frames(self, extra: Mapping[str, TreeFrame]) -> dict[str, TreeFrame]:
         """Every named frame: the links', the joints' (their child links) and ``extra``."""
-        out = {link: TreeFrame(link) for link in self._links}
+        out = {link: TreeFrame(link) for link in self.link_index}
         out.update({tj.joint.name: TreeFrame(tj.child) for tj in self.tree_joints})
         for key, frame in extra.items():
-            if frame.link not in self._links:
+            if frame.link not in self.link_index:
                 raise InvalidParameterError(f"frame {key!r}: link {frame.link!r} is not a link "
                                             f"of {self.name!r}")
             out[key] = frame
@@ -165,6 +112,18 @@ class TreeMechanism:
     def output_frame(self) -> str | None:
         """The output frames' names joined by ``+`` (``foot_frame+foot_left_frame``), or None."""
         return "+".join(self.output_frames) or None
+
+    def _check_mimics(self) -> None:
+        """Every mimic joint follows another, independent joint of the tree."""
+        independent = {j.name for j in self.joints}
+        for tj in self.tree_joints:
+            mimic = tj.joint.mimic
+            if mimic is not None and (mimic.master not in independent
+                                      or mimic.master == tj.joint.name):
+                raise InvalidParameterError(
+                    f"{self.name}: joint {tj.joint.name!r} mimics {mimic.master!r}, which is "
+                    "not an independent joint of the tree (a mimic joint follows another, "
+                    "independent joint: not fixed, not a mimic, not re-typed)")
 
     def frame(self, name: str) -> TreeFrame:
         """The frame ``name``; an unknown one is an error naming the mechanism."""
@@ -197,11 +156,28 @@ class TreeMechanism:
         return tuple(sorted({index[n] for n in names}))
 
     @cached_property
+    def base_link(self) -> str:
+        """The link the branches leave from: the root, or the end of its chain of fixed joints."""
+        children: dict[str, list[TreeJoint]] = {}
+        for tj in self.tree_joints:
+            children.setdefault(tj.parent, []).append(tj)
+        link = self.root
+        while len(children.get(link, [])) == 1 and children[link][0].joint.kind == "fixed":
+            link = children[link][0].child
+        return link
+
+    @cached_property
     def groups(self) -> tuple[str, ...]:
-        """The name of each independent joint's group: the root's branch it lies on."""
-        branch: dict[str, str] = {self.root: ""}
+        """The name of each independent joint's group: the branch from :attr:`base_link` it is on.
+
+        A fixed joint between the root and where the tree branches (a world
+        link above the base) does not change the groups.
+        """
+        branch: dict[str, str] = {self.base_link: ""}
         out = []
         for tj in self.tree_joints:
+            if tj.parent not in branch:
+                continue  # the fixed chain above the base link
             top = branch[tj.parent] or tj.joint.name
             branch[tj.child] = top
             if tj.joint.independent:
@@ -267,13 +243,17 @@ class TreeMechanism:
 
     @cached_property
     def characteristic_length_mm(self) -> float:
-        """The rank tests' length [mm]: the given one, else the longest root-to-leaf offsets."""
+        """The rank tests' length [mm]: the given one, else the tree's size at its file's pose.
+
+        The size is the largest distance between two links' origins at
+        :attr:`home_configuration` (1 mm at least): it does not depend on where
+        the root is placed, on the order of the joints nor on the unit.
+        """
         if self._length_mm is not None:
             return float(self._length_mm)
-        reach: dict[str, float] = {self.root: 0.0}
-        for tj in self.tree_joints:
-            reach[tj.child] = reach[tj.parent] + float(np.linalg.norm(tj.joint.origin[:3, 3]))
-        return max(max(reach.values()), 1.0)
+        origins = self._numeric_link_poses(self.home_configuration)[:, :3, 3]
+        spread = origins[:, None, :] - origins[None, :, :]
+        return max(float(np.sqrt(np.max(np.sum(spread * spread, axis=2)))), 1.0)
 
     @property
     def n_closure_rows(self) -> int:
@@ -281,57 +261,22 @@ class TreeMechanism:
         return sum(loop.n_rows for loop in self.loops)
 
     # -------------------------------------------------------------- build
-    def _link_poses(self, q: ca.SX) -> dict[str, ca.SX]:
-        """Symbolic pose (4, 4) [mm] of every link in the root frame."""
-        index = {j.name: k for k, j in enumerate(self.joints)}
-        poses: dict[str, ca.SX] = {self.root: ca.SX.eye(4)}
-        for tj in self.tree_joints:
-            joint = tj.joint
-            if joint.mimic is not None:
-                value = joint.mimic.multiplier * q[index[joint.mimic.master]] + joint.mimic.offset
-            else:
-                value = q[index[joint.name]] if joint.independent else ca.SX(0)
-            poses[tj.child] = poses[tj.parent] @ joint.transform(value)
-        return poses
-
-    def _frame_jacobian(self, frame: TreeFrame, poses: dict[str, ca.SX]) -> ca.SX:
-        """Symbolic twist Jacobian (6 x n) of a frame: ``(omega; v)`` of its origin."""
-        index = {j.name: k for k, j in enumerate(self.joints)}
-        point = (poses[frame.link] @ ca.DM(frame.offset))[:3, 3]
-        columns = [ca.SX.zeros(6, 1) for _ in range(self.n_joints)]
-        link = frame.link
-        while link != self.root:
-            tj = self.tree_joints[self._links[link]]
-            joint, child = tj.joint, poses[tj.child]
-            link = tj.parent
-            if joint.kind == "fixed":
-                continue
-            axis = child[:3, :3] @ ca.DM(joint.axis)
-            column, factor = ((index[joint.name], 1.0) if joint.mimic is None
-                              else (index[joint.mimic.master], joint.mimic.multiplier))
-            if joint.kind == "prismatic":
-                columns[column] += factor * ca.vertcat(ca.SX.zeros(3, 1), axis)
-            else:
-                columns[column] += factor * ca.vertcat(axis,
-                                                       ca.cross(axis, point - child[:3, 3]))
-        return ca.horzcat(*columns)
-
     def _build(self) -> None:
         q = ca.SX.sym("q", self.n_joints)
-        poses = self._link_poses(q)
+        poses = link_poses(self, q)
+        #: q -> every link's pose (4, 4) [mm], the root first, then each joint's child.
+        self.link_poses_function = ca.Function(
+            "link_poses", [q], [poses[self.root]] + [poses[tj.child] for tj in self.tree_joints])
         named = [self.frame(n) for n in self.kinematic_frames]
         placements = [poses[f.link] @ ca.DM(f.offset) for f in named]
-        jacobians = [self._frame_jacobian(f, poses) for f in named]
+        jacobians = [frame_jacobian(self, f, poses) for f in named]
         #: q -> the pose (4, 4) [mm] of every frame of a loop or the output, in order.
         self.frame_poses_function = ca.Function("frame_poses", [q], placements)
         #: q -> the twist Jacobian (6 x n) of each of those frames.
         self.frame_jacobians_function = ca.Function("frame_jacobians", [q], jacobians)
         #: q -> the scaled closure residual and its Jacobian (:meth:`closure_residual`).
         self.closure_residual_function = ca.Function(
-            "closure_residual", [q], list(self._closure_residual(placements, jacobians)))
-        #: q -> every link's pose (4, 4) [mm], the root first, then each joint's child.
-        self.link_poses_function = ca.Function(
-            "link_poses", [q], [poses[self.root]] + [poses[tj.child] for tj in self.tree_joints])
+            "closure_residual", [q], list(closure_residual(self, placements, jacobians)))
 
     @cached_property
     def kinematic_frames(self) -> tuple[str, ...]:
@@ -340,41 +285,16 @@ class TreeMechanism:
         names += self.output_frames
         return tuple(dict.fromkeys(names))
 
-    def _closure_residual(self, placements: Sequence[ca.SX],
-                          jacobians: Sequence[ca.SX]) -> tuple[ca.SX, ca.SX]:
-        """The residual and its Jacobian (in the joints' own units) of every loop, symbolic.
-
-        The Jacobian is assembled from the frames' twist Jacobians, not by
-        differentiation: the rotation vector's norm has no derivative at 0,
-        where every closed loop sits.
-        """
-        where = {n: k for k, n in enumerate(self.kinematic_frames)}
-        length = self.characteristic_length_mm
-        values, rows = [], []
-        for loop in self.loops:
-            a, b = (where[loop.frame_a], where[loop.frame_b])
-            pa, pb = placements[a], placements[b]
-            relative = jacobians[a] - jacobians[b]
-            values.append((pa[:3, 3] - pb[:3, 3]) / length)
-            rows.append(relative[3:, :] / length)
-            if loop.kind == "6d":
-                phi = rotation_vector(pb[:3, :3].T @ pa[:3, :3])
-                values.append(phi)
-                rows.append(log_jacobian_inverse(phi) @ pb[:3, :3].T @ relative[:3, :])
-        if not values:
-            return ca.SX.zeros(0, 1), ca.SX.zeros(0, self.n_joints)
-        return ca.vertcat(*values), ca.vertcat(*rows)
+    def symbolic_frames(self, q: ca.SX) -> tuple[list[ca.SX], list[ca.SX]]:
+        """The poses (4, 4) and twist Jacobians (6 x n) of :attr:`kinematic_frames`, symbolic."""
+        poses, jacobians = self.frame_poses_function(q), self.frame_jacobians_function(q)
+        return ([poses] if isinstance(poses, ca.SX) else list(poses),
+                [jacobians] if isinstance(jacobians, ca.SX) else list(jacobians))
 
     # ------------------------------------------------------------ numeric
     def check_configuration(self, q: ArrayLike, name: str = "q") -> FloatArray:
         """Validate a value per independent joint and return them as an array."""
         return as_array(q, (self.n_joints,), name)
-
-    def frame_pose(self, name: str, q: ArrayLike) -> FloatArray:
-        """The pose (4, 4) [mm] of the frame ``name`` in the root frame at ``q``."""
-        frame = self.frame(name)
-        poses = self.link_poses(q)
-        return np.asarray(poses[self._links[frame.link] + 1] @ frame.offset)
 
     def loop_frame_poses(self, q: ArrayLike) -> dict[str, FloatArray]:
         """The pose (4, 4) [mm] of every loop frame and of the output frame, by name."""
@@ -384,7 +304,10 @@ class TreeMechanism:
 
     def link_poses(self, q: ArrayLike) -> FloatArray:
         """Every link's pose (m + 1, 4, 4) [mm]: the root's, then each joint's child link's."""
-        out = self.link_poses_function(self.check_configuration(q))
+        return self._numeric_link_poses(self.check_configuration(q))
+
+    def _numeric_link_poses(self, q: FloatArray) -> FloatArray:
+        out = self.link_poses_function(q)
         return np.array([np.asarray(p) for p in out])
 
     def closure_residual(self, q: ArrayLike) -> tuple[FloatArray, FloatArray]:
@@ -432,9 +355,12 @@ class TreeMechanism:
         """
         return self._closure_rows(self._relative_twists(q))
 
-    def scaled_closure_matrix(self, q: ArrayLike) -> FloatArray:
-        """K made dimensionless by the characteristic length: the matrix of every rank test."""
-        scaling = twist_scaling(self.characteristic_length_mm, self.prismatic)
+    def scaled_closure_matrix(self, q: ArrayLike, length_mm: float | None = None) -> FloatArray:
+        """K made dimensionless by the characteristic length: the matrix of every rank test.
+
+        ``length_mm``: another length; 1000 mm gives K in SI units (m, rad).
+        """
+        scaling = twist_scaling(length_mm or self.characteristic_length_mm, self.prismatic)
         return self._closure_rows([np.asarray(scaling.scale(t))
                                    for t in self._relative_twists(q)])
 

@@ -36,7 +36,8 @@ import numpy as np
 
 from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError, UnknownNameError
 from dualarm_opt.mechanism.joint import Joint
-from dualarm_opt.mechanism.tree.model import LoopClosure, TreeFrame, TreeMechanism
+from dualarm_opt.mechanism.tree.model import TreeMechanism
+from dualarm_opt.mechanism.tree.parts import LoopClosure, TreeFrame
 from dualarm_opt.mechanism.urdf import TreeJoint, urdf_tree
 
 #: The URDF and YAML file names of a robot folder.
@@ -124,19 +125,30 @@ def _split(tj: TreeJoint, axes: str) -> list[TreeJoint]:
     return out
 
 
-def _retyped(joints: tuple[TreeJoint, ...], data: dict[str, Any],
-             file: Path) -> tuple[list[TreeJoint], dict[str, TreeFrame]]:
+def _wanted_types(joints: tuple[TreeJoint, ...], data: dict[str, Any],
+                  file: Path) -> dict[str, str]:
+    """The re-typed joints by name; those the URDF lacks or fixes are skipped, as upstream."""
     names = _strings(data, "joint_name", file)
     kinds = _strings(data, "joint_type", file)
     if len(names) != len(kinds):
         raise MechanismFileError(f"{file}: joint_type needs one type per joint_name "
                                  f"({len(names)}), got {len(kinds)}")
-    wanted = dict(zip(names, kinds, strict=True))
-    known = {tj.joint.name for tj in joints}
-    absent = [name for name in wanted if name not in known]
-    if absent:  # completeRobotLoader skips them too (disney_robot names one)
-        warnings.warn(f"{file}: joint_name {', '.join(map(repr, absent))} not in the URDF: "
-                      "not re-typed", UserWarning, stacklevel=3)
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise MechanismFileError(f"{file}: joint_name {twice[0]!r} is re-typed twice")
+    movable = {tj.joint.name for tj in joints if tj.joint.kind != "fixed"}
+    skipped = [name for name in names if name not in movable]
+    if skipped:  # completeRobotLoader skips them too (disney_robot names one)
+        warnings.warn(f"{file}: joint_name {', '.join(map(repr, skipped))} not a moving joint "
+                      "of the URDF: not re-typed", UserWarning, stacklevel=4)
+    return {n: k for n, k in zip(names, kinds, strict=True) if n in movable}
+
+
+def _retyped(joints: tuple[TreeJoint, ...], data: dict[str, Any],
+             file: Path) -> tuple[list[TreeJoint], dict[str, TreeFrame]]:
+    """The joints with ``joint_name``'s re-typed, and the frames their names keep."""
+    wanted = _wanted_types(joints, data, file)
+    taken = {tj.child for tj in joints} | {tj.joint.name for tj in joints}
     out: list[TreeJoint] = []
     frames: dict[str, TreeFrame] = {}
     for tj in joints:
@@ -149,7 +161,14 @@ def _retyped(joints: tuple[TreeJoint, ...], data: dict[str, Any],
             out.append(TreeJoint(Joint(j.name, "fixed", j.origin, j.axis, inertia=j.inertia),
                                  tj.parent, tj.child))
         elif kind == "SPHERICAL" or (ujoint and ujoint[1] != ujoint[2]):
-            out.extend(_split(tj, "XYZ" if ujoint is None else ujoint[1] + ujoint[2]))
+            parts = _split(tj, "XYZ" if ujoint is None else ujoint[1] + ujoint[2])
+            clash = sorted({n for p in parts for n in (p.joint.name, p.child)
+                            if n != tj.child} & taken)
+            if clash:
+                raise MechanismFileError(f"{file}: re-typing {tj.joint.name!r} as {kind} names "
+                                         f"a joint {clash[0]!r}, but the URDF has a link or "
+                                         "joint of that name")
+            out.extend(parts)
             frames[tj.joint.name] = TreeFrame(tj.child)
         else:
             raise MechanismFileError(f"{file}: joint {tj.joint.name!r}: joint_type {kind!r} is "
@@ -158,10 +177,20 @@ def _retyped(joints: tuple[TreeJoint, ...], data: dict[str, Any],
     return out, frames
 
 
-def motor_joints(patterns: list[str], names: tuple[str, ...], where: str) -> list[str]:
-    """The joints ``patterns`` name (each searched in the names); one matching none is an error."""
+def motor_joints(patterns: list[str], names: tuple[str, ...], where: str,
+                 required: bool = False) -> list[str]:
+    """The joints ``patterns`` name (each searched in the names); one matching none is an error.
+
+    ``required``: at least one pattern is needed (``actuatable``; the
+    designers' motors may be none).
+    """
+    if required and not patterns:
+        raise MechanismFileError(f"{where}: no joint pattern given: no motor could go anywhere")
     found: list[str] = []
     for pattern in patterns:
+        if not pattern:
+            raise MechanismFileError(f"{where}: an empty motor pattern matches every joint; "
+                                     "name the joints")
         try:
             matches = [n for n in names if re.search(pattern, n)]
         except re.error as exc:
@@ -210,9 +239,12 @@ def tree_from_convention(name: str, urdf: Path, data: dict[str, Any], where: Pat
     loops = _loops(data, where)
     names = tuple(tj.joint.name for tj in joints if tj.joint.independent)
     motors = motor_joints(_strings(data, "name_mot", where), names, str(where))
-    allowed = None if actuatable is None else motor_joints(actuatable, names, "actuatable")
+    allowed = None if actuatable is None else motor_joints(actuatable, names, "actuatable",
+                                                           required=True)
     if output_frame is not None:
-        outputs = [f for f in output_frame.split(",") if f]
+        outputs = [f for f in str(output_frame).split(",") if f]
+        if not outputs:
+            raise MechanismFileError(f"{where}: output_frame {output_frame!r} names no frame")
     else:
         named = dict.fromkeys(n for tj in joints for n in (tj.joint.name, tj.child))
         outputs = [n for n in named if re.fullmatch(OUTPUT_FRAMES, n)]

@@ -89,8 +89,12 @@ def load_tree_file(path: str | Path, output_frame: str | None = None,
     if not isinstance(loops, list):
         raise MechanismFileError(f"{file}: loops must be [[loops]] tables")
     tables = [_checked(t, LOOP_KEYS, f"{file}: [[loops]] {k + 1}") for k, t in enumerate(loops)]
-    retyped = _checked(data.get("joint_types", {}), tuple(data.get("joint_types", {})),
-                       f"{file}: [joint_types]")
+    retyped = data.get("joint_types", {})
+    if not isinstance(retyped, dict) or not all(isinstance(v, str) for v in retyped.values()):
+        raise MechanismFileError(f"{file}: [joint_types] must be a table of joint = \"TYPE\"")
+    output = data.get("output_frame")
+    if output is not None and not isinstance(output, str):
+        raise MechanismFileError(f"{file}: output_frame must be a frame's name (a string)")
     selection = _checked(data.get("selection", {}), SELECTION_KEYS, f"{file}: [selection]")
     convention = {"closed_loop": [t.get("frames") for t in tables],
                   "type": [t.get("type", "6d") for t in tables],
@@ -101,8 +105,7 @@ def load_tree_file(path: str | Path, output_frame: str | None = None,
                                    and all(isinstance(p, str) for p in chosen)):
         raise MechanismFileError(f"{file}: [selection] actuatable must be a list of names")
     return tree_from_convention(str(data.get("name", file.stem)), file.parent / data["urdf"],
-                                convention, file, output_frame or data.get("output_frame"),
-                                chosen)
+                                convention, file, output_frame or output, chosen)
 
 
 def is_tree_spec(spec: str | Path) -> bool:

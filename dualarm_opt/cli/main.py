@@ -1,4 +1,4 @@
-"""Command-line interface ``dualarm-opt``.
+"""Command-line interface ``dualarm-opt``: the parser's commands run, their outputs printed.
 
 Bad input ends with one line on stderr and exit code 2; a failed computation
 (an unreachable trajectory point) with one line and exit code 1; Ctrl-C with
@@ -32,7 +32,6 @@ from dualarm_opt.app.select_run import SelectOptions, run_select
 from dualarm_opt.app.solve_rate_run import SolveRateOptions, run_solve_rate
 from dualarm_opt.app.statics_run import run_statics
 from dualarm_opt.app.study import open_study
-from dualarm_opt.app.tree_run import run_tree_home, run_tree_schemes
 from dualarm_opt.arguments import (
     CliError,
     build_parser,
@@ -42,10 +41,15 @@ from dualarm_opt.arguments import (
     payload_of,
     pso_options,
     scheme_joints,
-    tree_options,
     weights_of,
 )
-from dualarm_opt.exceptions import DesignInfeasibleError, DualArmOptError, IKFailedError
+from dualarm_opt.cli.trees import fk, tree_home, tree_ik, tree_schemes, tree_select
+from dualarm_opt.exceptions import (
+    DesignInfeasibleError,
+    DualArmOptError,
+    ForwardKinematicsError,
+    IKFailedError,
+)
 from dualarm_opt.interrupts import EXIT_CODES, PROG, Terminated, check, handling_signals, say
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.mechanism.tree import is_tree_spec
@@ -78,12 +82,6 @@ from dualarm_opt.report.schemes import (
 from dualarm_opt.report.selection import selection_json, selection_text
 from dualarm_opt.report.solve_rate import solve_rate_text
 from dualarm_opt.report.statics import statics_report_json, statics_text
-from dualarm_opt.report.tree import (
-    assembly_json,
-    assembly_text,
-    tree_schemes_json,
-    tree_schemes_text,
-)
 from dualarm_opt.schemes import InputScheme, passive_count
 
 #: Exit code of a run whose reader closed the pipe (besides 0, 1, 2 and the signals' codes).
@@ -132,11 +130,7 @@ def progress_bar(total: int | None, description: str,
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
     if is_tree_spec(args.mechanism):
-        tree_run = run_tree_schemes(args.mechanism, tree_options(args))
-        tree = (tree_run.tree, tree_run.assembly, tree_run.schemes)
-        print(json.dumps(tree_schemes_json(*tree), indent=2) if args.json
-              else "\n".join(tree_schemes_text(*tree)))
-        return 0
+        return tree_schemes(args)
     check_limb_options(args)
     study = open_study(args.mechanism, progress_bar)
     run = run_schemes(study, SchemesOptions(configuration=args.configuration, top=args.top,
@@ -159,6 +153,9 @@ def _cmd_schemes(args: argparse.Namespace) -> int:
 
 
 def _cmd_ik(args: argparse.Namespace) -> int:
+    if is_tree_spec(args.mechanism):
+        return tree_ik(args)
+    check_limb_options(args)
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
     study = open_study(args.mechanism, progress_bar)
     options = IkOptions(trajectory=args.trajectory, duration_s=args.duration_s,
@@ -256,6 +253,9 @@ def _cmd_solve_rate(args: argparse.Namespace) -> int:
 
 
 def _cmd_select(args: argparse.Namespace) -> int:
+    if is_tree_spec(args.mechanism):
+        return tree_select(args)
+    check_limb_options(args)
     options = SelectOptions(
         trajectory=args.trajectory, duration_s=args.duration_s,
         solvers=name_list(args.solvers, "--solvers"),
@@ -286,13 +286,10 @@ def _cmd_statics(args: argparse.Namespace) -> int:
 def _cmd_home(args: argparse.Namespace) -> int:
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
     if is_tree_spec(args.mechanism):
-        tree_run = run_tree_home(args.mechanism, tree_options(args))
-        q, lines = tree_run.assembly.configuration, assembly_text(tree_run.tree, tree_run.assembly)
-        data = assembly_json(tree_run.tree, tree_run.assembly)
-    else:
-        check_limb_options(args)
-        run = run_home(args.mechanism, seed=args.seed, progress=progress_bar)
-        q, lines, data = run.result.q, home_text(run.mechanism, run.result), run.result.as_json()
+        return tree_home(args, out)
+    check_limb_options(args)
+    run = run_home(args.mechanism, seed=args.seed, progress=progress_bar)
+    q, lines, data = run.result.q, home_text(run.mechanism, run.result), run.result.as_json()
     if out is not None:
         write_atomic(out, json.dumps({"q": q.tolist()}, indent=2) + "\n")
         lines.append(f"configuration written to {out}")
@@ -382,7 +379,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
 #: Each command's function, by the name ``build_parser`` gives it.
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
-    "schemes": _cmd_schemes, "ik": _cmd_ik, "dynamics": _cmd_dynamics,
+    "schemes": _cmd_schemes, "ik": _cmd_ik, "fk": fk, "dynamics": _cmd_dynamics,
     "solve-rate": _cmd_solve_rate,
     "select": _cmd_select, "statics": _cmd_statics, "home": _cmd_home, "sweep": _cmd_sweep,
     "design": _cmd_design, "examples": _cmd_examples, "cache": _cmd_cache, "paper": _cmd_paper,
@@ -410,7 +407,7 @@ def _run(parser: argparse.ArgumentParser, argv: Sequence[str] | None) -> int:
             raise
         check()  # a signal that a library caught ends the run before it reports success
         return code
-    except (IKFailedError, DesignInfeasibleError) as exc:
+    except (IKFailedError, DesignInfeasibleError, ForwardKinematicsError) as exc:
         print(f"{PROG}: error: {option_message(exc)}", file=sys.stderr)
         return 1
     except DualArmOptError as exc:
@@ -437,7 +434,3 @@ def main(argv: Sequence[str] | None = None) -> int:
         except (OSError, ValueError):  # stdout is not a file (for example in tests)
             pass
         return EXIT_BROKEN_PIPE
-
-
-if __name__ == "__main__":
-    sys.exit(main())
