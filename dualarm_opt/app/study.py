@@ -82,11 +82,11 @@ def open_study(spec: str, progress: Progress = no_progress) -> Study:
     :func:`~dualarm_opt.home.search.find_home` finds for it (one ``progress``
     step per limb); given homes must agree with a given platform pose. A tree
     with loop closures (a robot folder or a tree file) is refused with a line
-    saying which workflows take one (``schemes`` and ``home``).
+    saying which workflows take one.
     """
     if is_tree_spec(spec):
         raise InvalidParameterError(
-            f"{spec} is a tree with loop closures: the schemes and home workflows take one; "
+            f"{spec} is a tree with loop closures: schemes, home, ik, fk and select take one; "
             "this one takes a limbs-and-platform mechanism (a built-in or a mechanism file)")
     mechanism = get_mechanism(spec)
     if mechanism.platform_home is None or mechanism.limb_homes_given:
