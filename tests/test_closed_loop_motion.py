@@ -173,3 +173,25 @@ def test_select_ranks_the_candidates_along_the_path(tmp_path: Path,
         assert c["q_index"] == pytest.approx(sum(variances[j - 1] for j in c["numbers"]),
                                              rel=1e-9)
         assert c["idle_imbalance"] < 1e-3 and c["peak_torque_nm"] > 0
+
+
+@pytest.mark.parametrize(("builtin", "trajectory"), [("paper", "z0"),
+                                                     ("dual-panda", "panda-arc")])
+def test_the_general_solver_gives_the_limbs_paths(builtin: str, trajectory: str) -> None:
+    """A limbs-and-platform mechanism as a tree: IPOPT on the whole tree (least displacement
+    over every joint, loops held closed, the platform on its path) follows the per-limb
+    ``ipopt`` solver's path to 1e-9 rad."""
+    from dualarm_opt.app.ik_run import IkOptions, run_ik
+    from dualarm_opt.app.study import open_study
+    from dualarm_opt.mechanism.tree import limbs_tree
+
+    study = open_study(builtin)
+    limbs = run_ik(study, IkOptions(trajectory=trajectory, solver="ipopt"))
+    tree = limbs_tree(study.mechanism, platform_output=True)
+    poses = limbs.trajectory
+    targets = np.tile(np.eye(4), (poses.n_points, 1, 1, 1))
+    targets[:, 0, :3, :3], targets[:, 0, :3, 3] = poses.rotations, poses.centres_mm
+    problem = ClosedLoopProblem(tree, limbs.q[0], "pose")
+    general = solve_output_path_ipopt(problem, limbs.q[0], targets)
+    assert np.abs(general.q - limbs.q).max() < 1e-9
+    assert general.loop_gap_mm.max() < 1e-9

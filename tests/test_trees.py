@@ -297,7 +297,8 @@ def test_a_tree_file_reads_as_its_robot_folder(tmp_path: Path) -> None:
         load_tree(tmp_path / "bad.toml")
 
 
-@pytest.mark.parametrize("command", [["dynamics"], ["solve-rate"], ["statics", "--payload-kg", "5"]])
+@pytest.mark.parametrize("command", [["dynamics"], ["solve-rate"],
+                                     ["statics", "--payload-kg", "5"]])
 def test_other_commands_say_they_take_no_tree(command: list[str],
                                               capsys: pytest.CaptureFixture[str]) -> None:
     assert main([*command, "--mechanism", str(DATA / "robot_delta")]) == 2

@@ -24,8 +24,12 @@ from dualarm_opt.mechanism.urdf import TreeJoint
 WORLD = "world"
 
 
-def limbs_tree(mechanism: Mechanism) -> TreeMechanism:
-    """The tree with loop closures of ``mechanism`` (module docstring); no output frame."""
+def limbs_tree(mechanism: Mechanism, *, platform_output: bool = False) -> TreeMechanism:
+    """The tree with loop closures of ``mechanism`` (module docstring).
+
+    ``platform_output``: the platform pose limb 1 implies (``LIMB/platform``)
+    is the output frame; by default there is none (validity mode ``all``).
+    """
     joints: list[TreeJoint] = []
     frames: dict[str, TreeFrame] = {}
     for limb in mechanism.limbs:
@@ -47,7 +51,9 @@ def limbs_tree(mechanism: Mechanism) -> TreeMechanism:
     first = mechanism.limbs[0].name
     loops = [LoopClosure(f"{first}/platform", f"{limb.name}/platform")
              for limb in mechanism.limbs[1:]]
+    outputs = [f"{first}/platform"] if platform_output else []
     return TreeMechanism(mechanism.name, WORLD, joints, loops, frames=frames,
+                         output_frames=outputs,
                          scores=mechanism.joint_scores,
                          length_mm=mechanism.characteristic_length_mm,
                          configurations=mechanism.configurations)
