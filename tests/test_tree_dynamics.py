@@ -25,8 +25,8 @@ reference = pytest.importorskip("reference_closed_loop")
 pin = pytest.importorskip("pinocchio")
 
 DATA = Path(__file__).parent / "data" / "gepetto"
-PATHS = {"cassie_like": "line:20,0,30", "robot_delta": "line:0,-5,0",
-         "5bar_linkage_iso3d": "line:10,0,-5"}
+PATHS = {"cassie_like": "line:20,0,30,121", "robot_delta": "line:0,-5,0,121",
+         "5bar_linkage_iso3d": "line:10,0,-5,121"}
 
 
 @pytest.fixture(scope="module", params=list(PATHS))
@@ -40,7 +40,7 @@ def moving(request: pytest.FixtureRequest) -> tuple:
     qd, qdd = path_rates(solution.q, path.trajectory.times_s)
     robot = reference.load_pinocchio(DATA / name)
     robot.model.gravity.linear = np.array([0.0, 0.0, -GRAVITY_M_S2])
-    return tree, solution.q, qd, qdd, robot
+    return tree, solution.q, qd, qdd, robot, path.trajectory.times_s
 
 
 def _pinocchio(robot: object, tree: object, *values: np.ndarray) -> list[np.ndarray]:
@@ -54,7 +54,7 @@ def _pinocchio(robot: object, tree: object, *values: np.ndarray) -> list[np.ndar
 
 
 def test_the_tree_forces_and_the_motors_equal_pinocchios(moving: tuple) -> None:
-    tree, q, qd, qdd, robot = moving
+    tree, q, qd, qdd, robot, _ = moving
     tau = TreeDynamics(tree).joint_forces(q, qd, qdd)
     motors = list(tree.motors)
     loads = actuator_forces(tree, motors, q, tau)
@@ -76,7 +76,7 @@ def test_the_tree_forces_and_the_motors_equal_pinocchios(moving: tuple) -> None:
 
 
 def test_the_order_of_the_motors_does_not_change_their_forces(moving: tuple) -> None:
-    tree, q, qd, qdd, _ = moving
+    tree, q, qd, qdd, _, _ = moving
     tau = TreeDynamics(tree).joint_forces(q, qd, qdd)
     motors = list(tree.motors)
     forward = actuator_forces(tree, motors, q, tau).forces
@@ -86,7 +86,7 @@ def test_the_order_of_the_motors_does_not_change_their_forces(moving: tuple) -> 
 
 def test_a_payload_at_rest_costs_its_weight_times_the_lever(moving: tuple) -> None:
     """Statics, a property: the payload's extra forces do virtual work m g dz of the output."""
-    tree, q, _, _, _ = moving
+    tree, q, _, _, _, _ = moving
     zero = np.zeros_like(q[:1])
     payload = np.zeros(13)
     payload[0] = 2.0  # kg, at the output frame's origin
@@ -97,3 +97,21 @@ def test_a_payload_at_rest_costs_its_weight_times_the_lever(moving: tuple) -> No
     assert jac is not None
     dz_dq = jac[5] * tree.characteristic_length_mm / 1000.0  # m per rad (revolute joints)
     assert np.allclose(extra[0], 2.0 * GRAVITY_M_S2 * dz_dq, rtol=1e-9, atol=1e-12)
+
+
+def test_the_motors_power_is_the_rate_of_the_energy(moving: tuple) -> None:
+    """Along a fast path the motors' power equals d/dt of Pinocchio's kinetic and potential
+    energy: the loops' constraint forces do no work, and the idle motions carry no load."""
+    tree, q, qd, qdd, robot, times = moving
+    tau = TreeDynamics(tree).joint_forces(q, qd, qdd)
+    motors = list(tree.motors)
+    power = np.sum(actuator_forces(tree, motors, q, tau).forces * qd[:, motors], axis=1)  # W
+    model, data = robot.model, robot.model.createData()
+    energy = []
+    for qi, vi in zip(q, qd, strict=True):
+        q_pin, v_pin = _pinocchio(robot, tree, qi, vi)
+        energy.append(pin.computeKineticEnergy(model, data, q_pin, v_pin)
+                      + pin.computePotentialEnergy(model, data, q_pin))  # J
+    rate = np.gradient(np.array(energy), times)  # W, second order inside
+    inner = slice(3, len(q) - 3)
+    assert np.abs(power[inner] - rate[inner]).max() <= 1e-2 * np.abs(power[inner]).max()

@@ -137,6 +137,9 @@ def add_select(sub: Any) -> None:
                           "every candidate; --json always gives every one)")
     tree_arguments(select)
     task_argument(select)
+    select.add_argument("--mode", choices=MODES,
+                        help="for a tree: the candidates' validity mode (default: output with "
+                             "an output frame, else all)")
     select.add_argument("--json", action="store_true", help="print one JSON object")
 
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -59,7 +60,7 @@ class ForwardKinematics:
     output_poses: FloatArray
     closure_residual: FloatArray
     margins: FloatArray
-    iterations: np.ndarray
+    iterations: np.ndarray[Any, np.dtype[np.int64]]
 
 
 def actuation_margin(tree: TreeMechanism, q: FloatArray, actuated: Sequence[int],

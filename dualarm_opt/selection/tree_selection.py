@@ -13,7 +13,8 @@ path's configurations, per candidate:
 - **margin**: the smallest actuation margin along the path (0 to 1,
   :func:`~dualarm_opt.physics.closed_loop_fk.actuation_margin`).
 
-The ranking is by Q, the smallest first, as the paper ranks; a candidate
+The ranking is by Q, the smallest first, as the paper ranks, and the Pareto
+set of the four figures is marked; a candidate
 whose margin falls below :data:`~dualarm_opt.physics.singularity.NEAR_SINGULARITY_MARGIN`
 somewhere on the path comes last (its forces are unbounded near there).
 """
@@ -21,7 +22,7 @@ somewhere on the path comes last (its forces are unbounded near there).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -32,6 +33,10 @@ from dualarm_opt.physics.motion import acceleration_variance
 from dualarm_opt.physics.singularity import NEAR_SINGULARITY_MARGIN
 from dualarm_opt.physics.tree_dynamics import actuator_forces
 from dualarm_opt.schemes import Mode
+from dualarm_opt.selection.pareto import pareto_set
+
+#: The criteria of the Pareto set, as the limbs' selection names them.
+PARETO_CRITERIA = ("q_paper", "peak_torque", "peak_force", "singularity_margin")
 
 
 @dataclass(frozen=True)
@@ -52,6 +57,9 @@ class TreeCandidate:
         The smallest actuation margin along the path (dimensionless).
     imbalance
         The largest load the idle motions would carry, relative (0 in mode ``all``).
+    pareto
+        Whether no other candidate is at least as good on Q, both peak loads
+        and the margin, and better on one (:func:`~dualarm_opt.selection.pareto.pareto_set`).
     """
 
     joints: tuple[int, ...]
@@ -61,6 +69,7 @@ class TreeCandidate:
     peak_force_n: float
     min_margin: float
     imbalance: float
+    pareto: bool = False
 
     @property
     def bounded(self) -> bool:
@@ -87,4 +96,7 @@ def evaluate_candidates(tree: TreeMechanism, q: FloatArray, qdd: FloatArray,
             joints, joints == designers, float(np.sum(variances[list(joints)])),
             float(peaks[~prismatic].max(initial=0.0)), float(peaks[prismatic].max(initial=0.0)),
             margin, float(loads.imbalance.max())))
+    values = [[c.q_index, c.peak_torque_nm, c.peak_force_n, c.min_margin] for c in out]
+    front = set(pareto_set(values, PARETO_CRITERIA).tolist()) if out else set()
+    out = [replace(c, pareto=i in front) for i, c in enumerate(out)]
     return sorted(out, key=lambda c: (not c.bounded, c.q_index))

@@ -80,7 +80,7 @@ class OutputPath:
     loop_angle_rad: FloatArray
     output_error_mm: FloatArray
     output_angle_rad: FloatArray
-    iterations: np.ndarray
+    iterations: np.ndarray[Any, np.dtype[np.int64]]
     method: str
 
 
@@ -97,6 +97,8 @@ class ClosedLoopProblem:
     task
         ``pose`` or ``position``: what of each output frame is tracked.
 
+    Notes
+    -----
     Of the task's coordinates, those the output can move at ``at`` are
     tracked (:attr:`directions`, the column space of ``J_task N`` above 1e-6
     of its largest singular value): a planar robot's off-plane coordinate, a

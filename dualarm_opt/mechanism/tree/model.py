@@ -2,14 +2,15 @@
 
 The links form one tree rooted at the fixed base; each joint moves its child
 link (:class:`~dualarm_opt.mechanism.urdf.TreeJoint`). A loop closure
-(:class:`LoopClosure`) holds two frames together: ``6d`` their placements,
-``3d`` their origins only (a ball joint between them). An optional output
+(:class:`~dualarm_opt.mechanism.tree.parts.LoopClosure`) holds two frames
+together: ``6d`` their placements, ``3d`` their origins only (a ball joint
+between them). An optional output
 frame is what the mechanism moves (a foot, an effector, a platform).
 
 The independent joints (neither fixed nor a mimic) are numbered depth first
 from the root, each link's children in file order, as Pinocchio numbers a
-URDF's joints; they are grouped by the root's branches (a leg, an arm), each
-group's joints consecutive. From this data alone the mechanism builds,
+URDF's joints; they are grouped by the branches from the base (a leg, an
+arm), each group's joints consecutive. From this data alone the mechanism builds,
 symbolically: every named frame's pose, its Jacobian in twist form
 ``(omega; v)`` with ``v`` the velocity of the frame's origin [mm/rad or
 mm/mm], and the closure residual whose zeros are the closed configurations.
@@ -78,7 +79,7 @@ class TreeMechanism:
         self.tree_joints = tuple(joints)
         self.loops = tuple(loops)
         self.output_frames = tuple(output_frames)
-        #: Every link's joint, by name: its parent joint's position in :attr:`tree_joints`
+        #: Every link's joint, by name: its parent joint's position in ``tree_joints``
         #: (-1 for the root).
         self.link_index = {root: -1, **{tj.child: k for k, tj in enumerate(self.tree_joints)}}
         self.frames = self._frames(frames or {})
