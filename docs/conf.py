@@ -64,7 +64,7 @@ nitpicky = True
 # matplotlib, pyarrow or Dask: their names in signatures stay plain text.
 _EXTERNAL = (r"(collections\.abc|typing|pathlib|argparse|abc|contextlib|builtins|numpy"
              r"|casadi|matplotlib|pyarrow|distributed|concurrent\.futures)(\.\w+)*"
-             r"|ArrayLike|NDArray|Path|ca\.(SX|MX|DM|Function)"
+             r"|ArrayLike|NDArray|Path|ca\.(SX|MX|DM|Function)|np\.(ndarray|dtype|int64|bool_)"
              r"|bool|int|float|str|bytes|tuple|list|dict|object|of|optional")
 nitpick_ignore_regex = [
     (r"py:(class|obj|data|func|meth|attr)", _EXTERNAL),

@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
+from dualarm_opt.kinematics import BatchEvaluator
 from dualarm_opt.kinematics.pose_problem import (
     log_jacobian_inverse,
     pose_residual,
@@ -123,6 +124,11 @@ class ClosedLoopProblem:
         residual, jacobian = self._residual(q, targets)
         #: (q, targets (12 per output frame: position [mm], rotation row by row)) -> (F, J).
         self.function = ca.Function("closed_loop_ik", [q, targets], [residual, jacobian])
+        self._shape = jacobian.shape
+        #: F and J in one column, evaluated on numpy buffers (compiled once it pays).
+        self._stacked = BatchEvaluator(ca.Function(
+            "closed_loop_ik_stacked", [q, targets], [ca.vertcat(residual, ca.vec(jacobian))]),
+            1, compile=True)
         smooth = self._smooth_residual(q, targets)
         #: The same constraints, smooth to every order (the skew part, not the rotation
         #: vector, whose norm has no derivative at 0): IPOPT's, with their Jacobian.
@@ -241,8 +247,10 @@ class ClosedLoopProblem:
 
     def _evaluate(self, q: FloatArray, packed: FloatArray) -> tuple[FloatArray, FloatArray]:
         """The closure rows and the tracked output coordinates, with their Jacobian."""
-        value, derivative = self.function(q, packed)
-        f, jac, c = np.asarray(value).ravel(), np.asarray(derivative), self.n_closure
+        rows, cols = self._shape
+        out = self._stacked(q, packed)
+        f, c = out[:rows], self.n_closure
+        jac = out[rows:].reshape(cols, rows).T  # CasADi's vec stacks the columns
         w = self.directions
         return np.concatenate([f[:c], w.T @ f[c:]]), np.vstack([jac[:c], w.T @ jac[c:]])
 
