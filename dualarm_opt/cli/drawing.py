@@ -1,0 +1,35 @@
+"""The ``draw`` command: the robot's picture, and its motion along a path."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from dualarm_opt.app.draw_run import DrawOptions, run_draw
+from dualarm_opt.arguments import CliError, tree_options
+from dualarm_opt.outputs import check_output_file, write_all_atomic
+
+
+def draw(args: argparse.Namespace) -> int:
+    """``draw``: the robot with its motors marked; with ``--trajectory`` a strip and a GIF."""
+    if (args.strip or args.gif) and args.trajectory is None:
+        raise CliError("--strip and --gif draw the robot along --trajectory, which is missing")
+    targets = [Path(p) for p in (args.out, args.strip, args.gif) if p is not None]
+    for path in targets:
+        check_output_file(path, force=args.force)
+    run = run_draw(args.mechanism, DrawOptions(tree_options(args), args.scheme,
+                                               args.trajectory))
+    from dualarm_opt.figures.dynamics import png_bytes  # matplotlib: only drawing needs it
+    from dualarm_opt.figures.robot import motion_gif, plot_motion, plot_robot
+
+    files: dict[Path, str | bytes] = {Path(args.out): png_bytes(plot_robot(run.drawing, run.name))}
+    if args.strip is not None:
+        files[Path(args.strip)] = png_bytes(plot_motion(run.path, run.margins, run.name,
+                                                        args.frames))
+    if args.gif is not None:
+        files[Path(args.gif)] = motion_gif(run.path, run.margins, run.name)
+    write_all_atomic(files)
+    print(f"{run.name}: drawn to {', '.join(str(p) for p in files)}"
+          + (f" ({len(run.path)} poses, smallest margin {min(run.margins):.3f})"
+             if run.path else ""))
+    return 0
