@@ -33,3 +33,16 @@ def add_draw(sub: Any) -> None:
     tree_arguments(draw)
     task_argument(draw)
     draw.add_argument("--seed", type=int_in(0), default=0, help="seed of a tree's assembly")
+
+
+def add_study(sub: Any) -> None:
+    """The ``study`` command and its arguments."""
+    study = command(sub, "study", "Run a whole actuation study of any mechanism from one spec: "
+                    "assembly, valid schemes, the path, the candidates ranked, the robot drawn.",
+                    "dualarm-opt study my_study.toml --out my-study")
+    study.add_argument("spec", metavar="SPEC.toml",
+                       help="the study: mechanism, trajectory, payload_kg, mode, task, "
+                            "candidates, frames, animation, output_frame")
+    study.add_argument("--out", required=True, metavar="DIR",
+                       help="the folder of report.md, the pictures and the data")
+    study.add_argument("--force", action="store_true", help="overwrite files in DIR")

@@ -14,7 +14,7 @@ from dualarm_opt.arguments.analyses import (
     add_solve_rate,
     add_statics,
 )
-from dualarm_opt.arguments.drawing import add_draw
+from dualarm_opt.arguments.drawing import add_draw, add_study
 from dualarm_opt.arguments.options import CommandParser
 from dualarm_opt.arguments.studies import add_design, add_paper, add_sweep
 from dualarm_opt.arguments.tools import add_cache, add_examples
@@ -37,6 +37,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_ik(sub)
     add_fk(sub)
     add_draw(sub)
+    add_study(sub)
     add_dynamics(sub)
     add_solve_rate(sub)
     add_select(sub)

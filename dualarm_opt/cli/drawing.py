@@ -33,3 +33,27 @@ def draw(args: argparse.Namespace) -> int:
           + (f" ({len(run.path)} poses, smallest margin {min(run.margins):.3f})"
              if run.path else ""))
     return 0
+
+
+def study(args: argparse.Namespace) -> int:
+    """``study``: every step of a user's study, its files written at once."""
+    from dualarm_opt.app.mechanism_study import load_study_spec, run_mechanism_study
+    from dualarm_opt.app.study_report import study_files
+
+    spec = load_study_spec(args.spec)
+    folder = Path(args.out)
+    if folder.exists() and not folder.is_dir():
+        raise CliError(f"--out {folder} is a file, not a folder")
+    result = run_mechanism_study(spec)
+    files = study_files(result)
+    paths = {folder / name: data for name, data in files.items()}
+    existing = [p for p in paths if p.exists()] if folder.is_dir() else []
+    if existing and not args.force:
+        raise CliError(f"--out {folder} holds {existing[0].name} already (--force overwrites)")
+    folder.mkdir(parents=True, exist_ok=True)  # after the study: a failure writes nothing
+    write_all_atomic(paths)
+    best = result.ranking[0]
+    print(f"{result.tree.name}: recommended motors "
+          f"{', '.join(result.tree.joint_names[j] for j in best.joints)}; "
+          f"{len(paths)} files written to {folder}")
+    return 0

@@ -43,7 +43,7 @@ from dualarm_opt.arguments import (
     scheme_joints,
     weights_of,
 )
-from dualarm_opt.cli.drawing import draw
+from dualarm_opt.cli.drawing import draw, study
 from dualarm_opt.cli.trees import fk, tree_home, tree_ik, tree_schemes, tree_select
 from dualarm_opt.exceptions import (
     DesignInfeasibleError,
@@ -380,7 +380,8 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
 #: Each command's function, by the name ``build_parser`` gives it.
 COMMANDS: dict[str, Callable[[argparse.Namespace], int]] = {
-    "schemes": _cmd_schemes, "ik": _cmd_ik, "fk": fk, "draw": draw, "dynamics": _cmd_dynamics,
+    "schemes": _cmd_schemes, "ik": _cmd_ik, "fk": fk, "draw": draw, "study": study,
+    "dynamics": _cmd_dynamics,
     "solve-rate": _cmd_solve_rate,
     "select": _cmd_select, "statics": _cmd_statics, "home": _cmd_home, "sweep": _cmd_sweep,
     "design": _cmd_design, "examples": _cmd_examples, "cache": _cmd_cache, "paper": _cmd_paper,

@@ -1,0 +1,188 @@
+"""A user's whole study in one run: ``dualarm-opt study SPEC.toml --out DIR``.
+
+The spec (TOML, every key optional but ``mechanism`` and ``trajectory``)::
+
+    mechanism = "tests/data/gepetto/cassie_like"   # a built-in, FILE.toml, or a robot folder
+    trajectory = "line:20,0,30"     # the output's (or the platform's) path around its pose
+    payload_kg = 2.0                # a point mass at the output frame [kg]
+    mode = "output"                 # trees: all or output (default: output with an output frame)
+    task = "position"               # pose or position (default: decided at the assembly)
+    candidates = 10                 # the best valid schemes by score that compete
+    per_limb = 4                    # actuators per group (a limb, a leg), default any split
+    frames = 5                      # poses in the strip of the motion
+    animation = true                # motion.gif
+    output_frame = "foot_frame"     # trees: the output frames (default: the file's convention)
+
+Every mechanism runs as a tree with loop closures: a robot folder or tree
+file as it is, a limbs-and-platform mechanism through
+:func:`~dualarm_opt.mechanism.tree.from_limbs.limbs_tree` with the platform
+as its output (mode ``all``, the paper's). The steps: the assembly (or the
+home, for limbs), the mobility and the valid schemes (the designers', where
+named), the output path by closed-loop IK, the candidates ranked along it by
+Q with their peak loads and margins, and the pictures. Everything is
+written at once (:func:`~dualarm_opt.outputs.write_all_atomic`): a bad spec
+or a failure writes nothing.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dualarm_opt.app.study import open_study
+from dualarm_opt.app.tree_run import default_task
+from dualarm_opt.exceptions import InputFileError
+from dualarm_opt.files import read_text
+from dualarm_opt.home.assembly import Assembly, assemble, loop_gaps
+from dualarm_opt.mechanism.tree import TreeMechanism, is_tree_spec, limbs_tree, load_tree
+from dualarm_opt.physics.dynamics import path_rates
+from dualarm_opt.physics.tree_dynamics import TreeDynamics
+from dualarm_opt.schemes import Mode, TreeSchemes, analyse_mobility, rank_tree_schemes
+from dualarm_opt.selection.tree_selection import TreeCandidate, evaluate_candidates
+from dualarm_opt.solvers.closed_loop import (
+    ClosedLoopProblem,
+    OutputPath,
+    Task,
+    track_output_path,
+)
+from dualarm_opt.trajectory.output_paths import OutputPathTargets, output_path
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A study's spec (module docstring); the defaults are those of the commands."""
+
+    mechanism: str
+    trajectory: str
+    payload_kg: float = 0.0
+    mode: Mode | None = None
+    task: Task | None = None
+    candidates: int = 10
+    per_limb: int | None = None
+    frames: int = 5
+    animation: bool = True
+    output_frame: str | None = None
+
+
+def _checked_value(name: str, value: Any, kind: type, file: Path) -> Any:
+    if kind is float and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if not isinstance(value, kind) or (kind is not bool and isinstance(value, bool)):
+        raise InputFileError(f"{file}: {name} must be a {kind.__name__}, got {value!r}")
+    return value
+
+
+def load_study_spec(path: str | Path) -> StudySpec:
+    """The spec of a study file; an unknown key, a wrong type or a bad value names itself."""
+    file = Path(path)
+    try:
+        data = tomllib.loads(read_text(file, "study spec"))
+    except tomllib.TOMLDecodeError as exc:
+        raise InputFileError(f"{file} is not valid TOML: {exc}") from None
+    known = {f.name: f for f in fields(StudySpec)}
+    unknown = sorted(set(data) - set(known))
+    if unknown:
+        raise InputFileError(f"{file}: unknown key {unknown[0]!r}; keys: {', '.join(known)}")
+    for required in ("mechanism", "trajectory"):
+        if required not in data:
+            raise InputFileError(f"{file}: {required} is missing")
+    kinds = {"mechanism": str, "trajectory": str, "payload_kg": float, "mode": str, "task": str,
+             "candidates": int, "per_limb": int, "frames": int, "animation": bool,
+             "output_frame": str}
+    values = {k: _checked_value(k, v, kinds[k], file) for k, v in data.items()}
+    if not 0 <= values.get("payload_kg", 0.0) < 1e6:
+        raise InputFileError(f"{file}: payload_kg must be in [0, 1e6) kg")
+    for key, low in (("candidates", 1), ("frames", 2)):
+        if key in values and not low <= values[key] <= 1000:
+            raise InputFileError(f"{file}: {key} must be an integer in {low}-1000")
+    if values.get("mode") not in (None, "all", "output") or values.get("task") not in (
+            None, "pose", "position"):
+        raise InputFileError(f"{file}: mode is all or output, task pose or position")
+    spec = StudySpec(**values)
+    if not Path(spec.mechanism).is_absolute() and (file.parent / spec.mechanism).exists():
+        spec = StudySpec(**{**values, "mechanism": str(file.parent / spec.mechanism)})
+    return spec
+
+
+@dataclass(frozen=True)
+class MechanismStudy:
+    """Every result of a study, as its files show them.
+
+    Attributes
+    ----------
+    spec
+        The spec.
+    tree
+        The mechanism as a tree.
+    assembly
+        Its assembly (or its closed home, for limbs).
+    schemes
+        Mobility, valid schemes, the designers' verdict.
+    path
+        The output path, and the configurations along it.
+    solution
+        The closed-loop IK along the path.
+    ranking
+        The candidates ranked along the path.
+    margins
+        Each candidate's margin at every point (candidates, points), in the
+        ranking's order.
+    """
+
+    spec: StudySpec
+    tree: TreeMechanism
+    assembly: Assembly
+    schemes: TreeSchemes
+    path: OutputPathTargets
+    solution: OutputPath
+    ranking: tuple[TreeCandidate, ...]
+    margins: np.ndarray
+
+
+def _tree(spec: StudySpec) -> tuple[TreeMechanism, Assembly]:
+    """The tree and its closed configuration: assembled, or a limbs mechanism's home."""
+    if is_tree_spec(spec.mechanism):
+        tree = load_tree(spec.mechanism, spec.output_frame)
+        return tree, assemble(tree)
+    mechanism = open_study(spec.mechanism).mechanism
+    tree = limbs_tree(mechanism, platform_output=True)
+    home = mechanism.home_configuration
+    if loop_gaps(tree, home).closed:
+        gaps = loop_gaps(tree, home)
+        return tree, Assembly(home, gaps, gaps, 0, 0, 0)
+    return tree, assemble(tree, home)
+
+
+def run_mechanism_study(spec: StudySpec) -> MechanismStudy:
+    """Every step of the study (module docstring)."""
+    tree, assembly = _tree(spec)
+    q0 = assembly.configuration
+    mode: Mode = spec.mode or ("output" if tree.output_frames and is_tree_spec(spec.mechanism)
+                               else "all")
+    schemes = rank_tree_schemes(tree, q0, mode=mode, k=spec.candidates,
+                                per_group=spec.per_limb)
+    path = output_path(tree, q0, spec.trajectory)
+    problem = ClosedLoopProblem(tree, q0, spec.task or default_task(tree, q0))
+    solution = track_output_path(problem, q0, path.targets)
+    candidates = list(schemes.schemes)
+    designers = schemes.designers
+    chosen = designers.joints if designers is not None and designers.valid else None
+    if chosen is not None and chosen not in candidates:
+        candidates.append(chosen)
+    qd, qdd = path_rates(solution.q, path.trajectory.times_s)
+    payload = np.zeros(13)
+    payload[0] = spec.payload_kg
+    forces = TreeDynamics(tree).joint_forces(solution.q, qd, qdd, payload)
+    ranking = tuple(evaluate_candidates(tree, solution.q, qdd, forces, candidates, chosen, mode))
+    margins = np.array([analyse_mobility(tree, qi).matroid(mode).smallest_singular_values(
+        [list(c.joints) for c in ranking]) for qi in solution.q]).T
+    return MechanismStudy(spec, tree, assembly, schemes, path, solution, ranking, margins)

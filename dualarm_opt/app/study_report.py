@@ -1,0 +1,157 @@
+"""The files of a user's study (:mod:`~dualarm_opt.app.mechanism_study`): report, pictures, data.
+
+- ``report.md``: the study in words and tables, the pictures linked;
+- ``robot.png``: the robot at its assembly, the recommended motors marked
+  (the designers' beside them);
+- ``motion_strip.png`` and ``motion.gif``: the robot along the path,
+  coloured by the recommended scheme's actuation margin;
+- ``margins.png``: every candidate's margin along the path, the points near
+  an actuation singularity marked;
+- ``schemes.json`` (mobility, valid schemes, the designers' verdict),
+  ``path.csv`` (every joint along the path), ``selection.json`` and
+  ``selection.csv`` (the candidates' figures), ``study.json`` (the
+  recommendation and why).
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import numpy as np
+
+from dualarm_opt.app.mechanism_study import MechanismStudy
+from dualarm_opt.outputs import csv_text
+from dualarm_opt.report.tree import (
+    output_path_json,
+    output_path_rows,
+    tree_schemes_json,
+    tree_selection_json,
+)
+from dualarm_opt.selection.tree_selection import TreeCandidate
+
+
+def _names(study: MechanismStudy, joints: tuple[int, ...]) -> str:
+    return ", ".join(study.tree.joint_names[j] for j in joints)
+
+
+def recommendation_json(study: MechanismStudy) -> dict[str, Any]:
+    """``study.json``: the recommended scheme, its figures and why it was chosen."""
+    best = study.ranking[0]
+    designers = study.schemes.designers
+    return {
+        "mechanism": study.tree.name, "mode": study.schemes.mode,
+        "trajectory": study.spec.trajectory, "payload_kg": study.spec.payload_kg,
+        "recommended": {"joints": [study.tree.joint_names[j] for j in best.joints],
+                        "q_index": best.q_index, "peak_torque_nm": best.peak_torque_nm,
+                        "peak_force_n": best.peak_force_n, "min_margin": best.min_margin,
+                        "pareto": best.pareto, "designers": best.designers},
+        "why": _why(study, best),
+        "designers": None if designers is None else {
+            "joints": [study.tree.joint_names[j] for j in designers.joints],
+            "valid": designers.valid,
+            "place_in_selection": next((i + 1 for i, c in enumerate(study.ranking)
+                                        if c.designers), None)},
+        "candidates": len(study.ranking),
+    }
+
+
+def _why(study: MechanismStudy, best: TreeCandidate) -> str:
+    bounded = sum(c.bounded for c in study.ranking)
+    return (f"the smallest Q (the actuated joints' summed acceleration variance, the paper's "
+            f"criterion) of the {bounded} candidates whose actuation margin stays above the "
+            f"near-singularity threshold along the path; "
+            + ("on the Pareto set of Q, peak loads and margin" if best.pareto else
+               "not on the Pareto set: another candidate is no worse on every figure"))
+
+
+def selection_rows(study: MechanismStudy) -> list[dict[str, Any]]:
+    """``selection.csv``: one row per candidate, best first."""
+    return [{"rank": i, "joints": _names(study, c.joints), "designers": c.designers,
+             "q_index": c.q_index, "peak_torque_nm": c.peak_torque_nm,
+             "peak_force_n": c.peak_force_n, "min_margin": c.min_margin, "pareto": c.pareto}
+            for i, c in enumerate(study.ranking, start=1)]
+
+
+def report_text(study: MechanismStudy) -> str:
+    """``report.md``: the study for a reader who did not run it."""
+    tree, analysis = study.tree, study.schemes.analysis
+    best = study.ranking[0]
+    gaps = study.assembly.gaps
+    lines = [f"# Actuation study: {tree.name}", "",
+             f"{tree.n_joints} joints, {len(tree.loops)} loop closures, output frames "
+             f"{', '.join(tree.output_frames) or 'none'}. The loops close to "
+             f"{gaps.worst_mm:.1e} mm and {gaps.worst_rad:.1e} rad at the configuration "
+             "studied (the file's pose assembled, or the home).", "",
+             "![the robot, the recommended motors in red](robot.png)", "",
+             "## Mobility and valid schemes", "",
+             f"- closure rank {analysis.closure_rank} of {analysis.closure_rows} rows: "
+             f"mobility {analysis.mobility}"]
+    if analysis.output_mobility is not None:
+        lines.append(f"- output mobility {analysis.output_mobility}, idle motions "
+                     f"{analysis.idle}")
+    count = study.schemes.count
+    counted = (f"{count.exact:,}" if count.exact is not None else
+               f"about {count.estimate.estimate:,.0f}" if count.estimate else "?")
+    lines += [f"- mode `{study.schemes.mode}`: {analysis.actuators(study.schemes.mode)} "
+              f"motors; {counted} valid schemes of {count.candidates:,} candidate sets"]
+    designers = study.schemes.designers
+    if designers is not None:
+        verdict = "valid" if designers.valid else f"not valid ({designers.reason})"
+        lines.append(f"- the designers' motors ({_names(study, designers.joints)}): {verdict}")
+    lines += ["", "## Along the path", "",
+              f"`{study.spec.trajectory}`: {len(study.solution.q)} points over "
+              f"{study.path.trajectory.times_s[-1]:.3g} s, loops within "
+              f"{study.solution.loop_gap_mm.max():.1e} mm, the output within "
+              f"{study.solution.output_error_mm.max():.1e} mm of its targets; payload "
+              f"{study.spec.payload_kg:g} kg.", "",
+              "![the motion, coloured by the recommended scheme's margin](motion_strip.png)",
+              "", "| # | motors | Q | peak N m | peak N | margin | Pareto |",
+              "|---|---|---|---|---|---|---|"]
+    for i, c in enumerate(study.ranking, start=1):
+        mark = " (designers')" if c.designers else ""
+        lines.append(f"| {i} | {_names(study, c.joints)}{mark} | {c.q_index:.4g} | "
+                     f"{c.peak_torque_nm:.4g} | {c.peak_force_n:.4g} | {c.min_margin:.3f} | "
+                     f"{'yes' if c.pareto else ''} |")
+    lines += ["", "![the candidates' margins along the path](margins.png)", "",
+              "## Recommendation", "", f"**{_names(study, best.joints)}**: {_why(study, best)}.",
+              ""]
+    if study.spec.animation:
+        lines += ["The motion animated: [motion.gif](motion.gif).", ""]
+    return "\n".join(lines)
+
+
+def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
+    """Every file of the study by name (module docstring), pictures drawn."""
+    from dualarm_opt.figures.dynamics import png_bytes  # matplotlib: only the pictures need it
+    from dualarm_opt.figures.margins import plot_margins
+    from dualarm_opt.figures.robot import motion_gif, plot_motion, plot_robot, robot_drawing
+
+    tree, best = study.tree, study.ranking[0]
+    designers = study.schemes.designers
+    marked = () if designers is None else designers.joints
+    title = f"{tree.name}: recommended motors {_names(study, best.joints)}"
+    drawing = robot_drawing(tree, study.assembly.configuration, best.joints, marked)
+    poses = [robot_drawing(tree, q, best.joints, marked) for q in study.solution.q]
+    margins = study.margins[0]
+    labels = [f"{i}. {_names(study, c.joints)}"[:60] for i, c in enumerate(study.ranking, 1)]
+    files: dict[str, str | bytes] = {
+        "report.md": report_text(study),
+        "robot.png": png_bytes(plot_robot(drawing, title)),
+        "motion_strip.png": png_bytes(plot_motion(poses, margins, title, study.spec.frames)),
+        "margins.png": png_bytes(plot_margins(study.path.trajectory.times_s,
+                                              study.margins[:5], labels[:5],
+                                              f"{tree.name}: actuation margins along the path")),
+        "schemes.json": json.dumps(tree_schemes_json(tree, study.assembly, study.schemes),
+                                   indent=2) + "\n",
+        "path.csv": csv_text(output_path_rows(tree, study.path, study.solution)),
+        "path.json": json.dumps(output_path_json(tree, study.path, study.solution),
+                                indent=2) + "\n",
+        "selection.json": json.dumps(tree_selection_json(tree, study.schemes.mode,
+                                                         study.ranking), indent=2) + "\n",
+        "selection.csv": csv_text(selection_rows(study)),
+        "study.json": json.dumps(recommendation_json(study), indent=2) + "\n",
+    }
+    if study.spec.animation:
+        files["motion.gif"] = motion_gif(poses, list(np.asarray(margins)), title)
+    return files
