@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.checks import positive_int, seed_tuple
 from dualarm_opt.exceptions import DualArmOptError
+from dualarm_opt.kinematics.damped_newton import NewtonResult, NewtonSettings, damped_newton
 from dualarm_opt.mechanism.closure import CLOSURE_TOL_MM, CLOSURE_TOL_RAD
 from dualarm_opt.mechanism.tree import TreeMechanism
 from dualarm_opt.rotations import rotation_angles
@@ -141,33 +142,16 @@ def _wrapped(tree: TreeMechanism, q: FloatArray) -> FloatArray:
     return out
 
 
-def _run(tree: TreeMechanism, start: FloatArray) -> tuple[FloatArray, float, int]:
-    """One Levenberg-Marquardt run: the configuration, its residual norm and the steps."""
-    units = _units(tree)
-    lower, upper = tree.lower_limits, tree.upper_limits
-    q = np.clip(start, lower, upper)
-    r, jac = tree.closure_residual(q)
-    norm, damping = float(np.linalg.norm(r)), 1e-3
-    for step in range(1, MAX_ITERATIONS + 1):
-        if norm < RESIDUAL_TOL:
-            return q, norm, step - 1
-        u, s, vt = np.linalg.svd(jac * units, full_matrices=False)
-        gains = np.where(s > 1e-12 * s[0], s / (s * s + damping), 0.0) if s.size else s
-        step_scaled = vt.T @ (gains * (u.T @ r))
-        size = float(np.linalg.norm(step_scaled))
-        if size > MAX_STEP:  # a trust region: far steps leave the file's assembly mode
-            step_scaled *= MAX_STEP / size
-        trial = np.clip(q - units * step_scaled, lower, upper)
-        r_trial, jac_trial = tree.closure_residual(trial)
-        trial_norm = float(np.linalg.norm(r_trial))
-        if trial_norm < norm:
-            q, r, jac, norm = trial, r_trial, jac_trial, trial_norm
-            damping = max(damping / 10.0, 1e-15)
-        else:
-            damping *= 10.0
-            if damping > 1e6:
-                break
-    return q, norm, MAX_ITERATIONS
+#: The assembly's iteration: a trust region of :data:`MAX_STEP`, 1e-3 added to the squared
+#: singular values at first (down to 1e-15, up to 1e6).
+SETTINGS = NewtonSettings(MAX_ITERATIONS, RESIDUAL_TOL, damping=1e-3, min_damping=1e-15,
+                          max_damping=1e6, max_step=MAX_STEP, additive=True)
+
+
+def _run(tree: TreeMechanism, start: FloatArray) -> NewtonResult:
+    """One Levenberg-Marquardt run of the closure residual from ``start``."""
+    return damped_newton(tree.closure_residual, start, SETTINGS, units=_units(tree),
+                         lower=tree.lower_limits, upper=tree.upper_limits)
 
 
 def assemble(tree: TreeMechanism, start: ArrayLike | None = None, *, seed: int = 0,
@@ -202,8 +186,9 @@ def assemble(tree: TreeMechanism, start: ArrayLike | None = None, *, seed: int =
     for attempt in range(restarts + 1):
         noise = RESTART_SPREAD * _units(tree) * rng.standard_normal(tree.n_joints)
         perturbed = q0 if attempt == 0 else q0 + noise
-        q, norm, steps = _run(tree, perturbed)
-        total += steps
+        run = _run(tree, perturbed)
+        q, norm = run.q, run.norm
+        total += run.steps
         q = _wrapped(tree, q)
         gaps = loop_gaps(tree, q)
         if gaps.closed:

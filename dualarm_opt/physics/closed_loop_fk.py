@@ -28,14 +28,14 @@ from numpy.typing import ArrayLike
 
 from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.exceptions import ForwardKinematicsError, InvalidInputError
+from dualarm_opt.kinematics.damped_newton import NewtonSettings, damped_newton
 from dualarm_opt.mechanism.tree import TreeMechanism
 from dualarm_opt.physics.singularity import NEAR_SINGULARITY_MARGIN
 from dualarm_opt.schemes import Mode, analyse_mobility
 
-#: A point is solved when the closure residual's norm is below this (dimensionless) ...
-FK_RESIDUAL_TOL = 1e-14
-#: ... within this many Newton steps.
-FK_MAX_STEPS = 50
+#: A point is solved when the closure residual's norm is below 1e-14 (dimensionless), within
+#: 50 damped Newton steps in the passive joints.
+FK_SETTINGS = NewtonSettings(max_steps=50, tol=1e-14)
 
 
 @dataclass(frozen=True)
@@ -70,32 +70,6 @@ def actuation_margin(tree: TreeMechanism, q: FloatArray, actuated: Sequence[int]
     if len(actuated) != matroid.rank:
         return 0.0
     return float(matroid.smallest_singular_values([list(actuated)])[0])
-
-
-def _solve_point(tree: TreeMechanism, q: FloatArray, passive: np.ndarray,
-                 units: FloatArray) -> tuple[FloatArray, float, int]:
-    """Newton on the closure residual in the passive joints from ``q``."""
-    lower, upper = tree.lower_limits[passive], tree.upper_limits[passive]
-    r, jac = tree.closure_residual(q)
-    norm, damping = float(np.linalg.norm(r)), 1e-6
-    for step in range(FK_MAX_STEPS):
-        if norm < FK_RESIDUAL_TOL:
-            return q, norm, step
-        u, s, vt = np.linalg.svd(jac[:, passive] * units[passive], full_matrices=False)
-        lam = damping * s[0]
-        trial = q.copy()
-        trial[passive] = np.clip(q[passive] - units[passive] * (
-            vt.T @ (s / (s * s + lam * lam) * (u.T @ r))), lower, upper)
-        r_trial, jac_trial = tree.closure_residual(trial)
-        trial_norm = float(np.linalg.norm(r_trial))
-        if trial_norm < norm:
-            q, r, jac, norm = trial, r_trial, jac_trial, trial_norm
-            damping = max(damping / 10.0, 1e-10)
-        else:
-            damping *= 10.0
-            if damping > 1.0:
-                break
-    return q, norm, FK_MAX_STEPS
 
 
 def forward_kinematics(tree: TreeMechanism, actuated: Sequence[int], values: ArrayLike,
@@ -141,7 +115,9 @@ def forward_kinematics(tree: TreeMechanism, actuated: Sequence[int], values: Arr
             raise ForwardKinematicsError(f"near an actuation singularity: margin {margin:.2e} "
                                          f"< {NEAR_SINGULARITY_MARGIN:g}", index)
         q[chosen] = value[order]
-        q, norm, count = _solve_point(tree, q, passive, units)
+        run = damped_newton(tree.closure_residual, q, FK_SETTINGS, units=units,
+                            lower=tree.lower_limits, upper=tree.upper_limits, free=passive)
+        q, norm, count = run.q, run.norm, run.steps
         if norm >= 1e-12:
             raise ForwardKinematicsError(f"the loops do not close with the motors there "
                                          f"(residual {norm:.2e})", index)

@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import IKFailedError, InvalidInputError, InvalidParameterError
 from dualarm_opt.kinematics import BatchEvaluator
+from dualarm_opt.kinematics.damped_newton import NewtonSettings, damped_newton
 from dualarm_opt.kinematics.pose_problem import (
     log_jacobian_inverse,
     pose_residual,
@@ -52,9 +53,8 @@ OUTPUT_TOL_MM, OUTPUT_TOL_RAD = 1e-6, 1e-6
 #: The untracked output coordinates may be off by this much (dimensionless: 1e-6 L, about
 #: 1e-3 mm for a robot of 1 m), as a nearly planar linkage leaves them.
 UNTRACKED_TOL = 1e-6
-#: Newton steps per point, the least damping of a step (relative to the largest singular
-#: value) and the residual at which a point is solved (dimensionless).
-MAX_NEWTON_STEPS, STEP_DAMPING, RESIDUAL_TOL = 40, 1e-10, 1e-14
+#: Newton's iteration per point: 40 steps at most, solved below 1e-14 (dimensionless).
+NEWTON = NewtonSettings(max_steps=40, tol=1e-14)
 
 
 @dataclass(frozen=True)
@@ -255,38 +255,17 @@ class ClosedLoopProblem:
         return np.concatenate([f[:c], w.T @ f[c:]]), np.vstack([jac[:c], w.T @ jac[c:]])
 
     def newton(self, start: FloatArray, packed: FloatArray) -> tuple[FloatArray, int]:
-        """Newton's method with least-norm steps from ``start`` (module docstring).
+        """Newton's method with damped least-norm steps from ``start`` (module docstring).
 
-        Each step is ``-V diag(s / (s^2 + lambda^2)) U^T F`` of the SVD of the
-        Jacobian in the joints' units: the least-norm Newton step where the
-        singular values exceed the damping ``lambda`` (from 1e-6 of the
-        largest, raised tenfold while a step would not lower the residual,
-        lowered tenfold after each step that does, to 1e-10), so a
-        nearly dependent row (a coordinate the output almost cannot move)
-        cannot throw the joints far. A step is kept only when it lowers
-        ``|F|``.
+        :func:`~dualarm_opt.kinematics.damped_newton.damped_newton`: the damping
+        from 1e-6 of the largest singular value down to 1e-10, so a nearly
+        dependent row (a coordinate the output almost cannot move) cannot
+        throw the joints far.
         """
-        lower, upper = self.tree.lower_limits, self.tree.upper_limits
-        q = start.copy()
-        f, jac = self._evaluate(q, packed)
-        norm, damping = float(np.linalg.norm(f)), 1e-6
-        for step in range(MAX_NEWTON_STEPS):
-            if norm < RESIDUAL_TOL:
-                return q, step
-            u, s, vt = np.linalg.svd(jac * self.units, full_matrices=False)
-            lam = damping * s[0]
-            gains = s / (s * s + lam * lam)
-            trial = np.clip(q - self.units * (vt.T @ (gains * (u.T @ f))), lower, upper)
-            f_trial, jac_trial = self._evaluate(trial, packed)
-            trial_norm = float(np.linalg.norm(f_trial))
-            if trial_norm < norm:
-                q, f, jac, norm = trial, f_trial, jac_trial, trial_norm
-                damping = max(damping / 10.0, STEP_DAMPING)
-            else:
-                damping *= 10.0
-                if damping > 1.0:
-                    break
-        return q, MAX_NEWTON_STEPS
+        run = damped_newton(lambda q: self._evaluate(q, packed), start, NEWTON,
+                            units=self.units, lower=self.tree.lower_limits,
+                            upper=self.tree.upper_limits)
+        return run.q, run.steps
 
     @lru_cache(maxsize=4)  # noqa: B019 - one NLP per set of rows, the problem lives long
     def _ipopt(self, rows: tuple[int, ...]) -> ca.Function:
