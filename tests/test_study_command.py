@@ -73,15 +73,17 @@ def test_a_bad_spec_is_one_line_and_writes_nothing(spec: str, message: str, tmp_
 
 
 def test_a_limbs_mechanism_studied_as_a_tree(tmp_path: Path) -> None:
-    """The dual Panda, 4 actuators per arm: the recommended scheme is valid by the enumeration."""
+    """The dual Panda, 4 actuators per arm, along its built-in arc: the recommended scheme is
+    valid by the enumeration."""
     from dualarm_opt.mechanism import get_mechanism
     from dualarm_opt.schemes import enumerate_schemes
 
     spec = tmp_path / "dp.toml"
-    spec.write_text('mechanism = "dual-panda"\ntrajectory = "line:0,0,40,7"\nper_limb = 4\n'
-                    "candidates = 3\nanimation = false\n")
+    spec.write_text('mechanism = "dual-panda"\ntrajectory = "panda-arc"\nper_limb = 4\n'
+                    "candidates = 3\nanimation = false\nframes = 2\n")
     assert main(["study", str(spec), "--out", str(tmp_path / "out")]) == 0
     chosen = json.loads((tmp_path / "out" / "selection.json").read_text())["candidates"][0]
+    assert json.loads((tmp_path / "out" / "path.json").read_text())["points"] == 61
     panda = get_mechanism("dual-panda")
     valid = {s.joints for s in enumerate_schemes(panda, panda.home_configuration,
                                                  per_limb=4).balanced}

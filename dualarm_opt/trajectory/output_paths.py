@@ -10,8 +10,10 @@ a spec the command line takes as ``--trajectory``:
   about the axis ``(AX, AY, AZ)`` (default vertical, z) through the centre
   ``p0 + (OX, OY, OZ)`` [mm];
 - a trajectory file (CSV or JSON of poses,
-  :func:`~dualarm_opt.trajectory.file.load_trajectory`): the first output
-  frame's poses in the root frame (``from_poses``).
+  :func:`~dualarm_opt.trajectory.file.load_trajectory`) or a named
+  trajectory (``z0``, ``panda-arc``: a platform's path, for a
+  limbs-and-platform mechanism whose output is its platform): the first
+  output frame's poses in the root frame (``from_poses``).
 
 Along a line or an arc every output frame keeps its orientation and its
 origin moves as the first one's does; along given poses every output frame
@@ -30,7 +32,7 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.mechanism.tree import TreeMechanism
 from dualarm_opt.rotations import matrices_from_rotvecs
-from dualarm_opt.trajectory.file import load_trajectory
+from dualarm_opt.trajectory.registry import NAMED_TRAJECTORIES, get_trajectory
 from dualarm_opt.trajectory.trajectory import Trajectory
 
 #: Points of a line or an arc by default.
@@ -106,14 +108,14 @@ def output_path(tree: TreeMechanism, assembled: FloatArray, spec: str) -> Output
         targets = np.repeat(start[None], origins.shape[0], axis=0)
         targets[:, :, :3, 3] += shift[:, None, :]
         trajectory = Trajectory(name, origins, np.repeat(first[None, :3, :3], len(origins), 0))
-    elif Path(spec).suffix in (".csv", ".json"):
-        trajectory = load_trajectory(spec)
+    elif Path(spec).suffix in (".csv", ".json") or spec in NAMED_TRAJECTORIES:
+        trajectory = get_trajectory(spec)
         moved = np.tile(np.eye(4), (trajectory.n_points, 1, 1))
         moved[:, :3, :3], moved[:, :3, 3] = trajectory.rotations, trajectory.centres_mm
         displacement = moved @ np.linalg.inv(first)
         targets = np.einsum("mij,kjl->mkil", displacement, start)
     else:
         raise InvalidParameterError(f"trajectory {spec!r}: line:DX,DY,DZ[,N], "
-                                    "arc:OX,OY,OZ,DEG[,AX,AY,AZ[,N]] or a CSV or JSON file of "
-                                    "poses", parameter="trajectory")
+                                    "arc:OX,OY,OZ,DEG[,AX,AY,AZ[,N]], a named trajectory or a "
+                                    "CSV or JSON file of poses", parameter="trajectory")
     return OutputPathTargets(trajectory, targets)
