@@ -88,3 +88,19 @@ def test_a_limbs_mechanism_studied_as_a_tree(tmp_path: Path) -> None:
     valid = {s.joints for s in enumerate_schemes(panda, panda.home_configuration,
                                                  per_limb=4).balanced}
     assert tuple(chosen["numbers"]) in valid
+
+
+def test_weights_recommend_by_the_weighted_rule(tmp_path: Path) -> None:
+    """All the weight on the margin: the recommended scheme is the candidate of the largest."""
+    spec = tmp_path / "w.toml"
+    spec.write_text(f'mechanism = "{DATA / "cassie_like"}"\ntrajectory = "line:20,0,30,7"\n'
+                    'candidates = 4\nanimation = false\nsolver = "ipopt"\n'
+                    "[weights]\nsingularity_margin = 1.0\n")
+    assert main(["study", str(spec), "--out", str(tmp_path / "out")]) == 0
+    chosen = json.loads((tmp_path / "out" / "study.json").read_text())["recommended"]
+    candidates = json.loads((tmp_path / "out" / "selection.json").read_text())["candidates"]
+    assert chosen["min_margin"] == max(c["min_margin"] for c in candidates)
+    assert chosen["joints"] != candidates[0]["joints"]  # not the smallest Q here
+    spec.write_text('mechanism = "paper"\ntrajectory = "z0"\n[weights]\nbogus = 1.0\n')
+    assert main(["study", str(spec), "--out", str(tmp_path / "bad")]) == 2
+    assert not (tmp_path / "bad").exists()

@@ -12,6 +12,11 @@ The spec (TOML, every key optional but ``mechanism`` and ``trajectory``)::
     frames = 5                      # poses in the strip of the motion
     animation = true                # motion.gif
     output_frame = "foot_frame"     # trees: the output frames (default: the file's convention)
+    solver = "exact"                # the path's IK: exact (Newton) or ipopt
+
+    [weights]                       # optional: recommend by the weighted normalised sum of
+    q_paper = 1.0                   # q_paper, peak_torque, peak_force, singularity_margin
+    peak_torque = 0.5               # instead of the smallest Q
 
 Every mechanism runs as a tree with loop closures: a robot folder or tree
 file as it is, a limbs-and-platform mechanism through
@@ -35,18 +40,25 @@ import numpy as np
 
 from dualarm_opt.app.study import open_study
 from dualarm_opt.app.tree_run import default_task
-from dualarm_opt.exceptions import InputFileError
+from dualarm_opt.exceptions import DualArmOptError, InputFileError
 from dualarm_opt.files import read_text
 from dualarm_opt.home.assembly import Assembly, assemble, loop_gaps
 from dualarm_opt.mechanism.tree import TreeMechanism, is_tree_spec, limbs_tree, load_tree
 from dualarm_opt.physics.dynamics import path_rates
 from dualarm_opt.physics.tree_dynamics import TreeDynamics
 from dualarm_opt.schemes import Mode, TreeSchemes, analyse_mobility, rank_tree_schemes
-from dualarm_opt.selection.tree_selection import TreeCandidate, evaluate_candidates
+from dualarm_opt.selection.criteria import check_weights
+from dualarm_opt.selection.pareto import recommend
+from dualarm_opt.selection.tree_selection import (
+    PARETO_CRITERIA,
+    TreeCandidate,
+    evaluate_candidates,
+)
 from dualarm_opt.solvers.closed_loop import (
     ClosedLoopProblem,
     OutputPath,
     Task,
+    solve_output_path_ipopt,
     track_output_path,
 )
 from dualarm_opt.trajectory.output_paths import OutputPathTargets, output_path
@@ -71,6 +83,8 @@ class StudySpec:
     frames: int = 5
     animation: bool = True
     output_frame: str | None = None
+    solver: str = "exact"
+    weights: dict[str, float] | None = None
 
 
 def _checked_value(name: str, value: Any, kind: type, file: Path) -> Any:
@@ -97,7 +111,7 @@ def load_study_spec(path: str | Path) -> StudySpec:
             raise InputFileError(f"{file}: {required} is missing")
     kinds = {"mechanism": str, "trajectory": str, "payload_kg": float, "mode": str, "task": str,
              "candidates": int, "per_limb": int, "frames": int, "animation": bool,
-             "output_frame": str}
+             "output_frame": str, "solver": str, "weights": dict}
     values = {k: _checked_value(k, v, kinds[k], file) for k, v in data.items()}
     if not 0 <= values.get("payload_kg", 0.0) < 1e6:
         raise InputFileError(f"{file}: payload_kg must be in [0, 1e6) kg")
@@ -107,6 +121,14 @@ def load_study_spec(path: str | Path) -> StudySpec:
     if values.get("mode") not in (None, "all", "output") or values.get("task") not in (
             None, "pose", "position"):
         raise InputFileError(f"{file}: mode is all or output, task pose or position")
+    if values.get("solver", "exact") not in ("exact", "ipopt"):
+        raise InputFileError(f"{file}: solver is exact or ipopt, got {values['solver']!r}")
+    if "weights" in values:
+        try:
+            check_weights(values["weights"], PARETO_CRITERIA)
+        except DualArmOptError as exc:
+            raise InputFileError(f"{file}: [weights]: {exc}") from None
+        values["weights"] = {k: float(v) for k, v in values["weights"].items()}
     spec = StudySpec(**values)
     if not Path(spec.mechanism).is_absolute() and (file.parent / spec.mechanism).exists():
         spec = StudySpec(**{**values, "mechanism": str(file.parent / spec.mechanism)})
@@ -136,6 +158,9 @@ class MechanismStudy:
     margins
         Each candidate's margin at every point (candidates, points), in the
         ranking's order.
+    recommended
+        The recommended candidate's place in the ranking: the first (the
+        smallest Q), or the weighted rule's choice with ``weights``.
     """
 
     spec: StudySpec
@@ -146,6 +171,12 @@ class MechanismStudy:
     solution: OutputPath
     ranking: tuple[TreeCandidate, ...]
     margins: np.ndarray
+    recommended: int = 0
+
+    @property
+    def best(self) -> TreeCandidate:
+        """The recommended candidate."""
+        return self.ranking[self.recommended]
 
 
 def _tree(spec: StudySpec) -> tuple[TreeMechanism, Assembly]:
@@ -172,7 +203,8 @@ def run_mechanism_study(spec: StudySpec) -> MechanismStudy:
                                 per_group=spec.per_limb)
     path = output_path(tree, q0, spec.trajectory)
     problem = ClosedLoopProblem(tree, q0, spec.task or default_task(tree, q0))
-    solution = track_output_path(problem, q0, path.targets)
+    solve = track_output_path if spec.solver == "exact" else solve_output_path_ipopt
+    solution = solve(problem, q0, path.targets)
     candidates = list(schemes.schemes)
     designers = schemes.designers
     chosen = designers.joints if designers is not None and designers.valid else None
@@ -185,4 +217,8 @@ def run_mechanism_study(spec: StudySpec) -> MechanismStudy:
     ranking = tuple(evaluate_candidates(tree, solution.q, qdd, forces, candidates, chosen, mode))
     margins = np.array([analyse_mobility(tree, qi).matroid(mode).smallest_singular_values(
         [list(c.joints) for c in ranking]) for qi in solution.q]).T
-    return MechanismStudy(spec, tree, assembly, schemes, path, solution, ranking, margins)
+    chosen_index = 0 if spec.weights is None else recommend(
+        [[c.q_index, c.peak_torque_nm, c.peak_force_n, c.min_margin] for c in ranking],
+        PARETO_CRITERIA, weights=spec.weights).index
+    return MechanismStudy(spec, tree, assembly, schemes, path, solution, ranking, margins,
+                          chosen_index)

@@ -37,7 +37,7 @@ def _names(study: MechanismStudy, joints: tuple[int, ...]) -> str:
 
 def recommendation_json(study: MechanismStudy) -> dict[str, Any]:
     """``study.json``: the recommended scheme, its figures and why it was chosen."""
-    best = study.ranking[0]
+    best = study.best
     designers = study.schemes.designers
     return {
         "mechanism": study.tree.name, "mode": study.schemes.mode,
@@ -58,6 +58,11 @@ def recommendation_json(study: MechanismStudy) -> dict[str, Any]:
 
 def _why(study: MechanismStudy, best: TreeCandidate) -> str:
     bounded = sum(c.bounded for c in study.ranking)
+    if study.spec.weights is not None:
+        weights = ", ".join(f"{k} {v:g}" for k, v in study.spec.weights.items())
+        return (f"the smallest weighted sum of the criteria, each normalised to [0, 1] over "
+                f"the {len(study.ranking)} candidates (weights {weights}); "
+                + ("on the Pareto set" if best.pareto else "not on the Pareto set"))
     return (f"the smallest Q (the actuated joints' summed acceleration variance, the paper's "
             f"criterion) of the {bounded} candidates whose actuation margin stays above the "
             f"near-singularity threshold along the path; "
@@ -76,7 +81,7 @@ def selection_rows(study: MechanismStudy) -> list[dict[str, Any]]:
 def report_text(study: MechanismStudy) -> str:
     """``report.md``: the study for a reader who did not run it."""
     tree, analysis = study.tree, study.schemes.analysis
-    best = study.ranking[0]
+    best = study.best
     gaps = study.assembly.gaps
     lines = [f"# Actuation study: {tree.name}", "",
              f"{tree.n_joints} joints, {len(tree.loops)} loop closures, output frames "
@@ -127,13 +132,13 @@ def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
     from dualarm_opt.figures.margins import plot_margins
     from dualarm_opt.figures.robot import motion_gif, plot_motion, plot_robot, robot_drawing
 
-    tree, best = study.tree, study.ranking[0]
+    tree, best = study.tree, study.best
     designers = study.schemes.designers
     marked = () if designers is None else designers.joints
     title = f"{tree.name}: recommended motors {_names(study, best.joints)}"
     drawing = robot_drawing(tree, study.assembly.configuration, best.joints, marked)
     poses = [robot_drawing(tree, q, best.joints, marked) for q in study.solution.q]
-    margins = study.margins[0]
+    margins = study.margins[study.recommended]
     labels = [f"{i}. {_names(study, c.joints)}"[:60] for i, c in enumerate(study.ranking, 1)]
     files: dict[str, str | bytes] = {
         "report.md": report_text(study),

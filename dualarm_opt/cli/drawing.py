@@ -52,7 +52,7 @@ def study(args: argparse.Namespace) -> int:
         raise CliError(f"--out {folder} holds {existing[0].name} already (--force overwrites)")
     folder.mkdir(parents=True, exist_ok=True)  # after the study: a failure writes nothing
     write_all_atomic(paths)
-    best = result.ranking[0]
+    best = result.best
     print(f"{result.tree.name}: recommended motors "
           f"{', '.join(result.tree.joint_names[j] for j in best.joints)}; "
           f"{len(paths)} files written to {folder}")
