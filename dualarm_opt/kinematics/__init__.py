@@ -4,7 +4,9 @@
 - :mod:`~dualarm_opt.kinematics.batch`: CasADi functions mapped over many columns;
 - :mod:`~dualarm_opt.kinematics.scaling`: the rad/mm twist scaling;
 - :mod:`~dualarm_opt.kinematics.pose_problem`: one limb's pose problem, which every
-  IK method consumes.
+  IK method consumes;
+- :mod:`~dualarm_opt.kinematics.damped_newton`: the damped least-norm Newton
+  iteration of the closures of a tree with loops.
 """
 
 from dualarm_opt.kinematics.batch import BatchEvaluator, MappedFunctions
