@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from dualarm_opt.cli import main
+from dualarm_opt.outputs import MARKER
 
 pytest.importorskip("pinocchio")  # the data of the robot folder come with the test extras
 
@@ -29,7 +30,7 @@ def leg_study(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def test_the_study_writes_every_promised_file(leg_study: Path) -> None:
-    assert {p.name for p in leg_study.iterdir()} == FILES
+    assert {p.name for p in leg_study.iterdir()} - {MARKER} == FILES
     report = (leg_study / "report.md").read_text()
     for picture in ("robot.png", "motion_strip.png", "margins.png", "motion.gif"):
         assert picture in report
@@ -104,3 +105,14 @@ def test_weights_recommend_by_the_weighted_rule(tmp_path: Path) -> None:
     spec.write_text('mechanism = "paper"\ntrajectory = "z0"\n[weights]\nbogus = 1.0\n')
     assert main(["study", str(spec), "--out", str(tmp_path / "bad")]) == 2
     assert not (tmp_path / "bad").exists()
+
+
+def test_an_unwritable_folder_is_refused_before_any_work(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    spec = tmp_path / "leg.toml"
+    spec.write_text(f'mechanism = "{DATA / "cassie_like"}"\ntrajectory = "line:20,0,30"\n')
+    taken = tmp_path / "taken"
+    taken.write_text("a file where the folder would go")
+    assert main(["study", str(spec), "--out", str(taken)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "taken" in err and taken.read_text().startswith("a file")

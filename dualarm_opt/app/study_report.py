@@ -126,6 +126,12 @@ def report_text(study: MechanismStudy) -> str:
     return "\n".join(lines)
 
 
+#: Every file a study may write (``motion.gif`` only with ``animation``).
+STUDY_FILES = ("report.md", "robot.png", "motion_strip.png", "margins.png", "schemes.json",
+               "path.csv", "path.json", "selection.json", "selection.csv", "study.json",
+               "motion.gif")
+
+
 def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
     """Every file of the study by name (module docstring), pictures drawn."""
     from dualarm_opt.figures.dynamics import png_bytes  # matplotlib: only the pictures need it

@@ -44,5 +44,6 @@ def add_study(sub: Any) -> None:
                        help="the study: mechanism, trajectory, payload_kg, mode, task, "
                             "candidates, frames, animation, output_frame")
     study.add_argument("--out", required=True, metavar="DIR",
-                       help="the folder of report.md, the pictures and the data")
-    study.add_argument("--force", action="store_true", help="overwrite files in DIR")
+                       help="the folder of report.md, the pictures and the data, written at "
+                            "once at the end; an existing one is replaced only if it holds a "
+                            "study's files and nothing else")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from dualarm_opt.app.draw_run import DrawOptions, run_draw
 from dualarm_opt.arguments import CliError, tree_options
-from dualarm_opt.outputs import check_output_file, write_all_atomic
+from dualarm_opt.outputs import ResultFolder, check_output_file, write_all_atomic, write_atomic
 
 
 def draw(args: argparse.Namespace) -> int:
@@ -36,24 +36,18 @@ def draw(args: argparse.Namespace) -> int:
 
 
 def study(args: argparse.Namespace) -> int:
-    """``study``: every step of a user's study, its files written at once."""
+    """``study``: every step of a user's study, its folder written at once at the end."""
     from dualarm_opt.app.mechanism_study import load_study_spec, run_mechanism_study
-    from dualarm_opt.app.study_report import study_files
+    from dualarm_opt.app.study_report import STUDY_FILES, study_files
 
     spec = load_study_spec(args.spec)
-    folder = Path(args.out)
-    if folder.exists() and not folder.is_dir():
-        raise CliError(f"--out {folder} is a file, not a folder")
+    folder = ResultFolder(args.out, STUDY_FILES)  # checked before any work
     result = run_mechanism_study(spec)
     files = study_files(result)
-    paths = {folder / name: data for name, data in files.items()}
-    existing = [p for p in paths if p.exists()] if folder.is_dir() else []
-    if existing and not args.force:
-        raise CliError(f"--out {folder} holds {existing[0].name} already (--force overwrites)")
-    folder.mkdir(parents=True, exist_ok=True)  # after the study: a failure writes nothing
-    write_all_atomic(paths)
-    best = result.best
+    with folder:
+        for name, data in files.items():
+            write_atomic(folder.path(name), data)
     print(f"{result.tree.name}: recommended motors "
-          f"{', '.join(result.tree.joint_names[j] for j in best.joints)}; "
-          f"{len(paths)} files written to {folder}")
+          f"{', '.join(result.tree.joint_names[j] for j in result.best.joints)}; "
+          f"{len(files)} files written to {folder.out}")
     return 0
