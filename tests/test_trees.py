@@ -304,3 +304,32 @@ def test_other_commands_say_they_take_no_tree(command: list[str],
     assert main([*command, "--mechanism", str(DATA / "robot_delta")]) == 2
     err = capsys.readouterr().err
     assert "tree with loop closures" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("name", ["cassie_like", "robot_delta"])
+def test_results_do_not_depend_on_where_the_robot_stands(name: str, tmp_path: Path,
+                                                         assembled: dict) -> None:
+    """The whole robot moved and turned in the world (a fixed world link above its root):
+    the same mobility, output mobility, count, best schemes and designers' verdict."""
+    tree, q = assembled[name]
+    folder = tmp_path / name
+    shutil.copytree(DATA / name, folder)
+    urdf = folder / "robot.urdf"
+    root = tree.root
+    text = urdf.read_text()
+    head, body = text.split(">", 1)
+    urdf.write_text(head + '>\n  <link name="world"/>\n  <joint name="world_to_base" '
+                    'type="fixed">\n    <origin xyz="1.2 -0.7 2.5" rpy="0.3 -0.4 1.1"/>\n'
+                    f'    <parent link="world"/>\n    <child link="{root}"/>\n  </joint>'
+                    + body)
+    moved = load_robot_folder(folder)
+    assert moved.root == "world" and moved.group_sizes == tree.group_sizes
+    assert moved.characteristic_length_mm == pytest.approx(tree.characteristic_length_mm,
+                                                           rel=1e-12)
+    q_moved = assemble(moved).configuration
+    assert np.allclose(q_moved, q, atol=1e-9)
+    a, b = rank_tree_schemes(tree, q, k=5), rank_tree_schemes(moved, q_moved, k=5)
+    assert (a.analysis.mobility, a.analysis.output_mobility, a.analysis.idle) == (
+        b.analysis.mobility, b.analysis.output_mobility, b.analysis.idle)
+    assert a.schemes == b.schemes and a.count.exact == b.count.exact
+    assert (a.designers.valid, a.designers.rank) == (b.designers.valid, b.designers.rank)

@@ -46,7 +46,7 @@ from dualarm_opt.home.assembly import Assembly, assemble, loop_gaps
 from dualarm_opt.mechanism.tree import TreeMechanism, is_tree_spec, limbs_tree, load_tree
 from dualarm_opt.physics.dynamics import path_rates
 from dualarm_opt.physics.tree_dynamics import TreeDynamics
-from dualarm_opt.schemes import Mode, TreeSchemes, analyse_mobility, rank_tree_schemes
+from dualarm_opt.schemes import Mode, TreeSchemes, rank_tree_schemes
 from dualarm_opt.selection.criteria import check_weights
 from dualarm_opt.selection.pareto import recommend
 from dualarm_opt.selection.tree_selection import (
@@ -215,8 +215,7 @@ def run_mechanism_study(spec: StudySpec) -> MechanismStudy:
     payload[0] = spec.payload_kg
     forces = TreeDynamics(tree).joint_forces(solution.q, qd, qdd, payload)
     ranking = tuple(evaluate_candidates(tree, solution.q, qdd, forces, candidates, chosen, mode))
-    margins = np.array([analyse_mobility(tree, qi).matroid(mode).smallest_singular_values(
-        [list(c.joints) for c in ranking]) for qi in solution.q]).T
+    margins = np.array([c.margins for c in ranking])
     chosen_index = 0 if spec.weights is None else recommend(
         [[c.q_index, c.peak_torque_nm, c.peak_force_n, c.min_margin] for c in ranking],
         PARETO_CRITERIA, weights=spec.weights).index

@@ -8,7 +8,8 @@ that a path stays in one assembly mode. Steps are least-norm in the passive
 joints (an idle motion, which the motors do not set, stays where it was) and
 damped where the residual would not fall, as the closed-loop IK's.
 
-Before each point the scheme's actuation margin is checked: the smallest
+Before each point the scheme's actuation margin at the previous one (the
+start, first) is checked: the smallest
 singular value of its rows of the validity matroid
 (:meth:`~dualarm_opt.schemes.validity.MobilityAnalysis.matroid`), 1 for a
 perfectly conditioned scheme, 0 at an actuation singularity, where the motors
@@ -109,8 +110,8 @@ def forward_kinematics(tree: TreeMechanism, actuated: Sequence[int], values: Arr
     units = np.where(tree.prismatic, tree.characteristic_length_mm, 1.0)
     order = np.argsort(np.asarray(actuated))  # values follow the order given
     rows, poses, residuals, margins, steps = [], [], [], [], []
+    margin = actuation_margin(tree, q, chosen, mode)  # then each solved point's, once
     for index, value in enumerate(targets):
-        margin = actuation_margin(tree, q, chosen, mode)
         if margin < NEAR_SINGULARITY_MARGIN:
             raise ForwardKinematicsError(f"near an actuation singularity: margin {margin:.2e} "
                                          f"< {NEAR_SINGULARITY_MARGIN:g}", index)
@@ -125,7 +126,8 @@ def forward_kinematics(tree: TreeMechanism, actuated: Sequence[int], values: Arr
         rows.append(q.copy())
         poses.append([frames[f] for f in tree.output_frames])
         residuals.append(norm)
-        margins.append(actuation_margin(tree, q, chosen, mode))
+        margin = actuation_margin(tree, q, chosen, mode)
+        margins.append(margin)
         steps.append(count)
     return ForwardKinematics(np.array(rows), np.array(poses).reshape(len(rows), -1, 4, 4),
                              np.array(residuals), np.array(margins), np.array(steps))

@@ -247,12 +247,19 @@ class TreeMechanism:
         """The rank tests' length [mm]: the given one, else the tree's size at its file's pose.
 
         The size is the largest distance between two links' origins at
-        :attr:`home_configuration` (1 mm at least): it does not depend on where
-        the root is placed, on the order of the joints nor on the unit.
+        :attr:`home_configuration` (1 mm at least), the links of the fixed chain
+        above :attr:`base_link` aside: it does not depend on where the robot
+        stands in the world, on the order of the joints nor on the unit.
         """
         if self._length_mm is not None:
             return float(self._length_mm)
-        origins = self._numeric_link_poses(self.home_configuration)[:, :3, 3]
+        above, link = set(), self.base_link
+        while link != self.root:
+            link = self.tree_joints[self.link_index[link]].parent
+            above.add(link)
+        keep = [k for k, name in enumerate([self.root, *(tj.child for tj in self.tree_joints)])
+                if name not in above]
+        origins = self._numeric_link_poses(self.home_configuration)[keep, :3, 3]
         spread = origins[:, None, :] - origins[None, :, :]
         return max(float(np.sqrt(np.max(np.sum(spread * spread, axis=2)))), 1.0)
 
