@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from dualarm_opt.arguments.options import command, mechanism_argument
-from dualarm_opt.arguments.trees import task_argument, tree_arguments
+from dualarm_opt.arguments.trees import joint_tokens, task_argument, tree_arguments
 from dualarm_opt.arguments.types import int_in
 
 
@@ -16,8 +16,7 @@ def add_draw(sub: Any) -> None:
                    "dualarm-opt draw --mechanism tests/data/gepetto/cassie_like --out leg.png "
                    "--trajectory line:20,0,30 --gif leg.gif")
     mechanism_argument(draw)
-    draw.add_argument("--scheme", type=lambda t: tuple(x for x in t.replace(",", " ").split()
-                                                       if x), metavar="JOINT[,JOINT...]",
+    draw.add_argument("--scheme", type=joint_tokens, metavar="JOINT[,JOINT...]",
                       help="the motors: joint names or 1-based numbers (default: the best "
                            "scheme by score)")
     draw.add_argument("--trajectory", help="draw the robot along this path too: a built-in's or "

@@ -57,13 +57,14 @@ def task_argument(parser: argparse.ArgumentParser) -> None:
                              "(default: pose where they make 6 motions each, else position)")
 
 
-def _tokens(text: str) -> tuple[str, ...]:
+def joint_tokens(text: str) -> tuple[str, ...]:
+    """Joint names or numbers separated by commas or spaces (``--scheme``)."""
     return tuple(t for t in text.replace(",", " ").split() if t)
 
 
 def _numbers(text: str) -> tuple[float, ...]:
     try:
-        values = tuple(float(t) for t in _tokens(text))
+        values = tuple(float(t) for t in joint_tokens(text))
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"comma-separated numbers are needed, got {text!r}") from None
@@ -80,7 +81,7 @@ def add_fk(sub: Any) -> None:
                  "mot1_rod1,mot1_rod2 --actuated 0.1,0.2")
     fk.add_argument("--mechanism", required=True,
                     help="a robot folder DIR (robot.urdf and robot.yaml) or a tree file FILE.toml")
-    fk.add_argument("--scheme", required=True, type=_tokens, metavar="JOINT[,JOINT...]",
+    fk.add_argument("--scheme", required=True, type=joint_tokens, metavar="JOINT[,JOINT...]",
                     help="the actuated joints: names, or 1-based numbers in the tree's order")
     fk.add_argument("--actuated", type=_numbers, metavar="V[,V...]",
                     help="the motors' values at one point [rad, or mm for a prismatic joint], "

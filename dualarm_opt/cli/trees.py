@@ -39,6 +39,12 @@ from dualarm_opt.report.tree import (
 )
 
 
+def _need_trajectory(args: argparse.Namespace) -> None:
+    if args.trajectory is None:
+        raise CliError("--trajectory is needed for a tree: line:DX,DY,DZ[,N], "
+                       "arc:OX,OY,OZ,DEG[,AX,AY,AZ[,N]], a named trajectory or a file of poses")
+
+
 def tree_schemes(args: argparse.Namespace) -> int:
     """``schemes`` on a tree: mobility, output mobility, the best schemes, the designers'."""
     run = run_tree_schemes(args.mechanism, tree_options(args))
@@ -62,9 +68,7 @@ def tree_home(args: argparse.Namespace, out: Path | None) -> int:
 
 def tree_ik(args: argparse.Namespace) -> int:
     """``ik`` on a tree: the output path from the assembly, every joint at every point."""
-    if args.trajectory is None:
-        raise CliError("--trajectory is needed for a tree: line:DX,DY,DZ[,N], "
-                       "arc:OX,OY,OZ,DEG[,AX,AY,AZ[,N]] or a file of poses")
+    _need_trajectory(args)
     out = check_output_file(args.out, force=args.force) if args.out is not None else None
     options = TreeMotionOptions(tree_options(args), args.trajectory, args.task, args.solver)
     run = run_tree_ik(args.mechanism, options)
@@ -77,9 +81,7 @@ def tree_ik(args: argparse.Namespace) -> int:
 
 def tree_select(args: argparse.Namespace) -> int:
     """``select`` on a tree: the best valid schemes and the designers' ranked along a path."""
-    if args.trajectory is None:
-        raise CliError("--trajectory is needed for a tree: line:DX,DY,DZ[,N], "
-                       "arc:OX,OY,OZ,DEG[,AX,AY,AZ[,N]] or a file of poses")
+    _need_trajectory(args)
     motion = TreeMotionOptions(tree_options(args), args.trajectory, args.task, "exact")
     run = run_tree_select(args.mechanism, TreeSelectOptions(
         motion, candidates=args.top or 10, payload_kg=args.payload_kg or 0.0))
