@@ -25,6 +25,10 @@ EXAMPLE_FILES: dict[str, str] = {
     "panda_arm.urdf": "the Panda arm: published joint origins and limits, link inertials",
     "LICENSE-franka_ros": "the licence of panda_arm.urdf's inertials (franka_ros)",
     "NOTICE-franka_ros": "where panda_arm.urdf's inertials come from",
+    "panda_ur5.toml": "a Panda and a UR5 holding a box: two different arms, a found home",
+    "ur5_arm.urdf": "the UR5 arm: example-robot-data's joint origins, limits and inertials",
+    "LICENSE-example-robot-data": "the licence of ur5_arm.urdf (example-robot-data, BSD 3-Clause)",
+    "study_panda_ur5.toml": "the whole study of the Panda + UR5 pair (dualarm-opt study)",
     "sweep_paper.toml": "a 3 x 3 design sweep of the paper's robot (dualarm-opt sweep)",
     "design_paper.toml": "l2 and l3 of the paper's robot by optimisation (dualarm-opt design)",
 }

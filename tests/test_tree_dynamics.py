@@ -15,7 +15,7 @@ import pytest
 
 from dualarm_opt.home.assembly import assemble
 from dualarm_opt.mechanism.tree import load_tree
-from dualarm_opt.physics.dynamics import path_rates
+from dualarm_opt.physics.dynamics import Motors, path_rates
 from dualarm_opt.physics.tree_dynamics import TreeDynamics, actuator_forces
 from dualarm_opt.solvers.closed_loop import ClosedLoopProblem, track_output_path
 from dualarm_opt.trajectory.output_paths import output_path
@@ -115,3 +115,26 @@ def test_the_motors_power_is_the_rate_of_the_energy(moving: tuple) -> None:
     rate = np.gradient(np.array(energy), times)  # W, second order inside
     inner = slice(3, len(q) - 3)
     assert np.abs(power[inner] - rate[inner]).max() <= 1e-2 * np.abs(power[inner]).max()
+
+
+def test_the_motors_masses_and_rotors_equal_pinocchios_with_them_added(moving: tuple) -> None:
+    """Each motor a point mass at its joint's origin on the parent link, J qdd on its joint."""
+    tree, q, qd, qdd, robot, _ = moving
+    motors = Motors(mass_kg=1.5, rotor_inertia_kg_m2=0.02)
+    actuated = list(tree.motors)
+    tau = TreeDynamics(tree).scheme_forces(q, qd, qdd, None, actuated, motors)
+    model = robot.model.copy()
+    for j in actuated:
+        joint = model.getJointId(tree.joint_names[j])
+        lever = model.jointPlacements[joint].translation
+        model.appendBodyToJoint(model.parents[joint],
+                                pin.Inertia(motors.mass_kg, lever, np.zeros((3, 3))),
+                                pin.SE3.Identity())
+    data = model.createData()
+    index = [model.idx_vs[model.getJointId(tree.joint_names[j])] for j in actuated]
+    for i in (1, len(q) // 2):
+        q_pin, v_pin, a_pin = _pinocchio(robot, tree, q[i], qd[i], qdd[i])
+        expected = pin.rnea(model, data, q_pin, v_pin, a_pin)
+        expected[index] += motors.rotor_inertia_kg_m2 * a_pin[index]
+        assert np.abs(expected - _pinocchio(robot, tree, tau[i])[0]).max() <= (
+            1e-9 * np.abs(expected).max())

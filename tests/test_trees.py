@@ -19,9 +19,11 @@ import pytest
 from dualarm_opt.cli import main
 from dualarm_opt.exceptions import DualArmOptError, MechanismFileError
 from dualarm_opt.home.assembly import AssemblyError, assemble, loop_gaps
-from dualarm_opt.mechanism import get_mechanism, get_study_defaults
+from dualarm_opt.mechanism import get_mechanism, get_study_defaults, load_mechanism
 from dualarm_opt.mechanism.tree import TreeMechanism, limbs_tree, load_robot_folder, load_tree
 from dualarm_opt.report.schemes import best_schemes
+from dualarm_opt.home import at_found_home
+from dualarm_opt.physics.statics import Payload, scheme_statics
 from dualarm_opt.schemes import enumerate_schemes
 from dualarm_opt.schemes.best import best_by_score
 from dualarm_opt.schemes.screws import mechanism_chain
@@ -333,3 +335,42 @@ def test_results_do_not_depend_on_where_the_robot_stands(name: str, tmp_path: Pa
         b.analysis.mobility, b.analysis.output_mobility, b.analysis.idle)
     assert a.schemes == b.schemes and a.count.exact == b.count.exact
     assert (a.designers.valid, a.designers.rank) == (b.designers.valid, b.designers.rank)
+    sets = [list(c) for c in a.schemes]
+    mode = a.mode
+    assert np.allclose(analyse_mobility(tree, q).transmissions(mode, sets),
+                       analyse_mobility(moved, q_moved).transmissions(mode, sets), rtol=1e-8)
+
+
+@pytest.mark.parametrize("name", ["paper", "dual-panda", "stewart"])
+def test_a_limbs_trees_transmission_is_the_limbs_statics(name: str) -> None:
+    """The tree's G_A = M R_A^-1 against the limbs' statics' platform map, another derivation."""
+    mechanism = get_mechanism(name)
+    q = mechanism.home_configuration
+    schemes = enumerate_schemes(mechanism, q, per_limb=get_study_defaults(name).per_limb)
+    chosen = schemes.candidates[:12]
+    tree = limbs_tree(mechanism, platform_output=True)
+    centres, rotations = mechanism.platform_poses(q[None])
+    expected = [s.transmission[0] for s in scheme_statics(
+        mechanism, chosen, q[None], centres[:, 0], rotations[:, 0], Payload())]
+    got = analyse_mobility(tree, q).transmissions("all", [[j - 1 for j in s.joints]
+                                                          for s in chosen])
+    assert np.allclose(got, expected, rtol=1e-9, atol=1e-12)
+    assert min(expected) > 0
+
+
+def test_the_panda_ur5_example_closes_and_its_tree_counts_the_enumerations_schemes(
+        tmp_path: Path) -> None:
+    """Two different arms (7 + 6 joints) from the examples: a found home, mobility 7, and
+    the tree's 4 + 3 schemes are the enumeration's."""
+    assert main(["examples", str(tmp_path)]) == 0
+    mechanism = at_found_home(load_mechanism(tmp_path / "panda_ur5.toml"))
+    q = mechanism.home_configuration
+    tree = limbs_tree(mechanism, platform_output=True)
+    gaps = loop_gaps(tree, q)
+    assert gaps.worst_mm < 1e-6 and gaps.worst_rad < 1e-9
+    ranked = rank_tree_schemes(tree, q, mode="all", k=10, per_group=(4, 3))
+    assert ranked.analysis.mobility == 7 and ranked.analysis.output_mobility == 6
+    exhaustive = enumerate_schemes(mechanism, q, per_limb=(4, 3))
+    assert rank_tree_schemes(tree, q, mode="all", k=1).count.exact == exhaustive.valid_count
+    order = best_schemes(exhaustive.balanced, 10)  # as ``schemes --top`` lists them
+    assert [tuple(j + 1 for j in b) for b in ranked.schemes] == [s.joints for s in order]

@@ -5,10 +5,13 @@ The spec (TOML, every key optional but ``mechanism`` and ``trajectory``)::
     mechanism = "tests/data/gepetto/cassie_like"   # a built-in, FILE.toml, or a robot folder
     trajectory = "line:20,0,30"     # the output's (or the platform's) path around its pose
     payload_kg = 2.0                # a point mass at the output frame [kg]
+    motor_mass_kg = 1.5             # each scheme's motors: a point mass at each of its joints
+    rotor_inertia_kg_m2 = 0.01      # and a revolute motor's reflected rotor inertia
     mode = "output"                 # trees: all or output (default: output with an output frame)
     task = "position"               # pose or position (default: decided at the assembly)
     candidates = 10                 # the best valid schemes by score that compete
-    per_limb = 4                    # actuators per group (a limb, a leg), default any split
+    per_limb = 4                    # actuators per group (a limb, a leg), or [4, 3]: one per
+                                    # group; default the mechanism file's, else any split
     frames = 5                      # poses in the strip of the motion
     animation = true                # motion.gif
     output_frame = "foot_frame"     # trees: the output frames (default: the file's convention)
@@ -44,15 +47,15 @@ from dualarm_opt.exceptions import DualArmOptError, InputFileError
 from dualarm_opt.files import read_text
 from dualarm_opt.home.assembly import Assembly, assemble, loop_gaps
 from dualarm_opt.mechanism.tree import TreeMechanism, is_tree_spec, limbs_tree, load_tree
-from dualarm_opt.physics.dynamics import path_rates
-from dualarm_opt.physics.tree_dynamics import TreeDynamics
+from dualarm_opt.physics.dynamics import Motors
 from dualarm_opt.schemes import Mode, TreeSchemes, rank_tree_schemes
 from dualarm_opt.selection.criteria import check_weights
 from dualarm_opt.selection.pareto import recommend
 from dualarm_opt.selection.tree_selection import (
     PARETO_CRITERIA,
+    LoadCase,
     TreeCandidate,
-    evaluate_candidates,
+    rank_on_path,
 )
 from dualarm_opt.solvers.closed_loop import (
     ClosedLoopProblem,
@@ -76,10 +79,12 @@ class StudySpec:
     mechanism: str
     trajectory: str
     payload_kg: float = 0.0
+    motor_mass_kg: float = 0.0
+    rotor_inertia_kg_m2: float = 0.0
     mode: Mode | None = None
     task: Task | None = None
     candidates: int = 10
-    per_limb: int | None = None
+    per_limb: int | tuple[int, ...] | None = None
     frames: int = 5
     animation: bool = True
     output_frame: str | None = None
@@ -93,6 +98,16 @@ def _checked_value(name: str, value: Any, kind: type, file: Path) -> Any:
     if not isinstance(value, kind) or (kind is not bool and isinstance(value, bool)):
         raise InputFileError(f"{file}: {name} must be a {kind.__name__}, got {value!r}")
     return value
+
+
+def _per_limb(value: Any, file: Path) -> int | tuple[int, ...]:
+    """``per_limb``: a count, or one count per group, each an integer in 0-1000."""
+    counts = value if isinstance(value, list) else [value]
+    if not counts or not all(isinstance(c, int) and not isinstance(c, bool) and 0 <= c <= 1000
+                             for c in counts):
+        raise InputFileError(f"{file}: per_limb must be a count or a list of counts (integers "
+                             f"in 0-1000), got {value!r}")
+    return tuple(counts) if isinstance(value, list) else int(value)
 
 
 def load_study_spec(path: str | Path) -> StudySpec:
@@ -109,12 +124,19 @@ def load_study_spec(path: str | Path) -> StudySpec:
     for required in ("mechanism", "trajectory"):
         if required not in data:
             raise InputFileError(f"{file}: {required} is missing")
-    kinds = {"mechanism": str, "trajectory": str, "payload_kg": float, "mode": str, "task": str,
-             "candidates": int, "per_limb": int, "frames": int, "animation": bool,
+    kinds = {"mechanism": str, "trajectory": str, "payload_kg": float, "motor_mass_kg": float,
+             "rotor_inertia_kg_m2": float, "mode": str, "task": str,
+             "candidates": int, "frames": int, "animation": bool,
              "output_frame": str, "solver": str, "weights": dict}
-    values = {k: _checked_value(k, v, kinds[k], file) for k, v in data.items()}
+    values: dict[str, Any] = {
+        k: _per_limb(v, file) if k == "per_limb" else _checked_value(k, v, kinds[k], file)
+        for k, v in data.items()}
     if not 0 <= values.get("payload_kg", 0.0) < 1e6:
         raise InputFileError(f"{file}: payload_kg must be in [0, 1e6) kg")
+    try:
+        Motors(values.get("motor_mass_kg", 0.0), values.get("rotor_inertia_kg_m2", 0.0))
+    except DualArmOptError as exc:
+        raise InputFileError(f"{file}: {exc}") from None
     for key, low in (("candidates", 1), ("frames", 2)):
         if key in values and not low <= values[key] <= 1000:
             raise InputFileError(f"{file}: {key} must be an integer in {low}-1000")
@@ -179,42 +201,42 @@ class MechanismStudy:
         return self.ranking[self.recommended]
 
 
-def _tree(spec: StudySpec) -> tuple[TreeMechanism, Assembly]:
-    """The tree and its closed configuration: assembled, or a limbs mechanism's home."""
+PerGroup = int | tuple[int, ...] | None
+
+
+def _tree(spec: StudySpec) -> tuple[TreeMechanism, Assembly, PerGroup]:
+    """The tree, its closed configuration and the actuators per group.
+
+    A tree is assembled; a limbs mechanism closes at its home, and its
+    file's ``per_limb`` is the default.
+    """
     if is_tree_spec(spec.mechanism):
         tree = load_tree(spec.mechanism, spec.output_frame)
-        return tree, assemble(tree)
-    mechanism = open_study(spec.mechanism).mechanism
-    tree = limbs_tree(mechanism, platform_output=True)
-    home = mechanism.home_configuration
-    if loop_gaps(tree, home).closed:
-        gaps = loop_gaps(tree, home)
-        return tree, Assembly(home, gaps, gaps, 0, 0, 0)
-    return tree, assemble(tree, home)
+        return tree, assemble(tree), spec.per_limb
+    study = open_study(spec.mechanism)
+    tree = limbs_tree(study.mechanism, platform_output=True)
+    per_group = spec.per_limb if spec.per_limb is not None else study.defaults.per_limb
+    home = study.mechanism.home_configuration
+    gaps = loop_gaps(tree, home)
+    if gaps.closed:
+        return tree, Assembly(home, gaps, gaps, 0, 0, 0), per_group
+    return tree, assemble(tree, home), per_group
 
 
 def run_mechanism_study(spec: StudySpec) -> MechanismStudy:
     """Every step of the study (module docstring)."""
-    tree, assembly = _tree(spec)
+    tree, assembly, per_group = _tree(spec)
     q0 = assembly.configuration
     mode: Mode = spec.mode or ("output" if tree.output_frames and is_tree_spec(spec.mechanism)
                                else "all")
     schemes = rank_tree_schemes(tree, q0, mode=mode, k=spec.candidates,
-                                per_group=spec.per_limb)
+                                per_group=per_group)
     path = output_path(tree, q0, spec.trajectory)
     problem = ClosedLoopProblem(tree, q0, spec.task or default_task(tree, q0))
     solve = track_output_path if spec.solver == "exact" else solve_output_path_ipopt
     solution = solve(problem, q0, path.targets)
-    candidates = list(schemes.schemes)
-    designers = schemes.designers
-    chosen = designers.joints if designers is not None and designers.valid else None
-    if chosen is not None and chosen not in candidates:
-        candidates.append(chosen)
-    qd, qdd = path_rates(solution.q, path.trajectory.times_s)
-    payload = np.zeros(13)
-    payload[0] = spec.payload_kg
-    forces = TreeDynamics(tree).joint_forces(solution.q, qd, qdd, payload)
-    ranking = tuple(evaluate_candidates(tree, solution.q, qdd, forces, candidates, chosen, mode))
+    loads = LoadCase(spec.payload_kg, Motors(spec.motor_mass_kg, spec.rotor_inertia_kg_m2))
+    ranking = tuple(rank_on_path(tree, schemes, solution.q, path.trajectory.times_s, loads))
     margins = np.array([c.margins for c in ranking])
     chosen_index = 0 if spec.weights is None else recommend(
         [[c.q_index, c.peak_torque_nm, c.peak_force_n, c.min_margin] for c in ranking],

@@ -35,6 +35,39 @@ def _names(study: MechanismStudy, joints: tuple[int, ...]) -> str:
     return ", ".join(study.tree.joint_names[j] for j in joints)
 
 
+def _numbers(joints: tuple[int, ...]) -> str:
+    """The joints' numbers as the drawings and the joint table show them (1-based)."""
+    return " ".join(str(j + 1) for j in joints)
+
+
+def _optional(value: float | None, spec: str) -> str:
+    return "-" if value is None else format(value, spec)
+
+
+def joint_table(study: MechanismStudy) -> list[str]:
+    """The joints by number: name, group, kind, and whose motor each carries."""
+    best, designers = study.best.joints, study.schemes.designers
+    marked = () if designers is None else designers.joints
+    lines = ["| # | joint | group | kind | motor |", "|---|---|---|---|---|"]
+    for j, name in enumerate(study.tree.joint_names):
+        whose = [w for w, on in (("recommended", j in best), ("designers'", j in marked)) if on]
+        kind = "prismatic" if study.tree.prismatic[j] else "revolute"
+        lines.append(f"| {j + 1} | {name} | {study.tree.groups[j]} | {kind} | "
+                     f"{', '.join(whose)} |")
+    return lines
+
+
+def motor_table(study: MechanismStudy) -> list[str]:
+    """The recommended scheme's motors: each one's peak and RMS load along the path."""
+    best = study.best
+    lines = ["| # | motor | peak | RMS | unit |", "|---|---|---|---|---|"]
+    for j, peak, rms in zip(best.joints, best.motor_peaks, best.motor_rms, strict=True):
+        unit = "N" if study.tree.prismatic[j] else "N m"
+        lines.append(f"| {j + 1} | {study.tree.joint_names[j]} | {peak:.4g} | {rms:.4g} | "
+                     f"{unit} |")
+    return lines
+
+
 def recommendation_json(study: MechanismStudy) -> dict[str, Any]:
     """``study.json``: the recommended scheme, its figures and why it was chosen."""
     best = study.best
@@ -42,9 +75,15 @@ def recommendation_json(study: MechanismStudy) -> dict[str, Any]:
     return {
         "mechanism": study.tree.name, "mode": study.schemes.mode,
         "trajectory": study.spec.trajectory, "payload_kg": study.spec.payload_kg,
+        "motor_mass_kg": study.spec.motor_mass_kg,
+        "rotor_inertia_kg_m2": study.spec.rotor_inertia_kg_m2,
         "recommended": {"joints": [study.tree.joint_names[j] for j in best.joints],
+                        "numbers": [j + 1 for j in best.joints],
                         "q_index": best.q_index, "peak_torque_nm": best.peak_torque_nm,
                         "peak_force_n": best.peak_force_n, "min_margin": best.min_margin,
+                        "min_transmission": best.min_transmission,
+                        "motor_peaks": best.motor_peaks.tolist(),
+                        "motor_rms": best.motor_rms.tolist(),
                         "pareto": best.pareto, "designers": best.designers},
         "why": _why(study, best),
         "designers": None if designers is None else {
@@ -74,7 +113,8 @@ def selection_rows(study: MechanismStudy) -> list[dict[str, Any]]:
     """``selection.csv``: one row per candidate, best first."""
     return [{"rank": i, "joints": _names(study, c.joints), "designers": c.designers,
              "q_index": c.q_index, "peak_torque_nm": c.peak_torque_nm,
-             "peak_force_n": c.peak_force_n, "min_margin": c.min_margin, "pareto": c.pareto}
+             "peak_force_n": c.peak_force_n, "min_margin": c.min_margin,
+             "min_transmission": c.min_transmission, "pareto": c.pareto}
             for i, c in enumerate(study.ranking, start=1)]
 
 
@@ -89,6 +129,7 @@ def report_text(study: MechanismStudy) -> str:
              f"{gaps.worst_mm:.1e} mm and {gaps.worst_rad:.1e} rad at the configuration "
              "studied (the file's pose assembled, or the home).", "",
              "![the robot, the recommended motors in red](robot.png)", "",
+             "The joints by number (the drawings' numbers):", "", *joint_table(study), "",
              "## Mobility and valid schemes", "",
              f"- closure rank {analysis.closure_rank} of {analysis.closure_rows} rows: "
              f"mobility {analysis.mobility}"]
@@ -109,18 +150,25 @@ def report_text(study: MechanismStudy) -> str:
               f"{study.path.trajectory.times_s[-1]:.3g} s, loops within "
               f"{study.solution.loop_gap_mm.max():.1e} mm, the output within "
               f"{study.solution.output_error_mm.max():.1e} mm of its targets; payload "
-              f"{study.spec.payload_kg:g} kg.", "",
+              f"{study.spec.payload_kg:g} kg; motors of {study.spec.motor_mass_kg:g} kg each "
+              f"(rotor {study.spec.rotor_inertia_kg_m2:g} kg m^2) on each scheme's joints.",
+              "",
               "![the motion, coloured by the recommended scheme's margin](motion_strip.png)",
-              "", "| # | motors | Q | peak N m | peak N | margin | Pareto |",
-              "|---|---|---|---|---|---|---|"]
+              "", "The candidates, ranked: Q the actuated joints' summed acceleration "
+              "variance [rad^2/s^4, mm^2/s^4], the peak motor torque [N m] and force [N], the "
+              "smallest actuation margin and transmission along the path (dimensionless; 0 at "
+              "an actuation singularity).", "",
+              "| # | motors | Q | peak N m | peak N | margin | transmission | Pareto |",
+              "|---|---|---|---|---|---|---|---|"]
     for i, c in enumerate(study.ranking, start=1):
         mark = " (designers')" if c.designers else ""
-        lines.append(f"| {i} | {_names(study, c.joints)}{mark} | {c.q_index:.4g} | "
+        lines.append(f"| {i} | {_numbers(c.joints)}{mark} | {c.q_index:.4g} | "
                      f"{c.peak_torque_nm:.4g} | {c.peak_force_n:.4g} | {c.min_margin:.3f} | "
-                     f"{'yes' if c.pareto else ''} |")
-    lines += ["", "![the candidates' margins along the path](margins.png)", "",
-              "## Recommendation", "", f"**{_names(study, best.joints)}**: {_why(study, best)}.",
-              ""]
+                     f"{_optional(c.min_transmission, '.3f')} | {'yes' if c.pareto else ''} |")
+    lines += ["", "![the candidates' margins and transmission along the path](margins.png)", "",
+              "## Recommendation", "", f"**{_names(study, best.joints)}** (joints "
+              f"{_numbers(best.joints)}): {_why(study, best)}.", "",
+              "Its motors' loads along the path:", "", *motor_table(study), ""]
     if study.spec.animation:
         lines += ["The motion animated: [motion.gif](motion.gif).", ""]
     return "\n".join(lines)
@@ -141,18 +189,22 @@ def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
     tree, best = study.tree, study.best
     designers = study.schemes.designers
     marked = () if designers is None else designers.joints
-    title = f"{tree.name}: recommended motors {_names(study, best.joints)}"
+    title = f"{tree.name}: recommended motors (red) on joints {_numbers(best.joints)}"
     drawing = robot_drawing(tree, study.assembly.configuration, best.joints, marked)
     poses = [robot_drawing(tree, q, best.joints, marked) for q in study.solution.q]
     margins = study.margins[study.recommended]
-    labels = [f"{i}. {_names(study, c.joints)}"[:60] for i, c in enumerate(study.ranking, 1)]
+    labels = [f"{i}. joints {_numbers(c.joints)}" for i, c in enumerate(study.ranking, 1)]
+    shown = study.ranking[:5]
+    transmissions = (None if shown[0].transmissions is None else
+                     np.array([c.transmissions for c in shown]))
     files: dict[str, str | bytes] = {
         "report.md": report_text(study),
         "robot.png": png_bytes(plot_robot(drawing, title)),
         "motion_strip.png": png_bytes(plot_motion(poses, margins, title, study.spec.frames)),
         "margins.png": png_bytes(plot_margins(study.path.trajectory.times_s,
                                               study.margins[:5], labels[:5],
-                                              f"{tree.name}: actuation margins along the path")),
+                                              f"{tree.name}: the best candidates along the path",
+                                              transmissions)),
         "schemes.json": json.dumps(tree_schemes_json(tree, study.assembly, study.schemes),
                                    indent=2) + "\n",
         "path.csv": csv_text(output_path_rows(tree, study.path, study.solution)),

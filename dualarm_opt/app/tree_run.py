@@ -23,10 +23,8 @@ from dualarm_opt.files import number_array, read_csv_columns, read_json
 from dualarm_opt.home.assembly import Assembly, assemble
 from dualarm_opt.mechanism.tree import TreeMechanism, load_tree
 from dualarm_opt.physics.closed_loop_fk import ForwardKinematics, forward_kinematics
-from dualarm_opt.physics.dynamics import path_rates
-from dualarm_opt.physics.tree_dynamics import TreeDynamics
 from dualarm_opt.schemes import Mode, TreeSchemes, analyse_mobility, rank_tree_schemes
-from dualarm_opt.selection.tree_selection import TreeCandidate, evaluate_candidates
+from dualarm_opt.selection.tree_selection import LoadCase, TreeCandidate, rank_on_path
 from dualarm_opt.solvers.closed_loop import (
     ClosedLoopProblem,
     OutputPath,
@@ -318,15 +316,7 @@ def run_tree_select(spec: str, options: TreeSelectOptions) -> TreeSelectRun:
     mode = options.motion.tree.mode or ("output" if tree.output_frames else "all")
     ranked = rank_tree_schemes(tree, motion.assembly.configuration, mode=mode,
                                k=options.candidates)
-    candidates = list(ranked.schemes)
-    designers = ranked.designers
-    chosen = designers.joints if designers is not None and designers.valid else None
-    if chosen is not None and chosen not in candidates:
-        candidates.append(chosen)
-    qd, qdd = path_rates(q, motion.path.trajectory.times_s)
-    payload = np.zeros(13)
-    payload[0] = options.payload_kg
-    forces = TreeDynamics(tree).joint_forces(q, qd, qdd, payload)
-    ranking = evaluate_candidates(tree, q, qdd, forces, candidates, chosen, mode)
+    ranking = rank_on_path(tree, ranked, q, motion.path.trajectory.times_s,
+                           LoadCase(options.payload_kg))
     return TreeSelectRun(tree, motion.assembly, motion.path, motion.solution, mode,
                          tuple(ranking))

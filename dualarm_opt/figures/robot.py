@@ -6,7 +6,8 @@ segment from its parent link's origin to its own (the joint's origin after
 the joint's motion, so the segments follow the forward kinematics), each
 independent joint as a dot with a short line along its axis, the output
 frames as stars, and the actuated joints of a scheme as large red markers
-(the designers' motors, where named, as blue rings beside them). The data
+(the designers' motors, where named, as blue rings beside them), each
+numbered as the joint tables number them (1-based). The data
 of a drawing (:class:`RobotDrawing`) is computed first and kept, so the
 tests compare what is drawn with the kinematics. :func:`plot_motion` draws a
 strip of poses along a path, :func:`motion_gif` an animation of it, each
@@ -105,6 +106,20 @@ def _draw(ax: Any, drawing: RobotDrawing, colour: Any = "0.35", marks: bool = Tr
     if drawing.outputs.size:
         ax.scatter(*drawing.outputs.T, s=140, marker="*", color="C2", depthshade=False,
                    label="output frame")
+    _number_motors(ax, drawing)
+
+
+def _number_motors(ax: Any, drawing: RobotDrawing) -> None:
+    """Each marked joint's number beside it; joints at one point share one label ("1,2")."""
+    at: dict[tuple[float, ...], list[int]] = {}
+    tolerance = 1e-6 * max(_size(drawing), 1.0)
+    for j in sorted(set(drawing.actuated) | set(drawing.designers)):
+        key = tuple(np.round(drawing.joints[j] / tolerance).tolist())
+        at.setdefault(key, []).append(j)
+    for joints in at.values():
+        colour = "C3" if any(j in drawing.actuated for j in joints) else "C0"
+        ax.text(*drawing.joints[joints[0]], "  " + ",".join(str(j + 1) for j in joints),
+                fontsize="x-small", zorder=6, color=colour)
 
 
 def _equal_axes(ax: Any, points: FloatArray) -> None:

@@ -18,6 +18,12 @@ scheme leaves idle motions unactuated (``output`` mode) the residual of
 the solve is the imbalance of those motions, reported: an idle joint carries
 no load only if the motion's generalised forces vanish along it.
 
+A scheme's motors (:class:`~dualarm_opt.physics.dynamics.Motors`, as the
+limbs' dynamics take them) add a point mass at each actuated joint's origin,
+carried by the joint's parent link, and a revolute motor's reflected rotor
+inertia ``J`` adds ``J qdd`` to its joint's force
+(:meth:`TreeDynamics.scheme_forces`).
+
 Units: joint values in rad or mm (prismatic), rates per second; forces in
 N m for a revolute joint and N for a prismatic one; the payload's mass in
 kg, its centre of mass in mm in the output frame, its inertia in kg m^2.
@@ -35,6 +41,7 @@ from numpy.typing import ArrayLike
 from dualarm_opt.arrays import FloatArray, as_array
 from dualarm_opt.mechanism.tree import TreeMechanism
 from dualarm_opt.mechanism.tree.symbolic import link_poses
+from dualarm_opt.physics.dynamics import Motors
 from dualarm_opt.physics.limb_dynamics import Body, generalised_forces
 from dualarm_opt.units import MM_PER_M
 
@@ -64,6 +71,11 @@ class TreeLoads:
         """Each motor's largest force magnitude along the path (k,)."""
         return np.asarray(np.abs(self.forces).max(axis=0))
 
+    @property
+    def rms(self) -> FloatArray:
+        """Each motor's root-mean-square force along the path (k,)."""
+        return np.asarray(np.sqrt(np.mean(self.forces**2, axis=0)))
+
 
 def _link_bodies(tree: TreeMechanism, poses: dict[str, ca.SX]) -> list[Body]:
     """Every link with mass, its centre of mass [m] and inertia from the URDF."""
@@ -90,20 +102,34 @@ def _payload_body(tree: TreeMechanism, poses: dict[str, ca.SX], payload: ca.SX) 
                  pose[:3, :3], ca.reshape(payload[4:13], 3, 3).T)]
 
 
+def _motor_bodies(tree: TreeMechanism, poses: dict[str, ca.SX], masses: ca.SX) -> list[Body]:
+    """A point mass ``masses[j]`` [kg] at every independent joint j's origin, on its parent."""
+    bodies, index = [], 0
+    for tj in tree.tree_joints:
+        if not tj.joint.independent:
+            continue
+        frame = poses[tj.parent] @ ca.DM(tj.joint.origin)
+        bodies.append(Body(masses[index], frame[:3, 3] / MM_PER_M, frame[:3, :3],
+                           ca.SX.zeros(3, 3)))
+        index += 1
+    return bodies
+
+
 def tree_dynamics_function(tree: TreeMechanism) -> ca.Function:
-    """``(q, qd, qdd, payload (13)) -> tau (n)`` of the whole tree, in native units."""
+    """``(q, qd, qdd, payload (13), motor masses (n) [kg]) -> tau (n)``, in native units."""
     n = tree.n_joints
     scale = np.where(tree.prismatic, MM_PER_M, 1.0)  # native units per SI unit
     q_si, qd_si, qdd_si = (ca.SX.sym(name, n) for name in ("q", "qd", "qdd"))
-    payload = ca.SX.sym("payload", 13)
+    payload, masses = ca.SX.sym("payload", 13), ca.SX.sym("motor_masses", n)
     poses = link_poses(tree, q_si * ca.DM(scale))
-    bodies = _link_bodies(tree, poses) + _payload_body(tree, poses, payload)
+    bodies = (_link_bodies(tree, poses) + _payload_body(tree, poses, payload)
+              + _motor_bodies(tree, poses, masses))
     tau = generalised_forces(bodies, q_si, qd_si, qdd_si)
-    inner = ca.Function("tree_rnea_si", [q_si, qd_si, qdd_si, payload], [tau])
+    inner = ca.Function("tree_rnea_si", [q_si, qd_si, qdd_si, payload, masses], [tau])
     q, qd, qdd = (ca.SX.sym(name, n) for name in ("q_native", "qd_native", "qdd_native"))
-    native = inner(q / ca.DM(scale), qd / ca.DM(scale), qdd / ca.DM(scale), payload)
-    return ca.Function("tree_inverse_dynamics", [q, qd, qdd, payload], [native],
-                       ["q", "qd", "qdd", "payload"], ["tau"])
+    native = inner(q / ca.DM(scale), qd / ca.DM(scale), qdd / ca.DM(scale), payload, masses)
+    return ca.Function("tree_inverse_dynamics", [q, qd, qdd, payload, masses], [native],
+                       ["q", "qd", "qdd", "payload", "motor_masses"], ["tau"])
 
 
 class TreeDynamics:
@@ -114,19 +140,39 @@ class TreeDynamics:
         self.function = tree_dynamics_function(tree)
 
     def joint_forces(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike,
-                     payload: ArrayLike | None = None) -> FloatArray:
+                     payload: ArrayLike | None = None,
+                     motor_masses_kg: ArrayLike | None = None) -> FloatArray:
         """The tree's joint forces (m, n) [N m or N] at m points of (q, qd, qdd), each (m, n).
 
         ``payload`` (13,): mass [kg], centre of mass in the first output frame
         [mm] and inertia about it [kg m^2] (row by row); default none.
+        ``motor_masses_kg`` (n,): a point mass at each joint's origin, on its
+        parent link; default none.
         """
         n = self.tree.n_joints
         q_ = as_array(q, (-1, n), "q")
         m = q_.shape[0]
         qd_, qdd_ = as_array(qd, (m, n), "qd"), as_array(qdd, (m, n), "qdd")
         extra = np.zeros(13) if payload is None else as_array(payload, (13,), "payload")
-        out = self.function.map(m)(q_.T, qd_.T, qdd_.T, extra)
+        masses = (np.zeros(n) if motor_masses_kg is None
+                  else as_array(motor_masses_kg, (n,), "motor_masses_kg"))
+        out = self.function.map(m)(q_.T, qd_.T, qdd_.T, extra, masses)
         forces: FloatArray = np.asarray(out, dtype=float).T.reshape(m, n)
+        return forces
+
+    def scheme_forces(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike,
+                      payload: ArrayLike | None, actuated: Sequence[int],
+                      motors: Motors) -> FloatArray:
+        """The joint forces (m, n) with the motors on ``actuated`` (module docstring)."""
+        n = self.tree.n_joints
+        chosen = list(actuated)
+        masses = np.zeros(n)
+        masses[chosen] = motors.mass_kg
+        forces = self.joint_forces(q, qd, qdd, payload, masses if motors.mass_kg else None)
+        if motors.rotor_inertia_kg_m2:
+            revolute = [j for j in chosen if not self.tree.prismatic[j]]
+            forces[:, revolute] += motors.rotor_inertia_kg_m2 * as_array(
+                qdd, forces.shape, "qdd")[:, revolute]
         return forces
 
 

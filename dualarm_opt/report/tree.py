@@ -268,10 +268,15 @@ def tree_selection_json(tree: TreeMechanism, mode: str,
                         "numbers": [j + 1 for j in c.joints], "designers": c.designers,
                         "q_index": c.q_index, "peak_torque_nm": c.peak_torque_nm,
                         "peak_force_n": c.peak_force_n, "min_margin": c.min_margin,
-                        "bounded": c.bounded, "idle_imbalance": c.imbalance,
+                        "min_transmission": c.min_transmission, "bounded": c.bounded,
+                        "idle_imbalance": c.imbalance,
                         "pareto": c.pareto}
                        for c in ranking],
     }
+
+
+def _optional(value: float | None) -> str:
+    return "-" if value is None else f"{value:.4f}"
 
 
 def tree_selection_text(tree: TreeMechanism, mode: str,
@@ -279,11 +284,14 @@ def tree_selection_text(tree: TreeMechanism, mode: str,
     """The lines ``select`` prints for a tree: the candidates ranked by Q."""
     lines = [f"{tree.name}: {len(ranking)} candidates (mode {mode}) ranked by Q along the "
              "output path (the paper's criterion); * the designers' motors, P the Pareto set "
-             "of the four figures", "",
-             f"{'#':>3}    {'Q':>11}  {'peak N m':>9}  {'peak N':>9}  {'margin':>7}  motors"]
+             "of Q, the peak loads and the margin; transmission: the least output speed per "
+             "actuated speed (scaled)", "",
+             f"{'#':>3}    {'Q':>11}  {'peak N m':>9}  {'peak N':>9}  {'margin':>7}  "
+             f"{'transm.':>7}  motors"]
     for i, c in enumerate(ranking, start=1):
         mark = ("*" if c.designers else " ") + ("P" if c.pareto else " ")
         lines.append(f"{i:>3}{mark} {c.q_index:>11.4e}  {c.peak_torque_nm:>9.4g}  "
                      f"{c.peak_force_n:>9.4g}  {c.min_margin:>7.4f}  "
+                     f"{_optional(c.min_transmission):>7}  "
                      f"{', '.join(_names(tree, list(c.joints)))}")
     return lines

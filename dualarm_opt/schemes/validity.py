@@ -76,6 +76,9 @@ class MobilityAnalysis:
     output_basis
         ``V_r``, (mobility, output_mobility): the row space of ``J_out N``
         (None without an output frame).
+    output_map
+        ``J_out N``, (6 per output frame, mobility): the output's scaled
+        twist per motion (None without an output frame).
     configuration
         The configuration [rad, or mm for a prismatic joint].
     rtol
@@ -92,6 +95,7 @@ class MobilityAnalysis:
     idle_moved: tuple[int, ...]
     null_space: FloatArray
     output_basis: FloatArray | None
+    output_map: FloatArray | None
     configuration: FloatArray
     rtol: float
 
@@ -134,6 +138,37 @@ class MobilityAnalysis:
         return LinearMatroid(rows, self.rtol, self.rank_gap if mode == "all" else (
             self.output_gap or self.rank_gap))
 
+    def transmissions(self, mode: Mode, sets: ArrayLike) -> FloatArray:
+        """Each actuated set's transmission (m,) for sets (m, a), dimensionless; 0 where singular.
+
+        A valid set A maps its actuated rates to the output's twist by
+        ``G_A = M R_A^-1``, with ``R_A`` its rows of the mode's matroid and
+        ``M`` the output map in the same coordinates (``J_out N``, or
+        ``J_out N V_r`` in mode ``output``). The transmission is the
+        ``r``-th singular value of ``G_A`` (``r`` the output mobility): the
+        least output speed per unit of actuated speed, lengths over the
+        characteristic length, as the limbs' statics define it
+        (:class:`~dualarm_opt.physics.statics.SchemeStatics`). A set whose
+        rows' smallest singular value is at most ``rtol`` gets 0.
+        """
+        if self.output_map is None or self.output_basis is None or self.output_mobility is None:
+            raise InvalidParameterError("a transmission needs an output frame",
+                                        parameter="output_frame")
+        index = np.asarray(sets, dtype=np.intp)
+        matroid = self.matroid(mode)
+        if index.ndim != 2 or index.shape[1] != matroid.rank:
+            raise InvalidParameterError(f"sets need shape (m, {matroid.rank}), got {index.shape}",
+                                        parameter="sets")
+        if not self.output_mobility or not index.shape[0]:
+            return np.zeros(index.shape[0])
+        rows = matroid.rows[index]  # (m, a, a)
+        singular = matroid.smallest_singular_values(index) <= self.rtol
+        rows[singular] = np.eye(rows.shape[1])
+        out = self.output_map if mode == "all" else self.output_map @ self.output_basis
+        maps = np.linalg.solve(rows.transpose(0, 2, 1), out.T[None]).transpose(0, 2, 1)
+        values = np.linalg.svd(maps, compute_uv=False)[:, self.output_mobility - 1]
+        return np.where(singular, 0.0, values)
+
 
 def analyse_mobility(tree: TreeMechanism, configuration: ArrayLike,
                      rtol: float = DEFAULT_RTOL) -> MobilityAnalysis:
@@ -152,16 +187,19 @@ def analyse_mobility(tree: TreeMechanism, configuration: ArrayLike,
         null, gap = np.eye(tree.n_joints), DecisionGap(0.0, None, rtol)
     rank = tree.n_joints - null.shape[1]
     out = tree.scaled_output_jacobian(q)
-    output_mobility = output_gap = basis = None
+    output_mobility = output_gap = basis = output_map = None
     idle_moved: tuple[int, ...] = ()
     if out is not None and not null.shape[1]:  # immobile: the output stays still
         output_mobility, output_gap, basis = 0, DecisionGap(0.0, None, rtol), np.zeros((0, 0))
+        output_map = np.zeros((out.shape[0], 0))
     elif out is not None:
-        _, s, vt = np.linalg.svd(out @ null, full_matrices=True)
+        output_map = out @ null
+        _, s, vt = np.linalg.svd(output_map, full_matrices=True)
         output_mobility, output_gap = rank_gap(s, rtol)
         basis = np.ascontiguousarray(vt[:output_mobility].T)
         idle = vt[output_mobility:].T
         moved = np.linalg.norm(null @ idle, axis=1) > rtol
         idle_moved = tuple(int(j) for j in np.flatnonzero(moved))
     return MobilityAnalysis(k.shape[0], rank, gap, null.shape[1], tree.output_frame,
-                            output_mobility, output_gap, idle_moved, null, basis, q, rtol)
+                            output_mobility, output_gap, idle_moved, null, basis, output_map, q,
+                            rtol)

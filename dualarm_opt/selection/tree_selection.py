@@ -12,10 +12,13 @@ path's configurations, per candidate:
   inverse dynamics with the payload);
 - **margin**: the smallest actuation margin along the path (0 to 1: the
   smallest singular value of the scheme's rows of the validity matroid,
-  :func:`path_margins`).
+  :func:`path_actuation`);
+- **transmission**, with an output frame: the smallest along the path of
+  the least output speed per unit of actuated speed
+  (:meth:`~dualarm_opt.schemes.validity.MobilityAnalysis.transmissions`).
 
 The ranking is by Q, the smallest first, as the paper ranks, and the Pareto
-set of the four figures is marked; a candidate
+set of Q, the peak loads and the margin is marked; a candidate
 whose margin falls below :data:`~dualarm_opt.physics.singularity.NEAR_SINGULARITY_MARGIN`
 somewhere on the path comes last (its forces are unbounded near there).
 """
@@ -23,16 +26,17 @@ somewhere on the path comes last (its forces are unbounded near there).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism.tree import TreeMechanism
+from dualarm_opt.physics.dynamics import Motors, path_rates
 from dualarm_opt.physics.motion import acceleration_variance
 from dualarm_opt.physics.singularity import NEAR_SINGULARITY_MARGIN
-from dualarm_opt.physics.tree_dynamics import actuator_forces
-from dualarm_opt.schemes import Mode, analyse_mobility
+from dualarm_opt.physics.tree_dynamics import TreeDynamics, actuator_forces
+from dualarm_opt.schemes import Mode, TreeSchemes, analyse_mobility
 from dualarm_opt.selection.pareto import pareto_set
 
 #: The criteria of the Pareto set, as the limbs' selection names them.
@@ -57,6 +61,12 @@ class TreeCandidate:
         The smallest actuation margin along the path (dimensionless).
     margins
         The actuation margin at every point of the path (m,).
+    motor_peaks, motor_rms
+        Each motor's largest and root-mean-square force along the path (k,),
+        in the order of ``joints`` [N m, or N for a prismatic joint].
+    transmissions
+        The transmission at every point (m,), dimensionless; None without
+        an output frame.
     imbalance
         The largest load the idle motions would carry, relative (0 in mode ``all``).
     pareto
@@ -72,6 +82,9 @@ class TreeCandidate:
     min_margin: float
     imbalance: float
     margins: FloatArray
+    motor_peaks: FloatArray
+    motor_rms: FloatArray
+    transmissions: FloatArray | None = None
     pareto: bool = False
 
     @property
@@ -79,41 +92,112 @@ class TreeCandidate:
         """Whether the margin stays above the near-singularity threshold on the path."""
         return self.min_margin >= NEAR_SINGULARITY_MARGIN
 
+    @property
+    def min_transmission(self) -> float | None:
+        """The smallest transmission along the path (None without an output frame)."""
+        return None if self.transmissions is None else float(self.transmissions.min())
 
-def path_margins(tree: TreeMechanism, q: FloatArray, candidates: Sequence[tuple[int, ...]],
-                 mode: Mode) -> FloatArray:
-    """Every candidate's actuation margin at every point (candidates, m), dimensionless.
 
-    One null-space analysis per point serves every candidate (their rows'
-    smallest singular values of the mode's matroid, batched).
+@dataclass(frozen=True)
+class PathActuation:
+    """Every candidate's actuation margin and transmission at every point of a path.
+
+    Attributes
+    ----------
+    margins
+        (candidates, m), dimensionless: the smallest singular value of each
+        candidate's rows of the mode's matroid.
+    transmissions
+        (candidates, m), dimensionless; None without an output frame
+        (:meth:`~dualarm_opt.schemes.validity.MobilityAnalysis.transmissions`).
     """
+
+    margins: FloatArray
+    transmissions: FloatArray | None
+
+
+def path_actuation(tree: TreeMechanism, q: FloatArray, candidates: Sequence[tuple[int, ...]],
+                   mode: Mode) -> PathActuation:
+    """Every candidate's margin and transmission along the path (one analysis per point)."""
+    with_output = bool(tree.output_frames)
     if not candidates:
-        return np.zeros((0, len(q)))
-    rows = [analyse_mobility(tree, qi).matroid(mode).smallest_singular_values(
-        [list(c) for c in candidates]) for qi in q]
-    return np.asarray(np.array(rows).T, dtype=float)
+        empty = np.zeros((0, len(q)))
+        return PathActuation(empty, empty if with_output else None)
+    sets = [list(c) for c in candidates]
+    margins, transmissions = [], []
+    for qi in q:
+        analysis = analyse_mobility(tree, qi)
+        margins.append(analysis.matroid(mode).smallest_singular_values(sets))
+        if with_output:
+            transmissions.append(analysis.transmissions(mode, sets))
+    return PathActuation(np.asarray(np.array(margins).T, dtype=float),
+                         np.array(transmissions).T if with_output else None)
 
 
-def evaluate_candidates(tree: TreeMechanism, q: FloatArray, qdd: FloatArray,
-                        joint_forces: FloatArray, candidates: Sequence[tuple[int, ...]],
-                        designers: tuple[int, ...] | None, mode: Mode) -> list[TreeCandidate]:
-    """Every candidate's figures along the path, ranked (module docstring).
+@dataclass(frozen=True)
+class LoadCase:
+    """What the motors carry along the path besides the links.
 
-    ``q`` and ``qdd`` (m, n) are the path's configurations and accelerations,
-    ``joint_forces`` (m, n) the tree's inverse dynamics along it.
+    Attributes
+    ----------
+    payload_kg
+        A point mass at the first output frame's origin [kg].
+    motors
+        Each scheme's motors: a point mass at every actuated joint and a
+        rotor inertia (:meth:`~dualarm_opt.physics.tree_dynamics.TreeDynamics.scheme_forces`).
     """
+
+    payload_kg: float = 0.0
+    motors: Motors = field(default_factory=Motors)
+
+
+def evaluate_candidates(tree: TreeMechanism, q: FloatArray, times_s: FloatArray,
+                        candidates: Sequence[tuple[int, ...]], designers: tuple[int, ...] | None,
+                        mode: Mode, loads: LoadCase | None = None) -> list[TreeCandidate]:
+    """Every candidate's figures along the path ``q`` (m, n) at ``times_s`` (m,), ranked.
+
+    See the module docstring. The rates are the path's finite differences
+    (:func:`~dualarm_opt.physics.dynamics.path_rates`); the forces are the
+    tree's inverse dynamics with the payload, and with each candidate's
+    own motors when they have mass or inertia (default: no payload, no motors).
+    """
+    loads = loads or LoadCase()
+    qd, qdd = path_rates(q, times_s)
     variances = acceleration_variance(qdd)
-    margins = path_margins(tree, q, candidates, mode)
+    actuation = path_actuation(tree, q, candidates, mode)
+    dynamics = TreeDynamics(tree)
+    payload = np.zeros(13)
+    payload[0] = loads.payload_kg
+    with_motors = bool(loads.motors.mass_kg or loads.motors.rotor_inertia_kg_m2)
+    shared = None if with_motors else dynamics.joint_forces(q, qd, qdd, payload)
     out = []
-    for joints, margin in zip(candidates, margins, strict=True):
-        loads = actuator_forces(tree, joints, q, joint_forces)
+    for i, (joints, margin) in enumerate(zip(candidates, actuation.margins, strict=True)):
+        forces = shared if shared is not None else dynamics.scheme_forces(
+            q, qd, qdd, payload, joints, loads.motors)
+        motor_loads = actuator_forces(tree, joints, q, forces)
         prismatic = tree.prismatic[list(joints)]
-        peaks = loads.peak
+        peaks = motor_loads.peak
         out.append(TreeCandidate(
             joints, joints == designers, float(np.sum(variances[list(joints)])),
             float(peaks[~prismatic].max(initial=0.0)), float(peaks[prismatic].max(initial=0.0)),
-            float(margin.min()), float(loads.imbalance.max()), margin))
+            float(margin.min()), float(motor_loads.imbalance.max()), margin, peaks,
+            motor_loads.rms, None if actuation.transmissions is None
+            else actuation.transmissions[i]))
     values = [[c.q_index, c.peak_torque_nm, c.peak_force_n, c.min_margin] for c in out]
     front = set(pareto_set(values, PARETO_CRITERIA).tolist()) if out else set()
     out = [replace(c, pareto=i in front) for i, c in enumerate(out)]
     return sorted(out, key=lambda c: (not c.bounded, c.q_index))
+
+
+def rank_on_path(tree: TreeMechanism, ranked: TreeSchemes, q: FloatArray, times_s: FloatArray,
+                 loads: LoadCase | None = None) -> list[TreeCandidate]:
+    """The ranked schemes, and the designers' motors where valid, ranked along the path.
+
+    See :func:`evaluate_candidates`; the mode is the ranking's.
+    """
+    candidates = list(ranked.schemes)
+    designers = ranked.designers
+    chosen = designers.joints if designers is not None and designers.valid else None
+    if chosen is not None and chosen not in candidates:
+        candidates.append(chosen)
+    return evaluate_candidates(tree, q, times_s, candidates, chosen, ranked.mode, loads)
