@@ -53,6 +53,7 @@ COMMANDS: dict[str, list[str]] = {
     "sweep": ["sweep", "examples/sweep_paper.toml", "--out", "sweep"],
     "design": ["design", "examples/design_paper.toml", "--out", "best", "--grid", "5"],
     "paper": ["paper", "--out", "paper-results"],
+    "study panda-ur5": ["study", "examples/study_panda_ur5.toml", "--out", "study"],
 }
 #: The commands that take minutes.
 LONG = ("sweep", "design")
@@ -72,7 +73,7 @@ def _run(command: list[str], folder: Path, cache: Path, variant: str) -> float:
     env.pop("DUALARM_OPT_COMPILE", None)  # the default: builds in the background
     if variant == "interpreted":
         env["CC"] = "/nonexistent/cc"
-    for output in ("sweep", "best", "paper-results"):
+    for output in ("sweep", "best", "paper-results", "study"):
         shutil.rmtree(folder / output, ignore_errors=True)
     script = Path(sys.executable).with_name("dualarm-opt")
     start = time.perf_counter()

@@ -1,7 +1,8 @@
 """Benchmark of the main job: the whole paper study with default settings.
 
-Runs ``run_paper_study`` (PSO with the paper's settings over 3 seeds, and
-IPOPT, on both trajectories, with all figures and tables) ``--repeat`` times
+Runs ``run_paper``, what ``dualarm-opt paper`` runs (PSO with the paper's
+settings over 3 seeds, and IPOPT, on both trajectories, with all figures and
+tables, then the study pipeline on the paper's spec with its pictures) ``--repeat`` times
 for each number of worker processes and prints every run and the median,
 then the peak memory of this process. Target (2-core machine): <= 15 s with 2 workers.
 
@@ -21,7 +22,7 @@ from datetime import date
 
 from figures import record
 
-from dualarm_opt.paper.study import run_paper_study
+from dualarm_opt.app.paper_run import run_paper
 
 
 def main() -> None:
@@ -35,7 +36,7 @@ def main() -> None:
         for _ in range(args.repeat):
             with tempfile.TemporaryDirectory() as out:
                 start = time.perf_counter()
-                run_paper_study(f"{out}/results", workers=workers)
+                run_paper(f"{out}/results", workers=workers)
                 times.append(time.perf_counter() - start)
         runs = ", ".join(f"{t:.1f}" for t in times)
         record(f"dualarm-opt paper, {workers} worker(s)", statistics.median(times), "s",

@@ -29,6 +29,7 @@ EXAMPLE_FILES: dict[str, str] = {
     "ur5_arm.urdf": "the UR5 arm: example-robot-data's joint origins, limits and inertials",
     "LICENSE-example-robot-data": "the licence of ur5_arm.urdf (example-robot-data, BSD 3-Clause)",
     "study_panda_ur5.toml": "the whole study of the Panda + UR5 pair (dualarm-opt study)",
+    "study_paper.toml": "the paper's robot through the study pipeline (as dualarm-opt paper)",
     "sweep_paper.toml": "a 3 x 3 design sweep of the paper's robot (dualarm-opt sweep)",
     "design_paper.toml": "l2 and l3 of the paper's robot by optimisation (dualarm-opt design)",
 }

@@ -194,15 +194,39 @@ def test_the_paper_workflow_runs_the_papers_solvers(monkeypatch, tmp_path) -> No
     def fake_study(out, **options):
         calls.append((out, options))
         options["progress"](0)
+        assert options["add"]() == "the pipeline's files"
         return "the study"
 
     monkeypatch.setattr(paper_run, "run_paper_study", fake_study)
+    monkeypatch.setattr(paper_run, "run_mechanism_study",
+                        lambda spec, progress: ("studied", spec))
+    monkeypatch.setattr(paper_run, "pipeline_outputs", lambda study: "the pipeline's files")
     shown = Recorder()
-    assert paper_run.run_paper(tmp_path, seeds=(4, 5), workers=2, progress=shown) == "the study"
+    run = paper_run.run_paper(tmp_path, seeds=(4, 5), workers=2, progress=shown)
+    assert run == paper_run.PaperRun("the study", ("studied", paper_run.paper_spec()))
     ((out, options),) = calls
     assert out == tmp_path and options["solvers"] == paper_run.PAPER_SOLVERS == ("pso", "ipopt")
     assert (options["seeds"], options["workers"]) == ((4, 5), 2)
-    assert shown.stages == [[2 * 3 * PAPER_POINTS, "paper study", "pt", 1]]
+    assert options["added_names"] == paper_run.PIPELINE_FILES
+    assert shown.stages == [[2 * 3 * PAPER_POINTS, "paper study", "pt", 1],
+                            [1, "pictures", "set", 1]]
+
+
+def test_the_papers_spec_is_the_paper_studys_settings() -> None:
+    """The packaged study_paper.toml says what the paper study uses (they cannot drift)."""
+    from dualarm_opt.paper.physics import PAPER_MOTORS, PAPER_PAYLOAD
+    from dualarm_opt.paper.published import PAPER_CANDIDATE_COUNT, PAPER_TABLE1
+    from dualarm_opt.paper.robot import PAPER_DEFAULTS
+    from dualarm_opt.paper.trajectories import PAPER_TRAJECTORIES
+
+    spec = paper_run.paper_spec()
+    assert (spec.mechanism, spec.trajectory) == ("paper", PAPER_TRAJECTORIES[0])
+    assert (spec.payload_kg, spec.motor_mass_kg, spec.rotor_inertia_kg_m2) == (
+        PAPER_PAYLOAD.mass_kg, PAPER_MOTORS.mass_kg, PAPER_MOTORS.rotor_inertia_kg_m2)
+    assert not np.any(PAPER_PAYLOAD.com_mm)  # at the platform centre: the output frame
+    assert (spec.per_limb, spec.candidates, spec.configuration) == (
+        PAPER_DEFAULTS.per_limb, PAPER_CANDIDATE_COUNT, PAPER_DEFAULTS.reference_configuration)
+    assert spec.designers == tuple(str(j) for j in PAPER_TABLE1["z0"].joints)
 
 
 def test_design_of_a_spec_scheme_builds_its_optimum(tmp_path) -> None:

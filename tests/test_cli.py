@@ -255,7 +255,8 @@ def test_paper_writes_every_file_deterministically(capsys, tmp_path) -> None:
     table2 = (outputs[0] / "table2.csv").read_text().splitlines()
     assert len(table2) == 59
     assert "## Beyond the paper: actuator loads and singularity margin" in report
-    dynamics = report[report.index("## Dynamics"):report.index("## Deviations")]
+    dynamics = report[report.index("## Dynamics"):report.index("## The study pipeline")]
+    assert report.index("## The study pipeline") < report.index("## Deviations")
     assert dynamics.count("### Trajectory") == 2 and dynamics.count("| S1") == 2 * 26
     taus = [float(t) for t in re.findall(r"Kendall's tau (-?[0-9.]+)", dynamics)]
     assert len(taus) == 2 and all(-1.0 <= t <= 1.0 for t in taus)

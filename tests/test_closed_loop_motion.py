@@ -151,9 +151,8 @@ def test_ik_then_fk_on_the_command_line(tmp_path: Path,
 
 def test_select_ranks_the_candidates_along_the_path(tmp_path: Path,
                                                     capsys: pytest.CaptureFixture[str]) -> None:
-    """Q is the actuated joints' acceleration variances of the path ``ik`` writes."""
-    from dualarm_opt.physics.dynamics import path_rates
-
+    """Q is the actuated joints' acceleration variances of the path ``ik`` writes, by the
+    paper's forward differences (eq. 14), as the limbs' selection takes them."""
     folder = str(DATA / "cassie_like")
     assert main(["select", "--mechanism", folder, "--trajectory", "line:20,0,30", "--top", "4",
                  "--json"]) == 0
@@ -167,7 +166,8 @@ def test_select_ranks_the_candidates_along_the_path(tmp_path: Path,
     table = np.genfromtxt(out, delimiter=",", names=True)
     tree = load_tree(folder)
     q = np.column_stack([table[name] for name in tree.joint_names])
-    _, qdd = path_rates(q, table["t_s"])
+    dt = np.diff(table["t_s"])[:, None]
+    qdd = np.diff(np.diff(q, axis=0) / dt, axis=0) / dt[:-1]
     variances = np.var(qdd, axis=0, ddof=1)
     for c in candidates:
         assert c["q_index"] == pytest.approx(sum(variances[j - 1] for j in c["numbers"]),

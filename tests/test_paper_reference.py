@@ -41,7 +41,8 @@ import math
 import re
 from pathlib import Path
 
-from dualarm_opt.paper.study import run_paper_study
+from dualarm_opt.app.paper_run import PIPELINE_FILES, run_paper
+from dualarm_opt.paper.published import PAPER_TABLE1
 
 REFERENCE = Path(__file__).parent / "data" / "paper_reference"
 RTOL = 1e-9
@@ -136,12 +137,29 @@ def test_the_comparison_finds_a_moved_value_and_ignores_round_off() -> None:
     assert compare_csv("x.csv", text, text + "7 8,1,1,1,4\n")
 
 
-def test_the_paper_study_writes_the_reference_csv_files(tmp_path) -> None:
-    study = run_paper_study(tmp_path / "paper", workers=2)
+def test_the_paper_command_writes_the_reference_csv_files_and_the_pipelines(tmp_path) -> None:
+    """``paper`` through the study pipeline: the paper's CSVs unchanged, the pipeline's beside
+    them, and the pipeline's Q (the tree's closed-loop path) the paper's IPOPT Q."""
+    run = run_paper(tmp_path / "paper", workers=2)
     reference = {p.name.removesuffix(".gz"): p for p in REFERENCE.glob("*.csv.gz")}
-    written = {p.name: p for p in study.out_dir.glob("*.csv")}
-    assert sorted(written) == sorted(reference)
+    written = {p.name: p for p in run.paper.out_dir.glob("*.csv")}
+    assert sorted(written) == sorted([*reference, "path.csv", "selection.csv"])
+    assert {p.name for p in run.paper.out_dir.iterdir()} >= set(PIPELINE_FILES) - {
+        "design.json"}  # the paper's spec optimises no geometry
     problems = [line for name in sorted(reference)
                 for line in compare_csv(name, gzip.decompress(reference[name].read_bytes())
                                         .decode(), written[name].read_text())]
     assert not problems, f"{len(problems)} values moved:\n" + "\n".join(problems[:40])
+    paper = {row["joints"]: row for row in csv.DictReader(
+        io.StringIO(written["z0_selection.csv"].read_text()))}
+    ranked = run.pipeline.ranking
+    assert {" ".join(str(j + 1) for j in c.joints) for c in ranked} == set(paper)
+    for c in ranked:
+        expected = float(paper[" ".join(str(j + 1) for j in c.joints)]["Q_ipopt_rad2_s4"])
+        assert math.isclose(c.q_index, expected, rel_tol=1e-8)
+    marked = [c for c in ranked if c.designers]  # the paper's Table 1 choice for z0
+    assert [tuple(j + 1 for j in c.joints) for c in marked] == [PAPER_TABLE1["z0"].joints]
+    best = run.paper.selections["z0"].best_of("ipopt")
+    assert tuple(j + 1 for j in run.pipeline.best.joints) in {s.joints for s in best}
+    report = (run.paper.out_dir / "report.md").read_text()
+    assert "## The study pipeline on the paper's robot" in report and "robot.png" in report

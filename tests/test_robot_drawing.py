@@ -75,3 +75,14 @@ def test_draw_writes_the_picture_the_strip_and_the_animation(
     err = capsys.readouterr().err
     assert err.count("\n") == 2 and "--trajectory" in err
     assert not (tmp_path / "p.png").exists()
+
+
+@pytest.mark.parametrize(("n_points", "count"), [(6, 30), (91, 30), (91, 5), (2, 5)])
+def test_the_frames_spread_evenly_and_keep_both_ends(n_points: int, count: int) -> None:
+    from dualarm_opt.figures.robot import evenly_picked
+
+    picks = evenly_picked(n_points, count)
+    assert picks[0] == 0 and picks[-1] == n_points - 1
+    assert len(picks) == min(n_points, count) and picks == sorted(set(picks))
+    steps = np.diff(picks)
+    assert steps.max() - steps.min() <= 1  # even spacing, to the rounding

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 from pathlib import Path
 
@@ -62,6 +64,20 @@ def test_the_studys_numbers_are_the_commands(leg_study: Path, tmp_path: Path,
     ('mechanism = "paper"\ntrajectory = "line:0,0,10"\nshade = 1\n', "unknown key 'shade'"),
     ('mechanism = "paper"\ntrajectory = "line:0,0,10"\ncandidates = 0\n', "candidates"),
     ('mechanism = "paper"\ntrajectory = "line:0,0,10"\npayload_kg = "2"\n', "payload_kg"),
+    ('mechanism = "paper"\ntrajectory = "z0"\nper_limb = [4, true]\n', "per_limb must be"),
+    ('mechanism = "paper"\ntrajectory = "z0"\ndesigners = []\n', "designers must be"),
+    ('mechanism = "paper"\ntrajectory = "z0"\nmotor_mass_kg = -1.0\n', "motor mass_kg"),
+    ('mechanism = "paper"\ntrajectory = "z0"\nconfiguration = "nowhere"\n',
+     "configuration 'nowhere' is not one of paper's: home, paper-initial"),
+    ('mechanism = "paper"\ntrajectory = "z0"\ndesigners = [1, 99]\n', "joint number 1-14"),
+    ('mechanism = "paper"\ntrajectory = "z0"\n[design]\nobjective = "q_paper"\n'
+     '[design.parameters.l9_mm]\nlower = 1.0\nupper = 2.0\n', "no parameter 'l9_mm'"),
+    ('mechanism = "paper"\ntrajectory = "z0"\n[design]\nobjective = "q_paper"\nstart = 2\n'
+     '[design.parameters.l2_mm]\nlower = 100.0\nupper = 400.0\n', "[design] unknown key"),
+    ('mechanism = "paper"\ntrajectory = "z0"\nsolvers = ["exact", "exact"]\n',
+     "solvers must be distinct names of exact, ipopt"),
+    (f'mechanism = "{DATA / "robot_delta"}"\ntrajectory = "line:0,-5,0"\n[design]\n'
+     'objective = "q_paper"\n', "[design] takes a limbs mechanism"),
 ])
 def test_a_bad_spec_is_one_line_and_writes_nothing(spec: str, message: str, tmp_path: Path,
                                                    capsys: pytest.CaptureFixture[str]) -> None:
@@ -95,7 +111,7 @@ def test_weights_recommend_by_the_weighted_rule(tmp_path: Path) -> None:
     """All the weight on the margin: the recommended scheme is the candidate of the largest."""
     spec = tmp_path / "w.toml"
     spec.write_text(f'mechanism = "{DATA / "cassie_like"}"\ntrajectory = "line:20,0,30,7"\n'
-                    'candidates = 4\nanimation = false\nsolver = "ipopt"\n'
+                    'candidates = 4\nanimation = false\nsolvers = ["ipopt"]\n'
                     "[weights]\nsingularity_margin = 1.0\n")
     assert main(["study", str(spec), "--out", str(tmp_path / "out")]) == 0
     chosen = json.loads((tmp_path / "out" / "study.json").read_text())["recommended"]
@@ -116,3 +132,47 @@ def test_an_unwritable_folder_is_refused_before_any_work(
     assert main(["study", str(spec), "--out", str(taken)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "taken" in err and taken.read_text().startswith("a file")
+
+
+def test_the_studys_design_optimises_the_recommended_schemes_geometry(tmp_path: Path) -> None:
+    """A ``[design]`` table: the recommended scheme's l2 within its bounds, an objective no
+    worse than the paper's own design's, the optimum in the report and design.json."""
+    spec = tmp_path / "d.toml"
+    spec.write_text('mechanism = "paper"\ntrajectory = "z0"\nper_limb = 4\ncandidates = 2\n'
+                    'configuration = "paper-initial"\nanimation = false\nframes = 2\n'
+                    '[design]\nobjective = "q_paper"\nstarts = 1\n'
+                    "[design.parameters.l2_mm]\nlower = 150.0\nupper = 300.0\n")
+    assert main(["study", str(spec), "--out", str(tmp_path / "out")]) == 0
+    design = json.loads((tmp_path / "out" / "design.json").read_text())
+    study = json.loads((tmp_path / "out" / "study.json").read_text())
+    assert study["design"] == design["parameters"]
+    assert 150.0 <= design["parameters"]["l2_mm"] <= 300.0
+    assert design["objective"] <= design["objective_default"] * (1 + 1e-9)
+    assert design["closure_mm"] < 1e-6
+    report = (tmp_path / "out" / "report.md").read_text()
+    assert "## Optimised geometry" in report and "| l2_mm | 150 | 300 | 200 |" in report
+
+
+def test_a_second_solver_ranks_by_q_along_its_own_path(tmp_path: Path) -> None:
+    """``solvers = ["exact", "ipopt"]``: IPOPT's Q per candidate is the paper's forward
+    differences on the path ``ik --solver ipopt`` writes, and its gap is the two paths'."""
+    spec = tmp_path / "two.toml"
+    spec.write_text(f'mechanism = "{DATA / "cassie_like"}"\ntrajectory = "line:20,0,30,9"\n'
+                    'candidates = 3\nanimation = false\nframes = 2\nsolvers = ["exact", "ipopt"]\n')
+    assert main(["study", str(spec), "--out", str(tmp_path / "out")]) == 0
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "out" / "selection.csv").read_text())))
+    out = tmp_path / "q.csv"
+    assert main(["ik", "--mechanism", str(DATA / "cassie_like"), "--trajectory",
+                 "line:20,0,30,9", "--solver", "ipopt", "--out", str(out)]) == 0
+    table = np.genfromtxt(out, delimiter=",", names=True)
+    names = json.loads((tmp_path / "out" / "schemes.json").read_text())["joints"]
+    q = np.column_stack([table[n] for n in names])
+    dt = np.diff(table["t_s"])[:, None]
+    variances = np.var(np.diff(np.diff(q, axis=0) / dt, axis=0) / dt[:-1], axis=0, ddof=1)
+    for row in rows:
+        joints = [names.index(n.strip()) for n in row["joints"].split(",")]
+        assert float(row["q_index_ipopt"]) == pytest.approx(variances[joints].sum(), rel=1e-9)
+    ours = np.genfromtxt(tmp_path / "out" / "path.csv", delimiter=",", names=True)
+    gap = max(np.abs(ours[n] - table[n]).max() for n in names)
+    check = json.loads((tmp_path / "out" / "study.json").read_text())["checks"][0]
+    assert check["solver"] == "ipopt" and check["largest_gap"] == pytest.approx(gap, abs=1e-12)

@@ -18,12 +18,12 @@ import pytest
 
 from dualarm_opt.cli import main
 from dualarm_opt.exceptions import DualArmOptError, MechanismFileError
+from dualarm_opt.home import at_found_home
 from dualarm_opt.home.assembly import AssemblyError, assemble, loop_gaps
 from dualarm_opt.mechanism import get_mechanism, get_study_defaults, load_mechanism
 from dualarm_opt.mechanism.tree import TreeMechanism, limbs_tree, load_robot_folder, load_tree
-from dualarm_opt.report.schemes import best_schemes
-from dualarm_opt.home import at_found_home
 from dualarm_opt.physics.statics import Payload, scheme_statics
+from dualarm_opt.report.schemes import best_schemes
 from dualarm_opt.schemes import enumerate_schemes
 from dualarm_opt.schemes.best import best_by_score
 from dualarm_opt.schemes.screws import mechanism_chain

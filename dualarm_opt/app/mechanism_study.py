@@ -15,19 +15,34 @@ The spec (TOML, every key optional but ``mechanism`` and ``trajectory``)::
     frames = 5                      # poses in the strip of the motion
     animation = true                # motion.gif
     output_frame = "foot_frame"     # trees: the output frames (default: the file's convention)
-    solver = "exact"                # the path's IK: exact (Newton) or ipopt
+    solvers = ["exact", "ipopt"]    # the path's IK: exact (Newton), ipopt, or both; the
+                                    # first is the study's, the others rank by Q beside it
+    configuration = "paper-initial" # a named configuration to count the schemes at
+                                    # (default: the assembly, or the home)
+    designers = [2, 3, 4, 7, 8, 9, 10, 13]   # motors to compare with (names or 1-based
+                                    # numbers; default the robot folder's motors)
 
     [weights]                       # optional: recommend by the weighted normalised sum of
     q_paper = 1.0                   # q_paper, peak_torque, peak_force, singularity_margin
     peak_torque = 0.5               # instead of the smallest Q
 
+    [design]                        # optional, limbs mechanisms: the recommended scheme's
+    objective = "q_paper"           # geometry optimised along the path (a design spec's
+    starts = 2                      # keys but mechanism, trajectories, scheme, payload_kg:
+    [design.parameters.l2_mm]       # dualarm_opt.design.spec)
+    lower = 100.0
+    upper = 400.0
+
 Every mechanism runs as a tree with loop closures: a robot folder or tree
 file as it is, a limbs-and-platform mechanism through
 :func:`~dualarm_opt.mechanism.tree.from_limbs.limbs_tree` with the platform
 as its output (mode ``all``, the paper's). The steps: the assembly (or the
-home, for limbs), the mobility and the valid schemes (the designers', where
-named), the output path by closed-loop IK, the candidates ranked along it by
-Q with their peak loads and margins, and the pictures. Everything is
+home, for limbs), the mobility and the valid schemes at the assembly or the
+named ``configuration`` (the designers', from the robot folder or the spec),
+the output path by closed-loop IK, the candidates ranked along it by Q with
+each motor's loads under the payload and the motors' masses, their margins
+and transmission, the optimised geometry with ``[design]``, and the
+pictures. Everything is
 written at once (:func:`~dualarm_opt.outputs.write_all_atomic`): a bad spec
 or a failure writes nothing.
 """
@@ -35,19 +50,24 @@ or a failure writes nothing.
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from dualarm_opt.app.progress import Progress, no_progress
 from dualarm_opt.app.study import open_study
-from dualarm_opt.app.tree_run import default_task
-from dualarm_opt.exceptions import DualArmOptError, InputFileError
+from dualarm_opt.app.tree_run import TREE_SOLVERS, default_task, scheme_joints
+from dualarm_opt.arrays import FloatArray
+from dualarm_opt.design.spec import DesignSpec, study_design_spec
+from dualarm_opt.exceptions import DualArmOptError, InputFileError, InvalidParameterError
 from dualarm_opt.files import read_text
 from dualarm_opt.home.assembly import Assembly, assemble, loop_gaps
+from dualarm_opt.mechanism import BUILTIN_MECHANISMS
 from dualarm_opt.mechanism.tree import TreeMechanism, is_tree_spec, limbs_tree, load_tree
 from dualarm_opt.physics.dynamics import Motors
+from dualarm_opt.physics.statics import Payload
 from dualarm_opt.schemes import Mode, TreeSchemes, rank_tree_schemes
 from dualarm_opt.selection.criteria import check_weights
 from dualarm_opt.selection.pareto import recommend
@@ -55,16 +75,18 @@ from dualarm_opt.selection.tree_selection import (
     PARETO_CRITERIA,
     LoadCase,
     TreeCandidate,
+    q_indices,
     rank_on_path,
 )
 from dualarm_opt.solvers.closed_loop import (
     ClosedLoopProblem,
     OutputPath,
     Task,
-    solve_output_path_ipopt,
-    track_output_path,
 )
 from dualarm_opt.trajectory.output_paths import OutputPathTargets, output_path
+
+if TYPE_CHECKING:
+    from dualarm_opt.app.design_run import DesignRun
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -88,8 +110,11 @@ class StudySpec:
     frames: int = 5
     animation: bool = True
     output_frame: str | None = None
-    solver: str = "exact"
+    solvers: tuple[str, ...] = ("exact",)
     weights: dict[str, float] | None = None
+    configuration: str | None = None
+    designers: tuple[str, ...] | None = None
+    design: DesignSpec | None = None
 
 
 def _checked_value(name: str, value: Any, kind: type, file: Path) -> Any:
@@ -110,6 +135,21 @@ def _per_limb(value: Any, file: Path) -> int | tuple[int, ...]:
     return tuple(counts) if isinstance(value, list) else int(value)
 
 
+def _design(values: dict[str, Any], file: Path) -> DesignSpec:
+    """The ``[design]`` table, checked against the mechanism's parameters and the payload."""
+    mechanism = values["mechanism"]
+    if is_tree_spec(mechanism):
+        raise InputFileError(f"{file}: [design] takes a limbs mechanism (a built-in or a "
+                             "mechanism file); a tree's geometry is not a design parameter")
+    payload_kg = values.get("payload_kg", 0.0)
+    try:
+        return study_design_spec(
+            values["design"], mechanism if mechanism in BUILTIN_MECHANISMS else Path(mechanism),
+            Payload(mass_kg=payload_kg) if payload_kg else None)
+    except DualArmOptError as exc:
+        raise InputFileError(f"{file}: [design] {str(exc).removeprefix('design: ')}") from None
+
+
 def load_study_spec(path: str | Path) -> StudySpec:
     """The spec of a study file; an unknown key, a wrong type or a bad value names itself."""
     file = Path(path)
@@ -127,7 +167,8 @@ def load_study_spec(path: str | Path) -> StudySpec:
     kinds = {"mechanism": str, "trajectory": str, "payload_kg": float, "motor_mass_kg": float,
              "rotor_inertia_kg_m2": float, "mode": str, "task": str,
              "candidates": int, "frames": int, "animation": bool,
-             "output_frame": str, "solver": str, "weights": dict}
+             "output_frame": str, "solvers": list, "weights": dict, "configuration": str,
+             "designers": list, "design": dict}
     values: dict[str, Any] = {
         k: _per_limb(v, file) if k == "per_limb" else _checked_value(k, v, kinds[k], file)
         for k, v in data.items()}
@@ -143,18 +184,53 @@ def load_study_spec(path: str | Path) -> StudySpec:
     if values.get("mode") not in (None, "all", "output") or values.get("task") not in (
             None, "pose", "position"):
         raise InputFileError(f"{file}: mode is all or output, task pose or position")
-    if values.get("solver", "exact") not in ("exact", "ipopt"):
-        raise InputFileError(f"{file}: solver is exact or ipopt, got {values['solver']!r}")
+    if "solvers" in values:
+        solvers = values["solvers"]
+        names = set(TREE_SOLVERS)
+        if not solvers or len(set(solvers)) != len(solvers) or not set(solvers) <= names:
+            raise InputFileError(f"{file}: solvers must be distinct names of "
+                                 f"{', '.join(TREE_SOLVERS)}, got {solvers!r}")
+        values["solvers"] = tuple(solvers)
+    if "designers" in values:
+        tokens = values["designers"]
+        if not tokens or not all(isinstance(t, str | int) and not isinstance(t, bool)
+                                 for t in tokens):
+            raise InputFileError(f"{file}: designers must be a list of joint names or numbers")
+        values["designers"] = tuple(str(t) for t in tokens)
     if "weights" in values:
         try:
             check_weights(values["weights"], PARETO_CRITERIA)
         except DualArmOptError as exc:
             raise InputFileError(f"{file}: [weights]: {exc}") from None
         values["weights"] = {k: float(v) for k, v in values["weights"].items()}
-    spec = StudySpec(**values)
-    if not Path(spec.mechanism).is_absolute() and (file.parent / spec.mechanism).exists():
-        spec = StudySpec(**{**values, "mechanism": str(file.parent / spec.mechanism)})
-    return spec
+    mechanism = values["mechanism"]
+    if not Path(mechanism).is_absolute() and (file.parent / mechanism).exists():
+        values["mechanism"] = str(file.parent / mechanism)  # beside the spec
+    if "design" in values:
+        values["design"] = _design(values, file)
+    return StudySpec(**values)
+
+
+@dataclass(frozen=True)
+class SolverCheck:
+    """The path by another solver, and the candidates' Q along it.
+
+    Attributes
+    ----------
+    solver
+        The solver's name (:data:`~dualarm_opt.app.tree_run.TREE_SOLVERS`).
+    solution
+        Its closed-loop IK along the path.
+    q_index
+        Each candidate's Q along it, in the ranking's order [rad²/s⁴, mm²/s⁴].
+    largest_gap
+        The largest joint difference from the study's path [rad, or mm].
+    """
+
+    solver: str
+    solution: OutputPath
+    q_index: FloatArray
+    largest_gap: float
 
 
 @dataclass(frozen=True)
@@ -183,6 +259,12 @@ class MechanismStudy:
     recommended
         The recommended candidate's place in the ranking: the first (the
         smallest Q), or the weighted rule's choice with ``weights``.
+    design
+        With a ``[design]`` table, the recommended scheme's optimised
+        geometry along the path.
+    checks
+        The path by each further solver of ``solvers``, and the candidates'
+        Q along it.
     """
 
     spec: StudySpec
@@ -194,6 +276,8 @@ class MechanismStudy:
     ranking: tuple[TreeCandidate, ...]
     margins: np.ndarray
     recommended: int = 0
+    design: DesignRun | None = None
+    checks: tuple[SolverCheck, ...] = ()
 
     @property
     def best(self) -> TreeCandidate:
@@ -223,23 +307,55 @@ def _tree(spec: StudySpec) -> tuple[TreeMechanism, Assembly, PerGroup]:
     return tree, assemble(tree, home), per_group
 
 
-def run_mechanism_study(spec: StudySpec) -> MechanismStudy:
-    """Every step of the study (module docstring)."""
-    tree, assembly, per_group = _tree(spec)
-    q0 = assembly.configuration
-    mode: Mode = spec.mode or ("output" if tree.output_frames and is_tree_spec(spec.mechanism)
-                               else "all")
-    schemes = rank_tree_schemes(tree, q0, mode=mode, k=spec.candidates,
-                                per_group=per_group)
-    path = output_path(tree, q0, spec.trajectory)
-    problem = ClosedLoopProblem(tree, q0, spec.task or default_task(tree, q0))
-    solve = track_output_path if spec.solver == "exact" else solve_output_path_ipopt
-    solution = solve(problem, q0, path.targets)
-    loads = LoadCase(spec.payload_kg, Motors(spec.motor_mass_kg, spec.rotor_inertia_kg_m2))
-    ranking = tuple(rank_on_path(tree, schemes, solution.q, path.trajectory.times_s, loads))
-    margins = np.array([c.margins for c in ranking])
-    chosen_index = 0 if spec.weights is None else recommend(
+def _counted_at(tree: TreeMechanism, spec: StudySpec, q0: FloatArray) -> FloatArray:
+    """The configuration the schemes are counted at: the spec's named one, or ``q0``."""
+    if spec.configuration is None:
+        return q0
+    if spec.configuration not in tree.configurations:
+        raise InvalidParameterError(
+            f"configuration {spec.configuration!r} is not one of {tree.name}'s: "
+            f"{', '.join(tree.configurations)}", parameter="configuration")
+    return np.asarray(tree.configurations[spec.configuration], dtype=float)
+
+
+def run_mechanism_study(spec: StudySpec, progress: Progress = no_progress) -> MechanismStudy:
+    """Every step of the study (module docstring).
+
+    ``progress`` shows one stage of four steps (the assembly, the schemes,
+    the path, the candidates), then the design's stages.
+    """
+    with progress(4, "study", "step") as step:
+        tree, assembly, per_group = _tree(spec)
+        if spec.designers is not None:
+            tree = tree.with_motors(scheme_joints(tree, spec.designers))
+        q0 = assembly.configuration
+        step(0)
+        mode: Mode = spec.mode or ("output" if tree.output_frames and is_tree_spec(spec.mechanism)
+                                   else "all")
+        schemes = rank_tree_schemes(tree, _counted_at(tree, spec, q0), mode=mode,
+                                    k=spec.candidates, per_group=per_group)
+        step(1)
+        path = output_path(tree, q0, spec.trajectory)
+        problem = ClosedLoopProblem(tree, q0, spec.task or default_task(tree, q0))
+        solutions = [TREE_SOLVERS[name](problem, q0, path.targets) for name in spec.solvers]
+        step(2)
+        loads = LoadCase(spec.payload_kg, Motors(spec.motor_mass_kg, spec.rotor_inertia_kg_m2))
+        ranking = tuple(rank_on_path(tree, schemes, solutions[0].q, path.trajectory, loads))
+        checks = tuple(
+            SolverCheck(name, other, q_indices(other.q, path.trajectory,
+                                               [c.joints for c in ranking]),
+                        float(np.abs(other.q - solutions[0].q).max()))
+            for name, other in zip(spec.solvers[1:], solutions[1:], strict=True))
+        step(3)
+    chosen = 0 if spec.weights is None else recommend(
         [[c.q_index, c.peak_torque_nm, c.peak_force_n, c.min_margin] for c in ranking],
         PARETO_CRITERIA, weights=spec.weights).index
-    return MechanismStudy(spec, tree, assembly, schemes, path, solution, ranking, margins,
-                          chosen_index)
+    optimised = None
+    if spec.design is not None:
+        from dualarm_opt.app.design_run import run_design  # Dask: only a design needs it
+
+        scheme = tuple(j + 1 for j in ranking[chosen].joints)
+        optimised = run_design(replace(spec.design, trajectories=(path.trajectory,),
+                                       scheme=scheme), progress=progress)
+    return MechanismStudy(spec, tree, assembly, schemes, path, solutions[0], ranking,
+                          np.array([c.margins for c in ranking]), chosen, optimised, checks)

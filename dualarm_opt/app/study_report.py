@@ -10,7 +10,9 @@
 - ``schemes.json`` (mobility, valid schemes, the designers' verdict),
   ``path.csv`` (every joint along the path), ``selection.json`` and
   ``selection.csv`` (the candidates' figures), ``study.json`` (the
-  recommendation and why).
+  recommendation and why), and with a ``[design]`` table ``design.json``
+  (the recommended scheme's optimised geometry, as ``dualarm-opt design``
+  writes it).
 """
 
 from __future__ import annotations
@@ -19,9 +21,13 @@ import json
 from typing import Any
 
 import numpy as np
+from scipy.stats import rankdata
 
 from dualarm_opt.app.mechanism_study import MechanismStudy
+from dualarm_opt.arrays import FloatArray
+from dualarm_opt.mechanism.parameters import mechanism_parameters
 from dualarm_opt.outputs import csv_text
+from dualarm_opt.report.design import design_json, design_text
 from dualarm_opt.report.tree import (
     output_path_json,
     output_path_rows,
@@ -54,6 +60,62 @@ def joint_table(study: MechanismStudy) -> list[str]:
         kind = "prismatic" if study.tree.prismatic[j] else "revolute"
         lines.append(f"| {j + 1} | {name} | {study.tree.groups[j]} | {kind} | "
                      f"{', '.join(whose)} |")
+    return lines
+
+
+def criterion_ranks(study: MechanismStudy) -> dict[str, FloatArray]:
+    """Each candidate's rank (1 the best, ties sharing the smallest) under each criterion.
+
+    Q and the peak loads rank the smallest first, the margin and the
+    transmission the largest; the other solvers' Q as ``q_index_<solver>``.
+    """
+    ranking = study.ranking
+    values = {"q_index": [c.q_index for c in ranking],
+              "peak_torque_nm": [c.peak_torque_nm for c in ranking],
+              "peak_force_n": [c.peak_force_n for c in ranking],
+              "min_margin": [-c.min_margin for c in ranking]}
+    if ranking and ranking[0].min_transmission is not None:
+        values["min_transmission"] = [-(c.min_transmission or 0.0) for c in ranking]
+    values.update({f"q_index_{check.solver}": list(check.q_index) for check in study.checks})
+    return {k: rankdata(v, method="min") for k, v in values.items()}
+
+
+def candidate_table(study: MechanismStudy) -> list[str]:
+    """The candidates in the ranking's order, each figure with its rank under it (brackets)."""
+    ranks = criterion_ranks(study)
+    others = [check.solver for check in study.checks]
+    lines = ["The candidates, ranked: Q the actuated joints' summed acceleration variance "
+             "[rad²/s⁴, mm²/s⁴] under each solver of the path, the peak motor torque [N m] "
+             "and force [N], the smallest actuation margin and transmission along the path "
+             "(dimensionless; 0 at an actuation singularity); each figure's rank among the "
+             "candidates in brackets.", "",
+             f"| # | motors | Q ({study.spec.solvers[0]}) | "
+             + "".join(f"Q ({name}) | " for name in others)
+             + "peak N m | peak N | margin | transmission | Pareto |",
+             "|---" * (8 + len(others)) + "|"]
+    for i, c in enumerate(study.ranking):
+        mark = " (designers')" if c.designers else ""
+        cells = [f"{i + 1}", f"{_numbers(c.joints)}{mark}",
+                 f"{c.q_index:.4g} ({ranks['q_index'][i]:.0f})",
+                 *[f"{check.q_index[i]:.4g} ({ranks[f'q_index_{check.solver}'][i]:.0f})"
+                   for check in study.checks],
+                 f"{c.peak_torque_nm:.4g} ({ranks['peak_torque_nm'][i]:.0f})",
+                 f"{c.peak_force_n:.4g}", f"{c.min_margin:.3f} ({ranks['min_margin'][i]:.0f})",
+                 "-" if c.min_transmission is None else
+                 f"{c.min_transmission:.3f} ({ranks['min_transmission'][i]:.0f})",
+                 "yes" if c.pareto else ""]
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def _solver_lines(study: MechanismStudy) -> list[str]:
+    lines = []
+    for check in study.checks:
+        same = list(np.argsort(check.q_index, kind="stable")) == list(
+            np.argsort([c.q_index for c in study.ranking], kind="stable"))
+        lines += ["", f"Under {check.solver} the path differs from {study.spec.solvers[0]}'s by "
+                  f"at most {check.largest_gap:.1e} rad (or mm); the candidates' order by Q is "
+                  + ("the same." if same else "not the same.")]
     return lines
 
 
@@ -92,6 +154,10 @@ def recommendation_json(study: MechanismStudy) -> dict[str, Any]:
             "place_in_selection": next((i + 1 for i, c in enumerate(study.ranking)
                                         if c.designers), None)},
         "candidates": len(study.ranking),
+        "design": None if study.design is None else study.design.result.parameters,
+        "solvers": list(study.spec.solvers),
+        "checks": [{"solver": check.solver, "largest_gap": check.largest_gap,
+                    "q_index": check.q_index.tolist()} for check in study.checks],
     }
 
 
@@ -110,27 +176,40 @@ def _why(study: MechanismStudy, best: TreeCandidate) -> str:
 
 
 def selection_rows(study: MechanismStudy) -> list[dict[str, Any]]:
-    """``selection.csv``: one row per candidate, best first."""
-    return [{"rank": i, "joints": _names(study, c.joints), "designers": c.designers,
-             "q_index": c.q_index, "peak_torque_nm": c.peak_torque_nm,
-             "peak_force_n": c.peak_force_n, "min_margin": c.min_margin,
-             "min_transmission": c.min_transmission, "pareto": c.pareto}
-            for i, c in enumerate(study.ranking, start=1)]
+    """``selection.csv``: one row per candidate, best first, its rank under each criterion."""
+    ranks = criterion_ranks(study)
+    rows = []
+    for i, c in enumerate(study.ranking):
+        row = {"rank": i + 1, "joints": _names(study, c.joints), "designers": c.designers,
+               "q_index": c.q_index, "peak_torque_nm": c.peak_torque_nm,
+               "peak_force_n": c.peak_force_n, "min_margin": c.min_margin,
+               "min_transmission": c.min_transmission, "pareto": c.pareto,
+               **{f"q_index_{check.solver}": float(check.q_index[i]) for check in study.checks},
+               **{f"rank_{name}": int(values[i]) for name, values in ranks.items()}}
+        rows.append(row)
+    return rows
 
 
-def report_text(study: MechanismStudy) -> str:
-    """``report.md``: the study for a reader who did not run it."""
+def report_text(study: MechanismStudy, title: str | None = None, level: int = 1) -> str:
+    """``report.md``: the study for a reader who did not run it.
+
+    ``title`` (default "Actuation study: NAME") heads it at the markdown
+    heading ``level``, its sections one level below.
+    """
+    head, sub = "#" * level, "#" * (level + 1)
     tree, analysis = study.tree, study.schemes.analysis
     best = study.best
     gaps = study.assembly.gaps
-    lines = [f"# Actuation study: {tree.name}", "",
+    lines = [f"{head} {title or f'Actuation study: {tree.name}'}", "",
              f"{tree.n_joints} joints, {len(tree.loops)} loop closures, output frames "
              f"{', '.join(tree.output_frames) or 'none'}. The loops close to "
              f"{gaps.worst_mm:.1e} mm and {gaps.worst_rad:.1e} rad at the configuration "
              "studied (the file's pose assembled, or the home).", "",
              "![the robot, the recommended motors in red](robot.png)", "",
              "The joints by number (the drawings' numbers):", "", *joint_table(study), "",
-             "## Mobility and valid schemes", "",
+             f"{sub} Mobility and valid schemes", "",
+             f"At the configuration `{study.spec.configuration}`:" if study.spec.configuration
+             else "At the configuration studied:", "",
              f"- closure rank {analysis.closure_rank} of {analysis.closure_rows} rows: "
              f"mobility {analysis.mobility}"]
     if analysis.output_mobility is not None:
@@ -145,39 +224,47 @@ def report_text(study: MechanismStudy) -> str:
     if designers is not None:
         verdict = "valid" if designers.valid else f"not valid ({designers.reason})"
         lines.append(f"- the designers' motors ({_names(study, designers.joints)}): {verdict}")
-    lines += ["", "## Along the path", "",
+    lines += ["", f"{sub} Along the path", "",
               f"`{study.spec.trajectory}`: {len(study.solution.q)} points over "
               f"{study.path.trajectory.times_s[-1]:.3g} s, loops within "
               f"{study.solution.loop_gap_mm.max():.1e} mm, the output within "
               f"{study.solution.output_error_mm.max():.1e} mm of its targets; payload "
               f"{study.spec.payload_kg:g} kg; motors of {study.spec.motor_mass_kg:g} kg each "
-              f"(rotor {study.spec.rotor_inertia_kg_m2:g} kg m^2) on each scheme's joints.",
+              f"(rotor {study.spec.rotor_inertia_kg_m2:g} kg m²) on each scheme's joints.",
               "",
               "![the motion, coloured by the recommended scheme's margin](motion_strip.png)",
-              "", "The candidates, ranked: Q the actuated joints' summed acceleration "
-              "variance [rad^2/s^4, mm^2/s^4], the peak motor torque [N m] and force [N], the "
-              "smallest actuation margin and transmission along the path (dimensionless; 0 at "
-              "an actuation singularity).", "",
-              "| # | motors | Q | peak N m | peak N | margin | transmission | Pareto |",
-              "|---|---|---|---|---|---|---|---|"]
-    for i, c in enumerate(study.ranking, start=1):
-        mark = " (designers')" if c.designers else ""
-        lines.append(f"| {i} | {_numbers(c.joints)}{mark} | {c.q_index:.4g} | "
-                     f"{c.peak_torque_nm:.4g} | {c.peak_force_n:.4g} | {c.min_margin:.3f} | "
-                     f"{_optional(c.min_transmission, '.3f')} | {'yes' if c.pareto else ''} |")
-    lines += ["", "![the candidates' margins and transmission along the path](margins.png)", "",
-              "## Recommendation", "", f"**{_names(study, best.joints)}** (joints "
+              "", *candidate_table(study), *_solver_lines(study),
+              "", "![the candidates' margins and transmission along the path](margins.png)", "",
+              f"{sub} Recommendation", "", f"**{_names(study, best.joints)}** (joints "
               f"{_numbers(best.joints)}): {_why(study, best)}.", "",
               "Its motors' loads along the path:", "", *motor_table(study), ""]
     if study.spec.animation:
         lines += ["The motion animated: [motion.gif](motion.gif).", ""]
+    if study.design is not None:
+        lines += [f"{sub} Optimised geometry", "", *design_lines(study)]
     return "\n".join(lines)
 
 
-#: Every file a study may write (``motion.gif`` only with ``animation``).
+def design_lines(study: MechanismStudy) -> list[str]:
+    """The recommended scheme's optimised geometry: each parameter, then the optimum's figures."""
+    assert study.design is not None and study.spec.design is not None
+    result, spec = study.design.result, study.spec.design
+    own = mechanism_parameters(spec.mechanism)
+    lines = [f"The recommended scheme's design parameters, optimised along the path by one "
+             f"CasADi NLP ({spec.starts} starts, objective `{spec.objective}`; "
+             "[design.json](design.json)):", "",
+             "| parameter | lower | upper | own design | optimum |", "|---|---|---|---|---|"]
+    for name, (lower, upper) in spec.parameters.items():
+        lines.append(f"| {name} | {lower:g} | {upper:g} | {own[name]:g} | "
+                     f"{result.parameters[name]:.4g} |")
+    return [*lines, "", *[f"- {line}" for line in design_text(result)], ""]
+
+
+#: Every file a study may write (``motion.gif`` only with ``animation``, ``design.json``
+#: only with ``[design]``).
 STUDY_FILES = ("report.md", "robot.png", "motion_strip.png", "margins.png", "schemes.json",
                "path.csv", "path.json", "selection.json", "selection.csv", "study.json",
-               "motion.gif")
+               "motion.gif", "design.json")
 
 
 def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
@@ -217,4 +304,6 @@ def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
     }
     if study.spec.animation:
         files["motion.gif"] = motion_gif(poses, list(np.asarray(margins)), title)
+    if study.design is not None:
+        files["design.json"] = json.dumps(design_json(study.design.result), indent=2) + "\n"
     return files

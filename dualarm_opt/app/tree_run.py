@@ -316,7 +316,7 @@ def run_tree_select(spec: str, options: TreeSelectOptions) -> TreeSelectRun:
     mode = options.motion.tree.mode or ("output" if tree.output_frames else "all")
     ranked = rank_tree_schemes(tree, motion.assembly.configuration, mode=mode,
                                k=options.candidates)
-    ranking = rank_on_path(tree, ranked, q, motion.path.trajectory.times_s,
+    ranking = rank_on_path(tree, ranked, q, motion.path.trajectory,
                            LoadCase(options.payload_kg))
     return TreeSelectRun(tree, motion.assembly, motion.path, motion.solution, mode,
                          tuple(ranking))

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from dualarm_opt.app.draw_run import DrawOptions, run_draw
 from dualarm_opt.arguments import CliError, tree_options
+from dualarm_opt.cli.progress import progress_bar
 from dualarm_opt.outputs import ResultFolder, check_output_file, write_all_atomic, write_atomic
 
 
@@ -42,8 +43,10 @@ def study(args: argparse.Namespace) -> int:
 
     spec = load_study_spec(args.spec)
     folder = ResultFolder(args.out, STUDY_FILES)  # checked before any work
-    result = run_mechanism_study(spec)
-    files = study_files(result)
+    result = run_mechanism_study(spec, progress=progress_bar)
+    with progress_bar(1, "pictures", "set") as step:
+        files = study_files(result)
+        step(0)
     with folder:
         for name, data in files.items():
             write_atomic(folder.path(name), data)

@@ -17,8 +17,7 @@ import re
 import signal
 import sys
 import warnings
-from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +43,7 @@ from dualarm_opt.arguments import (
     weights_of,
 )
 from dualarm_opt.cli.drawing import draw, study
+from dualarm_opt.cli.progress import progress_bar
 from dualarm_opt.cli.trees import fk, tree_home, tree_ik, tree_schemes, tree_select
 from dualarm_opt.exceptions import (
     DesignInfeasibleError,
@@ -109,24 +109,6 @@ def option_message(error: DualArmOptError) -> str:
     name = re.escape(str(error.parameter))
     message = re.sub(rf"(?<![\w.]){name}=(?:True|\.\.\.)", option, message)
     return re.sub(rf"^{name}:", f"{option}:", message)
-
-
-@contextmanager
-def progress_bar(total: int | None, description: str,
-                 unit: str = "pt") -> Iterator[Callable[[int], None]]:
-    """A tqdm progress bar on stderr (hidden when stderr is not a terminal).
-
-    Each step is a checkpoint for a Ctrl-C that a solver swallowed. A
-    :class:`~dualarm_opt.app.progress.Progress` of the workflows.
-    """
-    with tqdm(total=total, desc=description, unit=unit, file=sys.stderr, disable=None,
-              leave=False) as bar:
-
-        def step(_index: int) -> None:
-            check()
-            bar.update(1)
-
-        yield step
 
 
 def _cmd_schemes(args: argparse.Namespace) -> int:
@@ -368,13 +350,12 @@ def _cmd_cache(args: argparse.Namespace) -> int:
 
 def _cmd_paper(args: argparse.Namespace) -> int:
     # The study draws figures: matplotlib is imported only for this command.
-    from dualarm_opt.app.paper_run import run_paper
-    from dualarm_opt.paper.study import paper_text
+    from dualarm_opt.app.paper_run import paper_run_text, run_paper
 
-    study = run_paper(args.out, seeds=tuple(range(args.seed, args.seed + args.seeds)),
-                      solver_options=pso_options(args), workers=args.workers,
-                      progress=progress_bar)
-    print("\n".join(paper_text(study)))
+    run = run_paper(args.out, seeds=tuple(range(args.seed, args.seed + args.seeds)),
+                    solver_options=pso_options(args), workers=args.workers,
+                    progress=progress_bar)
+    print("\n".join(paper_run_text(run)))
     return 0
 
 

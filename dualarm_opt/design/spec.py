@@ -96,6 +96,37 @@ def design_spec(data: Mapping[str, Any], folder: Path) -> DesignSpec:
     """A :class:`.DesignSpec` from parsed TOML; relative paths are taken in ``folder``."""
     _keys(data, REQUIRED_KEYS, OPTIONAL_KEYS, "")
     mechanism = _mechanism(data["mechanism"], folder)
+    payload = None
+    if "payload_kg" in data:
+        if not (is_real(data["payload_kg"]) and data["payload_kg"] > 0):
+            raise DesignSpecError(f"payload_kg must be a positive number, got "
+                                  f"{data['payload_kg']!r}")
+        payload = Payload(mass_kg=float(data["payload_kg"]))
+    return _settings(data, mechanism, _trajectories(data["trajectories"], folder),
+                     _scheme(data["scheme"]), payload)
+
+
+#: The keys of a study's ``[design]`` table (:func:`study_design_spec`).
+STUDY_DESIGN_KEYS = ("objective", "parameters", "starts", "seed", "constraints")
+
+
+def study_design_spec(table: Mapping[str, Any], mechanism: str | Path,
+                      payload: Payload | None) -> DesignSpec:
+    """A study's ``[design]`` table as a spec of every candidate, with no trajectory yet.
+
+    The table holds :data:`STUDY_DESIGN_KEYS` (``objective`` and ``parameters``
+    required, as in a design spec); the study gives the mechanism and the
+    payload, and then its path and recommended scheme
+    (:func:`dataclasses.replace` of ``trajectories`` and ``scheme``).
+    """
+    _keys(table, ("objective", "parameters"), STUDY_DESIGN_KEYS[2:], "design")
+    return _settings(table, mechanism, (), None, payload)
+
+
+def _settings(data: Mapping[str, Any], mechanism: str | Path,
+              trajectories: tuple[Trajectory, ...], scheme: tuple[int, ...] | None,
+              payload: Payload | None) -> DesignSpec:
+    """The spec of ``data``'s objective, parameters, starts, seed and constraints."""
     objective = data["objective"]
     if not isinstance(objective, str) or objective not in DESIGN_OBJECTIVES:
         raise DesignSpecError(f"objective {objective!r} is unknown; objectives: "
@@ -103,16 +134,9 @@ def design_spec(data: Mapping[str, Any], folder: Path) -> DesignSpec:
     bounds, start = _parameters(data["parameters"], mechanism)
     constraints = data.get("constraints", {})
     _keys(constraints, (), CONSTRAINT_KEYS, "constraints")
-    payload = None
-    if "payload_kg" in data:
-        if not (is_real(data["payload_kg"]) and data["payload_kg"] > 0):
-            raise DesignSpecError(f"payload_kg must be a positive number, got "
-                                  f"{data['payload_kg']!r}")
-        payload = Payload(mass_kg=float(data["payload_kg"]))
     if DESIGN_OBJECTIVES[objective].needs_payload and payload is None:
         raise DesignSpecError(f"objective {objective} needs payload_kg")
-    return DesignSpec(mechanism, _trajectories(data["trajectories"], folder),
-                      _scheme(data["scheme"]), objective, bounds, start,
+    return DesignSpec(mechanism, trajectories, scheme, objective, bounds, start,
                       _integer(data.get("starts", 8), "starts", 1, MAX_STARTS),
                       _integer(data.get("seed", 0), "seed", 0), payload,
                       _number(constraints.get("min_margin"), "constraints.min_margin"),

@@ -31,6 +31,8 @@ from dualarm_opt.mechanism.tree import TreeMechanism
 
 #: Length of a drawn joint axis, as a fraction of the robot's size.
 AXIS_FRACTION = 0.06
+#: The most poses an animation shows.
+MAX_GIF_FRAMES = 30
 
 
 @dataclass(frozen=True)
@@ -153,8 +155,7 @@ def _margin_colour(margin: float) -> tuple[float, float, float, float]:
 def plot_motion(drawings: Sequence[RobotDrawing], margins: Sequence[float], title: str,
                 frames: int = 5) -> Figure:
     """A strip of ``frames`` poses along a path, each coloured by the scheme's margin."""
-    picks = np.unique(np.linspace(0, len(drawings) - 1, min(frames, len(drawings))).round()
-                      .astype(int))
+    picks = evenly_picked(len(drawings), frames)
     fig = Figure(figsize=(3.2 * len(picks), 3.6), layout="constrained")
     points = np.vstack([d.segments.reshape(-1, 3) for d in drawings])
     for k, index in enumerate(picks):
@@ -166,12 +167,22 @@ def plot_motion(drawings: Sequence[RobotDrawing], margins: Sequence[float], titl
     return fig
 
 
+def evenly_picked(n_points: int, count: int) -> list[int]:
+    """At most ``count`` point indices spread evenly over ``n_points``, both ends included."""
+    picks = np.unique(np.linspace(0, n_points - 1, min(count, n_points)).round().astype(int))
+    return [int(i) for i in picks]
+
+
 def motion_gif(drawings: Sequence[RobotDrawing], margins: Sequence[float], title: str,
                fps: int = 8) -> bytes:
-    """An animation (GIF bytes) of the poses along a path, coloured by the margin."""
+    """An animation (GIF bytes) of the poses along a path, coloured by the margin.
+
+    At most :data:`MAX_GIF_FRAMES` poses, spread evenly along the path, both
+    ends included (each frame costs about 0.1 s to draw).
+    """
     from matplotlib.animation import FuncAnimation, PillowWriter
 
-    fig = Figure(figsize=(4.8, 4.5), layout="constrained")
+    fig = Figure(figsize=(4.8, 4.5))
     ax = fig.add_subplot(projection="3d")
     points = np.vstack([d.segments.reshape(-1, 3) for d in drawings])
 
@@ -182,7 +193,7 @@ def motion_gif(drawings: Sequence[RobotDrawing], margins: Sequence[float], title
         ax.set_title(f"{textwrap.fill(title, 60)}\npoint {index}, margin {margins[index]:.3f}",
                      fontsize="x-small")
 
-    animation = FuncAnimation(fig, frame, frames=len(drawings))
+    animation = FuncAnimation(fig, frame, frames=evenly_picked(len(drawings), MAX_GIF_FRAMES))
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "motion.gif"
         animation.save(str(path), writer=PillowWriter(fps=fps), dpi=80)

@@ -74,6 +74,23 @@ class PaperStudy:
     run_time_s: float
 
 
+@dataclass(frozen=True)
+class AddedOutputs:
+    """What another workflow adds to the paper's folder once the study is solved.
+
+    Attributes
+    ----------
+    files
+        File contents by name, each name one of the ``added_names`` given to
+        :func:`run_paper_study`.
+    section
+        The lines of the report's section that presents them.
+    """
+
+    files: Mapping[str, str | bytes]
+    section: Sequence[str]
+
+
 def paper_file_names(solvers: Sequence[str]) -> tuple[str, ...]:
     """Every file :func:`run_paper_study` writes for ``solvers``."""
     names = ["table2.csv", "candidates.csv", "table1.csv", "report.md"]
@@ -121,6 +138,8 @@ def run_paper_study(
     mechanism: Mechanism | None = None,
     workers: int = 1,
     progress: Callable[[int], None] | None = None,
+    added_names: Sequence[str] = (),
+    add: Callable[[], AddedOutputs] | None = None,
 ) -> PaperStudy:
     """Run the paper's study and write its tables, figures and report.
 
@@ -145,6 +164,11 @@ def run_paper_study(
         then for drawing the figures.
     progress
         Called once per solved trajectory point.
+    added_names, add
+        The names of the files another workflow adds (checked with the
+        study's before any solve), and the call that makes them and their
+        report section once the study is solved (the ``paper`` command's
+        mechanism study, :mod:`dualarm_opt.app.paper_run`).
 
     Raises
     ------
@@ -157,7 +181,11 @@ def run_paper_study(
                                payload=PAPER_PAYLOAD, study_defaults=PAPER_DEFAULTS)
     mechanism = _paper_robot(mechanism)
     solvers, seeds, workers = tuple(options.solvers), tuple(options.seeds), options.workers
-    folder = ResultFolder(out_dir, paper_file_names(solvers))
+    names = paper_file_names(solvers)
+    clash = sorted(set(names) & set(added_names))
+    if clash:
+        raise InvalidParameterError(f"added_names: {clash[0]} is one of the study's own files")
+    folder = ResultFolder(out_dir, (*names, *added_names))
     enumeration = enumerate_schemes(
         mechanism, mechanism.configuration(PAPER_DEFAULTS.reference_configuration),
         per_limb=PAPER_DEFAULTS.per_limb, min_score=PAPER_DEFAULTS.min_score)
@@ -175,10 +203,17 @@ def run_paper_study(
                       for job in figure_jobs(folder, mechanism, traj, result)], workers)
         folder.path("table1.csv").write_text(csv_text(table1_rows(selections)))
         dynamics = dynamics_section(selections, scheme_forces(mechanism, selections))
+        added = add() if add is not None else AddedOutputs({}, ())
+        for name, content in added.files.items():
+            if name not in added_names:
+                raise InvalidParameterError(f"add: {name} is not one of the added_names")
+            target = folder.path(name)
+            target.write_bytes(content) if isinstance(content, bytes) else target.write_text(
+                content)
         run_time = time.perf_counter() - start
-        folder.path("report.md").write_text(
-            report_text(enumeration, selections, seeds, workers, run_time, dynamics))
-    files = tuple(folder.final_path(name) for name in paper_file_names(solvers))
+        folder.path("report.md").write_text(report_text(
+            enumeration, selections, seeds, workers, run_time, dynamics, added.section))
+    files = tuple(folder.final_path(name) for name in (*names, *added.files))
     return PaperStudy(folder.out, enumeration, selections, files, run_time)
 
 

@@ -6,7 +6,9 @@ designers' motors where the file names them and they are valid. Along the
 path's configurations, per candidate:
 
 - **Q** (the paper's criterion, eq. 15): the actuated joints' acceleration
-  variances summed [rad^2/s^4, mm^2/s^4];
+  variances summed [rad^2/s^4, mm^2/s^4], the accelerations by the paper's
+  forward differences (eq. 14, :func:`~dualarm_opt.physics.motion.joint_motion`)
+  as the limbs' selection takes them;
 - **peak loads**: the largest motor torque [N m] and force [N] along the path
   (:func:`~dualarm_opt.physics.tree_dynamics.actuator_forces` of the tree's
   inverse dynamics with the payload);
@@ -33,11 +35,12 @@ import numpy as np
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism.tree import TreeMechanism
 from dualarm_opt.physics.dynamics import Motors, path_rates
-from dualarm_opt.physics.motion import acceleration_variance
+from dualarm_opt.physics.motion import joint_motion
 from dualarm_opt.physics.singularity import NEAR_SINGULARITY_MARGIN
 from dualarm_opt.physics.tree_dynamics import TreeDynamics, actuator_forces
 from dualarm_opt.schemes import Mode, TreeSchemes, analyse_mobility
 from dualarm_opt.selection.pareto import pareto_set
+from dualarm_opt.trajectory import Trajectory
 
 #: The criteria of the Pareto set, as the limbs' selection names them.
 PARETO_CRITERIA = ("q_paper", "peak_torque", "peak_force", "singularity_margin")
@@ -134,6 +137,13 @@ def path_actuation(tree: TreeMechanism, q: FloatArray, candidates: Sequence[tupl
                          np.array(transmissions).T if with_output else None)
 
 
+def q_indices(q: FloatArray, trajectory: Trajectory,
+              candidates: Sequence[tuple[int, ...]]) -> FloatArray:
+    """Each candidate's Q along the path ``q`` (m, n) [rad²/s⁴, mm²/s⁴] (module docstring)."""
+    variances = joint_motion(q, trajectory).acceleration_variance
+    return np.array([float(np.sum(variances[list(c)])) for c in candidates])
+
+
 @dataclass(frozen=True)
 class LoadCase:
     """What the motors carry along the path besides the links.
@@ -151,19 +161,19 @@ class LoadCase:
     motors: Motors = field(default_factory=Motors)
 
 
-def evaluate_candidates(tree: TreeMechanism, q: FloatArray, times_s: FloatArray,
+def evaluate_candidates(tree: TreeMechanism, q: FloatArray, trajectory: Trajectory,
                         candidates: Sequence[tuple[int, ...]], designers: tuple[int, ...] | None,
                         mode: Mode, loads: LoadCase | None = None) -> list[TreeCandidate]:
-    """Every candidate's figures along the path ``q`` (m, n) at ``times_s`` (m,), ranked.
+    """Every candidate's figures along the path ``q`` (m, n) of ``trajectory``, ranked.
 
-    See the module docstring. The rates are the path's finite differences
-    (:func:`~dualarm_opt.physics.dynamics.path_rates`); the forces are the
+    See the module docstring. The dynamics take the rates at the path's
+    points (:func:`~dualarm_opt.physics.dynamics.path_rates`); the forces are the
     tree's inverse dynamics with the payload, and with each candidate's
     own motors when they have mass or inertia (default: no payload, no motors).
     """
     loads = loads or LoadCase()
-    qd, qdd = path_rates(q, times_s)
-    variances = acceleration_variance(qdd)
+    qd, qdd = path_rates(q, trajectory.times_s)
+    q_values = q_indices(q, trajectory, candidates)
     actuation = path_actuation(tree, q, candidates, mode)
     dynamics = TreeDynamics(tree)
     payload = np.zeros(13)
@@ -178,7 +188,7 @@ def evaluate_candidates(tree: TreeMechanism, q: FloatArray, times_s: FloatArray,
         prismatic = tree.prismatic[list(joints)]
         peaks = motor_loads.peak
         out.append(TreeCandidate(
-            joints, joints == designers, float(np.sum(variances[list(joints)])),
+            joints, joints == designers, float(q_values[i]),
             float(peaks[~prismatic].max(initial=0.0)), float(peaks[prismatic].max(initial=0.0)),
             float(margin.min()), float(motor_loads.imbalance.max()), margin, peaks,
             motor_loads.rms, None if actuation.transmissions is None
@@ -189,7 +199,7 @@ def evaluate_candidates(tree: TreeMechanism, q: FloatArray, times_s: FloatArray,
     return sorted(out, key=lambda c: (not c.bounded, c.q_index))
 
 
-def rank_on_path(tree: TreeMechanism, ranked: TreeSchemes, q: FloatArray, times_s: FloatArray,
+def rank_on_path(tree: TreeMechanism, ranked: TreeSchemes, q: FloatArray, trajectory: Trajectory,
                  loads: LoadCase | None = None) -> list[TreeCandidate]:
     """The ranked schemes, and the designers' motors where valid, ranked along the path.
 
@@ -200,4 +210,4 @@ def rank_on_path(tree: TreeMechanism, ranked: TreeSchemes, q: FloatArray, times_
     chosen = designers.joints if designers is not None and designers.valid else None
     if chosen is not None and chosen not in candidates:
         candidates.append(chosen)
-    return evaluate_candidates(tree, q, times_s, candidates, chosen, ranked.mode, loads)
+    return evaluate_candidates(tree, q, trajectory, candidates, chosen, ranked.mode, loads)

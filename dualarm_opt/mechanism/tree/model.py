@@ -18,6 +18,7 @@ mm/mm], and the closure residual whose zeros are the closed configurations.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Mapping, Sequence
 from functools import cached_property
 from typing import Any
@@ -146,6 +147,19 @@ class TreeMechanism:
     def joint_names(self) -> tuple[str, ...]:
         """The independent joints' names."""
         return tuple(j.name for j in self.joints)
+
+    def with_motors(self, motors: Sequence[int]) -> TreeMechanism:
+        """The same tree with the designers' motors on the joints ``motors`` (0-based).
+
+        Everything built is shared (the kinematics do not depend on the motors).
+        """
+        chosen = tuple(sorted({int(j) for j in motors}))
+        if any(not 0 <= j < self.n_joints for j in chosen):
+            raise InvalidParameterError(f"motors: joints are 0-{self.n_joints - 1}, got "
+                                        f"{list(chosen)}", parameter="motors")
+        out = copy.copy(self)
+        out.motors = chosen
+        return out
 
     def joint_indices(self, names: Sequence[str], what: str) -> tuple[int, ...]:
         """0-based positions of the independent joints ``names``; others are an error."""

@@ -257,10 +257,11 @@ def _report_table1(selections: Mapping[str, SelectionResult]) -> list[str]:
 
 def report_text(enumeration: SchemeEnumeration, selections: Mapping[str, SelectionResult],
                 seeds: Sequence[int], workers: int, run_time_s: float,
-                dynamics: Sequence[str] = ()) -> str:
+                dynamics: Sequence[str] = (), added: Sequence[str] = ()) -> str:
     """The whole ``report.md``: summary, glossary, schemes, IK, Table 1, physics, model.
 
-    ``dynamics`` holds the lines of the section "Dynamics", if any.
+    ``dynamics`` holds the lines of the section "Dynamics", if any; ``added``
+    those of a section another workflow adds after it.
     """
     first = next(iter(selections.values()))
     lines = [
@@ -274,6 +275,7 @@ def report_text(enumeration: SchemeEnumeration, selections: Mapping[str, Selecti
         *_report_table1(selections),
         *beyond_section(selections),
         *dynamics,
+        *added,
         "## Deviations from the paper", "",
         *[f"- {d}" for d in _deviations(bool(dynamics))],
         "", "## Run", "",
