@@ -208,8 +208,7 @@ def test_the_paper_workflow_runs_the_papers_solvers(monkeypatch, tmp_path) -> No
     assert out == tmp_path and options["solvers"] == paper_run.PAPER_SOLVERS == ("pso", "ipopt")
     assert (options["seeds"], options["workers"]) == ((4, 5), 2)
     assert options["added_names"] == paper_run.PIPELINE_FILES
-    assert shown.stages == [[2 * 3 * PAPER_POINTS, "paper study", "pt", 1],
-                            [1, "pictures", "set", 1]]
+    assert shown.stages == [[2 * 3 * PAPER_POINTS, "paper study", "pt", 1]]
 
 
 def test_the_papers_spec_is_the_paper_studys_settings() -> None:

@@ -1,7 +1,7 @@
 """The ``paper`` workflow: the study pipeline on the paper's spec, with the paper's own tables.
 
 ``dualarm-opt paper`` is ``dualarm-opt study`` on the paper's spec
-(:data:`PAPER_SPEC`, the packaged ``study_paper.toml``;
+(:func:`paper_spec`, the packaged ``study_paper.toml``;
 :mod:`~dualarm_opt.app.mechanism_study`), with the paper's study added in
 the same folder: Table 2, PSO against IPOPT on both arcs, Table 1, the
 beyond-the-paper criteria and dynamics, and their figures
@@ -30,7 +30,7 @@ from dualarm_opt.app.mechanism_study import (
 )
 from dualarm_opt.app.progress import Progress, no_progress
 from dualarm_opt.app.select_run import run_count
-from dualarm_opt.app.study_report import STUDY_FILES, report_text, study_files
+from dualarm_opt.app.study_report import STUDY_FILES, report_text, study_data, study_pictures
 from dualarm_opt.paper.study import AddedOutputs, PaperStudy, paper_text, run_paper_study
 from dualarm_opt.paper.trajectories import PAPER_POINTS, PAPER_TRAJECTORIES
 
@@ -65,19 +65,20 @@ class PaperRun:
 
 
 def pipeline_outputs(study: MechanismStudy) -> AddedOutputs:
-    """The study pipeline's files (pictures drawn) and its report section."""
+    """The study pipeline's files, its pictures to draw and its report section."""
     spec = study.spec
-    files = study_files(study)
+    files = study_data(study)
     files.pop("report.md")
+    pictures = study_pictures(study)
     intro = ("The same robot through `dualarm-opt study` (the spec `study_paper.toml` of "
              "`dualarm-opt examples`), as any robot goes: as a tree with one loop closure, the "
              f"path `{spec.trajectory}` by the closed-loop Newton solver, the {spec.candidates} "
              "best schemes by score ranked by Q with their dynamic loads, margins and "
              "transmission. The designers' motors here are the paper's choice for "
-             f"{spec.trajectory} (Table 1). Its files: {', '.join(sorted(files))}.")
+             f"{spec.trajectory} (Table 1). Its files: {', '.join(sorted([*files, *pictures]))}.")
     section = report_text(study, "The study pipeline on the paper's robot", level=2)
     head, rest = section.split("\n", 1)
-    return AddedOutputs(files, [head, "", intro, rest, ""])
+    return AddedOutputs(files, [head, "", intro, rest, ""], pictures)
 
 
 def run_paper(out: str | Path, seeds: Sequence[int] = (0, 1, 2),
@@ -86,18 +87,15 @@ def run_paper(out: str | Path, seeds: Sequence[int] = (0, 1, 2),
     """Run the paper's study and the pipeline on its spec into the folder ``out``.
 
     One ``progress`` step per solved point of every trajectory, solver and
-    seed, then the pipeline's stages (:func:`.run_mechanism_study`) and one
-    step for its pictures.
+    seed, then the pipeline's stages (:func:`.run_mechanism_study`); its
+    pictures are drawn with the paper's figures, over the workers.
     """
     spec = paper_spec()
     done: list[MechanismStudy] = []
 
     def add() -> AddedOutputs:
         done.append(run_mechanism_study(spec, progress))
-        with progress(1, "pictures", "set") as step:
-            added = pipeline_outputs(done[0])
-            step(0)
-        return added
+        return pipeline_outputs(done[0])
 
     total = len(PAPER_TRAJECTORIES) * run_count(PAPER_SOLVERS, len(seeds)) * PAPER_POINTS
     with progress(total, "paper study") as step:

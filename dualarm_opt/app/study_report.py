@@ -18,7 +18,9 @@
 from __future__ import annotations
 
 import json
-from typing import Any
+from collections.abc import Callable
+from functools import partial
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.stats import rankdata
@@ -35,6 +37,9 @@ from dualarm_opt.report.tree import (
     tree_selection_json,
 )
 from dualarm_opt.selection.tree_selection import TreeCandidate
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 def _names(study: MechanismStudy, joints: tuple[int, ...]) -> str:
@@ -267,31 +272,11 @@ STUDY_FILES = ("report.md", "robot.png", "motion_strip.png", "margins.png", "sch
                "motion.gif", "design.json")
 
 
-def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
-    """Every file of the study by name (module docstring), pictures drawn."""
-    from dualarm_opt.figures.dynamics import png_bytes  # matplotlib: only the pictures need it
-    from dualarm_opt.figures.margins import plot_margins
-    from dualarm_opt.figures.robot import motion_gif, plot_motion, plot_robot, robot_drawing
-
-    tree, best = study.tree, study.best
-    designers = study.schemes.designers
-    marked = () if designers is None else designers.joints
-    title = f"{tree.name}: recommended motors (red) on joints {_numbers(best.joints)}"
-    drawing = robot_drawing(tree, study.assembly.configuration, best.joints, marked)
-    poses = [robot_drawing(tree, q, best.joints, marked) for q in study.solution.q]
-    margins = study.margins[study.recommended]
-    labels = [f"{i}. joints {_numbers(c.joints)}" for i, c in enumerate(study.ranking, 1)]
-    shown = study.ranking[:5]
-    transmissions = (None if shown[0].transmissions is None else
-                     np.array([c.transmissions for c in shown]))
-    files: dict[str, str | bytes] = {
+def study_data(study: MechanismStudy) -> dict[str, str]:
+    """Every text file of the study by name (module docstring): the report and the data."""
+    tree = study.tree
+    files = {
         "report.md": report_text(study),
-        "robot.png": png_bytes(plot_robot(drawing, title)),
-        "motion_strip.png": png_bytes(plot_motion(poses, margins, title, study.spec.frames)),
-        "margins.png": png_bytes(plot_margins(study.path.trajectory.times_s,
-                                              study.margins[:5], labels[:5],
-                                              f"{tree.name}: the best candidates along the path",
-                                              transmissions)),
         "schemes.json": json.dumps(tree_schemes_json(tree, study.assembly, study.schemes),
                                    indent=2) + "\n",
         "path.csv": csv_text(output_path_rows(tree, study.path, study.solution)),
@@ -302,8 +287,44 @@ def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
         "selection.csv": csv_text(selection_rows(study)),
         "study.json": json.dumps(recommendation_json(study), indent=2) + "\n",
     }
-    if study.spec.animation:
-        files["motion.gif"] = motion_gif(poses, list(np.asarray(margins)), title)
     if study.design is not None:
         files["design.json"] = json.dumps(design_json(study.design.result), indent=2) + "\n"
+    return files
+
+
+def study_pictures(study: MechanismStudy) -> dict[str, Callable[[], Figure | bytes]]:
+    """Every picture of the study by name, each to draw (the animation first, the slowest)."""
+    from dualarm_opt.figures.margins import plot_margins  # matplotlib: only pictures need it
+    from dualarm_opt.figures.robot import motion_gif, plot_motion, plot_robot, robot_drawing
+
+    tree, best = study.tree, study.best
+    designers = study.schemes.designers
+    marked = () if designers is None else designers.joints
+    title = f"{tree.name}: recommended motors (red) on joints {_numbers(best.joints)}"
+    drawing = robot_drawing(tree, study.assembly.configuration, best.joints, marked)
+    poses = [robot_drawing(tree, q, best.joints, marked) for q in study.solution.q]
+    margins = study.margins[study.recommended]
+    shown = study.ranking[:5]
+    labels = [f"{i}. joints {_numbers(c.joints)}" for i, c in enumerate(shown, 1)]
+    transmissions = (None if shown[0].transmissions is None else
+                     np.array([c.transmissions for c in shown]))
+    pictures: dict[str, Callable[[], Figure | bytes]] = {}
+    if study.spec.animation:
+        pictures["motion.gif"] = partial(motion_gif, poses, list(np.asarray(margins)), title)
+    pictures.update({
+        "robot.png": partial(plot_robot, drawing, title),
+        "motion_strip.png": partial(plot_motion, poses, margins, title, study.spec.frames),
+        "margins.png": partial(plot_margins, study.path.trajectory.times_s, study.margins[:5],
+                               labels, f"{tree.name}: the best candidates along the path",
+                               transmissions),
+    })
+    return pictures
+
+
+def study_files(study: MechanismStudy) -> dict[str, str | bytes]:
+    """Every file of the study by name (module docstring), pictures drawn."""
+    from dualarm_opt.figures.saving import file_bytes
+
+    files: dict[str, str | bytes] = dict(study_data(study))
+    files.update({name: file_bytes(draw()) for name, draw in study_pictures(study).items()})
     return files

@@ -117,7 +117,7 @@ def study_design_spec(table: Mapping[str, Any], mechanism: str | Path,
     The table holds :data:`STUDY_DESIGN_KEYS` (``objective`` and ``parameters``
     required, as in a design spec); the study gives the mechanism and the
     payload, and then its path and recommended scheme
-    (:func:`dataclasses.replace` of ``trajectories`` and ``scheme``).
+    (a ``dataclasses.replace`` of ``trajectories`` and ``scheme``).
     """
     _keys(table, ("objective", "parameters"), STUDY_DESIGN_KEYS[2:], "design")
     return _settings(table, mechanism, (), None, payload)

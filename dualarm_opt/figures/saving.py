@@ -11,6 +11,7 @@ so no GUI backend is involved in either case.
 
 from __future__ import annotations
 
+import io
 import multiprocessing
 import signal
 from collections.abc import Callable, Sequence
@@ -25,10 +26,23 @@ FIGURE_DPI = 110
 
 @dataclass(frozen=True)
 class FigureJob:
-    """One figure: how to draw it and the file to save it to."""
+    """One figure: how to draw it and the file to save it to.
 
-    draw: Callable[[], Figure]
+    ``draw`` gives a figure (saved as a PNG file) or the bytes of a file it
+    drew itself (an animation).
+    """
+
+    draw: Callable[[], Figure | bytes]
     path: Path
+
+
+def file_bytes(drawn: Figure | bytes) -> bytes:
+    """A drawn figure as a PNG file's bytes at :data:`FIGURE_DPI`, or the bytes given."""
+    if isinstance(drawn, bytes):
+        return drawn
+    buffer = io.BytesIO()
+    drawn.savefig(buffer, format="png", dpi=FIGURE_DPI)
+    return buffer.getvalue()
 
 
 #: The jobs of the current :func:`save_figures` call, read by the forked processes.
@@ -38,7 +52,7 @@ _JOBS: Sequence[FigureJob] = ()
 def _save(index: int) -> None:
     """Draw job ``index`` of :data:`_JOBS` and save it."""
     job = _JOBS[index]
-    job.draw().savefig(job.path, dpi=FIGURE_DPI)
+    job.path.write_bytes(file_bytes(job.draw()))
 
 
 def _init_process() -> None:
@@ -56,7 +70,7 @@ def save_figures(jobs: Sequence[FigureJob], workers: int = 1) -> None:
     global _JOBS
     if workers <= 1 or len(jobs) <= 1 or "fork" not in multiprocessing.get_all_start_methods():
         for job in jobs:
-            job.draw().savefig(job.path, dpi=FIGURE_DPI)
+            job.path.write_bytes(file_bytes(job.draw()))
         return
     _JOBS = jobs
     pool = multiprocessing.get_context("fork").Pool(min(workers, len(jobs)), _init_process)

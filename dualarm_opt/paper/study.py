@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from dualarm_opt.exceptions import InvalidParameterError
-from dualarm_opt.figures.saving import save_figures
+from dualarm_opt.figures.saving import FigureJob, save_figures
 from dualarm_opt.mechanism import Mechanism
 from dualarm_opt.outputs import ResultFolder, csv_text
 from dualarm_opt.paper.figures import figure_jobs
@@ -47,6 +47,9 @@ from dualarm_opt.paper.trajectories import PAPER_TRAJECTORIES, paper_trajectory
 from dualarm_opt.schemes import SchemeEnumeration, enumerate_schemes
 from dualarm_opt.selection import SelectionOptions, SelectionResult, select_schemes
 from dualarm_opt.solvers import is_stochastic
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -85,10 +88,14 @@ class AddedOutputs:
         :func:`run_paper_study`.
     section
         The lines of the report's section that presents them.
+    pictures
+        Pictures to draw by name (a figure, or a file's bytes), each one of
+        the ``added_names``: drawn with the study's figures, over its workers.
     """
 
-    files: Mapping[str, str | bytes]
+    files: Mapping[str, str]
     section: Sequence[str]
+    pictures: Mapping[str, Callable[[], Figure | bytes]] = field(default_factory=dict)
 
 
 def paper_file_names(solvers: Sequence[str]) -> tuple[str, ...]:
@@ -199,21 +206,22 @@ def run_paper_study(
             csv_text(scheme_rows(enumeration, enumeration.candidates)))
         for traj, result in selections.items():
             _write_tables(folder, traj, result)
-        save_figures([job for traj, result in selections.items()
-                      for job in figure_jobs(folder, mechanism, traj, result)], workers)
+        added = add() if add is not None else AddedOutputs({}, ())
+        unknown = sorted((set(added.files) | set(added.pictures)) - set(added_names))
+        if unknown:
+            raise InvalidParameterError(f"add: {unknown[0]} is not one of the added_names")
+        for name, content in added.files.items():
+            folder.path(name).write_text(content)
+        pictures = [FigureJob(draw, folder.path(name)) for name, draw in added.pictures.items()]
+        save_figures([*pictures, *(job for traj, result in selections.items()
+                                   for job in figure_jobs(folder, mechanism, traj, result))],
+                     workers)
         folder.path("table1.csv").write_text(csv_text(table1_rows(selections)))
         dynamics = dynamics_section(selections, scheme_forces(mechanism, selections))
-        added = add() if add is not None else AddedOutputs({}, ())
-        for name, content in added.files.items():
-            if name not in added_names:
-                raise InvalidParameterError(f"add: {name} is not one of the added_names")
-            target = folder.path(name)
-            target.write_bytes(content) if isinstance(content, bytes) else target.write_text(
-                content)
         run_time = time.perf_counter() - start
         folder.path("report.md").write_text(report_text(
             enumeration, selections, seeds, workers, run_time, dynamics, added.section))
-    files = tuple(folder.final_path(name) for name in (*names, *added.files))
+    files = tuple(folder.final_path(name) for name in (*names, *added.files, *added.pictures))
     return PaperStudy(folder.out, enumeration, selections, files, run_time)
 
 

@@ -176,19 +176,26 @@ class TreeDynamics:
         return forces
 
 
+def closure_matrices_si(tree: TreeMechanism, q: ArrayLike) -> FloatArray:
+    """The closure matrix in SI units at every point (m, rows, n), for :func:`actuator_forces`."""
+    qs = as_array(q, (-1, tree.n_joints), "q")
+    return np.array([tree.scaled_closure_matrix(qi, length_mm=MM_PER_M) for qi in qs])
+
+
 def actuator_forces(tree: TreeMechanism, actuated: Sequence[int], q: ArrayLike,
-                    joint_forces: ArrayLike) -> TreeLoads:
+                    joint_forces: ArrayLike, closures: FloatArray | None = None) -> TreeLoads:
     """The motors' forces of a scheme at every point (module docstring).
 
     ``q`` (m, n) closed configurations [rad or mm]; ``joint_forces`` (m, n)
-    the tree's [N m or N] (:meth:`TreeDynamics.joint_forces`).
+    the tree's [N m or N] (:meth:`TreeDynamics.joint_forces`); ``closures``
+    the points' :func:`closure_matrices_si`, if several schemes share them.
     """
     qs = as_array(q, (-1, tree.n_joints), "q")
     taus = as_array(joint_forces, qs.shape, "joint_forces")
+    matrices = closure_matrices_si(tree, qs) if closures is None else closures
     chosen = list(actuated)
     forces, imbalance = [], []
-    for qi, tau in zip(qs, taus, strict=True):
-        k_si = tree.scaled_closure_matrix(qi, length_mm=MM_PER_M)
+    for k_si, tau in zip(matrices, taus, strict=True):
         select = np.zeros((tree.n_joints, len(chosen)))
         select[chosen, np.arange(len(chosen))] = 1.0
         system = np.hstack([select, k_si.T])

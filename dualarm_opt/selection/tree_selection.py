@@ -37,7 +37,11 @@ from dualarm_opt.mechanism.tree import TreeMechanism
 from dualarm_opt.physics.dynamics import Motors, path_rates
 from dualarm_opt.physics.motion import joint_motion
 from dualarm_opt.physics.singularity import NEAR_SINGULARITY_MARGIN
-from dualarm_opt.physics.tree_dynamics import TreeDynamics, actuator_forces
+from dualarm_opt.physics.tree_dynamics import (
+    TreeDynamics,
+    actuator_forces,
+    closure_matrices_si,
+)
 from dualarm_opt.schemes import Mode, TreeSchemes, analyse_mobility
 from dualarm_opt.selection.pareto import pareto_set
 from dualarm_opt.trajectory import Trajectory
@@ -180,11 +184,12 @@ def evaluate_candidates(tree: TreeMechanism, q: FloatArray, trajectory: Trajecto
     payload[0] = loads.payload_kg
     with_motors = bool(loads.motors.mass_kg or loads.motors.rotor_inertia_kg_m2)
     shared = None if with_motors else dynamics.joint_forces(q, qd, qdd, payload)
+    closures = closure_matrices_si(tree, q)  # every candidate's loads solve with them
     out = []
     for i, (joints, margin) in enumerate(zip(candidates, actuation.margins, strict=True)):
         forces = shared if shared is not None else dynamics.scheme_forces(
             q, qd, qdd, payload, joints, loads.motors)
-        motor_loads = actuator_forces(tree, joints, q, forces)
+        motor_loads = actuator_forces(tree, joints, q, forces, closures)
         prismatic = tree.prismatic[list(joints)]
         peaks = motor_loads.peak
         out.append(TreeCandidate(
