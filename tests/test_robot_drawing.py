@@ -86,3 +86,65 @@ def test_the_frames_spread_evenly_and_keep_both_ends(n_points: int, count: int) 
     assert len(picks) == min(n_points, count) and picks == sorted(set(picks))
     steps = np.diff(picks)
     assert steps.max() - steps.min() <= 1  # even spacing, to the rounding
+
+
+def test_the_meshes_drawn_are_where_pinocchio_places_the_visuals() -> None:
+    """The Delta's nine visual meshes at an assembled pose: each triangle where Pinocchio's
+    visual model places the same mesh file (its oMg), to 1e-9 mm."""
+    import trimesh
+
+    from dualarm_opt.mechanism.visuals import Visuals, load_visuals
+
+    folder = DATA / "robot_delta"
+    tree = load_tree(folder)
+    q = assemble(tree).configuration
+    visuals = load_visuals(folder / "robot.urdf")
+    assert len(visuals.meshes) == 9 and not visuals.missing
+    model, _, visual_model = pin.buildModelsFromUrdf(str(folder / "robot.urdf"),
+                                                     package_dirs=[str(folder)])
+    data, visual_data = model.createData(), visual_model.createData()
+    q_pin = pin.neutral(model)
+    for name, value in zip(tree.joint_names, q, strict=True):
+        q_pin[model.idx_qs[model.getJointId(name)]] = value
+    pin.forwardKinematics(model, data, q_pin)
+    pin.updateGeometryPlacements(model, data, visual_model, visual_data)
+    by_file = {Path(g.meshPath).name: visual_data.oMg[i]
+               for i, g in enumerate(visual_model.geometryObjects)}
+    for mesh in visuals.meshes:
+        placement = by_file[mesh.file.name]
+        raw = np.asarray(trimesh.load(str(mesh.file), force="mesh").triangles)  # [m]
+        expected = 1000.0 * (raw @ placement.rotation.T + placement.translation)
+        drawn = robot_drawing(tree, q, visuals=Visuals((mesh,), ())).meshes
+        assert drawn.shape == expected.shape
+        assert np.abs(drawn - expected).max() < 1e-9
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = plot_robot(robot_drawing(tree, q, tree.motors, visuals=visuals), "delta")
+    FigureCanvasAgg(fig).draw()  # the 3D polygons are projected when drawn
+    assert sum(len(c.get_paths()) for c in fig.axes[0].collections
+               if type(c).__name__ == "Poly3DCollection") == sum(
+        len(m.triangles_mm) for m in visuals.meshes)
+
+
+@pytest.mark.parametrize(("filename", "expected"), [
+    ("package:///rod1.stl", "F/rod1.stl"), ("package://robot_delta/meshes/a.stl", "F/meshes/a.stl"),
+    ("file:///abs/a.stl", "/abs/a.stl"), ("meshes/a.stl", "F/meshes/a.stl"),
+    ("/abs/b.stl", "/abs/b.stl")])
+def test_mesh_files_are_found_as_urdf_tools_find_them(filename: str, expected: str) -> None:
+    from dualarm_opt.mechanism.visuals import mesh_path
+
+    assert mesh_path(filename, Path("F")) == Path(expected)
+
+
+def test_missing_meshes_are_listed_and_the_links_drawn_anyway(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from dualarm_opt.mechanism.visuals import load_visuals
+
+    visuals = load_visuals(DATA / "cassie_like" / "robot.urdf")
+    assert not visuals.meshes and len(visuals.missing) == 12  # the URDF's 12 visuals
+    assert main(["draw", "--mechanism", str(DATA / "cassie_like"), "--out",
+                 str(tmp_path / "leg.png")]) == 0
+    assert "0 visual meshes drawn, 12 not found" in capsys.readouterr().out
+    assert main(["draw", "--mechanism", str(DATA / "cassie_like"), "--out",
+                 str(tmp_path / "bare.png"), "--no-meshes"]) == 0
+    assert "visual meshes" not in capsys.readouterr().out

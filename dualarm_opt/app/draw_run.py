@@ -26,6 +26,7 @@ from dualarm_opt.app.tree_run import (
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.figures.robot import RobotDrawing, robot_drawing
 from dualarm_opt.mechanism.tree import TreeMechanism, is_tree_spec, limbs_tree
+from dualarm_opt.mechanism.visuals import Visuals, load_visuals
 from dualarm_opt.physics.closed_loop_fk import actuation_margin
 from dualarm_opt.schemes import Mode, best_by_score, rank_tree_schemes
 
@@ -42,11 +43,15 @@ class DrawOptions:
         The motors: joint names or 1-based numbers (default: the best by score).
     trajectory
         A path to draw the robot along (default: none).
+    meshes
+        Whether to draw a tree's URDF visual meshes in the robot's picture
+        (where their files are found, :mod:`~dualarm_opt.mechanism.visuals`).
     """
 
     tree: TreeOptions
     scheme: tuple[str, ...] | None = None
     trajectory: str | None = None
+    meshes: bool = True
 
 
 @dataclass(frozen=True)
@@ -65,6 +70,9 @@ class DrawRun:
         The robot at every point of the path (empty without one).
     margins
         The scheme's actuation margin at every point of the path.
+    visuals
+        The visual meshes drawn in the robot's picture and the files not
+        found (None: none asked for, or no URDF file).
     """
 
     tree: TreeMechanism
@@ -72,6 +80,7 @@ class DrawRun:
     drawing: RobotDrawing
     path: tuple[RobotDrawing, ...]
     margins: tuple[float, ...]
+    visuals: Visuals | None = None
 
 
 def _tree_and_path(spec: str, options: DrawOptions) -> tuple[TreeMechanism, FloatArray,
@@ -107,10 +116,12 @@ def run_draw(spec: str, options: DrawOptions) -> DrawRun:
         study = open_study(spec)
         best = best_by_score(study.mechanism, q, per_limb=study.defaults.per_limb)
         actuated = best.schemes[0].positions if best.schemes else ()
-    drawing = robot_drawing(tree, q, actuated, designers)
+    visuals = (load_visuals(tree.urdf_file) if options.meshes and tree.urdf_file is not None
+               else None)
+    drawing = robot_drawing(tree, q, actuated, designers, visuals)
     poses = () if path is None else tuple(robot_drawing(tree, qi, actuated, designers)
                                          for qi in path)
     margins = () if path is None else tuple(actuation_margin(tree, qi, actuated, mode)
                                             for qi in path)
     names = ", ".join(tree.joint_names[j] for j in actuated)
-    return DrawRun(tree, f"{tree.name}: motors {names}", drawing, poses, margins)
+    return DrawRun(tree, f"{tree.name}: motors {names}", drawing, poses, margins, visuals)

@@ -14,6 +14,7 @@ The spec (TOML, every key optional but ``mechanism`` and ``trajectory``)::
                                     # group; default the mechanism file's, else any split
     frames = 5                      # poses in the strip of the motion
     animation = true                # motion.gif
+    meshes = true                   # a robot folder's URDF visual meshes in robot.png
     output_frame = "foot_frame"     # trees: the output frames (default: the file's convention)
     solvers = ["exact", "ipopt"]    # the path's IK: exact (Newton), ipopt, or both; the
                                     # first is the study's, the others rank by Q beside it
@@ -109,6 +110,7 @@ class StudySpec:
     per_limb: int | tuple[int, ...] | None = None
     frames: int = 5
     animation: bool = True
+    meshes: bool = True
     output_frame: str | None = None
     solvers: tuple[str, ...] = ("exact",)
     weights: dict[str, float] | None = None
@@ -166,7 +168,7 @@ def load_study_spec(path: str | Path) -> StudySpec:
             raise InputFileError(f"{file}: {required} is missing")
     kinds = {"mechanism": str, "trajectory": str, "payload_kg": float, "motor_mass_kg": float,
              "rotor_inertia_kg_m2": float, "mode": str, "task": str,
-             "candidates": int, "frames": int, "animation": bool,
+             "candidates": int, "frames": int, "animation": bool, "meshes": bool,
              "output_frame": str, "solvers": list, "weights": dict, "configuration": str,
              "designers": list, "design": dict}
     values: dict[str, Any] = {

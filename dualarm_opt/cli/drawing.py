@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from dualarm_opt.app.draw_run import DrawOptions, run_draw
+from dualarm_opt.app.draw_run import DrawOptions, DrawRun, run_draw
 from dualarm_opt.arguments import CliError, tree_options
 from dualarm_opt.cli.progress import progress_bar
 from dualarm_opt.outputs import ResultFolder, check_output_file, write_all_atomic, write_atomic
@@ -19,7 +19,7 @@ def draw(args: argparse.Namespace) -> int:
     for path in targets:
         check_output_file(path, force=args.force)
     run = run_draw(args.mechanism, DrawOptions(tree_options(args), args.scheme,
-                                               args.trajectory))
+                                               args.trajectory, args.meshes))
     from dualarm_opt.figures.dynamics import png_bytes  # matplotlib: only drawing needs it
     from dualarm_opt.figures.robot import motion_gif, plot_motion, plot_robot
 
@@ -32,8 +32,17 @@ def draw(args: argparse.Namespace) -> int:
     write_all_atomic(files)
     print(f"{run.name}: drawn to {', '.join(str(p) for p in files)}"
           + (f" ({len(run.path)} poses, smallest margin {min(run.margins):.3f})"
-             if run.path else ""))
+             if run.path else "") + _meshes_text(run))
     return 0
+
+
+def _meshes_text(run: DrawRun) -> str:
+    """What the picture shows of the URDF's visual meshes."""
+    if run.visuals is None or not (run.visuals.meshes or run.visuals.missing):
+        return ""
+    missing = run.visuals.missing
+    return (f"; {len(run.visuals.meshes)} visual meshes drawn"
+            + (f", {len(missing)} not found (first: {missing[0]})" if missing else ""))
 
 
 def study(args: argparse.Namespace) -> int:

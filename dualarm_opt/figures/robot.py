@@ -19,7 +19,7 @@ from __future__ import annotations
 import tempfile
 import textwrap
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +28,7 @@ from matplotlib.figure import Figure
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism.tree import TreeMechanism
+from dualarm_opt.mechanism.visuals import Visuals
 
 #: Length of a drawn joint axis, as a fraction of the robot's size.
 AXIS_FRACTION = 0.06
@@ -53,6 +54,9 @@ class RobotDrawing:
         The designers' motors (0-based), if any.
     outputs
         The output frames' origins (k, 3).
+    meshes
+        The URDF's visual meshes at this configuration, as triangles (t, 3, 3);
+        none unless asked for (:func:`~dualarm_opt.mechanism.visuals.load_visuals`).
     """
 
     segments: FloatArray
@@ -61,13 +65,21 @@ class RobotDrawing:
     actuated: tuple[int, ...]
     designers: tuple[int, ...]
     outputs: FloatArray
+    meshes: FloatArray = field(default_factory=lambda: np.zeros((0, 3, 3)))
 
 
 def robot_drawing(tree: TreeMechanism, q: FloatArray, actuated: Sequence[int] = (),
-                  designers: Sequence[int] = ()) -> RobotDrawing:
-    """The drawing of ``tree`` at ``q`` [rad, or mm] with the motors ``actuated`` marked."""
+                  designers: Sequence[int] = (), visuals: Visuals | None = None) -> RobotDrawing:
+    """The drawing of ``tree`` at ``q`` [rad, or mm] with the motors ``actuated`` marked.
+
+    With ``visuals``, their meshes are placed on their links' poses at ``q``.
+    """
     poses = tree.link_poses(q)  # the root's, then each joint's child link's
     parent_index = {tree.root: 0, **{tj.child: k + 1 for k, tj in enumerate(tree.tree_joints)}}
+    placed = [mesh.triangles_mm @ poses[parent_index[mesh.link]][:3, :3].T
+              + poses[parent_index[mesh.link]][:3, 3]
+              for mesh in (visuals.meshes if visuals is not None else ())
+              if mesh.link in parent_index]
     segments, joints, axes = [], [], []
     for k, tj in enumerate(tree.tree_joints):
         start, end = poses[parent_index[tj.parent]][:3, 3], poses[k + 1][:3, 3]
@@ -80,7 +92,8 @@ def robot_drawing(tree: TreeMechanism, q: FloatArray, actuated: Sequence[int] = 
     outputs = np.array([frames[f][:3, 3] for f in tree.output_frames]).reshape(-1, 3)
     return RobotDrawing(np.array(segments).reshape(-1, 2, 3), np.array(joints).reshape(-1, 3),
                         np.array(axes).reshape(-1, 3), tuple(int(j) for j in actuated),
-                        tuple(int(j) for j in designers), outputs)
+                        tuple(int(j) for j in designers), outputs,
+                        np.concatenate(placed) if placed else np.zeros((0, 3, 3)))
 
 
 def _size(drawing: RobotDrawing) -> float:
@@ -89,7 +102,13 @@ def _size(drawing: RobotDrawing) -> float:
 
 
 def _draw(ax: Any, drawing: RobotDrawing, colour: Any = "0.35", marks: bool = True) -> None:
-    """One pose on 3D axes: segments, joints and axes, the motors and outputs if ``marks``."""
+    """One pose on 3D axes: meshes, segments, joints, axes; motors and outputs if ``marks``."""
+    if len(drawing.meshes):
+        from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # type: ignore[import-untyped]
+
+        ax.computed_zorder = False  # the marks stay above the meshes
+        ax.add_collection3d(Poly3DCollection(drawing.meshes, facecolor="0.75", edgecolor="none",
+                                             alpha=0.35, zorder=0))
     for start, end in drawing.segments:
         ax.plot(*np.c_[start, end], color=colour, lw=1.6, solid_capstyle="round")
     length = AXIS_FRACTION * _size(drawing)
@@ -139,7 +158,8 @@ def plot_robot(drawing: RobotDrawing, title: str) -> Figure:
     fig = Figure(figsize=(6.4, 6.0), layout="constrained")
     ax = fig.add_subplot(projection="3d")
     _draw(ax, drawing)
-    _equal_axes(ax, np.vstack([drawing.segments.reshape(-1, 3), drawing.joints]))
+    _equal_axes(ax, np.vstack([drawing.segments.reshape(-1, 3), drawing.joints,
+                               drawing.meshes.reshape(-1, 3)]))
     if drawing.actuated or drawing.designers or drawing.outputs.size:
         ax.legend(loc="upper left", fontsize="small")
     ax.set_title(textwrap.fill(title, 70), fontsize="small")

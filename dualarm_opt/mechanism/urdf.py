@@ -141,7 +141,8 @@ def _inertia(link: ElementTree.Element | None, name: str, path: Path) -> LinkIne
         raise MechanismFileError(f"{path}: {owner}: <inertial>: {exc}") from None
 
 
-def _load(path: Path) -> tuple[Any, ElementTree.Element]:
+def load_urdf(path: Path) -> tuple[Any, ElementTree.Element]:
+    """The yourdfpy robot of a URDF file (no mesh loaded) and its XML root, both checked."""
     from yourdfpy import URDF  # imported here: only mechanism files need it
 
     if not path.is_file():
@@ -332,7 +333,7 @@ def limb_joints(path: str | Path, base_link: str, tip_link: str) -> tuple[Joint,
     ``<inertial>`` on one link.
     """
     file = Path(path)
-    robot, root = _load(file)
+    robot, root = load_urdf(file)
     links = {link.get("name", ""): link for link in root.findall("link")}
     joints = tuple(_joint(j, file, _inertia(links.get(j.child), j.child, file))
                    for j in _chain(robot, file, base_link, tip_link))
@@ -398,7 +399,7 @@ def urdf_tree(path: str | Path) -> UrdfTree:
     :data:`MAX_TREE_JOINTS` joints.
     """
     file = Path(path)
-    robot, root = _load(file)
+    robot, root = load_urdf(file)
     parents = _check_tree(robot, file)
     names = [link.name for link in robot.robot.links]
     roots = [name for name in names if name not in parents]

@@ -21,6 +21,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping, Sequence
 from functools import cached_property
+from pathlib import Path
 from typing import Any
 
 import casadi as ca
@@ -67,6 +68,8 @@ class TreeMechanism:
         sum of joint offsets from the root to a leaf.
     configurations
         Named configurations, each a value per independent joint [rad or mm].
+    urdf_file
+        The URDF file it was read from, if one (its visual meshes are drawn).
     """
 
     def __init__(self, name: str, root: str, joints: Sequence[TreeJoint],
@@ -74,8 +77,10 @@ class TreeMechanism:
                  motors: Sequence[str] = (), actuatable: Sequence[str] | None = None,
                  frames: Mapping[str, TreeFrame] | None = None,
                  scores: Sequence[float] | None = None, length_mm: float | None = None,
-                 configurations: Mapping[str, ArrayLike] | None = None) -> None:
+                 configurations: Mapping[str, ArrayLike] | None = None,
+                 urdf_file: Path | None = None) -> None:
         self.name = name
+        self.urdf_file = urdf_file
         self.root = root
         self.tree_joints = tuple(joints)
         self.loops = tuple(loops)

@@ -250,7 +250,7 @@ def tree_from_convention(name: str, urdf: Path, data: dict[str, Any], where: Pat
         outputs = [n for n in named if re.fullmatch(OUTPUT_FRAMES, n)]
     try:
         return TreeMechanism(name, tree.root, joints, loops, output_frames=outputs,
-                             motors=motors, actuatable=allowed, frames=frames)
+                             motors=motors, actuatable=allowed, frames=frames, urdf_file=urdf)
     except UnknownNameError as exc:
         raise MechanismFileError(f"{where}: {exc}; frames are the URDF's link and joint "
                                  "names") from None
