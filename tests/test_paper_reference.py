@@ -150,6 +150,11 @@ def test_the_paper_command_writes_the_reference_csv_files_and_the_pipelines(tmp_
                 for line in compare_csv(name, gzip.decompress(reference[name].read_bytes())
                                         .decode(), written[name].read_text())]
     assert not problems, f"{len(problems)} values moved:\n" + "\n".join(problems[:40])
+    ipopt = list(csv.reader(io.StringIO(written["z0_joints_ipopt.csv"].read_text())))[1:]
+    ours = list(csv.reader(io.StringIO(written["path.csv"].read_text())))[1:]
+    assert len(ours) == len(ipopt)  # the tree's Newton path is IPOPT's on the limbs
+    assert max(abs(float(a) - float(b)) for mine, theirs in zip(ours, ipopt, strict=True)
+               for a, b in zip(mine[2:16], theirs[1:15], strict=True)) < 1e-12
     paper = {row["joints"]: row for row in csv.DictReader(
         io.StringIO(written["z0_selection.csv"].read_text()))}
     ranked = run.pipeline.ranking

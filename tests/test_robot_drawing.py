@@ -144,7 +144,7 @@ def test_missing_meshes_are_listed_and_the_links_drawn_anyway(
     assert not visuals.meshes and len(visuals.missing) == 12  # the URDF's 12 visuals
     assert main(["draw", "--mechanism", str(DATA / "cassie_like"), "--out",
                  str(tmp_path / "leg.png")]) == 0
-    assert "0 visual meshes drawn, 12 not found" in capsys.readouterr().out
+    assert "0 visual meshes drawn, 12 not found or unreadable" in capsys.readouterr().out
     assert main(["draw", "--mechanism", str(DATA / "cassie_like"), "--out",
                  str(tmp_path / "bare.png"), "--no-meshes"]) == 0
     assert "visual meshes" not in capsys.readouterr().out

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from dualarm_opt.cli import main
+from dualarm_opt.mechanism.tree import load_tree
 from dualarm_opt.outputs import MARKER
 
 pytest.importorskip("pinocchio")  # the data of the robot folder come with the test extras
@@ -76,6 +77,11 @@ def test_the_studys_numbers_are_the_commands(leg_study: Path, tmp_path: Path,
      '[design.parameters.l2_mm]\nlower = 100.0\nupper = 400.0\n', "[design] unknown key"),
     ('mechanism = "paper"\ntrajectory = "z0"\nsolvers = ["exact", "exact"]\n',
      "solvers must be distinct names of exact, ipopt"),
+    ('mechanism = "paper"\ntrajectory = "z0"\nsolvers = [["exact"]]\n', "solvers must be"),
+    ('mechanism = "paper"\ntrajectory = "z0"\ndesigners = [1, 1]\n',
+     "designers: distinct joints are needed"),
+    (f'mechanism = "{DATA / "robot_delta"}"\ntrajectory = "line:0,-5,0"\n'
+     'configuration = "home"\n', "no valid scheme in mode output at `home`"),
     (f'mechanism = "{DATA / "robot_delta"}"\ntrajectory = "line:0,-5,0"\n[design]\n'
      'objective = "q_paper"\n', "[design] takes a limbs mechanism"),
 ])
@@ -176,3 +182,21 @@ def test_a_second_solver_ranks_by_q_along_its_own_path(tmp_path: Path) -> None:
     gap = max(np.abs(ours[n] - table[n]).max() for n in names)
     check = json.loads((tmp_path / "out" / "study.json").read_text())["checks"][0]
     assert check["solver"] == "ipopt" and check["largest_gap"] == pytest.approx(gap, abs=1e-12)
+
+
+def test_the_designers_motors_compete_only_with_the_actuators_per_group(tmp_path: Path) -> None:
+    """The 5-bar's designers put one motor on each leg; with ``per_limb = [2, 0]`` they are
+    judged (valid, with a note) but not a candidate, and every candidate keeps 2 + 0."""
+    spec = tmp_path / "split.toml"
+    spec.write_text(f'mechanism = "{DATA / "5bar_linkage_iso3d"}"\n'
+                    'trajectory = "line:10,0,-5,7"\nper_limb = [2, 0]\nanimation = false\n'
+                    "frames = 2\n")
+    assert main(["study", str(spec), "--out", str(tmp_path / "out")]) == 0
+    schemes = json.loads((tmp_path / "out" / "schemes.json").read_text())
+    candidates = json.loads((tmp_path / "out" / "selection.json").read_text())["candidates"]
+    assert schemes["designers"]["valid"] and not any(c["designers"] for c in candidates)
+    tree = load_tree(DATA / "5bar_linkage_iso3d")
+    legs = list(dict.fromkeys(tree.groups))
+    assert candidates and all(
+        [sum(tree.groups[j - 1] == leg for j in c["numbers"]) for leg in legs] == [2, 0]
+        for c in candidates)

@@ -179,7 +179,7 @@ def load_study_spec(path: str | Path) -> StudySpec:
     try:
         Motors(values.get("motor_mass_kg", 0.0), values.get("rotor_inertia_kg_m2", 0.0))
     except DualArmOptError as exc:
-        raise InputFileError(f"{file}: {exc}") from None
+        raise InputFileError(f"{file}: motor_mass_kg, rotor_inertia_kg_m2: {exc}") from None
     for key, low in (("candidates", 1), ("frames", 2)):
         if key in values and not low <= values[key] <= 1000:
             raise InputFileError(f"{file}: {key} must be an integer in {low}-1000")
@@ -189,7 +189,8 @@ def load_study_spec(path: str | Path) -> StudySpec:
     if "solvers" in values:
         solvers = values["solvers"]
         names = set(TREE_SOLVERS)
-        if not solvers or len(set(solvers)) != len(solvers) or not set(solvers) <= names:
+        if not solvers or not all(isinstance(n, str) for n in solvers) or len(
+                set(solvers)) != len(solvers) or not set(solvers) <= names:
             raise InputFileError(f"{file}: solvers must be distinct names of "
                                  f"{', '.join(TREE_SOLVERS)}, got {solvers!r}")
         values["solvers"] = tuple(solvers)
@@ -320,6 +321,28 @@ def _counted_at(tree: TreeMechanism, spec: StudySpec, q0: FloatArray) -> FloatAr
     return np.asarray(tree.configurations[spec.configuration], dtype=float)
 
 
+def _designers(tree: TreeMechanism, tokens: tuple[str, ...]) -> tuple[int, ...]:
+    """The spec's ``designers`` as joints (0-based); a bad one names the key."""
+    try:
+        return scheme_joints(tree, tokens)
+    except InvalidParameterError as exc:
+        raise InvalidParameterError(f"designers: {str(exc).removeprefix('scheme: ')}",
+                                    parameter="designers") from None
+
+
+def _no_scheme(tree: TreeMechanism, spec: StudySpec, schemes: TreeSchemes) -> str:
+    """Why no candidate competes: no valid scheme at the configuration the schemes are counted."""
+    where = f"`{spec.configuration}`" if spec.configuration else "the assembly"
+    text = (f"{tree.name}: no valid scheme in mode {schemes.mode} at {where} (mobility "
+            f"{schemes.analysis.mobility}, per group "
+            f"{list(schemes.per_group) if schemes.per_group else 'any split'})")
+    if spec.configuration is not None:
+        gaps = loop_gaps(tree, tree.configurations[spec.configuration])
+        if not gaps.closed:
+            text += f"; its loops are open by {gaps.worst_mm:.3g} mm"
+    return text
+
+
 def run_mechanism_study(spec: StudySpec, progress: Progress = no_progress) -> MechanismStudy:
     """Every step of the study (module docstring).
 
@@ -329,7 +352,7 @@ def run_mechanism_study(spec: StudySpec, progress: Progress = no_progress) -> Me
     with progress(4, "study", "step") as step:
         tree, assembly, per_group = _tree(spec)
         if spec.designers is not None:
-            tree = tree.with_motors(scheme_joints(tree, spec.designers))
+            tree = tree.with_motors(_designers(tree, spec.designers))
         q0 = assembly.configuration
         step(0)
         mode: Mode = spec.mode or ("output" if tree.output_frames and is_tree_spec(spec.mechanism)
@@ -343,6 +366,8 @@ def run_mechanism_study(spec: StudySpec, progress: Progress = no_progress) -> Me
         step(2)
         loads = LoadCase(spec.payload_kg, Motors(spec.motor_mass_kg, spec.rotor_inertia_kg_m2))
         ranking = tuple(rank_on_path(tree, schemes, solutions[0].q, path.trajectory, loads))
+        if not ranking:
+            raise InvalidParameterError(_no_scheme(tree, spec, schemes), parameter="configuration")
         checks = tuple(
             SolverCheck(name, other, q_indices(other.q, path.trajectory,
                                                [c.joints for c in ranking]),
@@ -350,7 +375,7 @@ def run_mechanism_study(spec: StudySpec, progress: Progress = no_progress) -> Me
             for name, other in zip(spec.solvers[1:], solutions[1:], strict=True))
         step(3)
     chosen = 0 if spec.weights is None else recommend(
-        [[c.q_index, c.peak_torque_nm, c.peak_force_n, c.min_margin] for c in ranking],
+        [c.criteria for c in ranking],
         PARETO_CRITERIA, weights=spec.weights).index
     optimised = None
     if spec.design is not None:

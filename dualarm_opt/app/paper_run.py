@@ -72,7 +72,8 @@ def pipeline_outputs(study: MechanismStudy) -> AddedOutputs:
     pictures = study_pictures(study)
     intro = ("The same robot through `dualarm-opt study` (the spec `study_paper.toml` of "
              "`dualarm-opt examples`), as any robot goes: as a tree with one loop closure, the "
-             f"path `{spec.trajectory}` by the closed-loop Newton solver, the {spec.candidates} "
+             f"path `{spec.trajectory}` by the closed-loop `{spec.solvers[0]}` solver, the "
+             f"{spec.candidates} "
              "best schemes by score ranked by Q with their dynamic loads, margins and "
              "transmission. The designers' motors here are the paper's choice for "
              f"{spec.trajectory} (Table 1). Its files: {', '.join(sorted([*files, *pictures]))}.")

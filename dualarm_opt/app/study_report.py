@@ -28,7 +28,7 @@ from scipy.stats import rankdata
 from dualarm_opt.app.mechanism_study import MechanismStudy
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism.parameters import mechanism_parameters
-from dualarm_opt.mechanism.visuals import load_visuals
+from dualarm_opt.mechanism.visuals import tree_visuals
 from dualarm_opt.outputs import csv_text
 from dualarm_opt.report.design import design_json, design_text
 from dualarm_opt.report.tree import (
@@ -52,10 +52,6 @@ def _numbers(joints: tuple[int, ...]) -> str:
     return " ".join(str(j + 1) for j in joints)
 
 
-def _optional(value: float | None, spec: str) -> str:
-    return "-" if value is None else format(value, spec)
-
-
 def joint_table(study: MechanismStudy) -> list[str]:
     """The joints by number: name, group, kind, and whose motor each carries."""
     best, designers = study.best.joints, study.schemes.designers
@@ -69,11 +65,23 @@ def joint_table(study: MechanismStudy) -> list[str]:
     return lines
 
 
+#: Figures within this relative distance (of the criterion's largest) tie in the ranks.
+RANK_TIE_RTOL = 1e-9
+
+
+def _rank(values: list[float]) -> FloatArray:
+    """Ranks, 1 the smallest; values within :data:`RANK_TIE_RTOL` share the smallest rank."""
+    array = np.asarray(values, dtype=float)
+    scale = float(np.abs(array).max(initial=0.0)) or 1.0
+    return np.asarray(rankdata(np.round(array / (scale * RANK_TIE_RTOL)), method="min"))
+
+
 def criterion_ranks(study: MechanismStudy) -> dict[str, FloatArray]:
     """Each candidate's rank (1 the best, ties sharing the smallest) under each criterion.
 
     Q and the peak loads rank the smallest first, the margin and the
     transmission the largest; the other solvers' Q as ``q_index_<solver>``.
+    Figures within :data:`RANK_TIE_RTOL` of each other tie.
     """
     ranking = study.ranking
     values = {"q_index": [c.q_index for c in ranking],
@@ -83,7 +91,7 @@ def criterion_ranks(study: MechanismStudy) -> dict[str, FloatArray]:
     if ranking and ranking[0].min_transmission is not None:
         values["min_transmission"] = [-(c.min_transmission or 0.0) for c in ranking]
     values.update({f"q_index_{check.solver}": list(check.q_index) for check in study.checks})
-    return {k: rankdata(v, method="min") for k, v in values.items()}
+    return {k: _rank(v) for k, v in values.items()}
 
 
 def candidate_table(study: MechanismStudy) -> list[str]:
@@ -106,7 +114,8 @@ def candidate_table(study: MechanismStudy) -> list[str]:
                  *[f"{check.q_index[i]:.4g} ({ranks[f'q_index_{check.solver}'][i]:.0f})"
                    for check in study.checks],
                  f"{c.peak_torque_nm:.4g} ({ranks['peak_torque_nm'][i]:.0f})",
-                 f"{c.peak_force_n:.4g}", f"{c.min_margin:.3f} ({ranks['min_margin'][i]:.0f})",
+                 f"{c.peak_force_n:.4g} ({ranks['peak_force_n'][i]:.0f})",
+                 f"{c.min_margin:.3f} ({ranks['min_margin'][i]:.0f})",
                  "-" if c.min_transmission is None else
                  f"{c.min_transmission:.3f} ({ranks['min_transmission'][i]:.0f})",
                  "yes" if c.pareto else ""]
@@ -115,13 +124,13 @@ def candidate_table(study: MechanismStudy) -> list[str]:
 
 
 def _solver_lines(study: MechanismStudy) -> list[str]:
+    ranks = criterion_ranks(study)
     lines = []
     for check in study.checks:
-        same = list(np.argsort(check.q_index, kind="stable")) == list(
-            np.argsort([c.q_index for c in study.ranking], kind="stable"))
+        same = bool(np.array_equal(ranks[f"q_index_{check.solver}"], ranks["q_index"]))
         lines += ["", f"Under {check.solver} the path differs from {study.spec.solvers[0]}'s by "
                   f"at most {check.largest_gap:.1e} rad (or mm); the candidates' order by Q is "
-                  + ("the same." if same else "not the same.")]
+                  + ("the same (to the ties of the ranks)." if same else "not the same.")]
     return lines
 
 
@@ -169,6 +178,10 @@ def recommendation_json(study: MechanismStudy) -> dict[str, Any]:
 
 def _why(study: MechanismStudy, best: TreeCandidate) -> str:
     bounded = sum(c.bounded for c in study.ranking)
+    if not bounded and study.spec.weights is None:
+        return ("the smallest Q of the candidates, none of which keeps its actuation margin above "
+                "the near-singularity threshold along the path: every one nears an actuation "
+                "singularity, and its loads are unbounded there")
     if study.spec.weights is not None:
         weights = ", ".join(f"{k} {v:g}" for k, v in study.spec.weights.items())
         return (f"the smallest weighted sum of the criteria, each normalised to [0, 1] over "
@@ -263,7 +276,12 @@ def design_lines(study: MechanismStudy) -> list[str]:
     for name, (lower, upper) in spec.parameters.items():
         lines.append(f"| {name} | {lower:g} | {upper:g} | {own[name]:g} | "
                      f"{result.parameters[name]:.4g} |")
-    return [*lines, "", *[f"- {line}" for line in design_text(result)], ""]
+    loads = ("" if spec.objective == "q_paper" else
+             f" The design's `{spec.objective}` is the static load of the payload, without the "
+             "motors' masses and the dynamics of the table above.")
+    return [*lines, "", *[f"- {line}" for line in design_text(result)], "",
+            f"The optimum is the recommended scheme's, for the path `{study.spec.trajectory}`."
+            + loads, ""]
 
 
 #: Every file a study may write (``motion.gif`` only with ``animation``, ``design.json``
@@ -302,8 +320,7 @@ def study_pictures(study: MechanismStudy) -> dict[str, Callable[[], Figure | byt
     designers = study.schemes.designers
     marked = () if designers is None else designers.joints
     title = f"{tree.name}: recommended motors (red) on joints {_numbers(best.joints)}"
-    visuals = (load_visuals(tree.urdf_file) if study.spec.meshes and tree.urdf_file is not None
-               else None)
+    visuals = tree_visuals(tree.urdf_file) if study.spec.meshes else None
     drawing = robot_drawing(tree, study.assembly.configuration, best.joints, marked, visuals)
     poses = [robot_drawing(tree, q, best.joints, marked) for q in study.solution.q]
     margins = study.margins[study.recommended]

@@ -42,7 +42,8 @@ def _meshes_text(run: DrawRun) -> str:
         return ""
     missing = run.visuals.missing
     return (f"; {len(run.visuals.meshes)} visual meshes drawn"
-            + (f", {len(missing)} not found (first: {missing[0]})" if missing else ""))
+            + (f", {len(missing)} not found or unreadable (first: {missing[0]})"
+               if missing else ""))
 
 
 def study(args: argparse.Namespace) -> int:

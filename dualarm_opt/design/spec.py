@@ -135,7 +135,7 @@ def _settings(data: Mapping[str, Any], mechanism: str | Path,
     constraints = data.get("constraints", {})
     _keys(constraints, (), CONSTRAINT_KEYS, "constraints")
     if DESIGN_OBJECTIVES[objective].needs_payload and payload is None:
-        raise DesignSpecError(f"objective {objective} needs payload_kg")
+        raise DesignSpecError(f"objective {objective} needs a payload (payload_kg > 0)")
     return DesignSpec(mechanism, trajectories, scheme, objective, bounds, start,
                       _integer(data.get("starts", 8), "starts", 1, MAX_STARTS),
                       _integer(data.get("seed", 0), "seed", 0), payload,

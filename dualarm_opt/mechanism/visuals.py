@@ -48,7 +48,7 @@ class VisualMesh:
 
 @dataclass(frozen=True)
 class Visuals:
-    """Every visual mesh of a URDF that could be read, and the files that could not."""
+    """Every visual mesh of a URDF that could be read, and the files not found or unreadable."""
 
     meshes: tuple[VisualMesh, ...]
     missing: tuple[str, ...]
@@ -102,3 +102,8 @@ def load_visuals(urdf: Path) -> Visuals:
             else:
                 meshes.append(VisualMesh(link.name, path, found))
     return Visuals(tuple(meshes), tuple(missing))
+
+
+def tree_visuals(urdf_file: Path | None) -> Visuals | None:
+    """The visual meshes of a tree's URDF file (:func:`load_visuals`), or None without one."""
+    return None if urdf_file is None else load_visuals(urdf_file)

@@ -100,6 +100,11 @@ class TreeCandidate:
         return self.min_margin >= NEAR_SINGULARITY_MARGIN
 
     @property
+    def criteria(self) -> list[float]:
+        """Q, the peak torque and force and the margin: the figures of :data:`PARETO_CRITERIA`."""
+        return [self.q_index, self.peak_torque_nm, self.peak_force_n, self.min_margin]
+
+    @property
     def min_transmission(self) -> float | None:
         """The smallest transmission along the path (None without an output frame)."""
         return None if self.transmissions is None else float(self.transmissions.min())
@@ -198,7 +203,7 @@ def evaluate_candidates(tree: TreeMechanism, q: FloatArray, trajectory: Trajecto
             float(margin.min()), float(motor_loads.imbalance.max()), margin, peaks,
             motor_loads.rms, None if actuation.transmissions is None
             else actuation.transmissions[i]))
-    values = [[c.q_index, c.peak_torque_nm, c.peak_force_n, c.min_margin] for c in out]
+    values = [c.criteria for c in out]
     front = set(pareto_set(values, PARETO_CRITERIA).tolist()) if out else set()
     out = [replace(c, pareto=i in front) for i, c in enumerate(out)]
     return sorted(out, key=lambda c: (not c.bounded, c.q_index))
@@ -208,11 +213,16 @@ def rank_on_path(tree: TreeMechanism, ranked: TreeSchemes, q: FloatArray, trajec
                  loads: LoadCase | None = None) -> list[TreeCandidate]:
     """The ranked schemes, and the designers' motors where valid, ranked along the path.
 
-    See :func:`evaluate_candidates`; the mode is the ranking's.
+    The designers' motors join only where they keep the ranking's actuators
+    per group (``per_group``). See :func:`evaluate_candidates`; the mode is
+    the ranking's.
     """
     candidates = list(ranked.schemes)
     designers = ranked.designers
     chosen = designers.joints if designers is not None and designers.valid else None
+    if chosen is not None and ranked.per_group is not None:
+        counts = [sum(tree.groups[j] == g for j in chosen) for g in dict.fromkeys(tree.groups)]
+        chosen = chosen if tuple(counts) == tuple(ranked.per_group) else None
     if chosen is not None and chosen not in candidates:
         candidates.append(chosen)
     return evaluate_candidates(tree, q, trajectory, candidates, chosen, ranked.mode, loads)
