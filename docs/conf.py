@@ -65,7 +65,8 @@ nitpicky = True
 _EXTERNAL = (r"(collections\.abc|typing|pathlib|argparse|abc|contextlib|builtins|numpy"
              r"|casadi|matplotlib|pyarrow|distributed|concurrent\.futures)(\.\w+)*"
              r"|ArrayLike|NDArray|Path|ca\.(SX|MX|DM|Function)|np\.(ndarray|dtype|int64|bool_)"
-             r"|bool|int|float|str|bytes|tuple|list|dict|object|of|optional")
+             r"|bool|int|float|str|bytes|tuple|list|dict|object|of|optional"
+             r"|Figure|xml\.etree\.ElementTree\.Element")
 nitpick_ignore_regex = [
     (r"py:(class|obj|data|func|meth|attr)", _EXTERNAL),
 ]

@@ -48,7 +48,15 @@ class VisualMesh:
 
 @dataclass(frozen=True)
 class Visuals:
-    """Every visual mesh of a URDF that could be read, and the files not found or unreadable."""
+    """Every visual mesh of a URDF that could be read, and the files not found or unreadable.
+
+    Attributes
+    ----------
+    meshes
+        The meshes read, in the URDF's order of links.
+    missing
+        The ``<mesh filename>`` of each mesh not found or not readable.
+    """
 
     meshes: tuple[VisualMesh, ...]
     missing: tuple[str, ...]
