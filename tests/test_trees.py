@@ -374,3 +374,30 @@ def test_the_panda_ur5_example_closes_and_its_tree_counts_the_enumerations_schem
     assert rank_tree_schemes(tree, q, mode="all", k=1).count.exact == exhaustive.valid_count
     order = best_schemes(exhaustive.balanced, 10)  # as ``schemes --top`` lists them
     assert [tuple(j + 1 for j in b) for b in ranked.schemes] == [s.joints for s in order]
+
+
+def test_the_trees_crossings_are_the_limbs_oriented_bases_ones() -> None:
+    """Along the dual Panda's arc, 398 of its 993 schemes cross an actuation singularity between
+    two points (the limbs' dynamics: a sign change of det B_A on the oriented null basis). The
+    tree finds the same steps for every scheme, by Procrustes-aligned matroid rows."""
+    from dualarm_opt.app.study import open_study
+    from dualarm_opt.physics.dynamics import ChainDynamics, Motors
+    from dualarm_opt.physics.statics import Payload
+    from dualarm_opt.selection.tree_selection import path_actuation
+    from dualarm_opt.solvers import make_limb_solvers
+    from dualarm_opt.solvers.trajectory_ik import solve_trajectory
+
+    study = open_study("dual-panda")
+    mechanism = study.mechanism
+    trajectory = study.trajectory("panda-arc")
+    q = solve_trajectory(make_limb_solvers("exact", mechanism), trajectory).q
+    schemes = list(enumerate_schemes(
+        mechanism, mechanism.configuration(study.defaults.reference_configuration),
+        per_limb=study.defaults.per_limb).balanced)
+    limbs = ChainDynamics(mechanism).scheme_dynamics(schemes, q, trajectory.times_s, Payload(),
+                                                     Motors())
+    tree = limbs_tree(mechanism, platform_output=True)
+    found = path_actuation(tree, q, [tuple(j - 1 for j in s.joints) for s in schemes], "all")
+    expected = [tuple(d.singularity.crossings) for d in limbs]
+    assert sum(bool(c) for c in expected) > 100  # the test has crossings to find
+    assert list(found.crossings) == expected

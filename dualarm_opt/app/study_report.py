@@ -101,12 +101,13 @@ def candidate_table(study: MechanismStudy) -> list[str]:
     lines = ["The candidates, ranked: Q the actuated joints' summed acceleration variance "
              "[rad²/s⁴, mm²/s⁴] under each solver of the path, the peak motor torque [N m] "
              "and force [N], the smallest actuation margin and transmission along the path "
-             "(dimensionless; 0 at an actuation singularity); each figure's rank among the "
-             "candidates in brackets.", "",
+             "(dimensionless; 0 at an actuation singularity), the steps of the path over "
+             "which a candidate crosses one; each figure's rank among the candidates in "
+             "brackets.", "",
              f"| # | motors | Q ({study.spec.solvers[0]}) | "
              + "".join(f"Q ({name}) | " for name in others)
-             + "peak N m | peak N | margin | transmission | Pareto |",
-             "|---" * (8 + len(others)) + "|"]
+             + "peak N m | peak N | margin | transmission | crosses a singularity | Pareto |",
+             "|---" * (9 + len(others)) + "|"]
     for i, c in enumerate(study.ranking):
         mark = " (designers')" if c.designers else ""
         cells = [f"{i + 1}", f"{_numbers(c.joints)}{mark}",
@@ -118,9 +119,15 @@ def candidate_table(study: MechanismStudy) -> list[str]:
                  f"{c.min_margin:.3f} ({ranks['min_margin'][i]:.0f})",
                  "-" if c.min_transmission is None else
                  f"{c.min_transmission:.3f} ({ranks['min_transmission'][i]:.0f})",
-                 "yes" if c.pareto else ""]
+                 _crossings(study, c), "yes" if c.pareto else ""]
         lines.append("| " + " | ".join(cells) + " |")
     return lines
+
+
+def _crossings(study: MechanismStudy, candidate: TreeCandidate) -> str:
+    """When a candidate crosses an actuation singularity: the steps' times [s]."""
+    times = study.path.trajectory.times_s
+    return ", ".join(f"{times[k]:.3g}-{times[k + 1]:.3g} s" for k in candidate.crossings)
 
 
 def _solver_lines(study: MechanismStudy) -> list[str]:
@@ -189,7 +196,7 @@ def _why(study: MechanismStudy, best: TreeCandidate) -> str:
                 + ("on the Pareto set" if best.pareto else "not on the Pareto set"))
     return (f"the smallest Q (the actuated joints' summed acceleration variance, the paper's "
             f"criterion) of the {bounded} candidates whose actuation margin stays above the "
-            f"near-singularity threshold along the path; "
+            f"near-singularity threshold along the path, never crossing a singularity; "
             + ("on the Pareto set of Q, peak loads and margin" if best.pareto else
                "not on the Pareto set: another candidate is no worse on every figure"))
 
@@ -202,7 +209,8 @@ def selection_rows(study: MechanismStudy) -> list[dict[str, Any]]:
         row = {"rank": i + 1, "joints": _names(study, c.joints), "designers": c.designers,
                "q_index": c.q_index, "peak_torque_nm": c.peak_torque_nm,
                "peak_force_n": c.peak_force_n, "min_margin": c.min_margin,
-               "min_transmission": c.min_transmission, "pareto": c.pareto,
+               "min_transmission": c.min_transmission, "crossings": len(c.crossings),
+               "pareto": c.pareto,
                **{f"q_index_{check.solver}": float(check.q_index[i]) for check in study.checks},
                **{f"rank_{name}": int(values[i]) for name, values in ranks.items()}}
         rows.append(row)
@@ -336,7 +344,7 @@ def study_pictures(study: MechanismStudy) -> dict[str, Callable[[], Figure | byt
         "motion_strip.png": partial(plot_motion, poses, margins, title, study.spec.frames),
         "margins.png": partial(plot_margins, study.path.trajectory.times_s, study.margins[:5],
                                labels, f"{tree.name}: the best candidates along the path",
-                               transmissions),
+                               transmissions, [c.crossings for c in shown]),
     })
     return pictures
 

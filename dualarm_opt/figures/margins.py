@@ -13,7 +13,8 @@ from dualarm_opt.physics.singularity import NEAR_SINGULARITY_MARGIN
 
 
 def plot_margins(times_s: FloatArray, margins: FloatArray, labels: Sequence[str], title: str,
-                 transmissions: FloatArray | None = None) -> Figure:
+                 transmissions: FloatArray | None = None,
+                 crossings: Sequence[Sequence[int]] = ()) -> Figure:
     """The margins (candidates, points) against time [s], and the transmissions below them.
 
     The margin is the scheme's smallest singular value of its rows of the
@@ -23,12 +24,16 @@ def plot_margins(times_s: FloatArray, margins: FloatArray, labels: Sequence[str]
     transmission (candidates, points; optional) is the least output speed
     per unit of actuated speed
     (:meth:`~dualarm_opt.schemes.validity.MobilityAnalysis.transmissions`).
+    ``crossings`` (per candidate, the steps k from point k to k + 1 over
+    which it crosses an actuation singularity) are shaded red on both panels.
     """
     panels = 1 if transmissions is None else 2
     fig = Figure(figsize=(7.0, 3.8 * panels), layout="constrained")
     axes = fig.subplots(panels, 1, sharex=True, squeeze=False)[:, 0]
     near = margins < NEAR_SINGULARITY_MARGIN
     _panel(axes[0], times_s, margins, near, labels)
+    for ax in axes:
+        _shade_crossings(ax, times_s, crossings)
     axes[0].axhline(NEAR_SINGULARITY_MARGIN, color="C3", ls="--", lw=1,
                     label=f"near a singularity ({NEAR_SINGULARITY_MARGIN:g})")
     axes[0].set_ylabel("actuation margin")
@@ -39,6 +44,14 @@ def plot_margins(times_s: FloatArray, margins: FloatArray, labels: Sequence[str]
         axes[1].set_ylabel("transmission")
     axes[-1].set_xlabel("time [s]")
     return fig
+
+
+def _shade_crossings(ax: Axes, times_s: FloatArray, crossings: Sequence[Sequence[int]]) -> None:
+    """Each crossing's step shaded, one legend entry for all."""
+    steps = sorted({k for steps in crossings for k in steps})
+    for n, k in enumerate(steps):
+        ax.axvspan(times_s[k], times_s[k + 1], color="C3", alpha=0.25, lw=0,
+                   label="crosses a singularity" if n == 0 else None)
 
 
 def _panel(ax: Axes, times_s: FloatArray, values: FloatArray, near: np.ndarray,

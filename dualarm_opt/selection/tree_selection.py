@@ -22,7 +22,9 @@ path's configurations, per candidate:
 The ranking is by Q, the smallest first, as the paper ranks, and the Pareto
 set of Q, the peak loads and the margin is marked; a candidate
 whose margin falls below :data:`~dualarm_opt.physics.singularity.NEAR_SINGULARITY_MARGIN`
-somewhere on the path comes last (its forces are unbounded near there).
+somewhere on the path, or which crosses an actuation singularity between two
+points (:func:`path_actuation`), comes last (its forces are unbounded near
+there).
 """
 
 from __future__ import annotations
@@ -74,6 +76,9 @@ class TreeCandidate:
     transmissions
         The transmission at every point (m,), dimensionless; None without
         an output frame.
+    crossings
+        The steps ``k`` of the path (from point k to k + 1) over which the
+        scheme crosses an actuation singularity (:func:`path_actuation`).
     imbalance
         The largest load the idle motions would carry, relative (0 in mode ``all``).
     pareto
@@ -92,12 +97,13 @@ class TreeCandidate:
     motor_peaks: FloatArray
     motor_rms: FloatArray
     transmissions: FloatArray | None = None
+    crossings: tuple[int, ...] = ()
     pareto: bool = False
 
     @property
     def bounded(self) -> bool:
-        """Whether the margin stays above the near-singularity threshold on the path."""
-        return self.min_margin >= NEAR_SINGULARITY_MARGIN
+        """Whether the margin stays above the near-singularity threshold, never crossing zero."""
+        return self.min_margin >= NEAR_SINGULARITY_MARGIN and not self.crossings
 
     @property
     def criteria(self) -> list[float]:
@@ -122,28 +128,59 @@ class PathActuation:
     transmissions
         (candidates, m), dimensionless; None without an output frame
         (:meth:`~dualarm_opt.schemes.validity.MobilityAnalysis.transmissions`).
+    crossings
+        Per candidate, the steps ``k`` (point k to k + 1) over which the
+        determinant of its rows changes sign: it crosses an actuation
+        singularity between the two points, whatever their margins.
     """
 
     margins: FloatArray
     transmissions: FloatArray | None
+    crossings: tuple[tuple[int, ...], ...]
 
 
 def path_actuation(tree: TreeMechanism, q: FloatArray, candidates: Sequence[tuple[int, ...]],
                    mode: Mode) -> PathActuation:
-    """Every candidate's margin and transmission along the path (one analysis per point)."""
+    """Every candidate's margin, transmission and crossings along the path.
+
+    One analysis per point serves every candidate. For the crossings, each
+    point's matroid rows (n, r) are turned onto the previous point's by the
+    orthogonal Procrustes rotation, so that a set's determinant moves
+    continuously along the path (as the limbs' oriented null basis does,
+    :func:`~dualarm_opt.physics.singularity.oriented_null_basis`, for a
+    closure of any rank); a change of its sign between two points is a
+    crossing. Where the rank changes, no crossing is counted over that step.
+    """
     with_output = bool(tree.output_frames)
     if not candidates:
         empty = np.zeros((0, len(q)))
-        return PathActuation(empty, empty if with_output else None)
+        return PathActuation(empty, empty if with_output else None, ())
     sets = [list(c) for c in candidates]
-    margins, transmissions = [], []
+    margins, transmissions, signs = [], [], []
+    previous: FloatArray | None = None
     for qi in q:
         analysis = analyse_mobility(tree, qi)
-        margins.append(analysis.matroid(mode).smallest_singular_values(sets))
+        matroid = analysis.matroid(mode)
+        margins.append(matroid.smallest_singular_values(sets))
         if with_output:
             transmissions.append(analysis.transmissions(mode, sets))
+        rows = _aligned(matroid.rows, previous)
+        signs.append(np.sign(np.linalg.det(rows[np.asarray(sets)])) if rows.shape[1] == len(
+            sets[0]) else np.zeros(len(sets)))
+        previous = rows
+    flips = np.array(signs[:-1]) * np.array(signs[1:]) < 0  # (m - 1, candidates)
     return PathActuation(np.asarray(np.array(margins).T, dtype=float),
-                         np.array(transmissions).T if with_output else None)
+                         np.array(transmissions).T if with_output else None,
+                         tuple(tuple(int(k) for k in np.flatnonzero(flips[:, i]))
+                               for i in range(len(sets))))
+
+
+def _aligned(rows: FloatArray, previous: FloatArray | None) -> FloatArray:
+    """``rows`` (n, r) times the orthogonal matrix that brings them closest to ``previous``."""
+    if previous is None or previous.shape != rows.shape or not rows.size:
+        return rows
+    u, _, vt = np.linalg.svd(rows.T @ previous)
+    return np.asarray(rows @ (u @ vt))
 
 
 def q_indices(q: FloatArray, trajectory: Trajectory,
@@ -202,7 +239,7 @@ def evaluate_candidates(tree: TreeMechanism, q: FloatArray, trajectory: Trajecto
             float(peaks[~prismatic].max(initial=0.0)), float(peaks[prismatic].max(initial=0.0)),
             float(margin.min()), float(motor_loads.imbalance.max()), margin, peaks,
             motor_loads.rms, None if actuation.transmissions is None
-            else actuation.transmissions[i]))
+            else actuation.transmissions[i], actuation.crossings[i]))
     values = [c.criteria for c in out]
     front = set(pareto_set(values, PARETO_CRITERIA).tolist()) if out else set()
     out = [replace(c, pareto=i in front) for i, c in enumerate(out)]
