@@ -31,7 +31,7 @@ def plot_margins(times_s: FloatArray, margins: FloatArray, labels: Sequence[str]
     fig = Figure(figsize=(7.0, 3.8 * panels), layout="constrained")
     axes = fig.subplots(panels, 1, sharex=True, squeeze=False)[:, 0]
     near = margins < NEAR_SINGULARITY_MARGIN
-    _panel(axes[0], times_s, margins, near, labels)
+    _panel(axes[0], times_s, margins, near, labels, floor=NEAR_SINGULARITY_MARGIN)
     for ax in axes:
         _shade_crossings(ax, times_s, crossings)
     axes[0].axhline(NEAR_SINGULARITY_MARGIN, color="C3", ls="--", lw=1,
@@ -55,13 +55,18 @@ def _shade_crossings(ax: Axes, times_s: FloatArray, crossings: Sequence[Sequence
 
 
 def _panel(ax: Axes, times_s: FloatArray, values: FloatArray, near: np.ndarray,
-           labels: Sequence[str]) -> None:
-    """One figure's curves on a log scale, the near-singular points crossed."""
+           labels: Sequence[str], floor: float | None = None) -> None:
+    """One figure's curves on a log scale, the near-singular points crossed.
+
+    The scale reaches down to ``floor`` at least (the threshold line), if given.
+    """
     for k, (row, label) in enumerate(zip(values, labels, strict=True)):
         ax.plot(times_s, row, "-", color=f"C{k % 10}", lw=1.4, label=label)
         if near[k].any():
             ax.plot(times_s[near[k]], np.maximum(row[near[k]], 1e-6), "x", color="C3", ms=7)
     ax.set_yscale("log")
     positive = values[values > 0]
-    ax.set_ylim(max(float(positive.min()) / 3, 1e-6) if positive.size else 1e-6,
-                max(1.2, float(values.max(initial=0.0)) * 1.5))
+    low = float(positive.min()) if positive.size else 1e-6
+    if floor is not None:
+        low = min(low, floor)
+    ax.set_ylim(max(low / 3, 1e-6), max(1.2, float(values.max(initial=0.0)) * 1.5))
