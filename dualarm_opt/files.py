@@ -1,4 +1,4 @@
-"""Reading the user's input files (JSON and CSV) so that bad bytes give a clear error.
+"""Reading the user's input files (JSON, CSV and TOML) so that bad bytes give a clear error.
 
 Every reader here raises :class:`~dualarm_opt.exceptions.InputFileError`
 naming the file and the problem: a missing file, bytes that are not UTF-8, a
@@ -12,12 +12,18 @@ from __future__ import annotations
 import csv
 import json
 import math
+import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from dualarm_opt.exceptions import InputFileError
+from dualarm_opt.exceptions import DualArmOptError, InputFileError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 #: Encoding of every input file; ``utf-8-sig`` drops a leading byte-order mark.
 ENCODING = "utf-8-sig"
@@ -38,6 +44,17 @@ def read_text(path: str | Path, what: str) -> str:
         ) from None
     except OSError as exc:
         raise InputFileError(f"cannot read {what} file {file}: {exc.strerror}") from None
+
+
+def read_toml(path: str | Path, what: str,
+              error: type[DualArmOptError] = InputFileError) -> dict[str, Any]:
+    """The table of a TOML file: :func:`read_text`'s errors, or ``error`` for invalid TOML."""
+    file = Path(path)
+    try:
+        data: dict[str, Any] = tomllib.loads(read_text(file, what))
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{file} is not valid TOML: {exc}") from None
+    return data
 
 
 def read_json(path: str | Path, what: str) -> Any:

@@ -50,7 +50,6 @@ or a failure writes nothing.
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -63,7 +62,7 @@ from dualarm_opt.app.tree_run import TREE_SOLVERS, default_task, scheme_joints
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.design.spec import DesignSpec, study_design_spec
 from dualarm_opt.exceptions import DualArmOptError, InputFileError, InvalidParameterError
-from dualarm_opt.files import read_text
+from dualarm_opt.files import read_toml
 from dualarm_opt.home.assembly import Assembly, assemble, loop_gaps
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS
 from dualarm_opt.mechanism.tree import TreeMechanism, is_tree_spec, limbs_tree, load_tree
@@ -89,10 +88,6 @@ from dualarm_opt.trajectory.output_paths import OutputPathTargets, output_path
 if TYPE_CHECKING:
     from dualarm_opt.app.design_run import DesignRun
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 
 @dataclass(frozen=True)
@@ -155,10 +150,7 @@ def _design(values: dict[str, Any], file: Path) -> DesignSpec:
 def load_study_spec(path: str | Path) -> StudySpec:
     """The spec of a study file; an unknown key, a wrong type or a bad value names itself."""
     file = Path(path)
-    try:
-        data = tomllib.loads(read_text(file, "study spec"))
-    except tomllib.TOMLDecodeError as exc:
-        raise InputFileError(f"{file} is not valid TOML: {exc}") from None
+    data = read_toml(file, "study spec")
     known = {f.name: f for f in fields(StudySpec)}
     unknown = sorted(set(data) - set(known))
     if unknown:

@@ -28,7 +28,6 @@ per candidate); a larger number is refused when the spec is read.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,16 +37,11 @@ from dualarm_opt.checks import is_real, key_problem
 from dualarm_opt.design.objectives import DESIGN_OBJECTIVES
 from dualarm_opt.design.parametric import DesignParameterError
 from dualarm_opt.exceptions import DualArmOptError
-from dualarm_opt.files import read_text
+from dualarm_opt.files import read_toml
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS
 from dualarm_opt.mechanism.parameters import mechanism_parameters
 from dualarm_opt.physics.statics import Payload
 from dualarm_opt.trajectory import Trajectory, get_trajectory
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 REQUIRED_KEYS = ("mechanism", "trajectories", "scheme", "objective", "parameters")
 OPTIONAL_KEYS = ("starts", "seed", "payload_kg", "constraints")
@@ -82,10 +76,7 @@ class DesignSpec:
 def load_design_spec(path: str | Path) -> DesignSpec:
     """Read and check a design spec; errors name the file and the key."""
     file = Path(path)
-    try:
-        data = tomllib.loads(read_text(file, "design spec"))
-    except tomllib.TOMLDecodeError as exc:
-        raise DesignSpecError(f"{file} is not valid TOML: {exc}") from None
+    data = read_toml(file, "design spec", DesignSpecError)
     try:
         return design_spec(data, file.resolve().parent)
     except DualArmOptError as exc:

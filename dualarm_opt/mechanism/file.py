@@ -39,7 +39,6 @@ command line does it); the limbs then give a ``home`` each or none.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -47,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError, UnknownNameError
-from dualarm_opt.files import read_text
+from dualarm_opt.files import read_toml
 from dualarm_opt.mechanism.joint import transform_from
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import MAX_LIMBS, Mechanism
@@ -55,11 +54,6 @@ from dualarm_opt.mechanism.study_defaults import StudyDefaults
 from dualarm_opt.mechanism.urdf import limb_joints
 from dualarm_opt.rotations import matrix_from_rpy
 from dualarm_opt.units import MAX_DISTANCE_MM, MM_PER_M
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 LIMB_KEYS = {"name", "urdf", "base_link", "tip_link", "base_xyz", "base_rpy", "grasp_xyz",
              "grasp_rpy", "home", "scores"}
@@ -140,10 +134,7 @@ POSITION_PARAMETERS = {f"{pose}_{axis}_mm": (f"{pose}_xyz", k)
 
 
 def _read(file: Path) -> dict[str, Any]:
-    try:
-        data: dict[str, Any] = tomllib.loads(read_text(file, "mechanism"))
-    except tomllib.TOMLDecodeError as exc:
-        raise MechanismFileError(f"{file} is not valid TOML: {exc}") from None
+    data = read_toml(file, "mechanism", MechanismFileError)
     unknown = sorted(set(data) - {"name", "limbs", "selection", "platform"})
     if unknown:
         raise MechanismFileError(f"{file}: unknown key {unknown[0]!r}; keys: name, limbs, "

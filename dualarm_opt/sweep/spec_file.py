@@ -45,7 +45,6 @@ hash of everything its result depends on.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -54,7 +53,7 @@ import numpy as np
 
 from dualarm_opt.checks import is_real, key_problem, seed_tuple
 from dualarm_opt.exceptions import DualArmOptError
-from dualarm_opt.files import read_text
+from dualarm_opt.files import read_toml
 from dualarm_opt.home import at_found_home
 from dualarm_opt.mechanism import BUILTIN_MECHANISMS, get_study_defaults
 from dualarm_opt.mechanism.limb_model import LimbModel
@@ -72,15 +71,9 @@ from dualarm_opt.selection import (
     check_weights,
 )
 from dualarm_opt.solvers import check_solver_options, make_solver
+from dualarm_opt.sweep.spec import MAX_TASKS, PAYLOAD_AXIS, SweepSpec, SweepSpecError
 from dualarm_opt.timing import retimed
 from dualarm_opt.trajectory import Trajectory, arc, check_duration, get_trajectory, line
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
-
-from dualarm_opt.sweep.spec import MAX_TASKS, PAYLOAD_AXIS, SweepSpec, SweepSpecError
 
 #: Every top-level key of a spec; the first five are required.
 REQUIRED_KEYS = ("mechanism", "trajectories", "solvers", "seeds", "criteria")
@@ -107,10 +100,7 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
         raise SweepSpecError(f"path must be the path of a sweep spec file (TOML), got "
                              f"{type(path).__name__}")
     file = Path(path)
-    try:
-        data = tomllib.loads(read_text(file, "sweep spec"))
-    except tomllib.TOMLDecodeError as exc:
-        raise SweepSpecError(f"{file} is not valid TOML: {exc}") from None
+    data = read_toml(file, "sweep spec", SweepSpecError)
     try:
         return sweep_spec(data, file.resolve().parent, source=str(file))
     except SweepSpecError:

@@ -25,23 +25,17 @@ the same loops, motors and re-typed joints
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 from typing import Any
 
 from dualarm_opt.exceptions import MechanismFileError
-from dualarm_opt.files import read_text
+from dualarm_opt.files import read_toml
 from dualarm_opt.mechanism.tree.model import TreeMechanism
 from dualarm_opt.mechanism.tree.robot_folder import (
     is_robot_folder,
     load_robot_folder,
     tree_from_convention,
 )
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 #: The keys of a tree file, and of its ``[[loops]]`` and ``[selection]`` tables.
 KEYS = ("name", "urdf", "output_frame", "motors", "loops", "joint_types", "selection")
@@ -55,8 +49,8 @@ def is_tree_file(path: str | Path) -> bool:
     if file.suffix != ".toml" or not file.is_file():
         return False
     try:
-        data = tomllib.loads(read_text(file, "mechanism"))
-    except tomllib.TOMLDecodeError:
+        data = read_toml(file, "mechanism", MechanismFileError)
+    except MechanismFileError:
         return False  # the mechanism-file reader names the error
     return "loops" in data or "urdf" in data
 
@@ -79,10 +73,7 @@ def load_tree_file(path: str | Path, output_frame: str | None = None,
     the problem, as :func:`~dualarm_opt.mechanism.tree.robot_folder.load_robot_folder`.
     """
     file = Path(path)
-    try:
-        data = _checked(tomllib.loads(read_text(file, "mechanism")), KEYS, str(file))
-    except tomllib.TOMLDecodeError as exc:
-        raise MechanismFileError(f"{file} is not valid TOML: {exc}") from None
+    data = _checked(read_toml(file, "mechanism", MechanismFileError), KEYS, str(file))
     if not isinstance(data.get("urdf"), str):
         raise MechanismFileError(f"{file}: urdf is missing (the URDF file's path, a string)")
     loops = data.get("loops", [])
