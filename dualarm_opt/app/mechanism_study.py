@@ -248,9 +248,6 @@ class MechanismStudy:
         The closed-loop IK along the path.
     ranking
         The candidates ranked along the path.
-    margins
-        Each candidate's margin at every point (candidates, points), in the
-        ranking's order.
     recommended
         The recommended candidate's place in the ranking: the first (the
         smallest Q), or the weighted rule's choice with ``weights``.
@@ -269,10 +266,14 @@ class MechanismStudy:
     path: OutputPathTargets
     solution: OutputPath
     ranking: tuple[TreeCandidate, ...]
-    margins: np.ndarray
     recommended: int = 0
     design: DesignRun | None = None
     checks: tuple[SolverCheck, ...] = ()
+
+    @property
+    def margins(self) -> FloatArray:
+        """Each candidate's margin at every point (candidates, points), the ranking's order."""
+        return np.array([c.margins for c in self.ranking])
 
     @property
     def best(self) -> TreeCandidate:
@@ -376,5 +377,5 @@ def run_mechanism_study(spec: StudySpec, progress: Progress = no_progress) -> Me
         scheme = tuple(j + 1 for j in ranking[chosen].joints)
         optimised = run_design(replace(spec.design, trajectories=(path.trajectory,),
                                        scheme=scheme), progress=progress)
-    return MechanismStudy(spec, tree, assembly, schemes, path, solutions[0], ranking,
-                          np.array([c.margins for c in ranking]), chosen, optimised, checks)
+    return MechanismStudy(spec, tree, assembly, schemes, path, solutions[0], ranking, chosen,
+                          optimised, checks)
