@@ -10,7 +10,6 @@ import multiprocessing
 import signal
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from queue import Empty
 from typing import Any
 
 from dualarm_opt.mechanism import Mechanism
@@ -101,7 +100,7 @@ def solve_jobs(
         return _solve_here(mechanism, jobs, progress, prebuilt)
     methods = multiprocessing.get_all_start_methods()
     context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-    queue = context.Queue()
+    queue = context.SimpleQueue()  # put writes at once: reported before the job's result
     pool = context.Pool(min(workers, len(jobs)), _init_worker, (queue,))
     try:
         longest_first = sorted(range(len(jobs)),
@@ -110,9 +109,10 @@ def solve_jobs(
                      for k in longest_first}
         pending = [submitted[k] for k in range(len(jobs))]  # job order, for the errors
         while not all(p.ready() for p in pending):
-            _drain(queue, progress, timeout_s=0.05)
+            next(p for p in pending if not p.ready()).wait(0.05)
+            _drain(queue, progress)
             _raise_first_failure(pending)
-        _drain(queue, progress, timeout_s=0.0)
+        _drain(queue, progress)
         results = [p.get() for p in pending]
         pool.close()
     finally:
@@ -121,16 +121,17 @@ def solve_jobs(
     return results
 
 
-def _drain(queue: Any, progress: Callable[[int], None] | None, timeout_s: float) -> None:
-    """Report every point the workers have finished so far."""
-    try:
-        index = queue.get(timeout=timeout_s) if timeout_s > 0 else queue.get_nowait()
-        while True:
-            if progress is not None:
-                progress(index)
-            index = queue.get_nowait()
-    except Empty:
-        return
+def _drain(queue: Any, progress: Callable[[int], None] | None) -> None:
+    """Report every point the workers have finished so far.
+
+    The queue is a ``SimpleQueue``, whose ``put`` writes to the pipe before it
+    returns, so a job's points are all here once its result is ready (a
+    ``Queue``'s feeder thread may still hold them).
+    """
+    while not queue.empty():
+        index = queue.get()
+        if progress is not None:
+            progress(index)
 
 
 def _raise_first_failure(pending: Sequence[Any]) -> None:
