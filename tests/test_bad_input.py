@@ -37,7 +37,8 @@ from dualarm_opt import (
     solve_trajectory,
 )
 from dualarm_opt.exceptions import InputFileError, InvalidInputError, InvalidParameterError
-from dualarm_opt.mechanism import Mechanism
+from dualarm_opt.mechanism import Limb, Mechanism
+from dualarm_opt.mechanism.visual_source import VisualSource
 from dualarm_opt.physics.statics import Payload
 from dualarm_opt.solvers.solve_rate import measure_solve_rate
 from dualarm_opt.sweep import load_sweep_spec, run_sweep
@@ -272,6 +273,9 @@ def _api_cases(robot: Mechanism):
     p, r = np.zeros((1, 3)), np.eye(3)[None]
     return [
         ("parameters", lambda: paper_mechanism("abc")),
+        ("visuals must list the URDF's links",
+         lambda: Limb("a", robot.limbs[0].joints, np.eye(4), np.eye(4),
+                      visuals=VisualSource(Path("a.urdf")))),
         ("l1_mm", lambda: RobotParameters(l1_mm=True)),
         ("upper_limits_rad", lambda: RobotParameters(upper_limits_rad=(1.0,) * 6)),
         ("seed", lambda: solve_trajectory(solvers, trajectory, seed=-1)),
@@ -322,7 +326,7 @@ def _api_cases(robot: Mechanism):
     ]
 
 
-@pytest.mark.parametrize("index", range(38))
+@pytest.mark.parametrize("index", range(39))
 def test_api_bad_arguments_raise_library_errors(paper, index) -> None:
     word, call = _api_cases(paper)[index]
     with pytest.raises(DualArmOptError, match=word):
@@ -330,7 +334,7 @@ def test_api_bad_arguments_raise_library_errors(paper, index) -> None:
 
 
 def test_api_case_count(paper) -> None:
-    assert len(_api_cases(paper)) == 38
+    assert len(_api_cases(paper)) == 39
 
 
 def test_numpy_lengths_and_list_limits_are_accepted() -> None:

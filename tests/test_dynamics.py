@@ -316,10 +316,10 @@ def test_one_limb_equals_pinocchios_rnea_on_a_published_panda_urdf() -> None:
     pin = pytest.importorskip("pinocchio")
     from pathlib import Path
 
-    from dualarm_opt.mechanism.urdf import limb_joints
+    from dualarm_opt.mechanism.urdf import limb_chain
 
     urdf = Path(__file__).parent / "data" / "panda_example_robot_data.urdf"
-    limb = Limb("panda", limb_joints(urdf, "panda_link0", "panda_hand"), base=np.eye(4),
+    limb = Limb("panda", limb_chain(urdf, "panda_link0", "panda_hand").joints, base=np.eye(4),
                 grasp=np.eye(4))
     model = pin.buildModelFromUrdf(str(urdf))
     fingers = [model.getJointId(name) for name in ("panda_finger_joint1", "panda_finger_joint2")]

@@ -13,7 +13,7 @@ from dualarm_opt.cli import main
 from dualarm_opt.exceptions import InvalidParameterError, MechanismFileError
 from dualarm_opt.home import with_home
 from dualarm_opt.mechanism import Joint, Limb, LinkInertia, get_mechanism, load_mechanism
-from dualarm_opt.mechanism.urdf import limb_joints
+from dualarm_opt.mechanism.urdf import limb_chain
 from dualarm_opt.paper.robot import RobotParameters, paper_mechanism
 
 DATA = Path(__file__).parents[1] / "dualarm_opt" / "data"
@@ -168,7 +168,7 @@ def _tiny_urdf(links: dict[str, str] = TINY_LINKS) -> str:
 def test_urdf_inertials_in_the_link_frame(tmp_path) -> None:
     path = tmp_path / "tiny.urdf"
     path.write_text(_tiny_urdf())
-    joints = {j.name: j for j in limb_joints(path, "l0", "l6")}
+    joints = {j.name: j for j in limb_chain(path, "l0", "l6").joints}
     tensor = np.array([[0.04, 0.001, -0.002], [0.001, 0.05, 0.003], [-0.002, 0.003, 0.03]])
     rotation = _rpy(0.3, -0.5, 1.1)
     body = joints["j2"].inertia  # j2's child is l2
@@ -183,12 +183,12 @@ def test_urdf_inertials_in_the_link_frame(tmp_path) -> None:
     limb = Limb("tiny", tuple(joints.values()), np.eye(4), np.eye(4))
     assert limb.total_mass_kg == pytest.approx(3.25)  # neither the base l0 nor the hand
     # With the hand as the tip, it is part of the limb.
-    to_hand = limb_joints(path, "l0", "hand")
+    to_hand = limb_chain(path, "l0", "hand").joints
     assert to_hand[-1].inertia is not None and to_hand[-1].inertia.mass_kg == 0.5
 
 
 def test_the_shipped_panda_has_its_published_masses() -> None:
-    joints = limb_joints(DATA / "panda_arm.urdf", "panda_link0", "panda_link8")
+    joints = limb_chain(DATA / "panda_arm.urdf", "panda_link0", "panda_link8").joints
     got = {f"panda_link{k + 1}": j.inertia.mass_kg for k, j in enumerate(joints)
            if j.inertia is not None}
     assert got == PANDA_MASSES_KG  # panda_link8 (the flange) is massless, link0 the base
@@ -205,11 +205,12 @@ def test_the_published_panda_urdf_agrees_and_its_hand_is_not_part_of_the_arm() -
     published = TEST_DATA / "panda_example_robot_data.urdf"
     assert (TEST_DATA / "LICENSE-example-robot-data").read_text().lstrip().startswith(
         "Apache License")
-    arm = Limb("a", limb_joints(published, "panda_link0", "panda_link8"), np.eye(4), np.eye(4))
+    arm = Limb("a", limb_chain(published, "panda_link0", "panda_link8").joints, np.eye(4),
+               np.eye(4))
     ours = get_mechanism("dual-panda").limbs[0]
     assert arm.same_chain(ours) and arm.same_dynamics(ours)  # its link8: mass 0, no inertia
     assert arm.total_mass_kg == pytest.approx(16.062132, rel=1e-15)
-    with_hand = limb_joints(published, "panda_link0", "panda_hand")
+    with_hand = limb_chain(published, "panda_link0", "panda_hand").joints
     assert sum(j.inertia.mass_kg for j in with_hand if j.inertia) == pytest.approx(16.792132)
 
 

@@ -148,3 +148,59 @@ def test_missing_meshes_are_listed_and_the_links_drawn_anyway(
     assert main(["draw", "--mechanism", str(DATA / "cassie_like"), "--out",
                  str(tmp_path / "bare.png"), "--no-meshes"]) == 0
     assert "visual meshes" not in capsys.readouterr().out
+
+
+def test_a_limbs_mechanisms_meshes_are_where_pinocchio_places_each_limbs_visuals(
+        tmp_path: Path) -> None:
+    """Two Pandas of a mechanism file whose URDF gives every link a visual mesh (an asymmetric
+    cone, moved, turned and scaled): each mesh drawn where Pinocchio's visual model of that
+    URDF places it at the limb's joint values, moved to the limb's base, to 1e-9 mm. The
+    right limb ends at panda_link7, so panda_link8's mesh is drawn on the left limb only."""
+    import trimesh
+
+    from dualarm_opt.mechanism import load_mechanism
+    from dualarm_opt.mechanism.visuals import mechanism_visuals
+
+    source = Path(__file__).parents[1] / "dualarm_opt" / "data"
+    folder = tmp_path / "panda"
+    (folder / "meshes").mkdir(parents=True)
+    trimesh.creation.cone(0.05, 0.12, sections=7).export(folder / "meshes" / "part.stl")
+    visual = ('<visual><origin xyz="0.01 0.02 -0.03" rpy="0.1 0.2 0.3"/><geometry><mesh '
+              'filename="package://panda/meshes/part.stl" scale="0.5 1 2"/></geometry></visual>')
+    urdf = (source / "panda_arm.urdf").read_text().replace('<link name="panda_link8"/>',
+                                                            '<link name="panda_link8"></link>')
+    for k in range(9):
+        urdf = urdf.replace(f'<link name="panda_link{k}">', f'<link name="panda_link{k}">{visual}')
+    (folder / "robot.urdf").write_text(urdf)
+    spec = (source / "dual_panda.toml").read_text().replace('"panda_arm.urdf"', '"robot.urdf"')
+    (folder / "m.toml").write_text(spec.replace('tip_link = "panda_link8"\nbase_xyz = [0.0, -0.35',
+                                                'tip_link = "panda_link7"\nbase_xyz = [0.0, -0.35'))
+    mechanism = load_mechanism(folder / "m.toml")
+    tree = limbs_tree(mechanism)
+    visuals = mechanism_visuals(tree.visuals)
+    assert visuals is not None and not visuals.missing
+    assert sorted(m.link for m in visuals.meshes) == sorted(
+        ["left/base_link", *(f"left/panda_joint{k}" for k in range(1, 9)),
+         "right/base_link", *(f"right/panda_joint{k}" for k in range(1, 8))])
+    q = mechanism.home_configuration
+    drawn = robot_drawing(tree, q, visuals=visuals).meshes.reshape(len(visuals.meshes), -1, 3, 3)
+    model, _, visual_model = pin.buildModelsFromUrdf(str(folder / "robot.urdf"),
+                                                     package_dirs=[str(tmp_path)])
+    raw = np.asarray(trimesh.load(str(folder / "meshes" / "part.stl"), force="mesh").triangles)
+    columns = 0
+    for limb in mechanism.limbs:
+        data, visual_data = model.createData(), visual_model.createData()
+        q_limb = q[columns:columns + limb.n_independent]
+        columns += limb.n_independent
+        pin.forwardKinematics(model, data, q_limb)
+        pin.updateGeometryPlacements(model, data, visual_model, visual_data)
+        frame = {model.frames[g.parentFrame].name: visual_data.oMg[i].homogeneous
+                 for i, g in enumerate(visual_model.geometryObjects)}
+        links = dict(limb.visuals.links)
+        for mesh, triangles in zip(visuals.meshes, drawn, strict=True):
+            urdf_link = next((u for u, n in links.items() if f"{limb.name}/{n}" == mesh.link), None)
+            if urdf_link is None:
+                continue
+            placement = limb.base @ np.diag([1000.0, 1000.0, 1000.0, 1.0]) @ frame[urdf_link]
+            expected = (raw * [0.5, 1.0, 2.0]) @ placement[:3, :3].T + placement[:3, 3]
+            assert np.abs(triangles - expected).max() < 1e-9

@@ -26,7 +26,7 @@ from dualarm_opt.app.tree_run import (
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.figures.robot import RobotDrawing, robot_drawing
 from dualarm_opt.mechanism.tree import TreeMechanism, is_tree_spec, limbs_tree
-from dualarm_opt.mechanism.visuals import Visuals, tree_visuals
+from dualarm_opt.mechanism.visuals import Visuals, mechanism_visuals
 from dualarm_opt.physics.closed_loop_fk import actuation_margin
 from dualarm_opt.schemes import Mode, best_by_score, rank_tree_schemes
 
@@ -116,7 +116,7 @@ def run_draw(spec: str, options: DrawOptions) -> DrawRun:
         study = open_study(spec)
         best = best_by_score(study.mechanism, q, per_limb=study.defaults.per_limb)
         actuated = best.schemes[0].positions if best.schemes else ()
-    visuals = tree_visuals(tree.urdf_file) if options.meshes else None
+    visuals = mechanism_visuals(tree.visuals) if options.meshes else None
     drawing = robot_drawing(tree, q, actuated, designers, visuals)
     poses = () if path is None else tuple(robot_drawing(tree, qi, actuated, designers)
                                          for qi in path)

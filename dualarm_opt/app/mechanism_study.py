@@ -14,7 +14,7 @@ The spec (TOML, every key optional but ``mechanism`` and ``trajectory``)::
                                     # group; default the mechanism file's, else any split
     frames = 5                      # poses in the strip of the motion
     animation = true                # motion.gif
-    meshes = true                   # a robot folder's URDF visual meshes in robot.png
+    meshes = true                   # the URDFs' visual meshes in robot.png
     output_frame = "foot_frame"     # trees: the output frames (default: the file's convention)
     solvers = ["exact", "ipopt"]    # the path's IK: exact (Newton), ipopt, or both; the
                                     # first is the study's, the others rank by Q beside it

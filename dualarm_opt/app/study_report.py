@@ -28,7 +28,7 @@ from scipy.stats import rankdata
 from dualarm_opt.app.mechanism_study import MechanismStudy
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism.parameters import mechanism_parameters
-from dualarm_opt.mechanism.visuals import tree_visuals
+from dualarm_opt.mechanism.visuals import mechanism_visuals
 from dualarm_opt.outputs import csv_text
 from dualarm_opt.report.design import design_json, design_text
 from dualarm_opt.report.tree import (
@@ -328,7 +328,7 @@ def study_pictures(study: MechanismStudy) -> dict[str, Callable[[], Figure | byt
     designers = study.schemes.designers
     marked = () if designers is None else designers.joints
     title = f"{tree.name}: recommended motors (red) on joints {_numbers(best.joints)}"
-    visuals = tree_visuals(tree.urdf_file) if study.spec.meshes else None
+    visuals = mechanism_visuals(tree.visuals) if study.spec.meshes else None
     drawing = robot_drawing(tree, study.assembly.configuration, best.joints, marked, visuals)
     poses = [robot_drawing(tree, q, best.joints, marked) for q in study.solution.q]
     margins = study.margins[study.recommended]

@@ -29,7 +29,7 @@ def add_draw(sub: Any) -> None:
     draw.add_argument("--frames", type=int_in(2), default=5,
                       help="poses in the strip (default 5)")
     draw.add_argument("--no-meshes", dest="meshes", action="store_false",
-                      help="leave out a robot folder's URDF visual meshes (drawn where found)")
+                      help="leave out the URDFs' visual meshes (drawn where found)")
     draw.add_argument("--force", action="store_true", help="overwrite existing files")
     tree_arguments(draw)
     task_argument(draw)

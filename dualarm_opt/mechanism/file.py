@@ -51,7 +51,8 @@ from dualarm_opt.mechanism.joint import transform_from
 from dualarm_opt.mechanism.limb import Limb
 from dualarm_opt.mechanism.mechanism import MAX_LIMBS, Mechanism
 from dualarm_opt.mechanism.study_defaults import StudyDefaults
-from dualarm_opt.mechanism.urdf import limb_joints
+from dualarm_opt.mechanism.urdf import LimbChain, limb_chain
+from dualarm_opt.mechanism.visual_source import VisualSource
 from dualarm_opt.rotations import matrix_from_rpy
 from dualarm_opt.units import MAX_DISTANCE_MM, MM_PER_M
 
@@ -107,7 +108,9 @@ def _limb(table: Any, folder: Path, where: str) -> Limb:
     for key in REQUIRED_LIMB_KEYS:
         if not isinstance(table.get(key), str):
             raise MechanismFileError(f"{where}.{key} is missing (a string is needed)")
-    joints = limb_joints(folder / table["urdf"], table["base_link"], table["tip_link"])
+    urdf = folder / table["urdf"]
+    chain = limb_chain(urdf, table["base_link"], table["tip_link"])
+    joints = chain.joints
     home = None
     if "home" in table:
         independent = [j for j in joints if j.independent]
@@ -123,9 +126,15 @@ def _limb(table: Any, folder: Path, where: str) -> Limb:
         scores = tuple(raw)
     try:
         return Limb(table["name"], joints, _pose(table, "base", where),
-                    _pose(table, "grasp", where), home, scores)
+                    _pose(table, "grasp", where), home, scores, _visuals(urdf, table, chain))
     except InvalidParameterError as exc:
         raise MechanismFileError(f"{where}: {exc}") from None
+
+
+def _visuals(urdf: Path, table: dict[str, Any], chain: LimbChain) -> VisualSource:
+    """The limb's links in its URDF: its base link, and each joint's child link."""
+    names = ("base_link", *(joint.name for joint in chain.joints))
+    return VisualSource(urdf, tuple(zip((table["base_link"], *chain.links), names, strict=True)))
 
 
 #: The positions a mechanism-file parameter may override, per limb [mm].

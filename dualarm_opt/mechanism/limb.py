@@ -12,6 +12,7 @@ from dualarm_opt.arrays import FloatArray
 from dualarm_opt.exceptions import InvalidParameterError
 from dualarm_opt.mechanism.inertia import LinkInertia
 from dualarm_opt.mechanism.joint import Joint, rotation_about
+from dualarm_opt.mechanism.visual_source import VisualSource
 
 #: Independent joints a limb needs to reach a full 6-D pose.
 MIN_INDEPENDENT = 6
@@ -50,6 +51,10 @@ class Limb:
     scores
         Base-proximity score of each independent joint; default
         :func:`default_scores`.
+    visuals
+        The URDF file its joints were read from and its links there (its
+        ``base_link`` and each joint's child link), if one: a drawing shows
+        their meshes.
     """
 
     name: str
@@ -58,6 +63,7 @@ class Limb:
     grasp: FloatArray
     home: FloatArray | None = None
     scores: tuple[int, ...] | None = None
+    visuals: VisualSource | None = None
 
     def __post_init__(self) -> None:
         """Check the size, names, mimic masters, independent joints, home and scores."""
@@ -102,6 +108,9 @@ class Limb:
             raise InvalidParameterError(f"limb {self.name!r}: scores needs {n} values")
         object.__setattr__(self, "home", home)
         object.__setattr__(self, "scores", scores)
+        if self.visuals is not None and self.visuals.links is None:
+            raise InvalidParameterError(f"limb {self.name!r}: visuals must list the URDF's links "
+                                        "(base_link and each joint's name)")
 
     @property
     def independent_joints(self) -> tuple[Joint, ...]:

@@ -311,8 +311,24 @@ def _check_mimics(joints: tuple[Joint, ...], names: set[str], path: Path, base_l
         raise MechanismFileError(f"{path}: joint {joint.name!r} {problem}; {allowed}")
 
 
-def limb_joints(path: str | Path, base_link: str, tip_link: str) -> tuple[Joint, ...]:
-    """The joints from ``base_link`` to ``tip_link`` of a URDF file, lengths in mm.
+@dataclass(frozen=True)
+class LimbChain:
+    """The chain of a URDF file from a base link to a tip link.
+
+    Attributes
+    ----------
+    joints
+        Its joints from the base link, lengths in mm.
+    links
+        The child link of each joint.
+    """
+
+    joints: tuple[Joint, ...]
+    links: tuple[str, ...]
+
+
+def limb_chain(path: str | Path, base_link: str, tip_link: str) -> LimbChain:
+    """The joints from ``base_link`` to ``tip_link`` of a URDF file and their child links.
 
     Each joint carries its child link's ``<inertial>`` (see the module
     docstring); the base link's and those beyond the tip link are not read.
@@ -335,10 +351,10 @@ def limb_joints(path: str | Path, base_link: str, tip_link: str) -> tuple[Joint,
     file = Path(path)
     robot, root = load_urdf(file)
     links = {link.get("name", ""): link for link in root.findall("link")}
-    joints = tuple(_joint(j, file, _inertia(links.get(j.child), j.child, file))
-                   for j in _chain(robot, file, base_link, tip_link))
+    chain = _chain(robot, file, base_link, tip_link)
+    joints = tuple(_joint(j, file, _inertia(links.get(j.child), j.child, file)) for j in chain)
     _check_mimics(joints, {j.name for j in robot.robot.joints}, file, base_link, tip_link)
-    return joints
+    return LimbChain(joints, tuple(j.child for j in chain))
 
 
 #: Most joints (of every kind) a kinematic tree may have. Gepetto's largest robot of the
@@ -394,7 +410,7 @@ def urdf_tree(path: str | Path) -> UrdfTree:
     the limits; so does a joint whose lower limit is not below its upper one
     (0 and 0, as Pinocchio exports no limits). Raises
     :class:`~dualarm_opt.exceptions.MechanismFileError` for what
-    :func:`limb_joints` refuses, for links that form several trees (more
+    :func:`limb_chain` refuses, for links that form several trees (more
     than one link without a parent joint) and for a tree of more than
     :data:`MAX_TREE_JOINTS` joints.
     """

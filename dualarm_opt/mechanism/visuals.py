@@ -13,6 +13,7 @@ URDF's metres times its mesh ``scale``).
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -21,6 +22,7 @@ import numpy as np
 
 from dualarm_opt.arrays import FloatArray
 from dualarm_opt.mechanism.urdf import load_urdf
+from dualarm_opt.mechanism.visual_source import VisualSource
 from dualarm_opt.units import MM_PER_M
 
 #: The most triangles a drawing keeps per mesh (evenly sampled beyond it).
@@ -34,7 +36,7 @@ class VisualMesh:
     Attributes
     ----------
     link
-        The URDF link it belongs to.
+        The mechanism's link it belongs to.
     file
         The mesh file read.
     triangles_mm
@@ -91,11 +93,18 @@ def _triangles(path: Path, scale: FloatArray, origin_m: FloatArray) -> FloatArra
     return np.asarray(placed * MM_PER_M)
 
 
-def load_visuals(urdf: Path) -> Visuals:
-    """The visual meshes of every link of the URDF file ``urdf`` (module docstring)."""
+def load_visuals(urdf: Path, links: Mapping[str, str] | None = None) -> Visuals:
+    """The visual meshes of the URDF file ``urdf`` (module docstring).
+
+    ``links``: the URDF links to read, each with its name in the mechanism;
+    by default every link, under its own name.
+    """
     robot, _ = load_urdf(urdf)
     meshes, missing = [], []
     for link in robot.robot.links:
+        name = link.name if links is None else links.get(link.name)
+        if name is None:
+            continue
         for visual in link.visuals:
             mesh = visual.geometry.mesh if visual.geometry is not None else None
             if mesh is None:
@@ -108,10 +117,14 @@ def load_visuals(urdf: Path) -> Visuals:
             if found is None:
                 missing.append(mesh.filename)
             else:
-                meshes.append(VisualMesh(link.name, path, found))
+                meshes.append(VisualMesh(name, path, found))
     return Visuals(tuple(meshes), tuple(missing))
 
 
-def tree_visuals(urdf_file: Path | None) -> Visuals | None:
-    """The visual meshes of a tree's URDF file (:func:`load_visuals`), or None without one."""
-    return None if urdf_file is None else load_visuals(urdf_file)
+def mechanism_visuals(sources: Sequence[VisualSource]) -> Visuals | None:
+    """The visual meshes of a mechanism's URDF files (:func:`load_visuals`), or None without one."""
+    if not sources:
+        return None
+    read = [load_visuals(s.urdf, None if s.links is None else dict(s.links)) for s in sources]
+    return Visuals(tuple(m for v in read for m in v.meshes),
+                   tuple(f for v in read for f in v.missing))

@@ -19,6 +19,7 @@ from dualarm_opt.mechanism.mechanism import Mechanism
 from dualarm_opt.mechanism.tree.model import TreeMechanism
 from dualarm_opt.mechanism.tree.parts import LoopClosure, TreeFrame
 from dualarm_opt.mechanism.urdf import TreeJoint
+from dualarm_opt.mechanism.visual_source import VisualSource
 
 #: The root link of a limbs-and-platform mechanism's tree.
 WORLD = "world"
@@ -56,4 +57,12 @@ def limbs_tree(mechanism: Mechanism, *, platform_output: bool = False) -> TreeMe
                          output_frames=outputs,
                          scores=mechanism.joint_scores,
                          length_mm=mechanism.characteristic_length_mm,
-                         configurations=mechanism.configurations)
+                         configurations=mechanism.configurations,
+                         visuals=[_renamed(limb.name, limb.visuals) for limb in mechanism.limbs
+                                  if limb.visuals is not None])
+
+
+def _renamed(limb: str, source: VisualSource) -> VisualSource:
+    """The limb's meshes on its links in the tree (each named ``LIMB/...``)."""
+    return VisualSource(source.urdf, tuple((urdf, f"{limb}/{name}")
+                                           for urdf, name in source.links or ()))

@@ -21,7 +21,6 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping, Sequence
 from functools import cached_property
-from pathlib import Path
 from typing import Any
 
 import casadi as ca
@@ -36,6 +35,7 @@ from dualarm_opt.mechanism.limb import default_scores
 from dualarm_opt.mechanism.tree.parts import LoopClosure, TreeFrame
 from dualarm_opt.mechanism.tree.symbolic import closure_residual, frame_jacobian, link_poses
 from dualarm_opt.mechanism.urdf import TreeJoint
+from dualarm_opt.mechanism.visual_source import VisualSource
 
 
 class TreeMechanism:
@@ -68,8 +68,9 @@ class TreeMechanism:
         sum of joint offsets from the root to a leaf.
     configurations
         Named configurations, each a value per independent joint [rad or mm].
-    urdf_file
-        The URDF file it was read from, if one (its visual meshes are drawn).
+    visuals
+        The URDF files its links were read from, if any (a drawing shows their
+        meshes).
     """
 
     def __init__(self, name: str, root: str, joints: Sequence[TreeJoint],
@@ -78,9 +79,9 @@ class TreeMechanism:
                  frames: Mapping[str, TreeFrame] | None = None,
                  scores: Sequence[float] | None = None, length_mm: float | None = None,
                  configurations: Mapping[str, ArrayLike] | None = None,
-                 urdf_file: Path | None = None) -> None:
+                 visuals: Sequence[VisualSource] = ()) -> None:
         self.name = name
-        self.urdf_file = urdf_file
+        self.visuals = tuple(visuals)
         self.root = root
         self.tree_joints = tuple(joints)
         self.loops = tuple(loops)

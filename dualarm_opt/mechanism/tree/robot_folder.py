@@ -39,6 +39,7 @@ from dualarm_opt.mechanism.joint import Joint
 from dualarm_opt.mechanism.tree.model import TreeMechanism
 from dualarm_opt.mechanism.tree.parts import LoopClosure, TreeFrame
 from dualarm_opt.mechanism.urdf import TreeJoint, urdf_tree
+from dualarm_opt.mechanism.visual_source import VisualSource
 
 #: The URDF and YAML file names of a robot folder.
 URDF_NAME, YAML_NAME = "robot.urdf", "robot.yaml"
@@ -250,7 +251,8 @@ def tree_from_convention(name: str, urdf: Path, data: dict[str, Any], where: Pat
         outputs = [n for n in named if re.fullmatch(OUTPUT_FRAMES, n)]
     try:
         return TreeMechanism(name, tree.root, joints, loops, output_frames=outputs,
-                             motors=motors, actuatable=allowed, frames=frames, urdf_file=urdf)
+                             motors=motors, actuatable=allowed, frames=frames,
+                             visuals=(VisualSource(urdf),))
     except UnknownNameError as exc:
         raise MechanismFileError(f"{where}: {exc}; frames are the URDF's link and joint "
                                  "names") from None
