@@ -13,9 +13,13 @@ from __future__ import annotations
 import contextlib
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from dualarm_opt.exceptions import OutputPathError
 from dualarm_opt.outputs import check_output_file, write_atomic
+
+if TYPE_CHECKING:  # importlib.resources.abc is Python 3.11's
+    from importlib.abc import Traversable
 
 #: Every example file, by name, with what it is.
 EXAMPLE_FILES: dict[str, str] = {
@@ -28,6 +32,7 @@ EXAMPLE_FILES: dict[str, str] = {
     "panda_ur5.toml": "a Panda and a UR5 holding a box: two different arms, a found home",
     "ur5_arm.urdf": "the UR5 arm: example-robot-data's joint origins, limits and inertials",
     "LICENSE-example-robot-data": "the licence of ur5_arm.urdf (example-robot-data, BSD 3-Clause)",
+    "meshes": "the Panda's and the UR5's link shapes (example-robot-data's collision STLs)",
     "study_panda_ur5.toml": "the whole study of the Panda + UR5 pair (dualarm-opt study)",
     "study_paper.toml": "the paper's robot through the study pipeline (as dualarm-opt paper)",
     "sweep_paper.toml": "a 3 x 3 design sweep of the paper's robot (dualarm-opt sweep)",
@@ -36,7 +41,7 @@ EXAMPLE_FILES: dict[str, str] = {
 
 
 def copy_examples(out: str | Path, *, force: bool = False) -> list[Path]:
-    """Copy every file of :data:`EXAMPLE_FILES` into the folder ``out``; return their paths.
+    """Copy every file and folder of :data:`EXAMPLE_FILES` into ``out``; return their paths.
 
     The folder is created if needed. Every check is made before the first
     copy, and a folder created for a copy that then cannot be made is
@@ -58,16 +63,27 @@ def copy_examples(out: str | Path, *, force: bool = False) -> list[Path]:
     except OSError as exc:  # a name too long for the file system, say
         raise OutputPathError(f"cannot copy into {_shown(folder)}: {exc.strerror}") from None
     created = _make_folder(folder)
+    data = resources.files("dualarm_opt") / "data"
+    files = [(folder / name, source) for name in EXAMPLE_FILES
+             for name, source in _files(name, data / name)]
     try:
-        for target in targets:
+        for target, _ in files:
+            created += _make_folder(target.parent)
             check_output_file(target, force=True)
     except OutputPathError:
         _remove(created)
         raise
-    data = resources.files("dualarm_opt") / "data"
-    for target in targets:
-        write_atomic(target, (data / target.name).read_bytes())
+    for target, source in files:
+        write_atomic(target, source.read_bytes())
     return targets
+
+
+def _files(name: str, source: Traversable) -> list[tuple[str, Traversable]]:
+    """The file ``name``, or every file under the folder ``name``, with where it is read."""
+    if source.is_file():
+        return [(name, source)]
+    return [found for child in sorted(source.iterdir(), key=lambda c: c.name)
+            for found in _files(f"{name}/{child.name}", child)]
 
 
 def _shown(path: Path) -> str:

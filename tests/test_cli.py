@@ -517,6 +517,8 @@ def test_examples_copies_working_files_and_keeps_the_users(capsys, tmp_path) -> 
     from dualarm_opt.design.spec import load_design_spec
     from dualarm_opt.examples import EXAMPLE_FILES
     from dualarm_opt.mechanism import get_mechanism, load_mechanism
+    from dualarm_opt.mechanism.tree import limbs_tree
+    from dualarm_opt.mechanism.visuals import mechanism_visuals
     from dualarm_opt.sweep import load_sweep_spec
 
     out = tmp_path / "new" / "examples"
@@ -524,6 +526,10 @@ def test_examples_copies_working_files_and_keeps_the_users(capsys, tmp_path) -> 
     assert code == 0 and sorted(p.name for p in out.iterdir()) == sorted(EXAMPLE_FILES)
     assert printed.count("\n") == len(EXAMPLE_FILES) + 2
     copied = load_mechanism(out / "dual_panda.toml")  # its URDF found beside it
+    visuals = mechanism_visuals(limbs_tree(load_mechanism(out / "panda_ur5.toml")).visuals)
+    assert visuals is not None and not visuals.missing  # the meshes found beside the URDFs
+    assert sorted(m.file.relative_to(out).as_posix() for m in visuals.meshes) == sorted(
+        f"meshes/{f.relative_to(out / 'meshes').as_posix()}" for f in out.glob("meshes/*/*.stl"))
     q = copied.configuration("home")
     np.testing.assert_allclose(copied.platform_poses(q[None])[0],
                                get_mechanism("dual-panda").platform_poses(q[None])[0], atol=1e-9)

@@ -6,6 +6,7 @@ URDF (test-only); the marked joints with the scheme; the files with what was ask
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -167,8 +168,8 @@ def test_a_limbs_mechanisms_meshes_are_where_pinocchio_places_each_limbs_visuals
     trimesh.creation.cone(0.05, 0.12, sections=7).export(folder / "meshes" / "part.stl")
     visual = ('<visual><origin xyz="0.01 0.02 -0.03" rpy="0.1 0.2 0.3"/><geometry><mesh '
               'filename="package://panda/meshes/part.stl" scale="0.5 1 2"/></geometry></visual>')
-    urdf = (source / "panda_arm.urdf").read_text().replace('<link name="panda_link8"/>',
-                                                            '<link name="panda_link8"></link>')
+    urdf = re.sub(r"<visual>.*?</visual>", "", (source / "panda_arm.urdf").read_text(), flags=re.S)
+    urdf = urdf.replace('<link name="panda_link8"/>', '<link name="panda_link8"></link>')
     for k in range(9):
         urdf = urdf.replace(f'<link name="panda_link{k}">', f'<link name="panda_link{k}">{visual}')
     (folder / "robot.urdf").write_text(urdf)

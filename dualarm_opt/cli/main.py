@@ -331,7 +331,7 @@ def _cmd_examples(args: argparse.Namespace) -> int:
 
     paths = copy_examples(args.out, force=args.force)
     width = max(len(p.name) for p in paths)
-    print(f"copied {len(paths)} example files into {args.out}:")
+    print(f"copied {len(paths)} examples into {args.out}:")
     print("\n".join(f"  {p.name:<{width}}  {EXAMPLE_FILES[p.name]}" for p in paths))
     print(f"try: dualarm-opt schemes --mechanism {Path(args.out) / 'dual_panda.toml'} --top 5")
     return 0

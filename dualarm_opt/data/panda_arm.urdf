@@ -1,6 +1,8 @@
 <?xml version="1.0"?>
-<!-- The Franka Emika Panda arm, no meshes. Lengths in metres, masses in kg, inertias in
-     kg m^2.
+<!-- The Franka Emika Panda arm. Lengths in metres, masses in kg, inertias in kg m^2.
+
+     Visuals (drawings only): franka_description's collision meshes of panda_link0 to
+     panda_link7, as example-robot-data 4.1.0 ships them (meshes/panda/, meshes/NOTICE).
 
      Kinematics: the joint origins, axes and limits of the manufacturer's published
      kinematic parameters (modified Denavit-Hartenberg: d1 = 0.333, d3 = 0.316,
@@ -22,6 +24,11 @@
      fingers are not part of this file: with a gripper, their mass is payload. -->
 <robot name="panda_arm">
   <link name="panda_link0">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/panda/link0.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <origin xyz="-0.041018 -0.00014 0.049974" rpy="0 0 0"/>
       <mass value="0.629769"/>
@@ -30,6 +37,11 @@
     </inertial>
   </link>
   <link name="panda_link1">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/panda/link1.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <origin xyz="0.003875 0.002081 -0.04762" rpy="0 0 0"/>
       <mass value="4.970684"/>
@@ -38,6 +50,11 @@
     </inertial>
   </link>
   <link name="panda_link2">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/panda/link2.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <origin xyz="-0.003141 -0.02872 0.003495" rpy="0 0 0"/>
       <mass value="0.646926"/>
@@ -46,6 +63,11 @@
     </inertial>
   </link>
   <link name="panda_link3">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/panda/link3.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <origin xyz="2.7518e-02 3.9252e-02 -6.6502e-02" rpy="0 0 0"/>
       <mass value="3.228604"/>
@@ -54,6 +76,11 @@
     </inertial>
   </link>
   <link name="panda_link4">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/panda/link4.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <origin xyz="-5.317e-02 1.04419e-01 2.7454e-02" rpy="0 0 0"/>
       <mass value="3.587895"/>
@@ -62,6 +89,11 @@
     </inertial>
   </link>
   <link name="panda_link5">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/panda/link5.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <origin xyz="-1.1953e-02 4.1065e-02 -3.8437e-02" rpy="0 0 0"/>
       <mass value="1.225946"/>
@@ -70,6 +102,11 @@
     </inertial>
   </link>
   <link name="panda_link6">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/panda/link6.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <origin xyz="6.0149e-02 -1.4117e-02 -1.0517e-02" rpy="0 0 0"/>
       <mass value="1.666555"/>
@@ -78,6 +115,11 @@
     </inertial>
   </link>
   <link name="panda_link7">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/panda/link7.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <origin xyz="1.0517e-02 -4.252e-03 6.1597e-02" rpy="0 0 0"/>
       <mass value="7.35522e-01"/>

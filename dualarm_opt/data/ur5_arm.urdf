@@ -1,16 +1,22 @@
 <?xml version="1.0"?>
-<!-- The Universal Robots UR5 arm, no meshes. Lengths in metres, masses in kg, inertias in
+<!-- The Universal Robots UR5 arm. Lengths in metres, masses in kg, inertias in
      kg m^2.
 
      Copied from example-robot-data 4.1.0 (robots/ur_description/urdf/ur5_robot.urdf,
      https://github.com/Gepetto/example-robot-data, BSD 3-Clause, LICENSE-example-robot-data
      next to this file), whose ur_description comes from ros-industrial's universal_robot
      (kinetic-devel, BSD). Joint origins, axes, limits and inertials are number for number
-     those of that file; its meshes, collision shapes, Gazebo and transmission tags and its
-     world and base frames are left out. tool0 is the flange frame, its Z axis out of the
+     those of that file; its collision meshes (meshes/ur5/, meshes/NOTICE) are the visuals
+     here (drawings only); its visual meshes, collision shapes, Gazebo and transmission
+     tags and its world and base frames are left out. tool0 is the flange frame, its Z axis out of the
      flange. -->
 <robot name="ur5_arm">
   <link name="base_link">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/ur5/base.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <mass value="4.0" />
       <origin rpy="0 0 0" xyz="0.0 0.0 0.0" />
@@ -26,6 +32,11 @@
     <dynamics damping="0.0" friction="0.0" />
   </joint>
   <link name="shoulder_link">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/ur5/shoulder.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <mass value="3.7" />
       <origin rpy="0 0 0" xyz="0.0 0.0 0.0" />
@@ -41,6 +52,11 @@
     <dynamics damping="0.0" friction="0.0" />
   </joint>
   <link name="upper_arm_link">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/ur5/upperarm.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <mass value="8.393" />
       <origin rpy="0 0 0" xyz="0.0 0.0 0.28" />
@@ -56,6 +72,11 @@
     <dynamics damping="0.0" friction="0.0" />
   </joint>
   <link name="forearm_link">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/ur5/forearm.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <mass value="2.275" />
       <origin rpy="0 0 0" xyz="0.0 0.0 0.25" />
@@ -71,6 +92,11 @@
     <dynamics damping="0.0" friction="0.0" />
   </joint>
   <link name="wrist_1_link">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/ur5/wrist1.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <mass value="1.219" />
       <origin rpy="0 0 0" xyz="0.0 0.0 0.0" />
@@ -86,6 +112,11 @@
     <dynamics damping="0.0" friction="0.0" />
   </joint>
   <link name="wrist_2_link">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/ur5/wrist2.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <mass value="1.219" />
       <origin rpy="0 0 0" xyz="0.0 0.0 0.0" />
@@ -101,6 +132,11 @@
     <dynamics damping="0.0" friction="0.0" />
   </joint>
   <link name="wrist_3_link">
+    <visual>
+      <geometry>
+        <mesh filename="meshes/ur5/wrist3.stl"/>
+      </geometry>
+    </visual>
     <inertial>
       <mass value="0.1879" />
       <origin rpy="0 0 0" xyz="0.0 0.0 0.0" />
