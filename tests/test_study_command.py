@@ -80,6 +80,8 @@ def test_the_studys_numbers_are_the_commands(leg_study: Path, tmp_path: Path,
     ('mechanism = "paper"\ntrajectory = "z0"\nsolvers = [["exact"]]\n', "solvers must be"),
     ('mechanism = "paper"\ntrajectory = "z0"\ndesigners = [1, 1]\n',
      "designers: distinct joints are needed"),
+    ('mechanism = "dual-panda"\ntrajectory = "z0"\noutput_frame = "nosuch"\n',
+     "output_frame applies to a robot folder"),
     (f'mechanism = "{DATA / "robot_delta"}"\ntrajectory = "line:0,-5,0"\n'
      'configuration = "home"\n', "no valid scheme in mode output at `home`"),
     (f'mechanism = "{DATA / "robot_delta"}"\ntrajectory = "line:0,-5,0"\n[design]\n'

@@ -201,6 +201,13 @@ def load_study_spec(path: str | Path) -> StudySpec:
     mechanism = values["mechanism"]
     if not Path(mechanism).is_absolute() and (file.parent / mechanism).exists():
         values["mechanism"] = str(file.parent / mechanism)  # beside the spec
+    mechanism = values["mechanism"]
+    limbs = mechanism in BUILTIN_MECHANISMS or (Path(mechanism).is_file()
+                                                and not is_tree_spec(mechanism))
+    if "output_frame" in values and limbs:
+        raise InputFileError(f"{file}: output_frame applies to a robot folder (robot.urdf and "
+                             "robot.yaml) or a tree file; a limbs mechanism's output is its "
+                             "platform")
     if "design" in values:
         values["design"] = _design(values, file)
     return StudySpec(**values)
