@@ -196,7 +196,8 @@ def load_study_spec(path: str | Path) -> StudySpec:
         try:
             check_weights(values["weights"], PARETO_CRITERIA)
         except DualArmOptError as exc:
-            raise InputFileError(f"{file}: [weights]: {exc}") from None
+            raise InputFileError(f"{file}: [weights] {str(exc).removeprefix('weights: ')}"
+                                 ) from None
         values["weights"] = {k: float(v) for k, v in values["weights"].items()}
     mechanism = values["mechanism"]
     if not Path(mechanism).is_absolute() and (file.parent / mechanism).exists():
