@@ -27,11 +27,11 @@ EXAMPLE_FILES: dict[str, str] = {
     "paper_arm.urdf": "one arm of the paper's robot, its parallelograms as mimic joints",
     "dual_panda.toml": "two Franka Emika Panda arms holding a box (the built-in dual-panda)",
     "panda_arm.urdf": "the Panda arm: published joint origins and limits, link inertials",
-    "LICENSE-franka_ros": "the licence of panda_arm.urdf's inertials (franka_ros)",
-    "NOTICE-franka_ros": "where panda_arm.urdf's inertials come from",
+    "LICENSE-franka_ros": "the licence of panda_arm.urdf's inertials and meshes (franka_ros)",
+    "NOTICE-franka_ros": "where panda_arm.urdf's inertials come from (meshes/NOTICE: its meshes)",
     "panda_ur5.toml": "a Panda and a UR5 holding a box: two different arms, a found home",
     "ur5_arm.urdf": "the UR5 arm: example-robot-data's joint origins, limits and inertials",
-    "LICENSE-example-robot-data": "the licence of ur5_arm.urdf (example-robot-data, BSD 3-Clause)",
+    "LICENSE-example-robot-data": "the licence of ur5_arm.urdf and its meshes (BSD 3-Clause)",
     "meshes": "the Panda's and the UR5's link shapes (example-robot-data's collision STLs)",
     "study_panda_ur5.toml": "the whole study of the Panda + UR5 pair (dualarm-opt study)",
     "study_paper.toml": "the paper's robot through the study pipeline (as dualarm-opt paper)",
@@ -62,10 +62,10 @@ def copy_examples(out: str | Path, *, force: bool = False) -> list[Path]:
         _check_folder(folder, targets, force)
     except OSError as exc:  # a name too long for the file system, say
         raise OutputPathError(f"cannot copy into {_shown(folder)}: {exc.strerror}") from None
-    created = _make_folder(folder)
     data = resources.files("dualarm_opt") / "data"
     files = [(folder / name, source) for name in EXAMPLE_FILES
              for name, source in _files(name, data / name)]
+    created = _make_folder(folder)
     try:
         for target, _ in files:
             created += _make_folder(target.parent)

@@ -78,6 +78,8 @@ BAD_CLI = [
     ("seeds-zero", {}, ["paper", "--seeds", "0", "--out", "{tmp}/r"], "between 1 and 10000"),
     ("seed-negative", {}, ["ik", "--seed", "-1"], "must be >= 0, got -1"),
     ("workers-zero", {}, ["select", "--workers", "0"], "must be >= 1, got 0"),
+    ("draw-limbs-output-frame", {}, ["draw", "--output-frame", "x", "--out", "{tmp}/d.png"],
+     "--output-frame applies to a robot folder"),
     ("per-limb-3", {}, ["schemes", "--per-limb", "3"], "allows no balanced scheme"),
     ("per-limb-8", {}, ["schemes", "--per-limb", "8"], "allows no balanced scheme"),
     ("per-limb-5-4", {}, ["schemes", "--per-limb", "5,4"], "sum to the mobility 8, e.g. 4,4"),

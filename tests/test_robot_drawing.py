@@ -154,9 +154,10 @@ def test_missing_meshes_are_listed_and_the_links_drawn_anyway(
 def test_a_limbs_mechanisms_meshes_are_where_pinocchio_places_each_limbs_visuals(
         tmp_path: Path) -> None:
     """Two Pandas of a mechanism file whose URDF gives every link a visual mesh (an asymmetric
-    cone, moved, turned and scaled): each mesh drawn where Pinocchio's visual model of that
-    URDF places it at the limb's joint values, moved to the limb's base, to 1e-9 mm. The
-    right limb ends at panda_link7, so panda_link8's mesh is drawn on the left limb only."""
+    cone, moved, turned and scaled, each link's scale its own): each mesh drawn where
+    Pinocchio's visual model of that URDF places it (and scales it) at the limb's joint
+    values, moved to the limb's base (the left one turned), to 1e-9 mm. The right limb ends
+    at panda_link7, so panda_link8's mesh is drawn on the left limb only."""
     import trimesh
 
     from dualarm_opt.mechanism import load_mechanism
@@ -167,13 +168,15 @@ def test_a_limbs_mechanisms_meshes_are_where_pinocchio_places_each_limbs_visuals
     (folder / "meshes").mkdir(parents=True)
     trimesh.creation.cone(0.05, 0.12, sections=7).export(folder / "meshes" / "part.stl")
     visual = ('<visual><origin xyz="0.01 0.02 -0.03" rpy="0.1 0.2 0.3"/><geometry><mesh '
-              'filename="package://panda/meshes/part.stl" scale="0.5 1 2"/></geometry></visual>')
+              'filename="package://panda/meshes/part.stl" scale="0.5 1 {}"/></geometry></visual>')
     urdf = re.sub(r"<visual>.*?</visual>", "", (source / "panda_arm.urdf").read_text(), flags=re.S)
     urdf = urdf.replace('<link name="panda_link8"/>', '<link name="panda_link8"></link>')
     for k in range(9):
-        urdf = urdf.replace(f'<link name="panda_link{k}">', f'<link name="panda_link{k}">{visual}')
+        urdf = urdf.replace(f'<link name="panda_link{k}">',
+                            f'<link name="panda_link{k}">{visual.format(1 + k / 4)}')
     (folder / "robot.urdf").write_text(urdf)
     spec = (source / "dual_panda.toml").read_text().replace('"panda_arm.urdf"', '"robot.urdf"')
+    spec = spec.replace("base_rpy = [0.0, 0.0, 0.0]", "base_rpy = [0.1, -0.2, 0.3]", 1)
     (folder / "m.toml").write_text(spec.replace('tip_link = "panda_link8"\nbase_xyz = [0.0, -0.35',
                                                 'tip_link = "panda_link7"\nbase_xyz = [0.0, -0.35'))
     mechanism = load_mechanism(folder / "m.toml")
@@ -195,13 +198,14 @@ def test_a_limbs_mechanisms_meshes_are_where_pinocchio_places_each_limbs_visuals
         columns += limb.n_independent
         pin.forwardKinematics(model, data, q_limb)
         pin.updateGeometryPlacements(model, data, visual_model, visual_data)
-        frame = {model.frames[g.parentFrame].name: visual_data.oMg[i].homogeneous
+        frame = {model.frames[g.parentFrame].name: (visual_data.oMg[i].homogeneous, g.meshScale)
                  for i, g in enumerate(visual_model.geometryObjects)}
         links = dict(limb.visuals.links)
         for mesh, triangles in zip(visuals.meshes, drawn, strict=True):
             urdf_link = next((u for u, n in links.items() if f"{limb.name}/{n}" == mesh.link), None)
             if urdf_link is None:
                 continue
-            placement = limb.base @ np.diag([1000.0, 1000.0, 1000.0, 1.0]) @ frame[urdf_link]
-            expected = (raw * [0.5, 1.0, 2.0]) @ placement[:3, :3].T + placement[:3, 3]
+            placement, scale = frame[urdf_link]
+            placement = limb.base @ np.diag([1000.0, 1000.0, 1000.0, 1.0]) @ placement
+            expected = (raw * scale) @ placement[:3, :3].T + placement[:3, 3]
             assert np.abs(triangles - expected).max() < 1e-9

@@ -6,13 +6,16 @@ import argparse
 from pathlib import Path
 
 from dualarm_opt.app.draw_run import DrawOptions, DrawRun, run_draw
-from dualarm_opt.arguments import CliError, tree_options
+from dualarm_opt.arguments import CliError, check_limb_options, tree_options
 from dualarm_opt.cli.progress import progress_bar
+from dualarm_opt.mechanism.tree import is_tree_spec
 from dualarm_opt.outputs import ResultFolder, check_output_file, write_all_atomic, write_atomic
 
 
 def draw(args: argparse.Namespace) -> int:
     """``draw``: the robot with its motors marked; with ``--trajectory`` a strip and a GIF."""
+    if not is_tree_spec(args.mechanism):
+        check_limb_options(args)
     if (args.strip or args.gif) and args.trajectory is None:
         raise CliError("--strip and --gif draw the robot along --trajectory, which is missing")
     targets = [Path(p) for p in (args.out, args.strip, args.gif) if p is not None]

@@ -53,8 +53,9 @@ class Limb:
         :func:`default_scores`.
     visuals
         The URDF file its joints were read from and its links there (its
-        ``base_link`` and each joint's child link), if one: a drawing shows
-        their meshes.
+        base link as ``base_link``, each joint's child link as the joint's
+        name), if one: a drawing shows their meshes. A limb whose joints
+        change needs another (or none).
     """
 
     name: str
@@ -108,9 +109,11 @@ class Limb:
             raise InvalidParameterError(f"limb {self.name!r}: scores needs {n} values")
         object.__setattr__(self, "home", home)
         object.__setattr__(self, "scores", scores)
-        if self.visuals is not None and self.visuals.links is None:
+        own = {"base_link", *names}
+        if self.visuals is not None and not (self.visuals.links is not None and all(
+                name in own for _, name in self.visuals.links)):
             raise InvalidParameterError(f"limb {self.name!r}: visuals must list the URDF's links "
-                                        "(base_link and each joint's name)")
+                                        "as base_link or the limb's joint names")
 
     @property
     def independent_joints(self) -> tuple[Joint, ...]:

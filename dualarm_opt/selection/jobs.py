@@ -109,7 +109,9 @@ def solve_jobs(
                      for k in longest_first}
         pending = [submitted[k] for k in range(len(jobs))]  # job order, for the errors
         while not all(p.ready() for p in pending):
-            next(p for p in pending if not p.ready()).wait(0.05)
+            running = next((p for p in pending if not p.ready()), None)
+            if running is not None:  # the last one may have finished since the loop's test
+                running.wait(0.05)
             _drain(queue, progress)
             _raise_first_failure(pending)
         _drain(queue, progress)
