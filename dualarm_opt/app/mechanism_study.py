@@ -89,7 +89,6 @@ if TYPE_CHECKING:
     from dualarm_opt.app.design_run import DesignRun
 
 
-
 @dataclass(frozen=True)
 class StudySpec:
     """A study's spec (module docstring); the defaults are those of the commands."""
@@ -201,8 +200,7 @@ def load_study_spec(path: str | Path) -> StudySpec:
         values["weights"] = {k: float(v) for k, v in values["weights"].items()}
     mechanism = values["mechanism"]
     if not Path(mechanism).is_absolute() and (file.parent / mechanism).exists():
-        values["mechanism"] = str(file.parent / mechanism)  # beside the spec
-    mechanism = values["mechanism"]
+        mechanism = values["mechanism"] = str(file.parent / mechanism)  # beside the spec
     limbs = mechanism in BUILTIN_MECHANISMS or (Path(mechanism).is_file()
                                                 and not is_tree_spec(mechanism))
     if "output_frame" in values and limbs:
